@@ -1,0 +1,38 @@
+"""tocabs: towed and tethered cable systems by the finite-segment method of Kamman & Huston."""
+
+from tocabs._version import __version__
+from tocabs.analysis.initial import InitialState
+from tocabs.analysis.simulate import Result, simulate
+from tocabs.model import (
+    BranchPoint,
+    Cable,
+    CableType,
+    Environment,
+    Harmonic,
+    ModelError,
+    PointBody,
+    Schedule,
+    Section,
+    Ship,
+    SimulationSettings,
+    System,
+)
+
+__all__ = [
+    "BranchPoint",
+    "Cable",
+    "CableType",
+    "Environment",
+    "Harmonic",
+    "InitialState",
+    "ModelError",
+    "PointBody",
+    "Result",
+    "Schedule",
+    "Section",
+    "Ship",
+    "SimulationSettings",
+    "System",
+    "__version__",
+    "simulate",
+]

@@ -1,0 +1,179 @@
+"""Dynamic simulation: :func:`simulate` runs the compiled stepper chunk by chunk."""
+
+from __future__ import annotations
+
+import logging
+import math
+import time as wallclock
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+
+from tocabs.analysis.initial import InitialState
+from tocabs.core.arrays import build_arrays
+from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
+from tocabs.core.rhs import make_work
+from tocabs.core.stepper import OK, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_SIZE, STAT_STEPS, STATUS_REASON, TABLEAUS, advance
+from tocabs.core.topology import Topology, build_topology
+from tocabs.model import ModelError, System
+from tocabs.results.dataset import make_dataset
+
+log = logging.getLogger("tocabs")
+
+CHUNK_WALL_TARGET = 0.25  # s of wall time between returns to Python (progress, interrupts)
+
+
+@dataclass
+class Result:
+    """Outcome of a run: the dataset (DESIGN §3 names), status, solver statistics, final state."""
+
+    dataset: xr.Dataset
+    status: str
+    stats: dict[str, float]
+    final_state: InitialState
+    topology: Topology = field(repr=False)
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "completed"
+
+    def to_netcdf(self, path: str | Path) -> Path:
+        """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
+        path = Path(path)
+        self.dataset.to_netcdf(path, engine="h5netcdf")
+        return path
+
+
+def simulate(
+    system: System,
+    *,
+    duration: float | None = None,
+    output_interval: float | None = None,
+    method: str | None = None,
+    rtol: float | None = None,
+    atol: float | None = None,
+    step: float | None = None,
+    max_step: float | None = None,
+    initial: InitialState | None = None,
+    progress: Callable[[float, float], None] | None = None,
+    case_text: str = "",
+) -> Result:
+    """Simulate ``system`` from t = 0 and return the sampled :class:`Result`.
+
+    Keyword arguments override the case's ``[simulation]`` settings. ``initial`` gives link
+    directions and rates (else ``simulation.start``). ``progress(t, duration)`` is called after each
+    chunk of output steps. A failure (non-finite state, constraint blow-up, step collapse) or Ctrl-C
+    stops the run and keeps every output computed so far; ``result.status`` says why.
+    """
+    changes = {
+        k: v
+        for k, v in dict(
+            duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol, step=step,
+            max_step=max_step,
+        ).items()
+        if v is not None
+    }
+    if changes:
+        system = system.with_settings(**changes)
+    cfg = system.simulation
+    topo = build_topology(system)
+    arrays = build_arrays(system, topo)
+    work = make_work(topo.n_links, len(topo.row_idx))
+    n = topo.n_links
+    tp = np.zeros(TP_SIZE)
+    tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
+    start = initial if initial is not None else InitialState.straight(n)
+    y = start.state_vector(n, tp[TP_PSI], tp[TP_PSIDOT])
+    n_out = int(round(cfg.duration / cfg.output_interval))
+    if abs(n_out * cfg.output_interval - cfg.duration) > 1e-9 * cfg.duration:
+        raise ModelError("simulation.output_interval", cfg.output_interval, f"a divisor of the duration ({cfg.duration} s)")
+    times = np.arange(n_out + 1) * cfg.output_interval
+    stops = np.asarray([s for s in system.ship.breakpoints() if 0.0 < s < cfg.duration], dtype=np.float64)
+    tab = TABLEAUS[cfg.method]
+    te = tab.e if tab.e is not None else np.zeros_like(tab.b)
+    pos = np.full((n_out + 1, n + 1, 3), np.nan)
+    ten = np.full((n_out + 1, n), np.nan)
+    tow = np.full((n_out + 1, 3), np.nan)
+    stats = np.zeros(STAT_SIZE)
+    t, h = 0.0, cfg.step
+    done = 0
+    status = "completed"
+    chunk = 1
+    wall0 = wallclock.perf_counter()
+    while done < n_out + 1:
+        hi = min(n_out + 1, done + chunk)
+        c0 = wallclock.perf_counter()
+        try:
+            code, t, h, k = advance(
+                t, y, h, times[done:hi], stops, tab.a, tab.b, tab.c, te, tab.adaptive, tab.order, cfg.rtol, cfg.atol,
+                cfg.max_step, arrays, work, pos[done:hi], ten[done:hi], tow[done:hi], stats,
+            )
+        except KeyboardInterrupt:
+            status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
+            break
+        done += k
+        if code != OK:
+            status = f"failed at t={t:.6g} s: {STATUS_REASON[code]}"
+            log.error("simulation %s", status)
+            break
+        elapsed = wallclock.perf_counter() - c0
+        chunk = max(1, min(1000, int(chunk * min(4.0, CHUNK_WALL_TARGET / max(elapsed, 1e-6)))))
+        if progress is not None:
+            progress(t, cfg.duration)
+    wall = wallclock.perf_counter() - wall0
+    stats_d = {
+        "n_steps": int(stats[STAT_STEPS]),
+        "n_rejected": int(stats[STAT_REJECTED]),
+        "n_rhs": int(stats[STAT_RHS]),
+        "max_constraint_drift": float(stats[STAT_DRIFT]),
+        "wall_time": wall,
+    }
+    slack = ten[:done] < 0.0
+    _report_slack(times[:done], slack, ten[:done], topo)
+    ds = make_dataset(
+        system, topo, times[:done], pos[:done], ten[:done], tow[:done], arrays.length, status, stats_d, case_text
+    )
+    return Result(ds, status, stats_d, _final_state(y, t, arrays), topo)
+
+
+def _final_state(y: np.ndarray, t: float, arrays) -> InitialState:
+    n = len(y) // 6
+    tp = np.zeros(TP_SIZE)
+    tow_point(t, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
+    c, s = math.cos(tp[TP_PSI]), math.sin(tp[TP_PSI])
+    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    d = y[: 3 * n].reshape(n, 3) @ rot
+    w = y[3 * n :].reshape(n, 3) @ rot
+    w = w - tp[TP_PSIDOT] * np.stack([-d[:, 1], d[:, 0], np.zeros(n)], axis=1)
+    return InitialState(d, w)
+
+
+def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: Topology) -> None:
+    """Log one warning per slack episode (a time span during which some link has negative tension)."""
+    if not slack.any():
+        return
+    any_slack = slack.any(axis=1).astype(np.int8)
+    edges = np.diff(np.concatenate([[0], any_slack, [0]]))
+    for i0, i1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
+        links = np.flatnonzero(slack[i0:i1].any(axis=0))
+        k = np.unravel_index(np.argmin(ten[i0:i1]), ten[i0:i1].shape)
+        worst = int(k[1])
+        log.warning(
+            "slack cable from t=%.6g s to t=%.6g s in %d link(s) (links %s); most negative tension %.4g N in link %d "
+            "(cable %r, %.4g m from its start) at t=%.6g s. A rigid link carries compression a real cable cannot: "
+            "results in this span are not physical.",
+            times[i0], times[i1 - 1], len(links), _ranges(links), ten[i0 + k[0], worst], worst,
+            topo.cable_names[topo.link_cable[worst]], topo.link_arc[worst], times[i0 + k[0]],
+        )
+
+
+def _ranges(idx: np.ndarray) -> str:
+    parts, start = [], idx[0]
+    for a, b in zip(idx, np.append(idx[1:], -2), strict=True):
+        if b != a + 1:
+            parts.append(f"{start}" if start == a else f"{start}-{a}")
+            start = b
+    return ", ".join(parts)

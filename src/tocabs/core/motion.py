@@ -1,0 +1,87 @@
+"""Prescribed motion: schedules, the tow point in R, the current profile (compiled)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# Layout of the tow-point record written by tow_point(): heading psi (rad), heading rate (rad/s),
+# position in M (3, m), velocity in R (3, m/s), acceleration in R (3, m/s^2), ship speed (m/s).
+TP_PSI, TP_PSIDOT, TP_POS, TP_VEL, TP_ACC, TP_SPEED, TP_SIZE = 0, 1, 2, 5, 8, 11, 12
+
+
+@njit(cache=True)
+def piecewise_linear(t, ts, vs):
+    """Value and slope at ``t`` of the piecewise-linear schedule (ts, vs), constant beyond the ends."""
+    n = ts.shape[0]
+    if n == 1 or t <= ts[0]:
+        return vs[0], 0.0
+    if t >= ts[n - 1]:
+        return vs[n - 1], 0.0
+    k = np.searchsorted(ts, t, side="right") - 1
+    slope = (vs[k + 1] - vs[k]) / (ts[k + 1] - ts[k])
+    return vs[k] + slope * (t - ts[k]), slope
+
+
+@njit(cache=True)
+def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
+    """Tow-point kinematics at time ``t`` into ``out`` (layout TP_*).
+
+    M translates with speed U(t) along heading psi(t) and turns at psi'(t) about Z (down); the tow
+    point sits at tp0 + sum of harmonics in M (harm rows: axis, amplitude, omega, phase, start).
+    R-frame velocity and acceleration follow from the moving-frame formulas (paper Eqs. 3-5):
+    v = v_O + R(psi) (p' + w x p), a = a_O + R(psi) (p'' + 2 w x p' + w x (w x p)).
+    """
+    psi, psid = piecewise_linear(t, head_t, head_v)
+    u, ud = piecewise_linear(t, speed_t, speed_v)
+    p = tp0.copy()
+    pd = np.zeros(3)
+    pdd = np.zeros(3)
+    for k in range(harm.shape[0]):
+        t0 = harm[k, 4]
+        if t >= t0:
+            ax = int(harm[k, 0])
+            a, om, ph = harm[k, 1], harm[k, 2], harm[k, 3]
+            arg = om * (t - t0) + ph
+            s, c = math.sin(arg), math.cos(arg)
+            p[ax] += a * s
+            pd[ax] += a * om * c
+            pdd[ax] -= a * om * om * s
+    vm0 = pd[0] - psid * p[1]
+    vm1 = pd[1] + psid * p[0]
+    am0 = pdd[0] - 2.0 * psid * pd[1] - psid * psid * p[0]
+    am1 = pdd[1] + 2.0 * psid * pd[0] - psid * psid * p[1]
+    c, s = math.cos(psi), math.sin(psi)
+    out[TP_PSI] = psi
+    out[TP_PSIDOT] = psid
+    out[TP_POS : TP_POS + 3] = p
+    out[TP_VEL] = u * c + c * vm0 - s * vm1
+    out[TP_VEL + 1] = u * s + s * vm0 + c * vm1
+    out[TP_VEL + 2] = pd[2]
+    out[TP_ACC] = ud * c - u * psid * s + c * am0 - s * am1
+    out[TP_ACC + 1] = ud * s + u * psid * c + s * am0 + c * am1
+    out[TP_ACC + 2] = pdd[2]
+    out[TP_SPEED] = u
+
+
+@njit(cache=True)
+def current_at(z, current, out):
+    """Fluid velocity in R at depth ``z`` into ``out`` (3,); rows of current: z, vx, vy, vz."""
+    n = current.shape[0]
+    if n == 0:
+        out[0] = out[1] = out[2] = 0.0
+        return
+    if z <= current[0, 0] or n == 1:
+        out[:] = current[0, 1:4]
+        return
+    if z >= current[n - 1, 0]:
+        out[:] = current[n - 1, 1:4]
+        return
+    k = 0
+    while current[k + 1, 0] < z:
+        k += 1
+    f = (z - current[k, 0]) / (current[k + 1, 0] - current[k, 0])
+    for i in range(3):
+        out[i] = current[k, i + 1] + f * (current[k + 1, i + 1] - current[k, i + 1])

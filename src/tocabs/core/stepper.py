@@ -1,0 +1,181 @@
+"""Explicit Runge-Kutta time stepping with projection onto the constraints (compiled).
+
+One generic stepper runs any explicit tableau: fixed step (classical RK4) or adaptive with an
+embedded error estimate (Dormand-Prince 5(4), Bogacki-Shampine 3(2)) and the usual step-size
+controller. After every accepted step each link direction is renormalised and its rate made
+orthogonal to it, so link lengths stay exact to round-off. Steps never cross an output time or a
+breakpoint of the prescribed motion. The whole loop runs compiled; it returns to Python after a chunk
+of output times.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numba import njit
+
+from tocabs.core.rhs import evaluate, sample
+
+OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP = 0, 1, 2, 3
+STATUS_REASON = {
+    NONFINITE: "the state became non-finite (NaN or infinite); try a smaller step or tolerance",
+    STEP_TOO_SMALL: "the adaptive step fell below 1e-10 s; the motion is too violent or stiff to follow",
+    CONSTRAINT_BLOWUP: "link lengths drifted by more than 5% within one step (constraint blow-up); reduce the step",
+}
+STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
+DRIFT_LIMIT = 0.05
+
+
+@dataclass(frozen=True)
+class Tableau:
+    """Butcher tableau: a (s, s), b (s,), c (s,), error weights e = b - b_hat (s,) or None."""
+
+    name: str
+    a: np.ndarray
+    b: np.ndarray
+    c: np.ndarray
+    e: np.ndarray | None
+    order: int
+
+    @property
+    def adaptive(self) -> bool:
+        return self.e is not None
+
+
+def _tableau(name: str, a: list[list[float]], b: list[float], bhat: list[float] | None, order: int) -> Tableau:
+    s = len(b)
+    am = np.zeros((s, s))
+    for i, row in enumerate(a):
+        am[i, : len(row)] = row
+    e = None if bhat is None else np.asarray(b) - np.asarray(bhat)
+    return Tableau(name, am, np.asarray(b, float), am.sum(axis=1), e, order)
+
+
+TABLEAUS = {
+    "rk4": _tableau("rk4", [[], [0.5], [0.0, 0.5], [0.0, 0.0, 1.0]], [1 / 6, 1 / 3, 1 / 3, 1 / 6], None, 4),
+    "bs32": _tableau(
+        "bs32",
+        [[], [1 / 2], [0.0, 3 / 4], [2 / 9, 1 / 3, 4 / 9]],
+        [2 / 9, 1 / 3, 4 / 9, 0.0],
+        [7 / 24, 1 / 4, 1 / 3, 1 / 8],
+        3,
+    ),
+    "dopri5": _tableau(
+        "dopri5",
+        [
+            [],
+            [1 / 5],
+            [3 / 40, 9 / 40],
+            [44 / 45, -56 / 15, 32 / 9],
+            [19372 / 6561, -25360 / 2187, 64448 / 6561, -212 / 729],
+            [9017 / 3168, -355 / 33, 46732 / 5247, 49 / 176, -5103 / 18656],
+            [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84],
+        ],
+        [35 / 384, 0.0, 500 / 1113, 125 / 192, -2187 / 6784, 11 / 84, 0.0],
+        [5179 / 57600, 0.0, 7571 / 16695, 393 / 640, -92097 / 339200, 187 / 2100, 1 / 40],
+        5,
+    ),
+}
+
+
+@njit(cache=True)
+def project(y, n):
+    """Renormalise each link direction and remove the rate's radial part; return max | |u| - 1 |."""
+    drift = 0.0
+    for j in range(n):
+        k = 3 * j
+        r = math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2)
+        drift = max(drift, abs(r - 1.0))
+        for i in range(3):
+            y[k + i] /= r
+        kw = 3 * n + k
+        d = y[k] * y[kw] + y[k + 1] * y[kw + 1] + y[k + 2] * y[kw + 2]
+        for i in range(3):
+            y[kw + i] -= d * y[k + i]
+    return drift
+
+
+@njit(cache=True)
+def advance(t, y, h, t_out, stops, ta, tb, tc, te, adaptive, order, rtol, atol, max_step, m, wk,
+            out_pos, out_ten, out_tow, stats):
+    """Integrate y from t through every time of t_out, sampling outputs there.
+
+    y (6N,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted times the
+    steps must not cross. out_pos (K, N+1, 3), out_ten (K, N), out_tow (K, 3) receive the samples.
+    stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
+    Returns (status, t, h, number of outputs written).
+    """
+    ny = y.shape[0]
+    n = ny // 6
+    s = tb.shape[0]
+    k = np.zeros((s, ny))
+    ytmp = np.empty(ny)
+    ynew = np.empty(ny)
+    expo = 1.0 / order
+    ist = 0
+    nan_seen = False
+    for i_out in range(t_out.shape[0]):
+        target = t_out[i_out]
+        while t < target:
+            while ist < stops.shape[0] and stops[ist] <= t:
+                ist += 1
+            t_end = target
+            if ist < stops.shape[0] and stops[ist] < target:
+                t_end = stops[ist]
+            span = t_end - t
+            hs = min(h, max_step)
+            last = hs >= span * (1.0 - 1e-12)
+            if last:
+                hs = span
+            if hs < 1e-10 * max(1.0, abs(t)):
+                return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
+            t_lim = t_end - 1e-12 * max(1.0, abs(t_end))  # stages stay on this side of a breakpoint
+            for st in range(s):
+                ytmp[:] = y
+                for q in range(st):
+                    if ta[st, q] != 0.0:
+                        ytmp += (hs * ta[st, q]) * k[q]
+                evaluate(min(t + tc[st] * hs, t_lim), ytmp, k[st], m, wk)
+            stats[2] += s
+            ynew[:] = y
+            for q in range(s):
+                if tb[q] != 0.0:
+                    ynew += (hs * tb[q]) * k[q]
+            if adaptive:
+                err = 0.0
+                for i in range(ny):
+                    e = 0.0
+                    for q in range(s):
+                        e += te[q] * k[q, i]
+                    sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
+                    err += (hs * e / sc) ** 2
+                err = math.sqrt(err / ny)
+                if not (err <= 1.0):  # rejected, or NaN
+                    stats[1] += 1
+                    nan_seen = err != err
+                    if nan_seen:
+                        h = 0.2 * hs
+                    else:
+                        h = hs * max(0.2, 0.9 * err ** (-expo))
+                    continue
+                nan_seen = False
+                fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-expo)))
+                h = max(h, hs * fac) if last else hs * fac
+            for i in range(ny):
+                if not math.isfinite(ynew[i]):
+                    return NONFINITE, t, h, i_out
+            drift = project(ynew, n)
+            stats[3] = max(stats[3], drift)
+            if drift > DRIFT_LIMIT:
+                return CONSTRAINT_BLOWUP, t, h, i_out
+            y[:] = ynew
+            stats[0] += 1
+            t = t_end if last else t + hs
+        sample(t, y, ytmp, m, wk, out_pos[i_out], out_ten[i_out], out_tow[i_out])
+        stats[2] += 1
+        for j in range(n):
+            if not math.isfinite(out_ten[i_out, j]):
+                return NONFINITE, t, h, i_out
+    return OK, t, h, t_out.shape[0]

@@ -1,0 +1,25 @@
+"""Frozen, validated descriptions of the physical system (no numerics, no units)."""
+
+from tocabs.model.body import PointBody
+from tocabs.model.cable import BranchPoint, Cable, CableType, Section
+from tocabs.model.environment import Environment
+from tocabs.model.errors import ModelError
+from tocabs.model.schedule import Schedule
+from tocabs.model.settings import SimulationSettings
+from tocabs.model.ship import Harmonic, Ship
+from tocabs.model.system import System
+
+__all__ = [
+    "BranchPoint",
+    "Cable",
+    "CableType",
+    "Environment",
+    "Harmonic",
+    "ModelError",
+    "PointBody",
+    "Schedule",
+    "Section",
+    "Ship",
+    "SimulationSettings",
+    "System",
+]

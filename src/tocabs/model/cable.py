@@ -1,0 +1,102 @@
+"""Cable types, sections and cables: the branches of the cable tree."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+
+
+@dataclass(frozen=True)
+class CableType:
+    """Physical properties of a cable.
+
+    diameter: hydrodynamic (and buoyancy) diameter d, m. mass_per_length: mass in air, kg/m.
+    normal_drag: Cn, referenced to d*l (normal force 0.5 rho Cn d l |v_n| v_n).
+    tangential_drag: Ct, referenced to pi*d*l (tangential force 0.5 rho Ct pi d l |v_t| v_t).
+    lift_coefficient: CL for faired cable, referenced to d*l and the normal velocity: a force
+    0.5 rho CL d l |v_n|^2 perpendicular to the relative flow, in the plane of link and flow, towards the
+    link's lower end (positive CL deepens a towed cable). 0 for bare cable.
+    """
+
+    name: str
+    diameter: float
+    mass_per_length: float
+    normal_drag: float = 1.2
+    tangential_drag: float = 0.01
+    lift_coefficient: float = 0.0
+
+    def __post_init__(self) -> None:
+        p = f"cable_types.{self.name}"
+        object.__setattr__(self, "diameter", check_positive(f"{p}.diameter", self.diameter, "m"))
+        object.__setattr__(self, "mass_per_length", check_positive(f"{p}.mass_per_length", self.mass_per_length, "kg/m"))
+        object.__setattr__(self, "normal_drag", check_nonnegative(f"{p}.normal_drag", self.normal_drag, "(dimensionless)"))
+        object.__setattr__(
+            self, "tangential_drag", check_nonnegative(f"{p}.tangential_drag", self.tangential_drag, "(dimensionless)")
+        )
+        object.__setattr__(
+            self, "lift_coefficient", check_finite(f"{p}.lift_coefficient", self.lift_coefficient, "a number")
+        )
+
+
+@dataclass(frozen=True)
+class Section:
+    """A run of cable of one type: ``length`` m divided into ``links`` equal rigid links."""
+
+    type: str
+    length: float
+    links: int
+    path: str = "cables[0].sections[0]"
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "length", check_positive(f"{self.path}.length", self.length, "m"))
+        if isinstance(self.links, bool) or not isinstance(self.links, int) or self.links < 1:
+            raise ModelError(f"{self.path}.links", self.links, "an integer >= 1")
+
+
+@dataclass(frozen=True)
+class BranchPoint:
+    """Where a branch cable starts: the node of ``cable`` at ``arc_length`` m from that cable's start."""
+
+    cable: str
+    arc_length: float
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "arc_length", check_nonnegative(f"branch point {self.cable}@", self.arc_length, "m")
+        )
+
+    def __str__(self) -> str:
+        return f"{self.cable}@{self.arc_length:g} m"
+
+
+@dataclass(frozen=True)
+class Cable:
+    """One branch of the tree, from its origin (the tow point or a branch point) down to its end.
+
+    sections: listed from the origin down. body: name of the body at the lower end, or None (free end).
+    """
+
+    name: str
+    sections: tuple[Section, ...]
+    origin: str | BranchPoint = "tow_point"
+    body: str | None = None
+
+    def __post_init__(self) -> None:
+        p = f"cables.{self.name}"
+        if not self.name:
+            raise ModelError("cables[].name", self.name, "a non-empty name")
+        if len(self.sections) == 0:
+            raise ModelError(f"{p}.sections", self.sections, "at least one section")
+        object.__setattr__(self, "sections", tuple(self.sections))
+        if not isinstance(self.origin, BranchPoint) and self.origin != "tow_point":
+            raise ModelError(f"{p}.origin", self.origin, '"tow_point" or a BranchPoint "<cable>@<arc length>"')
+
+    @property
+    def length(self) -> float:
+        """Total length, m."""
+        return sum(s.length for s in self.sections)
+
+    @property
+    def n_links(self) -> int:
+        return sum(s.links for s in self.sections)

@@ -1,0 +1,57 @@
+"""Piecewise-linear schedules of a scalar in time (ship speed, heading, pay-out rate)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tocabs.model.errors import ModelError, check_finite
+
+
+@dataclass(frozen=True)
+class Schedule:
+    """A scalar that varies piecewise linearly between breakpoints, constant beyond the ends.
+
+    times: breakpoint times in s, strictly increasing; values: the scalar at each breakpoint (SI).
+    """
+
+    times: tuple[float, ...]
+    values: tuple[float, ...]
+    path: str = "schedule"
+
+    def __post_init__(self) -> None:
+        if len(self.times) == 0 or len(self.times) != len(self.values):
+            raise ModelError(
+                self.path,
+                {"times": self.times, "values": self.values},
+                "at least one [time, value] pair",
+            )
+        times = tuple(check_finite(f"{self.path}[{i}][0]", t, "a time in s") for i, t in enumerate(self.times))
+        values = tuple(
+            check_finite(f"{self.path}[{i}][1]", v, "a finite number") for i, v in enumerate(self.values)
+        )
+        for i in range(1, len(times)):
+            if times[i] <= times[i - 1]:
+                raise ModelError(f"{self.path}[{i}][0]", times[i], f"a time later than {times[i - 1]} s")
+        object.__setattr__(self, "times", times)
+        object.__setattr__(self, "values", values)
+
+    @classmethod
+    def constant(cls, value: float, path: str = "schedule") -> Schedule:
+        """A schedule that holds ``value`` for all time."""
+        return cls((0.0,), (float(value),), path)
+
+    def __call__(self, t: float | np.ndarray) -> float | np.ndarray:
+        """Value at time(s) ``t``."""
+        return np.interp(t, self.times, self.values)
+
+    def arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """(times, values) as float64 arrays, shape (k,), for the compiled kernels."""
+        return np.asarray(self.times, dtype=np.float64), np.asarray(self.values, dtype=np.float64)
+
+    def integral(self, t0: float, t1: float) -> float:
+        """Integral of the schedule from ``t0`` to ``t1`` (exact for the piecewise-linear form)."""
+        knots = [t for t in self.times if t0 < t < t1]
+        ts = np.array([t0, *knots, t1])
+        return float(np.trapezoid(self(ts), ts))

@@ -1,0 +1,48 @@
+"""How a dynamic run is integrated and sampled."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from tocabs.model.errors import ModelError, check_positive
+
+METHODS = ("dopri5", "bs32", "rk4")
+STARTS = ("straight",)
+
+
+@dataclass(frozen=True)
+class SimulationSettings:
+    """Integration settings.
+
+    duration, output_interval: s. start: initial condition ("straight": every link along -x of M, at
+    rest relative to M). method: "dopri5" (adaptive Dormand-Prince 5(4), default), "bs32" (adaptive
+    Bogacki-Shampine 3(2)) or "rk4" (classical, fixed step). rtol, atol: error tolerances of the
+    adaptive methods on link directions (1) and their rates (1/s). step: the fixed step of "rk4", s
+    (also the first trial step of the adaptive methods). max_step: upper bound on adaptive steps, s.
+    """
+
+    duration: float = 60.0
+    output_interval: float = 0.1
+    start: str = "straight"
+    method: str = "dopri5"
+    rtol: float = 1e-6
+    atol: float = 1e-6
+    step: float = 0.01
+    max_step: float = math.inf
+
+    def __post_init__(self) -> None:
+        p = "simulation"
+        object.__setattr__(self, "duration", check_positive(f"{p}.duration", self.duration, "s"))
+        object.__setattr__(self, "output_interval", check_positive(f"{p}.output_interval", self.output_interval, "s"))
+        if self.start not in STARTS:
+            raise ModelError(f"{p}.start", self.start, " or ".join(f'"{s}"' for s in STARTS))
+        if self.method not in METHODS:
+            raise ModelError(f"{p}.method", self.method, "one of " + ", ".join(f'"{m}"' for m in METHODS))
+        object.__setattr__(self, "rtol", check_positive(f"{p}.rtol", self.rtol, "(relative)"))
+        object.__setattr__(self, "atol", check_positive(f"{p}.atol", self.atol, "(absolute)"))
+        object.__setattr__(self, "step", check_positive(f"{p}.step", self.step, "s"))
+        if not (self.max_step > 0):
+            raise ModelError(f"{p}.max_step", self.max_step, "a positive step in s")
+        if self.output_interval > self.duration:
+            raise ModelError(f"{p}.output_interval", self.output_interval, f"at most the duration ({self.duration} s)")

@@ -1,0 +1,117 @@
+"""The whole towed or tethered system: what a case file describes."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+from tocabs.model.body import PointBody
+from tocabs.model.cable import BranchPoint, Cable, CableType
+from tocabs.model.environment import Environment
+from tocabs.model.errors import ModelError
+from tocabs.model.settings import SimulationSettings
+from tocabs.model.ship import Ship
+
+NODE_TOLERANCE = 1e-6  # m: a branch point's arc length must be this close to a node of its cable
+
+
+@dataclass(frozen=True)
+class System:
+    """A cable tree rooted at the tow point, with its environment, ship, bodies and run settings.
+
+    cables are listed so that every branch comes after the cable it starts on (they are reordered
+    if not). Each body may hang at the end of one cable.
+    """
+
+    cables: tuple[Cable, ...]
+    cable_types: tuple[CableType, ...]
+    bodies: tuple[PointBody, ...] = ()
+    environment: Environment = field(default_factory=Environment)
+    ship: Ship = field(default_factory=Ship)
+    simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    title: str = ""
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "cables", tuple(self.cables))
+        object.__setattr__(self, "cable_types", tuple(self.cable_types))
+        object.__setattr__(self, "bodies", tuple(self.bodies))
+        if not self.cables:
+            raise ModelError("cables", [], "at least one cable")
+        _unique("cable_types", [t.name for t in self.cable_types])
+        _unique("cables", [c.name for c in self.cables])
+        _unique("bodies", [b.name for b in self.bodies])
+        types = {t.name for t in self.cable_types}
+        bodies = {b.name for b in self.bodies}
+        used: dict[str, str] = {}
+        for c in self.cables:
+            for i, s in enumerate(c.sections):
+                if s.type not in types:
+                    raise ModelError(
+                        f"cables.{c.name}.sections[{i}].type", s.type, "one of the cable types: " + ", ".join(sorted(types))
+                    )
+            if c.body is not None:
+                if c.body not in bodies:
+                    raise ModelError(
+                        f"cables.{c.name}.body", c.body, "a defined body: " + (", ".join(sorted(bodies)) or "(none defined)")
+                    )
+                if c.body in used:
+                    raise ModelError(f"cables.{c.name}.body", c.body, f"a body not already on cable {used[c.body]!r}")
+                used[c.body] = c.name
+        object.__setattr__(self, "cables", _tree_order(self.cables))
+
+    def cable(self, name: str) -> Cable:
+        return next(c for c in self.cables if c.name == name)
+
+    def cable_type(self, name: str) -> CableType:
+        return next(t for t in self.cable_types if t.name == name)
+
+    def body(self, name: str) -> PointBody:
+        return next(b for b in self.bodies if b.name == name)
+
+    def with_settings(self, **changes: object) -> System:
+        """A copy with some simulation settings changed (e.g. ``duration=10.0``)."""
+        return replace(self, simulation=replace(self.simulation, **changes))
+
+
+def _unique(path: str, names: list[str]) -> None:
+    seen: set[str] = set()
+    for n in names:
+        if n in seen:
+            raise ModelError(f"{path}.{n}", n, "a name used only once")
+        seen.add(n)
+
+
+def _tree_order(cables: tuple[Cable, ...]) -> tuple[Cable, ...]:
+    """Order cables so each branch follows its parent; check branch points lie on nodes."""
+    by_name = {c.name: c for c in cables}
+    for c in cables:
+        if isinstance(c.origin, BranchPoint):
+            bp = c.origin
+            if bp.cable not in by_name or bp.cable == c.name:
+                raise ModelError(f"cables.{c.name}.origin", str(bp), "a point on another defined cable")
+            _check_on_node(c.name, bp, by_name[bp.cable])
+    ordered: list[Cable] = []
+    placed: set[str] = set()
+    pending = list(cables)
+    while pending:
+        ready = [c for c in pending if not isinstance(c.origin, BranchPoint) or c.origin.cable in placed]
+        if not ready:
+            raise ModelError(f"cables.{pending[0].name}.origin", str(pending[0].origin), "a tree: branches form a loop")
+        for c in ready:
+            ordered.append(c)
+            placed.add(c.name)
+            pending.remove(c)
+    return tuple(ordered)
+
+
+def _check_on_node(name: str, bp: BranchPoint, parent: Cable) -> None:
+    arcs = [0.0]
+    for s in parent.sections:
+        base = arcs[-1]
+        arcs.extend(base + s.length * (k + 1) / s.links for k in range(s.links))
+    nearest = min(arcs[1:], key=lambda a: abs(a - bp.arc_length))
+    if abs(nearest - bp.arc_length) > NODE_TOLERANCE:
+        raise ModelError(
+            f"cables.{name}.origin",
+            str(bp),
+            f"an arc length at a node of cable {parent.name!r} below its start (nearest node at {nearest:g} m)",
+        )

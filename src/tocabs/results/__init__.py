@@ -1,0 +1,1 @@
+"""Results as labelled xarray datasets and netCDF files."""

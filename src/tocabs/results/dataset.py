@@ -1,0 +1,93 @@
+"""Sampled arrays -> xarray.Dataset with the output names of DESIGN §3 (SI units, angles in degrees)."""
+
+from __future__ import annotations
+
+import numpy as np
+import xarray as xr
+
+from tocabs._version import __version__
+from tocabs.core.topology import Topology
+from tocabs.model import System
+
+CONVENTIONS = (
+    "Frames: R inertial, Z down; M the mean ship frame, x forward, y starboard, z down (depth). "
+    "Cable normal drag 0.5 rho Cn d l |v_n| v_n (Cn on d*l); tangential drag 0.5 rho Ct pi d l |v_t| v_t "
+    "(Ct on pi*d*l); lift 0.5 rho CL d l |v_n|^2 normal to the flow in the plane of link and flow. "
+    "Point bodies: drag 0.5 rho CdA |v| v, added mass Ca rho V. Loads of each link lumped half to each end. "
+    "tow_tension is the magnitude of the force the cable exerts on the tow point. "
+    "link_theta1, link_theta2 are the link angles of Kamman & Huston Eq. 2 relative to M."
+)
+
+
+def make_dataset(
+    system: System,
+    topo: Topology,
+    times: np.ndarray,
+    pos: np.ndarray,
+    ten: np.ndarray,
+    tow: np.ndarray,
+    lengths: np.ndarray,
+    status: str,
+    stats: dict[str, float],
+    case_text: str = "",
+) -> xr.Dataset:
+    """Build the result dataset.
+
+    times (K,) s; pos (K, N+1, 3) node positions in M, m; ten (K, N) link tensions, N; tow (K, 3)
+    force on the tow point in M, N; lengths (N,) link lengths, m (constant in time here).
+    """
+    n = topo.n_links
+    k = len(times)
+    node_cable = np.concatenate([[-1], topo.link_cable])
+    node_arc = np.concatenate([[0.0], topo.link_arc])
+    dp = pos[:, 1:, :] - pos[:, topo.up, :]
+    with np.errstate(invalid="ignore", divide="ignore"):
+        u = dp / np.linalg.norm(dp, axis=2, keepdims=True)
+    theta2 = np.degrees(np.arcsin(np.clip(-u[..., 1], -1.0, 1.0)))
+    theta1 = np.degrees(np.arctan2(u[..., 2], -u[..., 0]))
+    link_len = np.broadcast_to(lengths, (k, n))
+    cable_len = np.stack([link_len[:, idx].sum(axis=1) for idx in topo.cable_links], axis=1)
+    bnode = topo.body_node
+    cable_names = list(topo.cable_names)
+    data = {
+        "tow_tension": (("time",), np.linalg.norm(tow, axis=1), "N", "tension at the tow point"),
+        "tow_force": (("time", "axis"), tow, "N", "force of the cable on the tow point, components in M"),
+        "link_tension": (("time", "link"), ten, "N", "link tension"),
+        "slack": (("time", "link"), ten < 0.0, "1", "link tension negative (slack cable)"),
+        "node_position": (("time", "node", "axis"), pos, "m", "node position in the mean ship frame M"),
+        "body_position": (("time", "body", "axis"), pos[:, bnode, :], "m", "body mass-centre position in M"),
+        "body_depth": (("time", "body"), pos[:, bnode, 2], "m", "body depth (positive down)"),
+        "link_length": (("time", "link"), np.array(link_len), "m", "link length"),
+        "cable_length": (("time", "cable"), cable_len, "m", "cable length"),
+        "link_theta1": (("time", "link"), theta1, "deg", "link angle theta1 (rotation about y of M, Eq. 2)"),
+        "link_theta2": (("time", "link"), theta2, "deg", "link angle theta2 (rotation about z of M, Eq. 2)"),
+    }
+    ds = xr.Dataset(
+        {name: xr.Variable(dims, values, {"units": unit, "long_name": long}) for name, (dims, values, unit, long) in data.items()},
+        coords={
+            "time": ("time", times, {"units": "s", "long_name": "time"}),
+            "link": ("link", np.arange(n), {"long_name": "link index, top of each cable first"}),
+            "node": ("node", np.arange(n + 1), {"long_name": "node index, 0 = tow point"}),
+            "axis": ("axis", ["x", "y", "z"]),
+            "body": ("body", list(topo.body_names)),
+            "cable": ("cable", cable_names),
+            "link_cable": ("link", [cable_names[c] for c in topo.link_cable], {"long_name": "cable of the link"}),
+            "link_arc": ("link", topo.link_arc, {"units": "m", "long_name": "arc length of the link's lower end"}),
+            "node_cable": ("node", ["tow_point" if c < 0 else cable_names[c] for c in node_cable]),
+            "node_arc": ("node", node_arc, {"units": "m", "long_name": "arc length along the node's cable"}),
+        },
+    )
+    cfg = system.simulation
+    ds.attrs.update(
+        title=system.title,
+        status=status,
+        tocabs_version=__version__,
+        case=case_text,
+        conventions=CONVENTIONS,
+        method=cfg.method,
+        rtol=cfg.rtol,
+        atol=cfg.atol,
+        step=cfg.step,
+        **stats,
+    )
+    return ds
