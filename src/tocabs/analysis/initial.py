@@ -35,7 +35,9 @@ class InitialState:
         r = np.asarray(self.rates, dtype=np.float64)
         for name, a in (("directions", d), ("rates", r)):
             if a.shape != (n_links, 3) or not np.all(np.isfinite(a)):
-                raise ModelError(f"initial.{name}", f"array of shape {a.shape}", f"a finite array of shape ({n_links}, 3)")
+                raise ModelError(
+                    f"initial.{name}", f"array of shape {a.shape}", f"a finite array of shape ({n_links}, 3)"
+                )
         norm = np.linalg.norm(d, axis=1)
         if np.any(norm < 1e-12):
             raise ModelError("initial.directions", "a zero vector", "non-zero direction vectors")

@@ -16,7 +16,17 @@ from tocabs.analysis.initial import InitialState
 from tocabs.core.arrays import build_arrays
 from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
 from tocabs.core.rhs import make_work
-from tocabs.core.stepper import OK, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_SIZE, STAT_STEPS, STATUS_REASON, TABLEAUS, advance
+from tocabs.core.stepper import (
+    OK,
+    STAT_DRIFT,
+    STAT_REJECTED,
+    STAT_RHS,
+    STAT_SIZE,
+    STAT_STEPS,
+    STATUS_REASON,
+    TABLEAUS,
+    advance,
+)
 from tocabs.core.topology import Topology, build_topology
 from tocabs.model import ModelError, System
 from tocabs.results.dataset import make_dataset
@@ -71,7 +81,12 @@ def simulate(
     changes = {
         k: v
         for k, v in dict(
-            duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol, step=step,
+            duration=duration,
+            output_interval=output_interval,
+            method=method,
+            rtol=rtol,
+            atol=atol,
+            step=step,
             max_step=max_step,
         ).items()
         if v is not None
@@ -87,9 +102,11 @@ def simulate(
     tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
     start = initial if initial is not None else InitialState.straight(n)
     y = start.state_vector(n, tp[TP_PSI], tp[TP_PSIDOT])
-    n_out = int(round(cfg.duration / cfg.output_interval))
+    n_out = round(cfg.duration / cfg.output_interval)
     if abs(n_out * cfg.output_interval - cfg.duration) > 1e-9 * cfg.duration:
-        raise ModelError("simulation.output_interval", cfg.output_interval, f"a divisor of the duration ({cfg.duration} s)")
+        raise ModelError(
+            "simulation.output_interval", cfg.output_interval, f"a divisor of the duration ({cfg.duration} s)"
+        )
     times = np.arange(n_out + 1) * cfg.output_interval
     stops = np.asarray([s for s in system.ship.breakpoints() if 0.0 < s < cfg.duration], dtype=np.float64)
     tab = TABLEAUS[cfg.method]
@@ -108,8 +125,26 @@ def simulate(
         c0 = wallclock.perf_counter()
         try:
             code, t, h, k = advance(
-                t, y, h, times[done:hi], stops, tab.a, tab.b, tab.c, te, tab.adaptive, tab.order, cfg.rtol, cfg.atol,
-                cfg.max_step, arrays, work, pos[done:hi], ten[done:hi], tow[done:hi], stats,
+                t,
+                y,
+                h,
+                times[done:hi],
+                stops,
+                tab.a,
+                tab.b,
+                tab.c,
+                te,
+                tab.adaptive,
+                tab.order,
+                cfg.rtol,
+                cfg.atol,
+                cfg.max_step,
+                arrays,
+                work,
+                pos[done:hi],
+                ten[done:hi],
+                tow[done:hi],
+                stats,
             )
         except KeyboardInterrupt:
             status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
@@ -165,8 +200,15 @@ def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: T
             "slack cable from t=%.6g s to t=%.6g s in %d link(s) (links %s); most negative tension %.4g N in link %d "
             "(cable %r, %.4g m from its start) at t=%.6g s. A rigid link carries compression a real cable cannot: "
             "results in this span are not physical.",
-            times[i0], times[i1 - 1], len(links), _ranges(links), ten[i0 + k[0], worst], worst,
-            topo.cable_names[topo.link_cable[worst]], topo.link_arc[worst], times[i0 + k[0]],
+            times[i0],
+            times[i1 - 1],
+            len(links),
+            _ranges(links),
+            ten[i0 + k[0], worst],
+            worst,
+            topo.cable_names[topo.link_cable[worst]],
+            topo.link_arc[worst],
+            times[i0 + k[0]],
         )
 
 

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import math
 
-
 from numba import njit
 
 from tocabs.core.motion import current_at
@@ -58,8 +57,9 @@ def submerged_fraction(za, zb, z_surface):
 
 
 @njit(cache=True)
-def node_loads(up, length, link_props, node_body, body_props, env, current, zoff, pos, vel, u,
-               q, mass, mass_g, scratch):
+def node_loads(
+    up, length, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch
+):
     """External force q (N+1, 3), inertial mass and gravitational mass (N+1,) of every node.
 
     pos: node positions relative to the tow point (R axes), zoff: tow-point depth, so depth = zoff +
@@ -125,5 +125,3 @@ def node_loads(up, length, link_props, node_body, body_props, env, current, zoff
         q[node, 2] += (mb - rho_b * vol) * g
         mass[node] += mb + ca * rho_b * vol
         mass_g[node] += mb
-
-

@@ -22,9 +22,29 @@ from tocabs.core.tension import assemble, factor_solve
 Arrays = namedtuple(
     "Arrays",
     [
-        "up", "length", "lrate", "lacc", "link_props", "child_ptr", "child_idx", "node_body", "body_props",
-        "env", "current", "speed_t", "speed_v", "head_t", "head_v", "tp0", "harm",
-        "row_ptr", "row_idx", "pos_parent", "sib", "upd_ptr", "upd",
+        "up",
+        "length",
+        "lrate",
+        "lacc",
+        "link_props",
+        "child_ptr",
+        "child_idx",
+        "node_body",
+        "body_props",
+        "env",
+        "current",
+        "speed_t",
+        "speed_v",
+        "head_t",
+        "head_v",
+        "tp0",
+        "harm",
+        "row_ptr",
+        "row_idx",
+        "pos_parent",
+        "sib",
+        "upd_ptr",
+        "upd",
     ],
 )
 Arrays.__doc__ = "Model arrays for the kernels (see tocabs.core.topology and tocabs.core.arrays)."
@@ -37,9 +57,18 @@ def make_work(n_links: int, nnz: int) -> Work:
     """Allocate the scratch arrays for a tree of ``n_links`` links with ``nnz`` pattern entries."""
     nn = n_links + 1
     return Work(
-        pos=np.zeros((nn, 3)), vel=np.zeros((nn, 3)), q=np.zeros((nn, 3)), mass=np.zeros(nn),
-        mass_g=np.zeros(nn), acc=np.zeros((nn, 3)), diag=np.zeros(n_links), val=np.zeros(max(nnz, 1)),
-        rhs=np.zeros(n_links), t=np.zeros(n_links), tp=np.zeros(TP_SIZE), scratch=np.zeros(9),
+        pos=np.zeros((nn, 3)),
+        vel=np.zeros((nn, 3)),
+        q=np.zeros((nn, 3)),
+        mass=np.zeros(nn),
+        mass_g=np.zeros(nn),
+        acc=np.zeros((nn, 3)),
+        diag=np.zeros(n_links),
+        val=np.zeros(max(nnz, 1)),
+        rhs=np.zeros(n_links),
+        t=np.zeros(n_links),
+        tp=np.zeros(TP_SIZE),
+        scratch=np.zeros(9),
     )
 
 
@@ -65,8 +94,23 @@ def evaluate(t, y, dydt, m, wk):
     w = y[3 * n :].reshape((n, 3))
     tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, wk.tp)
     kinematics(m.up, m.length, m.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
-    node_loads(m.up, m.length, m.link_props, m.node_body, m.body_props, m.env, m.current, wk.tp[TP_POS + 2],
-               wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)
+    node_loads(
+        m.up,
+        m.length,
+        m.link_props,
+        m.node_body,
+        m.body_props,
+        m.env,
+        m.current,
+        wk.tp[TP_POS + 2],
+        wk.pos,
+        wk.vel,
+        u,
+        wk.q,
+        wk.mass,
+        wk.mass_g,
+        wk.scratch,
+    )
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
     assemble(m.up, m.length, m.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     factor_solve(m.row_ptr, m.row_idx, m.upd_ptr, m.upd, wk.diag, wk.val, wk.rhs, wk.t)

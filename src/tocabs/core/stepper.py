@@ -98,8 +98,28 @@ def project(y, n):
 
 
 @njit(cache=True)
-def advance(t, y, h, t_out, stops, ta, tb, tc, te, adaptive, order, rtol, atol, max_step, m, wk,
-            out_pos, out_ten, out_tow, stats):
+def advance(
+    t,
+    y,
+    h,
+    t_out,
+    stops,
+    ta,
+    tb,
+    tc,
+    te,
+    adaptive,
+    order,
+    rtol,
+    atol,
+    max_step,
+    m,
+    wk,
+    out_pos,
+    out_ten,
+    out_tow,
+    stats,
+):
     """Integrate y from t through every time of t_out, sampling outputs there.
 
     y (6N,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted times the
@@ -126,7 +146,7 @@ def advance(t, y, h, t_out, stops, ta, tb, tc, te, adaptive, order, rtol, atol, 
                 t_end = stops[ist]
             span = t_end - t
             hs = min(h, max_step)
-            last = hs >= span * (1.0 - 1e-12)
+            last = hs * 1.01 >= span  # stretch by up to 1% rather than leave a sliver before t_end
             if last:
                 hs = span
             if hs < 1e-10 * max(1.0, abs(t)):

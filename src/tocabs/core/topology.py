@@ -78,8 +78,14 @@ def build_topology(system: System) -> Topology:
         for section in cable.sections:
             ct = system.cable_type(section.type)
             link_len = section.length / section.links
-            row = [ct.diameter, ct.mass_per_length, ct.normal_drag, ct.tangential_drag, ct.lift_coefficient,
-                   np.pi * ct.diameter**2 / 4.0]
+            row = [
+                ct.diameter,
+                ct.mass_per_length,
+                ct.normal_drag,
+                ct.tangential_drag,
+                ct.lift_coefficient,
+                np.pi * ct.diameter**2 / 4.0,
+            ]
             for _ in range(section.links):
                 up.append(node)
                 length.append(link_len)
@@ -105,9 +111,9 @@ def build_topology(system: System) -> Topology:
     child_ptr[1:] = np.cumsum([len(c) for c in children])
     child_idx = np.asarray([j for c in children for j in c], dtype=np.int64)
     pattern = _tension_pattern(up_a, children)
-    body_props = np.array(
-        [[getattr(b, p) for p in BODY_PROPS] for b in system.bodies], dtype=np.float64
-    ).reshape(len(system.bodies), len(BODY_PROPS))
+    body_props = np.array([[getattr(b, p) for p in BODY_PROPS] for b in system.bodies], dtype=np.float64).reshape(
+        len(system.bodies), len(BODY_PROPS)
+    )
     return Topology(
         up=up_a,
         length=np.asarray(length, dtype=np.float64),

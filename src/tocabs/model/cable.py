@@ -29,8 +29,12 @@ class CableType:
     def __post_init__(self) -> None:
         p = f"cable_types.{self.name}"
         object.__setattr__(self, "diameter", check_positive(f"{p}.diameter", self.diameter, "m"))
-        object.__setattr__(self, "mass_per_length", check_positive(f"{p}.mass_per_length", self.mass_per_length, "kg/m"))
-        object.__setattr__(self, "normal_drag", check_nonnegative(f"{p}.normal_drag", self.normal_drag, "(dimensionless)"))
+        object.__setattr__(
+            self, "mass_per_length", check_positive(f"{p}.mass_per_length", self.mass_per_length, "kg/m")
+        )
+        object.__setattr__(
+            self, "normal_drag", check_nonnegative(f"{p}.normal_drag", self.normal_drag, "(dimensionless)")
+        )
         object.__setattr__(
             self, "tangential_drag", check_nonnegative(f"{p}.tangential_drag", self.tangential_drag, "(dimensionless)")
         )
@@ -62,9 +66,7 @@ class BranchPoint:
     arc_length: float
 
     def __post_init__(self) -> None:
-        object.__setattr__(
-            self, "arc_length", check_nonnegative(f"branch point {self.cable}@", self.arc_length, "m")
-        )
+        object.__setattr__(self, "arc_length", check_nonnegative(f"branch point {self.cable}@", self.arc_length, "m"))
 
     def __str__(self) -> str:
         return f"{self.cable}@{self.arc_length:g} m"

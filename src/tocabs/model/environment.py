@@ -53,7 +53,9 @@ class Environment:
         object.__setattr__(self, "current", tuple(rows))
         if self.free_surface is not None:
             if self.fluid != "water":
-                raise ModelError("environment.free_surface", self.free_surface, 'no free surface unless fluid = "water"')
+                raise ModelError(
+                    "environment.free_surface", self.free_surface, 'no free surface unless fluid = "water"'
+                )
             object.__setattr__(
                 self, "free_surface", check_finite("environment.free_surface", self.free_surface, "a depth in m")
             )

@@ -28,9 +28,7 @@ class Schedule:
                 "at least one [time, value] pair",
             )
         times = tuple(check_finite(f"{self.path}[{i}][0]", t, "a time in s") for i, t in enumerate(self.times))
-        values = tuple(
-            check_finite(f"{self.path}[{i}][1]", v, "a finite number") for i, v in enumerate(self.values)
-        )
+        values = tuple(check_finite(f"{self.path}[{i}][1]", v, "a finite number") for i, v in enumerate(self.values))
         for i in range(1, len(times)):
             if times[i] <= times[i - 1]:
                 raise ModelError(f"{self.path}[{i}][0]", times[i], f"a time later than {times[i - 1]} s")

@@ -51,10 +51,14 @@ class Ship:
 
     def __post_init__(self) -> None:
         if not isinstance(self.speed, Schedule):
-            object.__setattr__(self, "speed", Schedule.constant(check_finite("ship.speed", self.speed, "a speed in m/s"), "ship.speed"))
+            object.__setattr__(
+                self, "speed", Schedule.constant(check_finite("ship.speed", self.speed, "a speed in m/s"), "ship.speed")
+            )
         if not isinstance(self.heading, Schedule):
             object.__setattr__(
-                self, "heading", Schedule.constant(check_finite("ship.heading", self.heading, "an angle in rad"), "ship.heading")
+                self,
+                "heading",
+                Schedule.constant(check_finite("ship.heading", self.heading, "an angle in rad"), "ship.heading"),
             )
         if len(self.tow_point) != 3:
             raise ModelError("ship.tow_point", self.tow_point, "three coordinates [x, y, z] in m")

@@ -46,12 +46,16 @@ class System:
             for i, s in enumerate(c.sections):
                 if s.type not in types:
                     raise ModelError(
-                        f"cables.{c.name}.sections[{i}].type", s.type, "one of the cable types: " + ", ".join(sorted(types))
+                        f"cables.{c.name}.sections[{i}].type",
+                        s.type,
+                        "one of the cable types: " + ", ".join(sorted(types)),
                     )
             if c.body is not None:
                 if c.body not in bodies:
                     raise ModelError(
-                        f"cables.{c.name}.body", c.body, "a defined body: " + (", ".join(sorted(bodies)) or "(none defined)")
+                        f"cables.{c.name}.body",
+                        c.body,
+                        "a defined body: " + (", ".join(sorted(bodies)) or "(none defined)"),
                     )
                 if c.body in used:
                     raise ModelError(f"cables.{c.name}.body", c.body, f"a body not already on cable {used[c.body]!r}")

@@ -63,7 +63,10 @@ def make_dataset(
         "link_theta2": (("time", "link"), theta2, "deg", "link angle theta2 (rotation about z of M, Eq. 2)"),
     }
     ds = xr.Dataset(
-        {name: xr.Variable(dims, values, {"units": unit, "long_name": long}) for name, (dims, values, unit, long) in data.items()},
+        {
+            name: xr.Variable(dims, values, {"units": unit, "long_name": long})
+            for name, (dims, values, unit, long) in data.items()
+        },
         coords={
             "time": ("time", times, {"units": "s", "long_name": "time"}),
             "link": ("link", np.arange(n), {"long_name": "link index, top of each cable first"}),

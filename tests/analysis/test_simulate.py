@@ -1,0 +1,120 @@
+"""simulate(): statuses, kept partial results, slack flags, statistics, netCDF, initial-state checks."""
+
+from __future__ import annotations
+
+import logging
+
+import numpy as np
+import pytest
+import xarray as xr
+
+import tocabs
+from tocabs import Cable, CableType, Environment, Harmonic, InitialState, ModelError, PointBody, Section, Ship, System
+from tocabs import SimulationSettings as Settings
+
+G = 9.81
+
+
+def _towed(**settings: object) -> System:
+    return System(
+        cables=[Cable("main", [Section("c", 100.0, 10)], body="fish")],
+        cable_types=[CableType("c", 0.02, 1.0)],
+        bodies=[PointBody("fish", 200.0, drag_area=0.2)],
+        ship=Ship(speed=3.0),
+        simulation=Settings(**{"duration": 10.0, "output_interval": 0.5, **settings}),
+    )
+
+
+def _heaved_pendulum(amplitude: float, period: float) -> System:
+    """One link in vacuum hanging from a tow point that oscillates vertically."""
+    return System(
+        cables=[Cable("p", [Section("c", 2.0, 1)], body="m")],
+        cable_types=[CableType("c", 0.01, 1e-9, normal_drag=0.0, tangential_drag=0.0)],
+        bodies=[PointBody("m", 10.0)],
+        environment=Environment(fluid="vacuum"),
+        ship=Ship(tow_point_motion=(Harmonic("z", amplitude, period),)),
+        simulation=Settings(duration=3.0, output_interval=0.01, rtol=1e-10, atol=1e-10),
+    )
+
+
+HANGING = InitialState(np.array([[0.0, 0.0, 1.0]]), np.zeros((1, 3)))
+
+
+def test_heaved_support_tension_and_slack_flags(caplog: pytest.LogCaptureFixture) -> None:
+    """A vertical link under a heaving support carries T = m (g - a_z) exactly (a_z of the support,
+    positive down); when a_z > g it goes negative, is flagged in ``slack`` and logged once per episode."""
+    amplitude, period = 0.5, 1.0  # peak acceleration 19.7 m/s^2 > g
+    with caplog.at_level(logging.WARNING, logger="tocabs"):
+        result = tocabs.simulate(_heaved_pendulum(amplitude, period), initial=HANGING)
+    assert result.ok
+    ds = result.dataset
+    t = ds.time.values
+    omega = 2 * np.pi / period
+    a_z = -amplitude * omega**2 * np.sin(omega * t)
+    expected = 10.0 * (G - a_z)
+    np.testing.assert_allclose(ds.link_tension.values[:, 0], expected, rtol=1e-8, atol=1e-6)
+    np.testing.assert_array_equal(ds.slack.values[:, 0], expected < 0.0)
+    episodes = np.count_nonzero(np.diff(np.concatenate([[0], (expected < 0).astype(int)])) == 1)
+    warnings = [r for r in caplog.records if "slack" in r.getMessage()]
+    assert episodes == 3 and len(warnings) == episodes
+    assert "link 0" in warnings[0].getMessage()
+
+
+def test_failed_run_keeps_results_and_says_why() -> None:
+    """RK4 with a 5 s step on a towed cable blows up; the status names the time and the reason and
+    the outputs computed before the failure are kept, finite."""
+    result = tocabs.simulate(_towed(method="rk4", step=2.0, output_interval=0.5))
+    assert not result.ok
+    assert result.status.startswith("failed at t=")
+    assert "reduce the step" in result.status or "non-finite" in result.status
+    ds = result.dataset
+    assert ds.attrs["status"] == result.status
+    assert 1 <= ds.sizes["time"] < 21
+    assert np.all(np.isfinite(ds.link_tension.values))
+
+
+def test_statistics_and_netcdf_round_trip(tmp_path) -> None:
+    result = tocabs.simulate(_towed())
+    assert result.ok and result.dataset.attrs["status"] == "completed"
+    for key in ("n_steps", "n_rejected", "n_rhs", "wall_time", "max_constraint_drift"):
+        assert key in result.dataset.attrs
+    assert result.stats["n_rhs"] >= 6 * result.stats["n_steps"]
+    assert result.stats["max_constraint_drift"] < 1e-6
+    path = result.to_netcdf(tmp_path / "run.nc")
+    back = xr.open_dataset(path, engine="h5netcdf")
+    try:
+        xr.testing.assert_allclose(back.link_tension, result.dataset.link_tension)
+        assert back.link_tension.attrs["units"] == "N"
+        assert back.attrs["tocabs_version"] == tocabs.__version__
+        assert back.body_depth.sel(body="fish").shape == (21,)
+    finally:
+        back.close()
+
+
+def test_keyword_overrides_and_chained_runs() -> None:
+    """Overrides replace case settings; a run continued from final_state equals the uninterrupted run."""
+    system = _towed(duration=10.0, output_interval=1.0, method="rk4", step=0.01)
+    whole = tocabs.simulate(system)
+    first = tocabs.simulate(system, duration=5.0)
+    assert first.dataset.sizes["time"] == 6
+    # a continuation restarts the clock at 0 while the ship motion here is steady, so it matches
+    second = tocabs.simulate(system, duration=5.0, initial=first.final_state)
+    np.testing.assert_allclose(second.dataset.link_tension.values[-1], whole.dataset.link_tension.values[-1], rtol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("directions", "message"),
+    [
+        (np.zeros((10, 2)), "initial.directions"),
+        (np.zeros((10, 3)), "initial.directions"),
+        (np.full((10, 3), np.nan), "initial.directions"),
+    ],
+)
+def test_bad_initial_state_is_rejected(directions: np.ndarray, message: str) -> None:
+    with pytest.raises(ModelError, match=message):
+        tocabs.simulate(_towed(), initial=InitialState(directions, np.zeros((10, 3))))
+
+
+def test_output_interval_must_divide_duration() -> None:
+    with pytest.raises(ModelError, match=r"simulation\.output_interval"):
+        tocabs.simulate(_towed(duration=10.0, output_interval=3.0))
