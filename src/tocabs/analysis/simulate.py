@@ -135,6 +135,7 @@ def simulate(
                 tab.c,
                 te,
                 tab.adaptive,
+                tab.fsal,
                 tab.order,
                 cfg.rtol,
                 cfg.atol,

@@ -36,33 +36,38 @@ def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
     """
     psi, psid = piecewise_linear(t, head_t, head_v)
     u, ud = piecewise_linear(t, speed_t, speed_v)
-    p = tp0.copy()
-    pd = np.zeros(3)
-    pdd = np.zeros(3)
+    p0, p1, p2 = tp0[0], tp0[1], tp0[2]
+    pd0 = pd1 = pd2 = 0.0
+    pdd0 = pdd1 = pdd2 = 0.0
     for k in range(harm.shape[0]):
         t0 = harm[k, 4]
         if t >= t0:
             ax = int(harm[k, 0])
             a, om, ph = harm[k, 1], harm[k, 2], harm[k, 3]
             arg = om * (t - t0) + ph
-            s, c = math.sin(arg), math.cos(arg)
-            p[ax] += a * s
-            pd[ax] += a * om * c
-            pdd[ax] -= a * om * om * s
-    vm0 = pd[0] - psid * p[1]
-    vm1 = pd[1] + psid * p[0]
-    am0 = pdd[0] - 2.0 * psid * pd[1] - psid * psid * p[0]
-    am1 = pdd[1] + 2.0 * psid * pd[0] - psid * psid * p[1]
+            d, dd, ddd = a * math.sin(arg), a * om * math.cos(arg), -a * om * om * math.sin(arg)
+            if ax == 0:
+                p0, pd0, pdd0 = p0 + d, pd0 + dd, pdd0 + ddd
+            elif ax == 1:
+                p1, pd1, pdd1 = p1 + d, pd1 + dd, pdd1 + ddd
+            else:
+                p2, pd2, pdd2 = p2 + d, pd2 + dd, pdd2 + ddd
+    vm0 = pd0 - psid * p1
+    vm1 = pd1 + psid * p0
+    am0 = pdd0 - 2.0 * psid * pd1 - psid * psid * p0
+    am1 = pdd1 + 2.0 * psid * pd0 - psid * psid * p1
     c, s = math.cos(psi), math.sin(psi)
     out[TP_PSI] = psi
     out[TP_PSIDOT] = psid
-    out[TP_POS : TP_POS + 3] = p
+    out[TP_POS] = p0
+    out[TP_POS + 1] = p1
+    out[TP_POS + 2] = p2
     out[TP_VEL] = u * c + c * vm0 - s * vm1
     out[TP_VEL + 1] = u * s + s * vm0 + c * vm1
-    out[TP_VEL + 2] = pd[2]
+    out[TP_VEL + 2] = pd2
     out[TP_ACC] = ud * c - u * psid * s + c * am0 - s * am1
     out[TP_ACC + 1] = ud * s + u * psid * c + s * am0 + c * am1
-    out[TP_ACC + 2] = pdd[2]
+    out[TP_ACC + 2] = pdd2
     out[TP_SPEED] = u
 
 

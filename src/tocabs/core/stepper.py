@@ -43,6 +43,11 @@ class Tableau:
     def adaptive(self) -> bool:
         return self.e is not None
 
+    @property
+    def fsal(self) -> bool:
+        """First same as last: the last stage is the derivative at the new state."""
+        return bool(np.isclose(self.c[-1], 1.0) and np.allclose(self.a[-1], self.b))
+
 
 def _tableau(name: str, a: list[list[float]], b: list[float], bhat: list[float] | None, order: int) -> Tableau:
     s = len(b)
@@ -109,6 +114,7 @@ def advance(
     tc,
     te,
     adaptive,
+    fsal,
     order,
     rtol,
     atol,
@@ -136,6 +142,7 @@ def advance(
     expo = 1.0 / order
     ist = 0
     nan_seen = False
+    have_k0 = False
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
         while t < target:
@@ -152,17 +159,22 @@ def advance(
             if hs < 1e-10 * max(1.0, abs(t)):
                 return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
             t_lim = t_end - 1e-12 * max(1.0, abs(t_end))  # stages stay on this side of a breakpoint
-            for st in range(s):
-                ytmp[:] = y
-                for q in range(st):
-                    if ta[st, q] != 0.0:
-                        ytmp += (hs * ta[st, q]) * k[q]
+            if not have_k0:
+                evaluate(t, y, k[0], m, wk)
+                stats[2] += 1
+            for st in range(1, s):
+                for i in range(ny):
+                    acc = y[i]
+                    for q in range(st):
+                        acc += hs * ta[st, q] * k[q, i]
+                    ytmp[i] = acc
                 evaluate(min(t + tc[st] * hs, t_lim), ytmp, k[st], m, wk)
-            stats[2] += s
-            ynew[:] = y
-            for q in range(s):
-                if tb[q] != 0.0:
-                    ynew += (hs * tb[q]) * k[q]
+            stats[2] += s - 1
+            for i in range(ny):
+                acc = y[i]
+                for q in range(s):
+                    acc += hs * tb[q] * k[q, i]
+                ynew[i] = acc
             if adaptive:
                 err = 0.0
                 for i in range(ny):
@@ -174,6 +186,7 @@ def advance(
                 err = math.sqrt(err / ny)
                 if not (err <= 1.0):  # rejected, or NaN
                     stats[1] += 1
+                    have_k0 = True
                     nan_seen = err != err
                     if nan_seen:
                         h = 0.2 * hs
@@ -193,6 +206,11 @@ def advance(
             y[:] = ynew
             stats[0] += 1
             t = t_end if last else t + hs
+            # first-same-as-last: the last stage was evaluated at (t, ynew) before the projection, which
+            # moved ynew by at most `drift` (~1e-9): within the tolerance, so it is reused
+            have_k0 = fsal and not last
+            if have_k0:
+                k[0, :] = k[s - 1]
         sample(t, y, ytmp, m, wk, out_pos[i_out], out_ten[i_out], out_tow[i_out])
         stats[2] += 1
         for j in range(n):
