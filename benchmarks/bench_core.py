@@ -52,7 +52,7 @@ def rhs_cost(n_links: int) -> float:
     m = build_arrays(system, topo)
     wk = make_work(topo.n_links, len(topo.row_idx))
     d = np.tile([-np.cos(0.5), 0.0, np.sin(0.5)], (n_links, 1))
-    y = InitialState(d, np.zeros((n_links, 3))).state_vector(n_links, 0.0, 0.0)
+    y = InitialState(d, np.zeros((n_links, 3))).state_vector(n_links, 0, 0.0, 0.0)
     dydt = np.zeros_like(y)
     _rhs_loop(10, y, dydt, m, wk)
     count = max(200, int(2e6 / n_links))

@@ -212,27 +212,12 @@ def test_expected_text_states_the_unit() -> None:
         Environment(density=-1.0)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=TypeError,
-    reason=(
-        "engine bug: SimulationSettings.max_step is compared with 0 without a type check, so a non-number "
-        "raises TypeError ('>' not supported between 'str' and 'int') instead of ModelError"
-    ),
-)
 def test_non_numeric_max_step_raises_model_error() -> None:
     with pytest.raises(ModelError) as info:
         SimulationSettings(max_step="fast")
     assert info.value.path == "simulation.max_step"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason=(
-        "engine bug: a negative BranchPoint arc length reports the path 'branch point main@', which names "
-        "neither the field (arc_length) nor a case-file key path"
-    ),
-)
 def test_negative_branch_arc_length_names_the_field() -> None:
     with pytest.raises(ModelError) as info:
         BranchPoint("main", -1.0)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import logging
-import math
 import time as wallclock
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -15,7 +14,7 @@ import xarray as xr
 from tocabs.analysis.initial import InitialState
 from tocabs.core.arrays import build_arrays
 from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
-from tocabs.core.rhs import make_work
+from tocabs.core.rhs import RB_OUT, make_work
 from tocabs.core.stepper import (
     OK,
     STAT_DRIFT,
@@ -96,12 +95,12 @@ def simulate(
     cfg = system.simulation
     topo = build_topology(system)
     arrays = build_arrays(system, topo)
-    work = make_work(topo.n_links, len(topo.row_idx))
-    n = topo.n_links
+    n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
+    work = make_work(n, len(topo.row_idx), nr, ns)
     tp = np.zeros(TP_SIZE)
     tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
-    start = initial if initial is not None else InitialState.straight(n)
-    y = start.state_vector(n, tp[TP_PSI], tp[TP_PSIDOT])
+    start = initial if initial is not None else InitialState.straight(n, nr)
+    y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT])
     n_out = round(cfg.duration / cfg.output_interval)
     if abs(n_out * cfg.output_interval - cfg.duration) > 1e-9 * cfg.duration:
         raise ModelError(
@@ -114,6 +113,8 @@ def simulate(
     pos = np.full((n_out + 1, n + 1, 3), np.nan)
     ten = np.full((n_out + 1, n), np.nan)
     tow = np.full((n_out + 1, 3), np.nan)
+    body = np.full((n_out + 1, nr, RB_OUT), np.nan)
+    defl = np.full((n_out + 1, ns), np.nan)
     stats = np.zeros(STAT_SIZE)
     t, h = 0.0, cfg.step
     done = 0
@@ -145,6 +146,8 @@ def simulate(
                 pos[done:hi],
                 ten[done:hi],
                 tow[done:hi],
+                body[done:hi],
+                defl[done:hi],
                 stats,
             )
         except KeyboardInterrupt:
@@ -170,21 +173,16 @@ def simulate(
     slack = ten[:done] < 0.0
     _report_slack(times[:done], slack, ten[:done], topo)
     ds = make_dataset(
-        system, topo, times[:done], pos[:done], ten[:done], tow[:done], arrays.length, status, stats_d, case_text
-    )
-    return Result(ds, status, stats_d, _final_state(y, t, arrays), topo)
+        system, topo, times[:done], pos[:done], ten[:done], tow[:done], body[:done], defl[:done], arrays.length, status,
+        stats_d, case_text,
+    )  # fmt: skip
+    return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr), topo)
 
 
-def _final_state(y: np.ndarray, t: float, arrays) -> InitialState:
-    n = len(y) // 6
+def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int) -> InitialState:
     tp = np.zeros(TP_SIZE)
     tow_point(t, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
-    c, s = math.cos(tp[TP_PSI]), math.sin(tp[TP_PSI])
-    rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-    d = y[: 3 * n].reshape(n, 3) @ rot
-    w = y[3 * n :].reshape(n, 3) @ rot
-    w = w - tp[TP_PSIDOT] * np.stack([-d[:, 1], d[:, 0], np.zeros(n)], axis=1)
-    return InitialState(d, w)
+    return InitialState.from_state_vector(y, n, nr, tp[TP_PSI], tp[TP_PSIDOT])
 
 
 def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: Topology) -> None:

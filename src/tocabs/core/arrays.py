@@ -8,6 +8,7 @@ from tocabs.core.loads import ENV_SIZE
 from tocabs.core.rhs import Arrays
 from tocabs.core.topology import Topology
 from tocabs.model import System
+from tocabs.model.rigid import FORCES, MOTIONS
 from tocabs.model.ship import AXES
 
 
@@ -30,6 +31,7 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
         dtype=np.float64,
     ).reshape(len(ship.tow_point_motion), 5)
     n = topo.n_links
+    rigid = rigid_arrays(system, topo)
     return Arrays(
         up=topo.up,
         length=topo.length.copy(),
@@ -54,4 +56,76 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
         sib=topo.sib,
         upd_ptr=topo.upd_ptr,
         upd=topo.upd,
+        rb_node=topo.rb_node,
+        rb_pos=topo.rb_pos,
+        **rigid,
     )
+
+
+def joint_matrix(minv: np.ndarray, attachment: np.ndarray) -> np.ndarray:
+    """W = C M^-1 C^T (3, 3) with C = [I, -[r]x]: the joint's acceleration per unit joint force."""
+    rx, ry, rz = attachment
+    skew = np.array([[0.0, -rz, ry], [rz, 0.0, -rx], [-ry, rx, 0.0]])
+    c = np.hstack([np.eye(3), -skew])
+    return c @ minv @ c.T
+
+
+def rigid_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
+    """Per-rigid-body arrays: mass data, inverse mass matrices in water and in air, derivatives, surfaces."""
+    env = system.environment
+    air_scale = env.air_density / env.density if env.density > 0 else 1.0
+    bodies = [system.bodies[i] for i in np.flatnonzero(topo.body_rigid >= 0)]
+    nr = len(bodies)
+    scal = np.zeros((nr, 2))
+    vec = np.zeros((nr, 2, 3))
+    inertia = np.zeros((nr, 3, 3))
+    ma = np.zeros((nr, 6, 6))
+    minv = np.zeros((nr, 2, 6, 6))
+    w = np.zeros((nr, 2, 3, 3))
+    hyd_ptr = np.zeros(nr + 1, dtype=np.int64)
+    hyd_idx: list[tuple[int, int, int]] = []
+    hyd_c: list[float] = []
+    srf_ptr = np.zeros(nr + 1, dtype=np.int64)
+    srf: list[list[float]] = []
+    defl_ptr = [0]
+    defl_t: list[float] = []
+    defl_v: list[float] = []
+    for r, body in enumerate(bodies):
+        scal[r] = body.mass, body.volume
+        vec[r, 0], vec[r, 1] = body.attachment, body.centre_of_buoyancy
+        inertia[r] = body.inertia
+        ma[r] = body.added_mass_matrix(env.density)
+        for k, scale in enumerate((1.0, air_scale)):
+            minv[r, k] = np.linalg.inv(body.rigid_mass_matrix() + scale * ma[r])
+            w[r, k] = joint_matrix(minv[r, k], vec[r, 0])
+        for name, value in body.hydrodynamics:
+            f, a, b = name[0], name[2], name[3:]
+            hyd_idx.append((FORCES.index(f), MOTIONS.index(a), MOTIONS.index(b) if b else -1))
+            hyd_c.append(value)
+        hyd_ptr[r + 1] = len(hyd_c)
+        for sf in body.surfaces:
+            srf.append(
+                [sf.area, *sf.position, *sf.span_axis, *sf.chord_axis, sf.lift_slope, sf.zero_lift_drag,
+                 sf.induced_drag, sf.stall_angle]
+            )  # fmt: skip
+            defl_t.extend(sf.deflection.times)
+            defl_v.extend(sf.deflection.values)
+            defl_ptr.append(len(defl_t))
+        srf_ptr[r + 1] = len(srf)
+    return {
+        "rb_scal": scal,
+        "rb_vec": vec,
+        "rb_inertia": inertia,
+        "rb_ma": ma,
+        "rb_minv": minv,
+        "rb_w": w,
+        "hyd_ptr": hyd_ptr,
+        "hyd_idx": np.asarray(hyd_idx, dtype=np.int64).reshape(len(hyd_idx), 3),
+        "hyd_c": np.asarray(hyd_c, dtype=np.float64),
+        "srf_ptr": srf_ptr,
+        "srf": np.asarray(srf, dtype=np.float64).reshape(len(srf), 14),
+        "defl_ptr": np.asarray(defl_ptr, dtype=np.int64),
+        "defl_t": np.asarray(defl_t, dtype=np.float64),
+        "defl_v": np.asarray(defl_v, dtype=np.float64),
+        "srf_cmd": np.zeros(len(srf)),
+    }

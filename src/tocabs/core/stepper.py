@@ -86,8 +86,11 @@ TABLEAUS = {
 
 
 @njit(cache=True)
-def project(y, n):
-    """Renormalise each link direction and remove the rate's radial part; return max | |u| - 1 |."""
+def project(y, n, n_rigid):
+    """Renormalise link directions (removing the rates' radial parts) and body quaternions.
+
+    Returns the largest departure from unit length before the projection.
+    """
     drift = 0.0
     for j in range(n):
         k = 3 * j
@@ -99,6 +102,12 @@ def project(y, n):
         d = y[k] * y[kw] + y[k + 1] * y[kw + 1] + y[k + 2] * y[kw + 2]
         for i in range(3):
             y[kw + i] -= d * y[k + i]
+    for b in range(n_rigid):
+        k = 6 * n + 4 * b
+        r = math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2 + y[k + 3] ** 2)
+        drift = max(drift, abs(r - 1.0))
+        for i in range(4):
+            y[k + i] /= r
     return drift
 
 
@@ -124,17 +133,21 @@ def advance(
     out_pos,
     out_ten,
     out_tow,
+    out_body,
+    out_defl,
     stats,
 ):
     """Integrate y from t through every time of t_out, sampling outputs there.
 
     y (6N,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted times the
-    steps must not cross. out_pos (K, N+1, 3), out_ten (K, N), out_tow (K, 3) receive the samples.
+    steps must not cross. out_pos (K, N+1, 3), out_ten (K, N), out_tow (K, 3), out_body (K, R, RB_OUT),
+    out_defl (K, S) receive the samples.
     stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     Returns (status, t, h, number of outputs written).
     """
     ny = y.shape[0]
-    n = ny // 6
+    n = m.up.shape[0]
+    n_rigid = m.rb_node.shape[0]
     s = tb.shape[0]
     k = np.zeros((s, ny))
     ytmp = np.empty(ny)
@@ -199,7 +212,7 @@ def advance(
             for i in range(ny):
                 if not math.isfinite(ynew[i]):
                     return NONFINITE, t, h, i_out
-            drift = project(ynew, n)
+            drift = project(ynew, n, n_rigid)
             stats[3] = max(stats[3], drift)
             if drift > DRIFT_LIMIT:
                 return CONSTRAINT_BLOWUP, t, h, i_out
@@ -211,7 +224,7 @@ def advance(
             have_k0 = fsal and not last
             if have_k0:
                 k[0, :] = k[s - 1]
-        sample(t, y, ytmp, m, wk, out_pos[i_out], out_ten[i_out], out_tow[i_out])
+        sample(t, y, ytmp, m, wk, out_pos[i_out], out_ten[i_out], out_tow[i_out], out_body[i_out], out_defl[i_out])
         stats[2] += 1
         for j in range(n):
             if not math.isfinite(out_ten[i_out, j]):

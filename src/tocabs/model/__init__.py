@@ -4,6 +4,7 @@ from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType, Section
 from tocabs.model.environment import Environment
 from tocabs.model.errors import ModelError
+from tocabs.model.rigid import LiftingSurface, RigidBody
 from tocabs.model.schedule import Schedule
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Harmonic, Ship
@@ -15,8 +16,10 @@ __all__ = [
     "CableType",
     "Environment",
     "Harmonic",
+    "LiftingSurface",
     "ModelError",
     "PointBody",
+    "RigidBody",
     "Schedule",
     "Section",
     "Ship",

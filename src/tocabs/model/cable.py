@@ -64,9 +64,10 @@ class BranchPoint:
 
     cable: str
     arc_length: float
+    path: str = "origin"  # key path of the branch point, for messages (a case file's cables.NAME.from)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "arc_length", check_nonnegative(f"branch point {self.cable}@", self.arc_length, "m"))
+        object.__setattr__(self, "arc_length", check_nonnegative(f"{self.path}.arc_length", self.arc_length, "m"))
 
     def __str__(self) -> str:
         return f"{self.cable}@{self.arc_length:g} m"

@@ -42,7 +42,7 @@ class SimulationSettings:
         object.__setattr__(self, "rtol", check_positive(f"{p}.rtol", self.rtol, "(relative)"))
         object.__setattr__(self, "atol", check_positive(f"{p}.atol", self.atol, "(absolute)"))
         object.__setattr__(self, "step", check_positive(f"{p}.step", self.step, "s"))
-        if not (self.max_step > 0):
-            raise ModelError(f"{p}.max_step", self.max_step, "a positive step in s")
+        if self.max_step != math.inf:
+            object.__setattr__(self, "max_step", check_positive(f"{p}.max_step", self.max_step, "s"))
         if self.output_interval > self.duration:
             raise ModelError(f"{p}.output_interval", self.output_interval, f"at most the duration ({self.duration} s)")

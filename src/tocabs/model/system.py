@@ -4,10 +4,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field, replace
 
+import numpy as np
+
 from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType
 from tocabs.model.environment import Environment
 from tocabs.model.errors import ModelError
+from tocabs.model.rigid import RigidBody
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Ship
 
@@ -24,7 +27,7 @@ class System:
 
     cables: tuple[Cable, ...]
     cable_types: tuple[CableType, ...]
-    bodies: tuple[PointBody, ...] = ()
+    bodies: tuple[PointBody | RigidBody, ...] = ()
     environment: Environment = field(default_factory=Environment)
     ship: Ship = field(default_factory=Ship)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
@@ -61,6 +64,20 @@ class System:
                     raise ModelError(f"cables.{c.name}.body", c.body, f"a body not already on cable {used[c.body]!r}")
                 used[c.body] = c.name
         object.__setattr__(self, "cables", _tree_order(self.cables))
+        for b in self.bodies:
+            if isinstance(b, RigidBody):
+                _check_body_mass(b, self.environment.density)
+        rigid = {b.name for b in self.bodies if isinstance(b, RigidBody)}
+        carriers = {c.name: c for c in self.cables if c.body in rigid}
+        for c in self.cables:
+            if isinstance(c.origin, BranchPoint) and c.origin.cable in carriers:
+                parent = carriers[c.origin.cable]
+                if abs(c.origin.arc_length - parent.length) <= NODE_TOLERANCE:
+                    raise ModelError(
+                        f"cables.{c.name}.origin",
+                        str(c.origin),
+                        f"a node above the rigid body {parent.body!r} at the end of cable {parent.name!r}",
+                    )
 
     def cable(self, name: str) -> Cable:
         return next(c for c in self.cables if c.name == name)
@@ -68,12 +85,22 @@ class System:
     def cable_type(self, name: str) -> CableType:
         return next(t for t in self.cable_types if t.name == name)
 
-    def body(self, name: str) -> PointBody:
+    def body(self, name: str) -> PointBody | RigidBody:
         return next(b for b in self.bodies if b.name == name)
 
     def with_settings(self, **changes: object) -> System:
         """A copy with some simulation settings changed (e.g. ``duration=10.0``)."""
         return replace(self, simulation=replace(self.simulation, **changes))
+
+
+def _check_body_mass(body: RigidBody, rho: float) -> None:
+    total = body.rigid_mass_matrix() + body.added_mass_matrix(rho)
+    if not np.allclose(total, total.T, atol=1e-9 * np.abs(total).max()) or np.linalg.eigvalsh(total).min() <= 0:
+        raise ModelError(
+            f"bodies.{body.name}.added_mass",
+            np.round(body.added_mass_matrix(rho), 6).tolist(),
+            "added mass that keeps the 6x6 mass matrix (body + added) symmetric positive definite",
+        )
 
 
 def _unique(path: str, names: list[str]) -> None:

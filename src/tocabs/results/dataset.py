@@ -26,6 +26,8 @@ def make_dataset(
     pos: np.ndarray,
     ten: np.ndarray,
     tow: np.ndarray,
+    body: np.ndarray,
+    defl: np.ndarray,
     lengths: np.ndarray,
     status: str,
     stats: dict[str, float],
@@ -34,7 +36,9 @@ def make_dataset(
     """Build the result dataset.
 
     times (K,) s; pos (K, N+1, 3) node positions in M, m; ten (K, N) link tensions, N; tow (K, 3)
-    force on the tow point in M, N; lengths (N,) link lengths, m (constant in time here).
+    force on the tow point in M, N; body (K, R, 15) rigid-body records (tocabs.core.rhs.RB_OUT);
+    defl (K, S) surface deflections, rad; lengths (N,) link lengths, m (constant in time here).
+    Point bodies have no attitude: their angles, body-axes velocities and joint forces are NaN.
     """
     n = topo.n_links
     k = len(times)
@@ -49,14 +53,46 @@ def make_dataset(
     cable_len = np.stack([link_len[:, idx].sum(axis=1) for idx in topo.cable_links], axis=1)
     bnode = topo.body_node
     cable_names = list(topo.cable_names)
+    nb = len(topo.body_names)
+    rigid = topo.body_rigid >= 0
+    body_pos = pos[:, bnode, :].copy()
+    body_pos[:, rigid, :] = body[:, topo.body_rigid[rigid], 0:3]
+    per_body = np.full((k, nb, 12), np.nan)
+    per_body[:, rigid, :] = body[:, topo.body_rigid[rigid], 3:15]
+    surfaces = [f"{system.bodies[b].name}.{sf.name}" for b in np.flatnonzero(rigid) for sf in system.bodies[b].surfaces]
     data = {
         "tow_tension": (("time",), np.linalg.norm(tow, axis=1), "N", "tension at the tow point"),
         "tow_force": (("time", "axis"), tow, "N", "force of the cable on the tow point, components in M"),
         "link_tension": (("time", "link"), ten, "N", "link tension"),
         "slack": (("time", "link"), ten < 0.0, "1", "link tension negative (slack cable)"),
         "node_position": (("time", "node", "axis"), pos, "m", "node position in the mean ship frame M"),
-        "body_position": (("time", "body", "axis"), pos[:, bnode, :], "m", "body mass-centre position in M"),
-        "body_depth": (("time", "body"), pos[:, bnode, 2], "m", "body depth (positive down)"),
+        "body_position": (("time", "body", "axis"), body_pos, "m", "body mass-centre position in M"),
+        "body_depth": (("time", "body"), body_pos[:, :, 2], "m", "body mass-centre depth (positive down)"),
+        "body_euler": (
+            ("time", "body", "angle"),
+            np.degrees(per_body[:, :, 0:3]),
+            "deg",
+            "body yaw, pitch, roll relative to M (z-y-x, Kamman & Huston Eqs. 7-9)",
+        ),
+        "body_velocity": (
+            ("time", "body", "axis"),
+            per_body[:, :, 3:6],
+            "m/s",
+            "mass-centre velocity relative to the fluid, body axes (u, v, w)",
+        ),
+        "body_angular_velocity": (
+            ("time", "body", "axis"),
+            np.degrees(per_body[:, :, 6:9]),
+            "deg/s",
+            "angular velocity, body axes (p, q, r)",
+        ),
+        "joint_force": (
+            ("time", "body", "axis"),
+            per_body[:, :, 9:12],
+            "N",
+            "force of the cable on the body at the attachment point, body axes",
+        ),
+        "surface_deflection": (("time", "surface"), np.degrees(defl), "deg", "lifting-surface deflection"),
         "link_length": (("time", "link"), np.array(link_len), "m", "link length"),
         "cable_length": (("time", "cable"), cable_len, "m", "cable length"),
         "link_theta1": (("time", "link"), theta1, "deg", "link angle theta1 (rotation about y of M, Eq. 2)"),
@@ -72,6 +108,9 @@ def make_dataset(
             "link": ("link", np.arange(n), {"long_name": "link index, top of each cable first"}),
             "node": ("node", np.arange(n + 1), {"long_name": "node index, 0 = tow point"}),
             "axis": ("axis", ["x", "y", "z"]),
+            "angle": ("angle", ["yaw", "pitch", "roll"]),
+            "surface": ("surface", surfaces),
+            "body_kind": ("body", ["rigid" if r else "point" for r in rigid]),
             "body": ("body", list(topo.body_names)),
             "cable": ("cable", cable_names),
             "link_cable": ("link", [cable_names[c] for c in topo.link_cable], {"long_name": "cable of the link"}),
