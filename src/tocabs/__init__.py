@@ -3,6 +3,7 @@
 from tocabs._version import __version__
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.simulate import Result, simulate
+from tocabs.case import load_case
 from tocabs.model import (
     BranchPoint,
     Cable,
@@ -38,5 +39,6 @@ __all__ = [
     "SimulationSettings",
     "System",
     "__version__",
+    "load_case",
     "simulate",
 ]

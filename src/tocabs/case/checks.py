@@ -1,0 +1,131 @@
+"""Warnings for doubtful but legal cases, logged to the "tocabs" logger with the reason."""
+
+from __future__ import annotations
+
+import logging
+import math
+from collections.abc import Mapping
+from typing import Any
+
+from tocabs.case.schema import CableCase, CaseModel
+from tocabs.model import BranchPoint
+
+log = logging.getLogger("tocabs")
+
+LINK_RATIO = 0.1  # neighbouring links shorter than this fraction of each other are doubtful
+MAX_OUTPUTS = 1e6  # output samples in one run
+
+
+def warn_doubtful(case: CaseModel, data: Mapping[str, Any]) -> None:
+    """Log a warning for each doubtful setting of a validated case (``data``: the raw TOML tables)."""
+    _link_jumps(case)
+    _output_count(case)
+    _after_end(case)
+    _plain_angles(data)
+
+
+def _link_jumps(case: CaseModel) -> None:
+    index = {c.name: i for i, c in enumerate(case.cables)}
+    for i, cable in enumerate(case.cables):
+        neighbours: list[tuple[str, float]] = []  # (where, link length) of each run of links, top down
+        if isinstance(cable.from_, BranchPoint) and cable.from_.cable in index:
+            p = index[cable.from_.cable]
+            k, length = _section_at(case.cables[p], cable.from_.arc_length)
+            neighbours.append((f"cables[{p}].sections[{k}] at the branch point", length))
+        for k, s in enumerate(cable.sections):
+            length = s.length / s.links
+            path = f"cables[{i}].sections[{k}]"
+            if neighbours and min(length, neighbours[-1][1]) < LINK_RATIO * max(length, neighbours[-1][1]):
+                above, other = neighbours[-1]
+                log.warning(
+                    "%s: links of %.4g m next to links of %.4g m in %s (ratio 1:%.0f). A link far shorter than its "
+                    "neighbour carries a tiny lumped mass, which makes the equations stiff and the time steps small; "
+                    "grade the link lengths so that neighbours stay within 1:%.0f.",
+                    path,
+                    length,
+                    other,
+                    above,
+                    max(length, other) / min(length, other),
+                    1 / LINK_RATIO,
+                )
+            neighbours.append((path, length))
+
+
+def _section_at(cable: CableCase, arc: float) -> tuple[int, float]:
+    """Index and link length of the section of ``cable`` whose links end at arc length ``arc``."""
+    start = 0.0
+    for k, s in enumerate(cable.sections):
+        if arc <= start + s.length * (1 + 1e-9):
+            return k, s.length / s.links
+        start += s.length
+    return len(cable.sections) - 1, cable.sections[-1].length / cable.sections[-1].links
+
+
+def _output_count(case: CaseModel) -> None:
+    sim = case.simulation
+    samples = sim.duration / sim.output_interval
+    if samples > MAX_OUTPUTS:
+        links = sum(s.links for c in case.cables for s in c.sections)
+        gigabytes = samples * (8 * links + 3) * 8 / 1e9
+        log.warning(
+            "simulation.output_interval: %.3g output samples (duration %g s / output_interval %g s). Every sample "
+            "stores all node positions and link tensions, about %.3g GB here; a larger output_interval is usually "
+            "enough, as the integrator's own steps do not depend on it.",
+            samples,
+            sim.duration,
+            sim.output_interval,
+            gigabytes,
+        )
+
+
+def _after_end(case: CaseModel) -> None:
+    end = case.simulation.duration
+    for key in ("speed", "heading"):
+        pairs = getattr(case.ship, key)
+        late = next((j for j, (t, _) in enumerate(pairs) if t > end), None)
+        if late is not None and len(pairs) > 1:
+            log.warning(
+                "ship.%s[%d][0]: the schedule goes on after the end of the run (%g s > duration %g s); that part is "
+                "never reached. Is the time unit right (plain numbers are seconds)?",
+                key,
+                late,
+                pairs[late][0],
+                end,
+            )
+    for j, h in enumerate(case.ship.tow_point_motion):
+        if h.start >= end:
+            log.warning(
+                "ship.tow_point_motion[%d].start: the motion starts at %g s, at or after the end of the run (%g s), "
+                "so it has no effect.",
+                j,
+                h.start,
+                end,
+            )
+        if h.period < 2 * case.simulation.output_interval:
+            log.warning(
+                "ship.tow_point_motion[%d].period: %g s is shorter than two output intervals (%g s each). The run "
+                "follows the motion, but the output samples alias it; use output_interval <= period / 10 to see it.",
+                j,
+                h.period,
+                case.simulation.output_interval,
+            )
+
+
+def _plain_angles(data: Mapping[str, Any]) -> None:
+    ship = data.get("ship", {})
+    heading = ship.get("heading")
+    angles = [("ship.heading", heading)]
+    if isinstance(heading, list):
+        angles = [(f"ship.heading[{j}][1]", pair[1]) for j, pair in enumerate(heading)]
+    angles += [
+        (f"ship.tow_point_motion[{j}].phase", h.get("phase")) for j, h in enumerate(ship.get("tow_point_motion", []))
+    ]
+    for path, value in angles:
+        if isinstance(value, (int, float)) and not isinstance(value, bool) and abs(value) > 2 * math.pi:
+            log.warning(
+                '%s: %g is read as %g rad, because plain numbers are SI; write "%g deg" if degrees were meant.',
+                path,
+                value,
+                value,
+                value,
+            )

@@ -1,0 +1,139 @@
+"""Quantities in case files: plain numbers in SI units, or strings with a unit ("12 kn", "640 ft").
+
+Strings are read as one number followed by a unit expression and converted with pint. No arithmetic
+is evaluated, so a case file cannot make the parser do unbounded work.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Callable
+from functools import cache
+from typing import Annotated, Any
+
+import pint
+from pydantic import PlainValidator, WithJsonSchema
+from pydantic_core import PydanticCustomError
+
+# SI unit of each kind of quantity -> (what it measures, an example with another unit)
+DIMENSIONS = {
+    "m": ("length", "640 ft"),
+    "m/s": ("speed", "12 kn"),
+    "s": ("time", "2 min"),
+    "kg": ("mass", "450 lb"),
+    "m^2": ("area", "0.5 m^2"),
+    "m^3": ("volume", "50 L"),
+    "kg/m": ("mass per length", "1.2 lb/ft"),
+    "kg/m^3": ("density", "1025 kg/m^3"),
+    "m/s^2": ("acceleration", "9.81 m/s^2"),
+    "rad": ("angle", "30 deg"),
+    "1": ("number", "1.5"),
+}
+
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
+_WORD = r"[A-Za-z_°%µ]+(?:\s*(?:\^|\*\*)\s*[+-]?\d)?"
+_QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})\s*(?P<unit>{_WORD}(?:\s*[*/]?\s*{_WORD})*)?\s*")
+
+
+@cache
+def _registry() -> pint.UnitRegistry:
+    return pint.UnitRegistry()
+
+
+def to_si(value: object, unit: str) -> float:
+    """``value`` (a number in ``unit``, or a string "NUMBER UNIT") as a finite float in ``unit``.
+
+    ``unit`` is a key of :data:`DIMENSIONS`; "1" accepts plain numbers only. Raises ValueError saying
+    why the value cannot be read.
+    """
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise ValueError(f"a {type(value).__name__} is neither a number nor a string with a unit")
+    if isinstance(value, str):
+        if unit == "1":
+            raise ValueError("write a plain number, without quotes")
+        v = _parse(value, unit)
+    else:
+        v = float(value)
+    if not math.isfinite(v):
+        raise ValueError("the value is not finite")
+    return v
+
+
+def _parse(text: str, unit: str) -> float:
+    m = _QUANTITY.fullmatch(text)
+    if m is None:
+        raise ValueError(f"cannot read {text!r} as a number followed by a unit")
+    if not m["unit"]:
+        raise ValueError(f"no unit: write a plain number (in {unit}) without quotes, or add a unit")
+    reg = _registry()
+    try:
+        return float(reg.Quantity(float(m["number"]), m["unit"]).to(unit).magnitude)
+    except pint.UndefinedUnitError as e:
+        raise ValueError(f"unknown unit {', '.join(map(repr, e.unit_names))}") from None
+    except pint.DimensionalityError:
+        raise ValueError(f"{m['unit']!r} is not a unit of {DIMENSIONS[unit][0]}") from None
+    except Exception:  # pint's unit parser raises assorted exception types on odd input
+        raise ValueError(f"cannot read the unit {m['unit']!r}") from None
+
+
+def describe(unit: str, gt: float | None = None, ge: float | None = None) -> str:
+    """What a quantity field expects, in words, e.g. 'a length > 0 (a number in m or a string such as "640 ft")'."""
+    what, example = DIMENSIONS[unit]
+    bound = f" > {gt:g}" if gt is not None else f" >= {ge:g}" if ge is not None else ""
+    if unit == "1":
+        return f"a number{bound}"
+    return f'a {what}{bound} (a number in {unit} or a string with a unit, e.g. "{example}")'
+
+
+def validator(unit: str, *, gt: float | None = None, ge: float | None = None) -> Callable[[object], float]:
+    """A pydantic validator for a quantity of ``unit``'s dimension: returns SI, raises a pydantic error."""
+    expected = describe(unit, gt, ge)
+
+    def validate(value: object) -> float:
+        try:
+            v = to_si(value, unit)
+        except ValueError as e:
+            raise PydanticCustomError(
+                "quantity", "{expected}: {reason}", {"expected": expected, "reason": str(e)}
+            ) from None
+        if (gt is not None and not v > gt) or (ge is not None and not v >= ge):
+            raise PydanticCustomError("quantity", "{expected}", {"expected": expected})
+        return v
+
+    return validate
+
+
+def quantity(unit: str, *, gt: float | None = None, ge: float | None = None) -> Any:
+    """A pydantic field type: a quantity of ``unit``'s dimension, validated and converted to SI."""
+    number: dict[str, Any] = {"type": "number"}
+    if gt is not None:
+        number["exclusiveMinimum"] = gt
+    if ge is not None:
+        number["minimum"] = ge
+    if unit == "1":
+        schema: dict[str, Any] = number
+    else:
+        number["description"] = f"in {unit}"
+        text = {"type": "string", "description": f'{DIMENSIONS[unit][0]} with a unit, e.g. "{DIMENSIONS[unit][1]}"'}
+        schema = {"anyOf": [number, text]}
+    return Annotated[float, PlainValidator(validator(unit, gt=gt, ge=ge)), WithJsonSchema(schema)]
+
+
+Length = quantity("m")
+PositiveLength = quantity("m", gt=0)
+NonNegativeLength = quantity("m", ge=0)
+Speed = quantity("m/s")
+Time = quantity("s")
+PositiveTime = quantity("s", gt=0)
+NonNegativeTime = quantity("s", ge=0)
+PositiveMass = quantity("kg", gt=0)
+NonNegativeArea = quantity("m^2", ge=0)
+NonNegativeVolume = quantity("m^3", ge=0)
+PositiveMassPerLength = quantity("kg/m", gt=0)
+Density = quantity("kg/m^3", ge=0)
+Acceleration = quantity("m/s^2", ge=0)
+Angle = quantity("rad")
+Number = quantity("1")
+NonNegativeNumber = quantity("1", ge=0)
+PositiveNumber = quantity("1", gt=0)
