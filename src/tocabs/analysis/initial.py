@@ -63,12 +63,14 @@ class InitialState:
     relative to M; body_rates: (R, 3) angular velocity relative to M, body axes, rad/s. Links and
     rigid bodies are numbered as in the result (links: the ``link`` coordinate; bodies: the rigid
     ones in the order of ``system.bodies``). Omitted body arrays mean aligned with M, at rest in M.
+    variable_lengths: (K,) lengths of the pay-out links, m (None: as the cable's sections give them).
     """
 
     directions: np.ndarray
     rates: np.ndarray
     body_attitudes: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
     body_rates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
+    variable_lengths: np.ndarray | None = None
 
     @classmethod
     def straight(cls, n_links: int, n_rigid: int = 0) -> InitialState:
@@ -79,8 +81,13 @@ class InitialState:
         att[:, 0] = 1.0
         return cls(d, np.zeros((n_links, 3)), att, np.zeros((n_rigid, 3)))
 
-    def state_vector(self, n_links: int, n_rigid: int, psi: float, psi_rate: float) -> np.ndarray:
-        """The integrator state in R for heading psi and heading rate psi_rate (rad, rad/s)."""
+    def state_vector(
+        self, n_links: int, n_rigid: int, psi: float, psi_rate: float, lengths: np.ndarray | None = None
+    ) -> np.ndarray:
+        """The integrator state in R for heading psi and heading rate psi_rate (rad, rad/s).
+
+        lengths: (K,) default lengths of the variable links, used unless ``variable_lengths`` is set.
+        """
         d = np.asarray(self.directions, dtype=np.float64)
         r = np.asarray(self.rates, dtype=np.float64)
         att = np.asarray(self.body_attitudes, dtype=np.float64)
@@ -109,10 +116,18 @@ class InitialState:
         q_r = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, math.sin(psi / 2)]), att)
         # body angular velocity in R-terms adds M's turn rate, expressed in body axes: R_bM^T (0, 0, psi')
         w_b = brate + psi_rate * quaternion_matrix(att)[:, 2, :]
-        return np.concatenate([(d @ rot.T).ravel(), (r @ rot.T).ravel(), q_r.ravel(), w_b.ravel()])
+        lv = np.zeros(0) if lengths is None else np.asarray(lengths, dtype=np.float64)
+        if self.variable_lengths is not None:
+            given = np.asarray(self.variable_lengths, dtype=np.float64)
+            if given.shape != lv.shape or not np.all(given > 0):
+                raise ModelError("initial.variable_lengths", given.tolist(), f"{lv.size} positive lengths in m")
+            lv = given
+        return np.concatenate([(d @ rot.T).ravel(), (r @ rot.T).ravel(), q_r.ravel(), w_b.ravel(), lv])
 
     @classmethod
-    def from_state_vector(cls, y: np.ndarray, n_links: int, n_rigid: int, psi: float, psi_rate: float) -> InitialState:
+    def from_state_vector(
+        cls, y: np.ndarray, n_links: int, n_rigid: int, psi: float, psi_rate: float, n_variable: int = 0
+    ) -> InitialState:
         """Inverse of :meth:`state_vector`: the state y in R back to directions and rates relative to M."""
         n = n_links
         c, s = math.cos(psi), math.sin(psi)
@@ -122,5 +137,7 @@ class InitialState:
         w = w - psi_rate * np.stack([-d[:, 1], d[:, 0], np.zeros(n)], axis=1)
         q_r = y[6 * n : 6 * n + 4 * n_rigid].reshape(n_rigid, 4)
         att = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)]), q_r)
-        w_b = y[6 * n + 4 * n_rigid :].reshape(n_rigid, 3) - psi_rate * quaternion_matrix(att)[:, 2, :]
-        return cls(d, w, att, w_b)
+        base = 6 * n + 7 * n_rigid
+        w_b = y[6 * n + 4 * n_rigid : base].reshape(n_rigid, 3) - psi_rate * quaternion_matrix(att)[:, 2, :]
+        lv = y[base : base + n_variable].copy() if n_variable else None
+        return cls(d, w, att, w_b, lv)

@@ -95,23 +95,25 @@ def simulate(
     cfg = system.simulation
     topo = build_topology(system)
     arrays = build_arrays(system, topo)
-    n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
-    work = make_work(n, len(topo.row_idx), nr, ns)
+    n, nr, ns, nv = topo.n_links, topo.n_rigid, len(arrays.srf), len(arrays.pay_idx)
+    work = make_work(n, len(topo.row_idx), nr, ns, nv)
     tp = np.zeros(TP_SIZE)
     tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
     start = initial if initial is not None else InitialState.straight(n, nr)
-    y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT])
+    y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT], topo.length[arrays.pay_idx])
     n_out = round(cfg.duration / cfg.output_interval)
     if abs(n_out * cfg.output_interval - cfg.duration) > 1e-9 * cfg.duration:
         raise ModelError(
             "simulation.output_interval", cfg.output_interval, f"a divisor of the duration ({cfg.duration} s)"
         )
     times = np.arange(n_out + 1) * cfg.output_interval
-    stops = np.asarray([s for s in system.ship.breakpoints() if 0.0 < s < cfg.duration], dtype=np.float64)
+    kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
+    stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
     tab = TABLEAUS[cfg.method]
     te = tab.e if tab.e is not None else np.zeros_like(tab.b)
     pos = np.full((n_out + 1, n + 1, 3), np.nan)
     ten = np.full((n_out + 1, n), np.nan)
+    lens = np.full((n_out + 1, n), np.nan)
     tow = np.full((n_out + 1, 3), np.nan)
     body = np.full((n_out + 1, nr, RB_OUT), np.nan)
     defl = np.full((n_out + 1, ns), np.nan)
@@ -145,6 +147,7 @@ def simulate(
                 work,
                 pos[done:hi],
                 ten[done:hi],
+                lens[done:hi],
                 tow[done:hi],
                 body[done:hi],
                 defl[done:hi],
@@ -173,16 +176,16 @@ def simulate(
     slack = ten[:done] < 0.0
     _report_slack(times[:done], slack, ten[:done], topo)
     ds = make_dataset(
-        system, topo, times[:done], pos[:done], ten[:done], tow[:done], body[:done], defl[:done], arrays.length, status,
+        system, topo, times[:done], pos[:done], ten[:done], tow[:done], body[:done], defl[:done], lens[:done], status,
         stats_d, case_text,
     )  # fmt: skip
-    return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr), topo)
+    return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo)
 
 
-def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int) -> InitialState:
+def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int, nv: int) -> InitialState:
     tp = np.zeros(TP_SIZE)
     tow_point(t, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
-    return InitialState.from_state_vector(y, n, nr, tp[TP_PSI], tp[TP_PSIDOT])
+    return InitialState.from_state_vector(y, n, nr, tp[TP_PSI], tp[TP_PSIDOT], nv)
 
 
 def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: Topology) -> None:

@@ -32,6 +32,7 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
     ).reshape(len(ship.tow_point_motion), 5)
     n = topo.n_links
     rigid = rigid_arrays(system, topo)
+    pay = payout_arrays(system, topo)
     return Arrays(
         up=topo.up,
         length=topo.length.copy(),
@@ -59,7 +60,29 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
         rb_node=topo.rb_node,
         rb_pos=topo.rb_pos,
         **rigid,
+        **pay,
     )
+
+
+def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
+    """Variable links (tow end first), pay-out rate schedule, and (min, max, hand-over) lengths in m."""
+    po = system.payout
+    if po is None:
+        return {
+            "pay_idx": np.zeros(0, dtype=np.int64),
+            "pay_t": np.zeros(1),
+            "pay_v": np.zeros(1),
+            "pay_lim": np.ones(3),
+        }
+    links = topo.cable_links[topo.cable_names.index(po.cable)][: po.variable_links]
+    pay_t, pay_v = po.rate.arrays()
+    delta = po.smoothing * (po.max_length - po.min_length)
+    return {
+        "pay_idx": links.astype(np.int64),
+        "pay_t": pay_t,
+        "pay_v": pay_v,
+        "pay_lim": np.array([po.min_length, po.max_length, delta]),
+    }
 
 
 def joint_matrix(minv: np.ndarray, attachment: np.ndarray) -> np.ndarray:

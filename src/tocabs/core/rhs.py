@@ -1,10 +1,10 @@
 """The right-hand side of the equations of motion, and output sampling (compiled).
 
 State y: link unit vectors u (N, 3), their rates w = u' (N, 3), then per rigid body the attitude
-quaternion (R, 4) and the body-axes angular velocity (R, 3); link components in R, positions
-relative to the tow point. With node accelerations a from Newton's law and the tensions and joint
-forces of :mod:`tocabs.core.tension`, each link direction obeys the coordinate-free form of paper
-Eq. 6:
+quaternion (R, 4) and the body-axes angular velocity (R, 3), then the lengths of the K variable
+(pay-out) links; link components in R, positions relative to the tow point. With node
+accelerations a from Newton's law and the tensions and joint forces of :mod:`tocabs.core.tension`,
+each link direction obeys the coordinate-free form of paper Eq. 6:
     u'' = (a_b - a_a - l'' u - 2 l' u') / l,
 which has no singular orientation (the paper's link angles do, along +-Y of M).
 """
@@ -20,19 +20,20 @@ from numba import njit
 from tocabs.core.bodies import body_accelerations, body_forces, body_joint_rows
 from tocabs.core.loads import node_loads
 from tocabs.core.motion import TP_ACC, TP_POS, TP_PSI, TP_SIZE, TP_VEL, tow_point
+from tocabs.core.payout import payout_rates
 from tocabs.core.tension import assemble, factor_solve
 
 ARRAY_FIELDS = (
     "up length lrate lacc link_props child_ptr child_idx node_body body_props env current speed_t speed_v head_t "
     "head_v tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia rb_ma "
-    "rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v srf_cmd"
+    "rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v srf_cmd pay_idx pay_t pay_v pay_lim"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = "Model arrays for the kernels (built by tocabs.core.arrays.build_arrays)."
 
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn rb_rot rb_cg rb_vg rb_vr rb_f0 rb_pa rb_nudot rb_k "
-    "rb_fb rb_medium srf_defl"
+    "rb_fb rb_medium srf_defl pay_rate pay_acc"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = "Scratch of one right-hand-side evaluation; ``t`` holds tensions (N) then joint forces (3R)."
@@ -42,8 +43,8 @@ Work.__doc__ = "Scratch of one right-hand-side evaluation; ``t`` holds tensions 
 RB_OUT = 15
 
 
-def make_work(n_links: int, nnz: int, n_rigid: int = 0, n_surfaces: int = 0) -> Work:
-    """Allocate the scratch arrays for ``n_links`` links, ``nnz`` pattern entries, ``n_rigid`` bodies."""
+def make_work(n_links: int, nnz: int, n_rigid: int = 0, n_surfaces: int = 0, n_variable: int = 0) -> Work:
+    """Scratch arrays for ``n_links`` links, ``nnz`` pattern entries, rigid bodies, surfaces, variable links."""
     nn = n_links + 1
     nu = n_links + 3 * n_rigid
     return Work(
@@ -54,6 +55,7 @@ def make_work(n_links: int, nnz: int, n_rigid: int = 0, n_surfaces: int = 0) -> 
         rb_vg=np.zeros((n_rigid, 3)), rb_vr=np.zeros((n_rigid, 3)), rb_f0=np.zeros((n_rigid, 6)),
         rb_pa=np.zeros((n_rigid, 6)), rb_nudot=np.zeros((n_rigid, 6)), rb_k=np.zeros((n_rigid, 3, 3)),
         rb_fb=np.zeros((n_rigid, 3)), rb_medium=np.zeros(n_rigid, dtype=np.int64), srf_defl=np.zeros(n_surfaces),
+        pay_rate=np.zeros(n_variable), pay_acc=np.zeros(n_variable),
     )  # fmt: skip
 
 
@@ -87,6 +89,17 @@ def evaluate(t, y, dydt, m, wk):
         d = u0 * y[kw] + u1 * y[kw + 1] + u2 * y[kw + 2]
         u[j, 0], u[j, 1], u[j, 2] = u0, u1, u2
         w[j, 0], w[j, 1], w[j, 2] = y[kw] - d * u0, y[kw + 1] - d * u1, y[kw + 2] - d * u2
+    nv = m.pay_idx.shape[0]
+    if nv > 0:
+        base = 6 * n + 7 * m.rb_node.shape[0]
+        lv = y[base : base + nv]
+        payout_rates(t, lv, m.pay_t, m.pay_v, m.pay_lim, wk.pay_rate, wk.pay_acc)
+        for i in range(nv):
+            j = m.pay_idx[i]
+            m.length[j] = lv[i]
+            m.lrate[j] = wk.pay_rate[i]
+            m.lacc[j] = wk.pay_acc[i]
+            dydt[base + i] = wk.pay_rate[i]
     tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, wk.tp)
     kinematics(m.up, m.length, m.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
     node_loads(m.up, m.length, m.link_props, m.node_body, m.body_props, m.env, m.current, wk.tp[TP_POS + 2],
@@ -127,9 +140,9 @@ def evaluate(t, y, dydt, m, wk):
 
 
 @njit(cache=True)
-def sample(t, y, dydt, m, wk, out_pos, out_ten, out_tow, out_body, out_defl):
-    """Outputs at time t: node positions in M (N+1, 3), link tensions (N,), force on the tow point in M
-    (3,), rigid-body records (R, RB_OUT) and surface deflections (S,).
+def sample(t, y, dydt, m, wk, out_pos, out_ten, out_len, out_tow, out_body, out_defl):
+    """Outputs at time t: node positions in M (N+1, 3), link tensions and lengths (N,), force on the
+    tow point in M (3,), rigid-body records (R, RB_OUT) and surface deflections (S,).
 
     The tow-point force is what the cable exerts on the ship: the tensions of the links leaving the
     tow point plus the half-link loads lumped there, less the inertia of that lumped mass. This is
@@ -152,6 +165,7 @@ def sample(t, y, dydt, m, wk, out_pos, out_ten, out_tow, out_body, out_defl):
         f[i] = wk.q[0, i] - wk.mass[0] * wk.acc[0, i]
     for j in range(n):
         out_ten[j] = wk.t[j]
+        out_len[j] = m.length[j]
         if m.up[j] == 0:
             for i in range(3):
                 f[i] += wk.t[j] * u[j, i]

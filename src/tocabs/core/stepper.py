@@ -132,6 +132,7 @@ def advance(
     wk,
     out_pos,
     out_ten,
+    out_len,
     out_tow,
     out_body,
     out_defl,
@@ -140,7 +141,7 @@ def advance(
     """Integrate y from t through every time of t_out, sampling outputs there.
 
     y (6N,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted times the
-    steps must not cross. out_pos (K, N+1, 3), out_ten (K, N), out_tow (K, 3), out_body (K, R, RB_OUT),
+    steps must not cross. out_pos (K, N+1, 3), out_ten, out_len (K, N), out_tow (K, 3), out_body (K, R, RB_OUT),
     out_defl (K, S) receive the samples.
     stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     Returns (status, t, h, number of outputs written).
@@ -224,7 +225,19 @@ def advance(
             have_k0 = fsal and not last
             if have_k0:
                 k[0, :] = k[s - 1]
-        sample(t, y, ytmp, m, wk, out_pos[i_out], out_ten[i_out], out_tow[i_out], out_body[i_out], out_defl[i_out])
+        sample(
+            t,
+            y,
+            ytmp,
+            m,
+            wk,
+            out_pos[i_out],
+            out_ten[i_out],
+            out_len[i_out],
+            out_tow[i_out],
+            out_body[i_out],
+            out_defl[i_out],
+        )
         stats[2] += 1
         for j in range(n):
             if not math.isfinite(out_ten[i_out, j]):

@@ -4,6 +4,7 @@ from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType, Section
 from tocabs.model.environment import Environment
 from tocabs.model.errors import ModelError
+from tocabs.model.payout import Payout
 from tocabs.model.rigid import LiftingSurface, RigidBody
 from tocabs.model.schedule import Schedule
 from tocabs.model.settings import SimulationSettings
@@ -18,6 +19,7 @@ __all__ = [
     "Harmonic",
     "LiftingSurface",
     "ModelError",
+    "Payout",
     "PointBody",
     "RigidBody",
     "Schedule",

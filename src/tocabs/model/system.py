@@ -10,6 +10,7 @@ from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType
 from tocabs.model.environment import Environment
 from tocabs.model.errors import ModelError
+from tocabs.model.payout import Payout
 from tocabs.model.rigid import RigidBody
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Ship
@@ -31,6 +32,7 @@ class System:
     environment: Environment = field(default_factory=Environment)
     ship: Ship = field(default_factory=Ship)
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
+    payout: Payout | None = None
     title: str = ""
 
     def __post_init__(self) -> None:
@@ -67,6 +69,8 @@ class System:
         for b in self.bodies:
             if isinstance(b, RigidBody):
                 _check_body_mass(b, self.environment.density)
+        if self.payout is not None:
+            _check_payout(self)
         rigid = {b.name for b in self.bodies if isinstance(b, RigidBody)}
         carriers = {c.name: c for c in self.cables if c.body in rigid}
         for c in self.cables:
@@ -91,6 +95,61 @@ class System:
     def with_settings(self, **changes: object) -> System:
         """A copy with some simulation settings changed (e.g. ``duration=10.0``)."""
         return replace(self, simulation=replace(self.simulation, **changes))
+
+
+def _check_payout(system: System) -> None:
+    """Pay-out links: on a tow-point cable, away from branch points and bodies, within capacity."""
+    po = system.payout
+    assert po is not None
+    names = {c.name: c for c in system.cables}
+    if po.cable not in names:
+        raise ModelError("payout.cable", po.cable, "one of the cables: " + ", ".join(names))
+    cable = names[po.cable]
+    if cable.origin != "tow_point":
+        raise ModelError("payout.cable", po.cable, "a cable that starts at the tow point")
+    k = po.variable_links
+    limit = cable.n_links - (1 if cable.body is not None else 0)
+    if k > limit:
+        raise ModelError(
+            "payout.variable_links",
+            k,
+            f"at most {limit} (links of cable {cable.name!r}; the link at a body keeps its length)",
+        )
+    lengths = [s.length / s.links for s in cable.sections for _ in range(s.links)][:k]
+    for i, length in enumerate(lengths):
+        if not po.min_length <= length <= po.max_length:
+            raise ModelError(
+                f"cables.{cable.name}.sections",
+                f"link {i} of {length:g} m",
+                f"variable links between payout.min_length ({po.min_length:g} m) and max_length ({po.max_length:g} m)",
+            )
+    arc_end = sum(lengths)
+    for c in system.cables:
+        if (
+            isinstance(c.origin, BranchPoint)
+            and c.origin.cable == cable.name
+            and c.origin.arc_length <= arc_end + NODE_TOLERANCE
+        ):
+            raise ModelError(
+                f"cables.{c.name}.origin",
+                str(c.origin),
+                f"a branch point below the variable links (beyond {arc_end:g} m)",
+            )
+    low, high = po.extremes(system.simulation.duration)
+    room_out = k * po.max_length - arc_end
+    room_in = arc_end - k * po.min_length
+    if high > room_out + 1e-9:
+        raise ModelError(
+            "payout.rate",
+            f"{high:g} m paid out",
+            f"at most {room_out:g} m ({k} variable links up to max_length {po.max_length:g} m)",
+        )
+    if -low > room_in + 1e-9:
+        raise ModelError(
+            "payout.rate",
+            f"{-low:g} m reeled in",
+            f"at most {room_in:g} m ({k} variable links down to min_length {po.min_length:g} m)",
+        )
 
 
 def _check_body_mass(body: RigidBody, rho: float) -> None:

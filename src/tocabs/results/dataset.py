@@ -37,7 +37,7 @@ def make_dataset(
 
     times (K,) s; pos (K, N+1, 3) node positions in M, m; ten (K, N) link tensions, N; tow (K, 3)
     force on the tow point in M, N; body (K, R, 15) rigid-body records (tocabs.core.rhs.RB_OUT);
-    defl (K, S) surface deflections, rad; lengths (N,) link lengths, m (constant in time here).
+    defl (K, S) surface deflections, rad; lengths (K, N) link lengths, m.
     Point bodies have no attitude: their angles, body-axes velocities and joint forces are NaN.
     """
     n = topo.n_links
@@ -49,7 +49,7 @@ def make_dataset(
         u = dp / np.linalg.norm(dp, axis=2, keepdims=True)
     theta2 = np.degrees(np.arcsin(np.clip(-u[..., 1], -1.0, 1.0)))
     theta1 = np.degrees(np.arctan2(u[..., 2], -u[..., 0]))
-    link_len = np.broadcast_to(lengths, (k, n))
+    link_len = lengths
     cable_len = np.stack([link_len[:, idx].sum(axis=1) for idx in topo.cable_links], axis=1)
     bnode = topo.body_node
     cable_names = list(topo.cable_names)
@@ -93,7 +93,7 @@ def make_dataset(
             "force of the cable on the body at the attachment point, body axes",
         ),
         "surface_deflection": (("time", "surface"), np.degrees(defl), "deg", "lifting-surface deflection"),
-        "link_length": (("time", "link"), np.array(link_len), "m", "link length"),
+        "link_length": (("time", "link"), link_len, "m", "link length"),
         "cable_length": (("time", "cable"), cable_len, "m", "cable length"),
         "link_theta1": (("time", "link"), theta1, "deg", "link angle theta1 (rotation about y of M, Eq. 2)"),
         "link_theta2": (("time", "link"), theta2, "deg", "link angle theta2 (rotation about z of M, Eq. 2)"),

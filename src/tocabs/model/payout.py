@@ -1,0 +1,63 @@
+"""Pay-out and reel-in of a cable at the tow point (paper, "Numerical Solution Procedure")."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from tocabs.model.errors import ModelError, check_positive
+from tocabs.model.schedule import Schedule
+
+MODES = ("paper",)
+
+
+@dataclass(frozen=True)
+class Payout:
+    """Variable cable length at the tow point.
+
+    cable: the cable paid out (it must start at the tow point). rate: pay-out speed schedule, m/s
+    (negative = reel-in). mode "paper": the number of links is fixed; the first ``variable_links``
+    links of the cable (from the tow point) change length between ``min_length`` and ``max_length``
+    (m). Pay-out lengthens the variable link farthest from the tow point first, then the next
+    closer; reel-in shortens the tow-point link first, then the next. The hand-over from one link to
+    the next is smoothed over ``smoothing`` times (max_length - min_length) of length, so node
+    positions, velocities and accelerations stay continuous. Lumped masses follow the link lengths
+    (paper Eqs. 11-12); the thrust of the changing mass is neglected, as in the paper.
+    """
+
+    cable: str
+    rate: Schedule
+    variable_links: int
+    min_length: float
+    max_length: float
+    mode: str = "paper"
+    smoothing: float = 0.2
+
+    def __post_init__(self) -> None:
+        p = "payout"
+        if self.mode not in MODES:
+            raise ModelError(f"{p}.mode", self.mode, '"paper" (the "feed" mode is not available in this version)')
+        if not isinstance(self.rate, Schedule):
+            raise ModelError(f"{p}.rate", self.rate, "a schedule of pay-out speed in m/s")
+        if isinstance(self.variable_links, bool) or not isinstance(self.variable_links, int) or self.variable_links < 1:
+            raise ModelError(f"{p}.variable_links", self.variable_links, "an integer >= 1")
+        lo = check_positive(f"{p}.min_length", self.min_length, "m")
+        hi = check_positive(f"{p}.max_length", self.max_length, "m")
+        if hi <= lo:
+            raise ModelError(f"{p}.max_length", self.max_length, f"a length greater than min_length ({lo:g} m)")
+        object.__setattr__(self, "min_length", lo)
+        object.__setattr__(self, "max_length", hi)
+        s = check_positive(f"{p}.smoothing", self.smoothing, "(fraction of max_length - min_length)")
+        if s > 0.5:
+            raise ModelError(f"{p}.smoothing", self.smoothing, "a fraction in (0, 0.5]")
+        object.__setattr__(self, "smoothing", s)
+
+    def extremes(self, duration: float) -> tuple[float, float]:
+        """Least and greatest cumulative pay-out (m) over [0, duration] (at breakpoints or zero crossings)."""
+        times = sorted({0.0, duration, *(t for t in self.rate.times if 0.0 < t < duration)})
+        values = [float(self.rate(t)) for t in times]
+        cands = list(times)
+        for t0, v0, t1, v1 in zip(times, values, times[1:], values[1:], strict=False):
+            if v0 * v1 < 0:  # the rate changes sign inside the segment: a turning point of the total
+                cands.append(t0 + (t1 - t0) * v0 / (v0 - v1))
+        totals = [self.rate.integral(0.0, t) for t in cands]
+        return min(totals), max(totals)
