@@ -1,0 +1,290 @@
+"""The ``tocabs`` command line: run a case, plot results, print the case-file schema, run the demo.
+
+Exit codes: 0 success, 1 simulation failure (partial results are still written), 2 bad input (a
+one-paragraph message naming the key, no traceback).
+"""
+
+from __future__ import annotations
+
+import json
+import logging
+import re
+import time
+from importlib.resources import files
+from pathlib import Path
+from typing import Annotated
+
+import typer
+import xarray as xr
+from rich.console import Console
+from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+from tocabs.analysis.simulate import Result, simulate
+from tocabs.case import CaseError, case_schema, load_case_text, to_si
+from tocabs.case.errors import show
+from tocabs.case.units import describe
+from tocabs.model import ModelError, System
+from tocabs.plot import open_result, plot_shapes, plot_timeseries
+
+EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
+PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
+DEMO_CASE = "towed_body.toml"
+
+app = typer.Typer(
+    name="tocabs",
+    help="Towed and tethered cable systems (finite-segment method of Kamman & Huston).\n\n"
+    "Examples:\n\n"
+    "  tocabs demo -o demo\n\n"
+    "  tocabs run examples/towed_body.toml -o towed.nc\n\n"
+    "  tocabs plot towed.nc -o figures",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_show_locals=False,
+)
+
+
+class _EchoHandler(logging.Handler):
+    """Writes tocabs log records to stderr as plain lines ("warning: ...")."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        typer.echo(f"{record.levelname.lower()}: {record.getMessage()}", err=True)
+
+
+_HANDLER = _EchoHandler()
+
+
+def _setup_logging(quiet: bool) -> None:
+    log = logging.getLogger("tocabs")
+    if _HANDLER not in log.handlers:
+        log.addHandler(_HANDLER)
+    _HANDLER.setLevel(logging.ERROR if quiet else logging.WARNING)
+
+
+def _bad_input(message: str) -> typer.Exit:
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(EXIT_BAD_INPUT)
+
+
+class _ProgressBar:
+    """A progress bar of simulated time and speed, shown once a run has lasted PROGRESS_AFTER seconds."""
+
+    def __init__(self, enabled: bool) -> None:
+        self.enabled = enabled
+        self.start = time.perf_counter()
+        self.bar: Progress | None = None
+
+    def __call__(self, t: float, duration: float) -> None:
+        elapsed = time.perf_counter() - self.start
+        if not self.enabled or (self.bar is None and elapsed < PROGRESS_AFTER):
+            return
+        if self.bar is None:
+            self.bar = Progress(
+                TextColumn("simulating"),
+                BarColumn(),
+                TextColumn("t = {task.completed:.1f} / {task.total:g} s"),
+                TextColumn("{task.fields[speed]}"),
+                TimeRemainingColumn(),
+                console=Console(stderr=True),
+                transient=True,
+            )
+            self.bar.start()
+            self.task = self.bar.add_task("run", total=duration, speed="")
+        self.bar.update(self.task, completed=t, speed=f"{t / elapsed:.3g}x real time")
+
+    def __enter__(self) -> _ProgressBar:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+def _load(text: str, source: str) -> System:
+    try:
+        return load_case_text(text, source=source)
+    except CaseError as e:
+        raise _bad_input(str(e)) from None
+
+
+def _override(value: str | None, flag: str) -> float | None:
+    if value is None:
+        return None
+    try:
+        return to_si(value, "s")
+    except ValueError as e:
+        raise _bad_input(f"{flag}: got {show(value)}, expected {describe('s', gt=0)}: {e}.") from None
+
+
+def _simulate_and_save(system: System, text: str, output: Path, quiet: bool, **settings: float | None) -> Result:
+    """Run, write the netCDF file (also after a failure) and report; exits 1 on failure, 2 on bad settings."""
+    try:
+        with _ProgressBar(enabled=not quiet) as progress:
+            result = simulate(system, progress=progress, case_text=text, **settings)
+    except ModelError as e:
+        raise _bad_input(str(e)) from None
+    try:
+        output.parent.mkdir(parents=True, exist_ok=True)
+        result.to_netcdf(output)
+    except OSError as e:
+        raise _bad_input(f"cannot write {output}: {e}") from None
+    if not result.ok:
+        last = float(result.dataset["time"][-1]) if result.dataset.sizes["time"] else 0.0
+        typer.echo(f"error: the run stopped early; results up to t={last:g} s saved in {output}", err=True)
+        raise typer.Exit(EXIT_FAILED)
+    if not quiet:
+        typer.echo(_summary(result, output))
+    return result
+
+
+def _summary(result: Result, output: Path) -> str:
+    ds = result.dataset
+    t = float(ds["time"][-1])
+    wall = result.stats["wall_time"]
+    parts = [f"{result.status}: {t:g} s simulated in {wall:.3g} s ({t / max(wall, 1e-9):.3g}x real time)"]
+    parts.append(f"final tow tension {float(ds['tow_tension'][-1]):.4g} N")
+    parts += [f"{b} at depth {float(ds['body_depth'][-1, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+    return "; ".join(parts) + f"; results in {output}"
+
+
+def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:
+    """ "node_position:node=-1,axis=z" -> ("node_position", {"node": -1, "axis": "z"})."""
+    name, _, rest = spec.partition(":")
+    select: dict[str, int | str] = {}
+    for item in filter(None, rest.split(",")):
+        dim, eq, value = (s.strip() for s in item.partition("="))
+        if not eq or not dim or not value:
+            raise _bad_input(f'--var: got {show(spec)}, expected NAME or NAME:DIM=VALUE,... e.g. "link_tension:link=0"')
+        select[dim] = int(value) if re.fullmatch(r"[+-]?\d+", value) else value
+    return name.strip(), select
+
+
+def _save_figures(sources: list[xr.Dataset], labels: list[str], specs: list[str], out_dir: Path) -> list[Path]:
+    """Time series of each variable spec (results overlaid) and side and top shape views of each result."""
+    out_dir.mkdir(parents=True, exist_ok=True)
+    written = []
+    try:
+        for spec in specs:
+            var, select = _parse_var(spec)
+            fig = plot_timeseries(sources, var, select=select, labels=labels)
+            written.append(out_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", spec) + ".png"))
+            fig.savefig(written[-1], dpi=120)
+        for ds, label in zip(sources, labels, strict=True):
+            for view in ("side", "top"):
+                written.append(out_dir / f"{label}_shape_{view}.png")
+                plot_shapes(ds, view=view).savefig(written[-1], dpi=120)
+    except ValueError as e:
+        raise _bad_input(str(e)) from None
+    return written
+
+
+@app.command()
+def run(
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
+    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file to write")],
+    duration: Annotated[str | None, typer.Option(help='override simulation.duration, e.g. "30 s"')] = None,
+    output_interval: Annotated[
+        str | None, typer.Option(help='override simulation.output_interval, e.g. "0.1 s"')
+    ] = None,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
+) -> None:
+    """Simulate a case and write the results to a netCDF file.
+
+    Prints one summary line: status, final tow tension, body depths and where the results are.
+    Exit code 0 on success, 1 if the simulation failed (partial results are written), 2 on bad input.
+
+    Examples:
+
+      tocabs run examples/towed_body.toml -o towed.nc
+
+      tocabs run examples/ship_turn.toml -o turn.nc --duration "60 s" --output-interval "0.5 s"
+    """
+    _setup_logging(quiet)
+    text = _read_text(case)
+    system = _load(text, str(case))
+    settings = {
+        "duration": _override(duration, "--duration"),
+        "output_interval": _override(output_interval, "--output-interval"),
+    }
+    _simulate_and_save(system, text, output, quiet, **settings)
+
+
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise _bad_input(f"cannot read {path}: {e}") from None
+
+
+@app.command()
+def plot(
+    results: Annotated[
+        list[Path], typer.Argument(help="result files (netCDF) to overlay", exists=True, dir_okay=False)
+    ],
+    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for the PNG figures")],
+    var: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="variable to plot against time, repeatable; select entries as NAME:DIM=VALUE,... "
+            "(default: tow_tension and body_depth)"
+        ),
+    ] = None,
+) -> None:
+    """Plot time series of result variables (files overlaid) and side and top views of the cable shape.
+
+    Examples:
+
+      tocabs plot towed.nc -o figures
+
+      tocabs plot dopri5.nc rk4.nc -o compare --var tow_tension --var "link_tension:link=-1"
+
+      tocabs plot towed.nc -o figures --var "node_position:node=-1,axis=z"
+    """
+    _setup_logging(quiet=False)
+    try:
+        opened = [open_result(p) for p in results]
+    except (OSError, ValueError) as e:
+        raise _bad_input(f"cannot read the results: {e}") from None
+    datasets = [ds for ds, _ in opened]
+    labels = [name for _, name in opened]
+    if len(set(labels)) < len(labels):
+        labels = [str(p.with_suffix("")) for p in results]
+    specs = var or ["tow_tension", *(["body_depth"] if datasets[0].sizes.get("body", 0) else [])]
+    for path in _save_figures(datasets, labels, specs, output_dir):
+        typer.echo(f"wrote {path}")
+
+
+@app.command()
+def schema() -> None:
+    """Print the JSON schema of the case file.
+
+    Examples:
+
+      tocabs schema > tocabs-case.schema.json
+    """
+    typer.echo(json.dumps(case_schema(), indent=2))
+
+
+@app.command()
+def demo(
+    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for results and figures")] = Path(
+        "tocabs-demo"
+    ),
+) -> None:
+    """Run the towed-body example and write its results and figures.
+
+    A point body on a 50-link cable settles from a straight start at 8 kn, then the ship slows to
+    5 kn. Writes towed_body.nc, tow_tension.png, body_depth.png and the cable shape views.
+
+    Examples:
+
+      tocabs demo
+
+      tocabs demo -o /tmp/demo
+    """
+    _setup_logging(quiet=False)
+    text = (files("tocabs") / "examples" / DEMO_CASE).read_text(encoding="utf-8")
+    system = _load(text, DEMO_CASE)
+    output = output_dir / "towed_body.nc"
+    result = _simulate_and_save(system, text, output, quiet=False)
+    for path in _save_figures([result.dataset], ["towed_body"], ["tow_tension", "body_depth"], output_dir):
+        typer.echo(f"wrote {path}")

@@ -1,0 +1,181 @@
+"""Time series of result variables and snapshots of the cable shape.
+
+Figures are made with :class:`matplotlib.figure.Figure` directly, so no GUI backend or global pyplot
+state is involved; save them with ``fig.savefig(path)`` (rendered by Agg).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+
+import numpy as np
+import xarray as xr
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.collections import LineCollection
+from matplotlib.figure import Figure
+
+Source = xr.Dataset | str | Path
+MAX_LINES = 12  # lines one variable may draw per result; select entries of larger dimensions
+VIEWS = {"side": ("x", "z"), "top": ("x", "y")}
+AXIS_LABELS = {"x": "x, forward in M (m)", "y": "y, to starboard in M (m)", "z": "z, depth (m)"}
+
+
+def open_result(source: Source) -> tuple[xr.Dataset, str]:
+    """A result dataset (loaded into memory) and a label for it: the file's stem or the dataset's title."""
+    if isinstance(source, xr.Dataset):
+        return source, source.attrs.get("title") or "result"
+    path = Path(source)
+    with xr.open_dataset(path, engine="h5netcdf") as ds:
+        return ds.load(), path.stem
+
+
+def plot_timeseries(
+    sources: Source | Sequence[Source],
+    var: str,
+    *,
+    select: Mapping[str, int | str] | None = None,
+    labels: Sequence[str] | None = None,
+    ax: Axes | None = None,
+) -> Figure:
+    """Plot ``var`` against time for one or several results, overlaid with a legend.
+
+    ``select`` picks entries of the other dimensions: an int is an index (negative from the end), a
+    string a label, e.g. ``{"link": 0}`` or ``{"node": -1, "axis": "z"}``. What remains may have one
+    dimension besides time with at most ``MAX_LINES`` entries (one line each). Depths are drawn
+    increasing downward. Raises ValueError for an unknown variable or selection.
+    """
+    items = [sources] if isinstance(sources, (xr.Dataset, str, Path)) else list(sources)
+    opened = [open_result(s) for s in items]
+    names = list(labels) if labels is not None else [name for _, name in opened]
+    fig, ax = _figure(ax)
+    for (ds, _), name in zip(opened, names, strict=True):
+        da = _select(ds, var, select or {}, name)
+        if da.ndim == 1:
+            ax.plot(da["time"], da, label=name)
+        else:
+            other = next(d for d in da.dims if d != "time")
+            for value in da[other].values:
+                entry = value if isinstance(value, str) else f"{other} {value}"
+                ax.plot(da["time"], da.sel({other: value}), label=f"{name}: {entry}")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel(_label(da))
+    if _is_depth(da):
+        ax.invert_yaxis()
+    ax.set_title(da.attrs.get("long_name", var) + _selection_text(select))
+    ax.grid(True, alpha=0.3)
+    ax.legend()
+    return fig
+
+
+def plot_shapes(
+    dataset: Source,
+    *,
+    times: Sequence[float] | None = None,
+    view: str = "side",
+    ax: Axes | None = None,
+) -> Figure:
+    """Snapshots of the cable shape in the mean ship frame M at ``times`` (s; default six, first to last).
+
+    view "side" draws x-z (depth downward), "top" draws x-y as seen from above (starboard downward).
+    Bodies are marked with circles, the tow point with a triangle; lengths are to scale.
+    """
+    if view not in VIEWS:
+        raise ValueError(f"view: got {view!r}, expected one of {', '.join(map(repr, VIEWS))}")
+    ds, name = open_result(dataset)
+    h, v = ("xyz".index(a) for a in VIEWS[view])
+    if times is None:
+        times = np.unique(np.linspace(0, ds.sizes["time"] - 1, 6).round().astype(int))
+        snaps = ds.isel(time=times)
+    else:
+        snaps = ds.sel(time=list(times), method="nearest")
+    up = upper_nodes(ds)
+    colours = _colours(snaps.sizes["time"])
+    fig, ax = _figure(ax)
+    for k in range(snaps.sizes["time"]):
+        p = snaps["node_position"].values[k]
+        segments = np.stack([p[up][:, [h, v]], p[1:, [h, v]]], axis=1)
+        label = f"t = {float(snaps['time'][k]):g} s"
+        ax.add_collection(LineCollection(segments, colors=[colours[k]], linewidths=1.5, label=label))
+        if "body_position" in snaps and snaps.sizes.get("body", 0):
+            b = snaps["body_position"].values[k]
+            ax.plot(b[:, h], b[:, v], "o", color=colours[k], markersize=6)
+    ax.plot([p[0, h]], [p[0, v]], "k^", markersize=8, label="tow point")
+    ax.set_aspect("equal", adjustable="datalim")
+    ax.autoscale_view()
+    ax.invert_yaxis()
+    ax.set_xlabel(AXIS_LABELS[VIEWS[view][0]])
+    ax.set_ylabel(AXIS_LABELS[VIEWS[view][1]])
+    ax.set_title(f"{name}: cable shape, {view} view")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize="small")
+    return fig
+
+
+def upper_nodes(ds: xr.Dataset) -> np.ndarray:
+    """Upper node of each link, (N,) ints, from a result dataset.
+
+    Links are numbered cable by cable, top down, so a link hangs from the node above it (its index)
+    unless it is the first link of a cable. That one hangs from the tow point or from a node of an
+    earlier cable: the one that stays exactly one link length from its lower node at every sample
+    (links are rigid), which identifies the branch point without the case file.
+    """
+    cable = ds["link_cable"].values
+    up = np.arange(len(cable))
+    pos = ds["node_position"].values
+    length = ds["link_length"].values
+    for j in np.flatnonzero(cable[1:] != cable[:-1]) + 1:
+        dist = np.linalg.norm(pos[:, : j + 1] - pos[:, [j + 1]], axis=2)
+        with np.errstate(invalid="ignore"):
+            up[j] = np.nanargmin(np.nanmax(np.abs(dist - length[:, [j]]), axis=0))
+    if len(up):
+        up[0] = 0
+    return up
+
+
+def _select(ds: xr.Dataset, var: str, select: Mapping[str, int | str], name: str) -> xr.DataArray:
+    if var not in ds.data_vars:
+        raise ValueError(f"{name} has no variable {var!r}; it has {', '.join(sorted(map(str, ds.data_vars)))}")
+    da = ds[var]
+    for dim, value in select.items():
+        if dim not in da.dims:
+            raise ValueError(f"{var} has no dimension {dim!r}; its dimensions are {', '.join(map(str, da.dims))}")
+        try:
+            da = da.isel({dim: value}) if isinstance(value, int) else da.sel({dim: value})
+        except (IndexError, KeyError):
+            raise ValueError(f"{var}: no {dim} {value!r} in {name} (it has {da.sizes[dim]})") from None
+    if "time" not in da.dims:
+        raise ValueError(f"{var} does not vary in time")
+    extra = [str(d) for d in da.dims if d != "time"]
+    if len(extra) > 1 or (extra and da.sizes[extra[0]] > MAX_LINES):
+        sizes = ", ".join(f"{d} ({da.sizes[d]})" for d in extra)
+        raise ValueError(f"{var} has too many entries to draw over {sizes}: select some, e.g. {var}:{extra[0]}=0")
+    return da
+
+
+def _label(da: xr.DataArray) -> str:
+    units = da.attrs.get("units", "")
+    text = da.attrs.get("long_name", str(da.name))
+    return f"{text} ({units})" if units not in ("", "1") else text
+
+
+def _is_depth(da: xr.DataArray) -> bool:
+    return "depth" in da.attrs.get("long_name", "") or (
+        "axis" in da.coords and da["axis"].size == 1 and da["axis"].item() == "z"
+    )
+
+
+def _selection_text(select: Mapping[str, int | str] | None) -> str:
+    return "" if not select else " [" + ", ".join(f"{k}={v}" for k, v in select.items()) + "]"
+
+
+def _colours(n: int) -> np.ndarray:
+    return colormaps["viridis"](np.linspace(0.0, 0.9, max(n, 1)))
+
+
+def _figure(ax: Axes | None) -> tuple[Figure, Axes]:
+    if ax is not None:
+        return ax.figure, ax
+    fig = Figure(figsize=(8, 5), layout="constrained")
+    return fig, fig.subplots()

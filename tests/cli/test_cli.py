@@ -1,0 +1,178 @@
+"""`tocabs` commands: run (every example, shortened), failures and exit codes, plot, schema, demo, help."""
+
+from __future__ import annotations
+
+import json
+from importlib.resources import files
+from pathlib import Path
+
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from tocabs.cli import main
+from tocabs.cli.main import app
+
+ROOT = Path(__file__).parents[2]
+EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
+TOWED = ROOT / "examples" / "towed_body.toml"
+runner = CliRunner()
+
+
+def _run(*args: str):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+def test_all_four_examples_are_there() -> None:
+    assert {p.stem for p in EXAMPLES} >= {"towed_body", "tethered_buoy", "helicopter_tow", "ship_turn"}
+
+
+@pytest.mark.parametrize("example", EXAMPLES, ids=[p.stem for p in EXAMPLES])
+def test_example_runs_shortened(example: Path, tmp_path: Path) -> None:
+    out = tmp_path / f"{example.stem}.nc"
+    result = _run("run", example, "-o", out, "--duration", "2 s")
+    assert result.exit_code == 0, result.output
+    assert result.output.startswith("completed: 2 s simulated")
+    assert f"results in {out}" in result.output
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["status"] == "completed"
+        assert float(ds["time"][-1]) == 2.0
+        assert ds.attrs["case"] == example.read_text()
+
+
+def test_summary_names_tension_and_body_depth(tmp_path: Path) -> None:
+    result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "1 s", "--output-interval", "0.25 s")
+    assert result.exit_code == 0, result.output
+    assert "final tow tension" in result.output and "fish at depth" in result.output
+    with xr.open_dataset(tmp_path / "a.nc", engine="h5netcdf") as ds:
+        assert ds.sizes["time"] == 5
+
+
+def test_quiet_prints_nothing(tmp_path: Path) -> None:
+    result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "1 s", "-q")
+    assert result.exit_code == 0 and result.output == ""
+    assert (tmp_path / "a.nc").exists()
+
+
+def test_progress_bar_path_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(main, "PROGRESS_AFTER", 0.0)
+    result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "2 s")
+    assert result.exit_code == 0, result.output
+
+
+def test_failed_simulation_exits_1_and_keeps_partial_results(tmp_path: Path) -> None:
+    case = tmp_path / "violent.toml"
+    case.write_text(TOWED.read_text().replace('start = "straight"', 'start = "straight"\nmethod = "rk4"\nstep = "2 s"'))
+    out = tmp_path / "violent.nc"
+    result = _run("run", case, "-o", out, "--duration", "10 s")
+    assert result.exit_code == 1, result.output
+    assert "Traceback" not in result.output
+    assert f"saved in {out}" in result.output
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["status"].startswith("failed at t=")
+
+
+@pytest.mark.parametrize(
+    ("flag", "value", "named"),
+    [
+        ("--duration", "5 kg", "--duration"),
+        ("--duration", "-5 s", "simulation.duration"),
+        ("--output-interval", "0.7 s", "simulation.output_interval"),
+    ],
+)
+def test_bad_override_exits_2(flag: str, value: str, named: str, tmp_path: Path) -> None:
+    result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "3 s", flag, value)
+    assert result.exit_code == 2, result.output
+    assert named in result.output and "Traceback" not in result.output
+
+
+def test_missing_case_file_exits_2(tmp_path: Path) -> None:
+    result = _run("run", tmp_path / "nosuch.toml", "-o", tmp_path / "a.nc")
+    assert result.exit_code == 2 and "Traceback" not in result.output
+
+
+def test_warnings_are_printed(tmp_path: Path) -> None:
+    case = tmp_path / "deg.toml"
+    case.write_text(TOWED.read_text().replace('heading = "0 deg"', "heading = 90"))
+    result = _run("run", case, "-o", tmp_path / "a.nc", "--duration", "1 s")
+    assert result.exit_code == 0
+    assert "warning: ship.heading: 90 is read as 90 rad" in result.output
+
+
+def test_plot_overlays_results_and_draws_shapes(tmp_path: Path) -> None:
+    for name, method in (("dopri5", "dopri5"), ("rk4", "rk4")):
+        case = tmp_path / f"{name}.toml"
+        case.write_text(TOWED.read_text().replace('start = "straight"', f'start = "straight"\nmethod = "{method}"'))
+        assert _run("run", case, "-o", tmp_path / f"{name}.nc", "--duration", "2 s", "-q").exit_code == 0
+    figs = tmp_path / "figs"
+    result = _run(
+        "plot", tmp_path / "dopri5.nc", tmp_path / "rk4.nc", "-o", figs,
+        "--var", "tow_tension", "--var", "link_tension:link=-1", "--var", "node_position:node=-1,axis=z",
+    )  # fmt: skip
+    assert result.exit_code == 0, result.output
+    expected = {
+        "tow_tension.png", "link_tension_link_-1.png", "node_position_node_-1_axis_z.png",
+        "dopri5_shape_side.png", "dopri5_shape_top.png", "rk4_shape_side.png", "rk4_shape_top.png",
+    }  # fmt: skip
+    assert {p.name for p in figs.iterdir()} == expected
+    assert all((figs / name).stat().st_size > 10_000 for name in expected)
+    assert f"wrote {figs / 'tow_tension.png'}" in result.output
+
+
+def test_plot_default_variables(tmp_path: Path) -> None:
+    assert _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "1 s", "-q").exit_code == 0
+    result = _run("plot", tmp_path / "a.nc", "-o", tmp_path)
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "tow_tension.png").exists() and (tmp_path / "body_depth.png").exists()
+
+
+@pytest.mark.parametrize(
+    ("spec", "says"),
+    [
+        ("nosuch", "no variable 'nosuch'"),
+        ("link_tension", "link_tension:link=0"),
+        ("link_tension:linc=0", "no dimension 'linc'"),
+        ("link_tension:link=999", "no link 999"),
+        ("link_tension:link", "NAME:DIM=VALUE"),
+    ],
+)
+def test_plot_bad_variable_exits_2(spec: str, says: str, tmp_path: Path) -> None:
+    assert _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "1 s", "-q").exit_code == 0
+    result = _run("plot", tmp_path / "a.nc", "-o", tmp_path / "figs", "--var", spec)
+    assert result.exit_code == 2, result.output
+    assert says in result.output and "Traceback" not in result.output
+
+
+def test_plot_refuses_a_file_that_is_not_a_result(tmp_path: Path) -> None:
+    result = _run("plot", TOWED, "-o", tmp_path)
+    assert result.exit_code == 2 and "cannot read the results" in result.output
+
+
+def test_schema_prints_the_json_schema() -> None:
+    result = _run("schema")
+    assert result.exit_code == 0
+    schema = json.loads(result.output)
+    assert {"simulation", "environment", "ship", "cable_types", "cables", "bodies"} <= set(schema["properties"])
+    assert schema["additionalProperties"] is False
+
+
+def test_demo_writes_results_and_figures(tmp_path: Path) -> None:
+    result = _run("demo", "-o", tmp_path)
+    assert result.exit_code == 0, result.output
+    for name in ("towed_body.nc", "tow_tension.png", "body_depth.png", "towed_body_shape_side.png"):
+        assert (tmp_path / name).exists()
+        assert str(tmp_path / name) in result.output
+    with xr.open_dataset(tmp_path / "towed_body.nc", engine="h5netcdf") as ds:
+        assert ds.attrs["status"] == "completed" and float(ds["time"][-1]) == 120.0
+
+
+def test_packaged_demo_case_is_the_example() -> None:
+    packaged = files("tocabs") / "examples" / "towed_body.toml"
+    assert packaged.read_bytes() == TOWED.read_bytes()
+
+
+@pytest.mark.parametrize("command", [[], ["run"], ["plot"], ["schema"], ["demo"]])
+def test_help_shows_examples(command: list[str]) -> None:
+    result = _run(*command, "--help")
+    assert result.exit_code == 0
+    assert "Examples" in result.output and "tocabs " in result.output
