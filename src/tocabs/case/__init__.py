@@ -1,7 +1,7 @@
 """Case files: TOML with units on every quantity, validated by pydantic, converted to the model."""
 
 from tocabs.case.errors import CaseError, Problem
-from tocabs.case.load import load_case, load_case_data, load_case_text
+from tocabs.case.load import load_case, load_case_data, load_case_text, read_tables
 from tocabs.case.schema import CaseModel
 from tocabs.case.units import to_si
 
@@ -11,4 +11,14 @@ def case_schema() -> dict:
     return CaseModel.model_json_schema()
 
 
-__all__ = ["CaseError", "CaseModel", "Problem", "case_schema", "load_case", "load_case_data", "load_case_text", "to_si"]
+__all__ = [
+    "CaseError",
+    "CaseModel",
+    "Problem",
+    "case_schema",
+    "load_case",
+    "load_case_data",
+    "load_case_text",
+    "read_tables",
+    "to_si",
+]

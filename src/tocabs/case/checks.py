@@ -18,10 +18,18 @@ MAX_OUTPUTS = 1e6  # output samples in one run
 
 def warn_doubtful(case: CaseModel, data: Mapping[str, Any]) -> None:
     """Log a warning for each doubtful setting of a validated case (``data``: the raw TOML tables)."""
+    _unused_types(case)
     _link_jumps(case)
     _output_count(case)
     _after_end(case)
     _plain_angles(data)
+
+
+def _unused_types(case: CaseModel) -> None:
+    used = {s.type for c in case.cables for s in c.sections}
+    for name in case.cable_types:
+        if name not in used:
+            log.warning("cable_types.%s: defined, but no section uses it (is a section's type misspelt?).", name)
 
 
 def _link_jumps(case: CaseModel) -> None:

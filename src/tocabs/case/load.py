@@ -2,11 +2,11 @@
 
 from __future__ import annotations
 
+import sys
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
 
-import tomllib
 from pydantic import ValidationError
 
 from tocabs.case.checks import warn_doubtful
@@ -14,6 +14,11 @@ from tocabs.case.convert import to_system
 from tocabs.case.errors import CaseError, from_validation_error
 from tocabs.case.schema import CaseModel
 from tocabs.model import System
+
+if sys.version_info >= (3, 11):
+    import tomllib
+else:
+    import tomli as tomllib
 
 
 def load_case(path: str | Path) -> System:
@@ -28,11 +33,15 @@ def load_case(path: str | Path) -> System:
 
 def load_case_text(text: str, source: str = "case") -> System:
     """Validate and convert a case given as TOML text; ``source`` names it in error messages."""
+    return load_case_data(read_tables(text, source), source)
+
+
+def read_tables(text: str, source: str = "case") -> dict[str, Any]:
+    """Parse TOML text into nested tables; a syntax error becomes a :class:`CaseError` with its line."""
     try:
-        data = tomllib.loads(text)
+        return tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise CaseError.single("", f"not valid TOML: {e}", source) from None
-    return load_case_data(data, source)
 
 
 def load_case_data(data: Mapping[str, Any], source: str = "case") -> System:
