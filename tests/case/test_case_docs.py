@@ -1,0 +1,70 @@
+"""docs/case-file.md documents every key of the case-file models, each in its table's section."""
+
+from __future__ import annotations
+
+import typing
+from pathlib import Path
+
+import pytest
+from pydantic import BaseModel
+
+from tocabs.case import load_case_text
+from tocabs.case.schema import (
+    BodyCase,
+    CableCase,
+    CableTypeCase,
+    CaseModel,
+    EnvironmentCase,
+    HarmonicCase,
+    SectionCase,
+    ShipCase,
+    SimulationCase,
+)
+
+DOC = (Path(__file__).parents[2] / "docs" / "case-file.md").read_text()
+HEADINGS = {
+    CaseModel: "## Top level",
+    SimulationCase: "## `[simulation]`",
+    EnvironmentCase: "## `[environment]`",
+    ShipCase: "## `[ship]`",
+    HarmonicCase: "### `[[ship.tow_point_motion]]`",
+    CableTypeCase: "## `[cable_types.NAME]`",
+    CableCase: "## `[[cables]]`",
+    SectionCase: "### `sections`",
+    BodyCase: "## `[bodies.NAME]`",
+}
+
+
+def _models(model: type[BaseModel]) -> set[type[BaseModel]]:
+    found = {model}
+    for field in model.model_fields.values():
+        stack = [field.annotation]
+        while stack:
+            t = stack.pop()
+            if isinstance(t, type) and issubclass(t, BaseModel):
+                found |= _models(t)
+            stack.extend(typing.get_args(t))
+    return found
+
+
+def _section(heading: str) -> str:
+    start = DOC.index(heading + "\n")
+    rest = DOC[start + len(heading) :]
+    ends = [i for i in (rest.find("\n## "), rest.find("\n### ")) if i >= 0]
+    return rest[: min(ends, default=len(rest))]
+
+
+def test_every_model_has_a_section() -> None:
+    assert _models(CaseModel) == set(HEADINGS)
+
+
+@pytest.mark.parametrize("model", list(HEADINGS), ids=[m.__name__ for m in HEADINGS])
+def test_every_key_is_documented_in_its_section(model: type[BaseModel]) -> None:
+    section = _section(HEADINGS[model])
+    for name, field in model.model_fields.items():
+        assert f"| `{field.alias or name}` |" in section, f"{field.alias or name} of {model.__name__}"
+
+
+def test_the_documented_example_loads() -> None:
+    example = DOC.split("```toml\n")[1].split("```")[0]
+    assert load_case_text(example).cable("main").n_links == 50
