@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import io
 import json
 from importlib.resources import files
 from pathlib import Path
 
 import pytest
 import xarray as xr
+from rich.console import Console
 from typer.testing import CliRunner
 
 from tocabs.cli import main
@@ -54,10 +56,20 @@ def test_quiet_prints_nothing(tmp_path: Path) -> None:
     assert (tmp_path / "a.nc").exists()
 
 
-def test_progress_bar_path_runs(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+def test_progress_bar_on_a_terminal(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    terminal = Console(file=io.StringIO(), force_terminal=True)
+    monkeypatch.setattr(main, "_stderr_console", lambda: terminal)
+    monkeypatch.setattr(main, "PROGRESS_AFTER", 0.0)
+    result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "20 s")
+    assert result.exit_code == 0, result.output
+    assert "simulating" in terminal.file.getvalue() and "real time" in terminal.file.getvalue()
+    assert result.output.startswith("completed")  # the bar is not in the output
+
+
+def test_no_progress_bar_off_a_terminal(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     monkeypatch.setattr(main, "PROGRESS_AFTER", 0.0)
     result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "2 s")
-    assert result.exit_code == 0, result.output
+    assert result.exit_code == 0 and result.output.startswith("completed")
 
 
 def test_failed_simulation_exits_1_and_keeps_partial_results(tmp_path: Path) -> None:

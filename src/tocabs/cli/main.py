@@ -65,11 +65,16 @@ def _bad_input(message: str) -> typer.Exit:
     return typer.Exit(EXIT_BAD_INPUT)
 
 
+def _stderr_console() -> Console:
+    return Console(stderr=True)
+
+
 class _ProgressBar:
-    """A progress bar of simulated time and speed, shown once a run has lasted PROGRESS_AFTER seconds."""
+    """A progress bar of simulated time and speed on a terminal, shown once a run has lasted PROGRESS_AFTER s."""
 
     def __init__(self, enabled: bool) -> None:
-        self.enabled = enabled
+        self.console = _stderr_console()
+        self.enabled = enabled and self.console.is_terminal
         self.start = time.perf_counter()
         self.bar: Progress | None = None
 
@@ -84,7 +89,7 @@ class _ProgressBar:
                 TextColumn("t = {task.completed:.1f} / {task.total:g} s"),
                 TextColumn("{task.fields[speed]}"),
                 TimeRemainingColumn(),
-                console=Console(stderr=True),
+                console=self.console,
                 transient=True,
             )
             self.bar.start()
