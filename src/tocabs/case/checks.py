@@ -35,28 +35,26 @@ def _unused_types(case: CaseModel) -> None:
 def _link_jumps(case: CaseModel) -> None:
     index = {c.name: i for i, c in enumerate(case.cables)}
     for i, cable in enumerate(case.cables):
-        neighbours: list[tuple[str, float]] = []  # (where, link length) of each run of links, top down
+        above: tuple[str, float] | None = None  # (where, link length) of the links just above
         if isinstance(cable.from_, BranchPoint) and cable.from_.cable in index:
             p = index[cable.from_.cable]
             k, length = _section_at(case.cables[p], cable.from_.arc_length)
-            neighbours.append((f"cables[{p}].sections[{k}] at the branch point", length))
+            above = (f"cables[{p}].sections[{k}] at the branch point", length)
         for k, s in enumerate(cable.sections):
             length = s.length / s.links
-            path = f"cables[{i}].sections[{k}]"
-            if neighbours and min(length, neighbours[-1][1]) < LINK_RATIO * max(length, neighbours[-1][1]):
-                above, other = neighbours[-1]
+            if above is not None and min(length, above[1]) < LINK_RATIO * max(length, above[1]):
                 log.warning(
                     "%s: links of %.4g m next to links of %.4g m in %s (ratio 1:%.0f). A link far shorter than its "
                     "neighbour carries a tiny lumped mass, which makes the equations stiff and the time steps small; "
                     "grade the link lengths so that neighbours stay within 1:%.0f.",
-                    path,
+                    f"cables[{i}].sections[{k}]",
                     length,
-                    other,
-                    above,
-                    max(length, other) / min(length, other),
+                    above[1],
+                    above[0],
+                    max(length, above[1]) / min(length, above[1]),
                     1 / LINK_RATIO,
                 )
-            neighbours.append((path, length))
+            above = (f"cables[{i}].sections[{k}]", length)
 
 
 def _section_at(cable: CableCase, arc: float) -> tuple[int, float]:

@@ -40,6 +40,7 @@ from tocabs.model.settings import METHODS, STARTS
 from tocabs.model.ship import AXES
 
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_-]*$"
+BODY_KINDS = ("point",)
 Name = Annotated[str, StringConstraints(pattern=NAME_PATTERN)]
 
 
@@ -47,13 +48,15 @@ def _default(cls: type, name: str) -> Any:
     return next(f.default for f in dataclasses.fields(cls) if f.name == name)
 
 
-def _planned(expected: str, features: dict[str, str]) -> BeforeValidator:
-    """Reject values that are planned but not implemented yet, saying so."""
+def _planned(allowed: tuple[str, ...], features: dict[str, str]) -> BeforeValidator:
+    """Reject values that are planned but not in ``allowed`` yet, saying so (a feature once allowed passes)."""
+    pending = {value: why for value, why in features.items() if value not in allowed}
+    expected = " or ".join(f'"{a}"' for a in allowed)
 
     def check(value: object) -> object:
-        if isinstance(value, str) and value in features:
+        if isinstance(value, str) and value in pending:
             raise PydanticCustomError(
-                "not_supported", "{expected} ({feature})", {"expected": expected, "feature": features[value]}
+                "not_supported", "{expected} ({feature})", {"expected": expected, "feature": pending[value]}
             )
         return value
 
@@ -116,11 +119,11 @@ class SimulationCase(_Table):
     output_interval: PositiveTime = Field(
         _default(SimulationSettings, "output_interval"), description="time between output samples"
     )
-    start: Annotated[
-        Literal[STARTS], _planned('"straight"', {"steady": "the steady-state start is not supported yet"})
-    ] = Field(
-        _default(SimulationSettings, "start"),
-        description='initial condition: "straight" (links along -x of M, at rest)',
+    start: Annotated[Literal[STARTS], _planned(STARTS, {"steady": "the steady-state start is not supported yet"})] = (
+        Field(
+            _default(SimulationSettings, "start"),
+            description='initial condition: "straight" (links along -x of M, at rest)',
+        )
     )
     method: Literal[METHODS] = Field(
         _default(SimulationSettings, "method"), description="integrator: dopri5, bs32 (adaptive) or rk4 (fixed step)"
@@ -201,9 +204,9 @@ class CableCase(_Table):
 class BodyCase(_Table):
     """[bodies.NAME]: a body at a cable end."""
 
-    kind: Annotated[Literal["point"], _planned('"point"', {"rigid": "rigid 6-DOF bodies are not supported yet"})] = (
-        Field(description='"point" (3 DOF point mass)')
-    )
+    kind: Annotated[
+        Literal[BODY_KINDS], _planned(BODY_KINDS, {"rigid": "rigid 6-DOF bodies are not supported yet"})
+    ] = Field(description='"point" (3 DOF point mass)')
     mass: PositiveMass = Field(description="mass in air")
     volume: NonNegativeVolume = Field(_default(PointBody, "volume"), description="displaced volume (buoyancy)")
     drag_area: NonNegativeArea = Field(_default(PointBody, "drag_area"), description="drag area Cd*A")
