@@ -20,29 +20,24 @@ ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2,
 
 
 @njit(cache=True)
-def _link_fluid_force(rho, vr, u, length, props, out):
-    """Add the drag and lift of one link in fluid of density rho, relative velocity vr, to out."""
-    d, cn, ct, cl = props[0], props[2], props[3], props[4]
-    vt = vr[0] * u[0] + vr[1] * u[1] + vr[2] * u[2]
-    vn0, vn1, vn2 = vr[0] - vt * u[0], vr[1] - vt * u[1], vr[2] - vt * u[2]
-    vn2sum = vn0 * vn0 + vn1 * vn1 + vn2 * vn2
-    vn = math.sqrt(vn2sum)
-    fn = -0.5 * rho * cn * d * length * vn
+def _link_fluid_force(rho, vx, vy, vz, ux, uy, uz, length, d, cn, ct, cl):
+    """Drag and lift (3 floats, N) of one link in fluid of density rho at relative velocity v (m/s)."""
+    vt = vx * ux + vy * uy + vz * uz
+    nx, ny, nz = vx - vt * ux, vy - vt * uy, vz - vt * uz
+    vn2 = nx * nx + ny * ny + nz * nz
+    fn = -0.5 * rho * cn * d * length * math.sqrt(vn2)
     ft = -0.5 * rho * ct * math.pi * d * length * abs(vt) * vt
-    out[0] += fn * vn0 + ft * u[0]
-    out[1] += fn * vn1 + ft * u[1]
-    out[2] += fn * vn2 + ft * u[2]
+    fx, fy, fz = fn * nx + ft * ux, fn * ny + ft * uy, fn * nz + ft * uz
     if cl != 0.0:
-        v2 = vt * vt + vn2sum
+        v2 = vt * vt + vn2
         if v2 > 0.0:
             # component of u normal to the flow: u - (u.v) v / |v|^2
-            e0, e1, e2 = u[0] - vt * vr[0] / v2, u[1] - vt * vr[1] / v2, u[2] - vt * vr[2] / v2
-            en = math.sqrt(e0 * e0 + e1 * e1 + e2 * e2)
+            ex, ey, ez = ux - vt * vx / v2, uy - vt * vy / v2, uz - vt * vz / v2
+            en = math.sqrt(ex * ex + ey * ey + ez * ez)
             if en > 1e-12:
-                fl = 0.5 * rho * cl * d * length * vn2sum / en
-                out[0] += fl * e0
-                out[1] += fl * e1
-                out[2] += fl * e2
+                fl = 0.5 * rho * cl * d * length * vn2 / en
+                fx, fy, fz = fx + fl * ex, fy + fl * ey, fz + fl * ez
+    return fx, fy, fz
 
 
 @njit(cache=True)
@@ -74,32 +69,38 @@ def node_loads(
     mass[:] = 0.0
     vf = scratch[0:3]
     vr = scratch[3:6]
-    f = scratch[6:9]
+    no_current = current.shape[0] == 0
     for j in range(n):
         a = up[j]
         b = j + 1
         lj = length[j]
+        d, cn, ct, cl = link_props[j, 0], link_props[j, 2], link_props[j, 3], link_props[j, 4]
+        ux, uy, uz = u[j, 0], u[j, 1], u[j, 2]
+        vx = 0.5 * (vel[a, 0] + vel[b, 0])
+        vy = 0.5 * (vel[a, 1] + vel[b, 1])
+        vz = 0.5 * (vel[a, 2] + vel[b, 2])
         za = zoff + pos[a, 2]
         zb = zoff + pos[b, 2]
-        frac = 1.0
-        if has_surface:
-            frac = submerged_fraction(za, zb, zs)
-        f[:] = 0.0
+        frac = submerged_fraction(za, zb, zs) if has_surface else 1.0
+        fx = fy = fz = 0.0
         if rho > 0.0 and frac > 0.0:
-            current_at(0.5 * (za + zb), current, vf)
-            for i in range(3):
-                vr[i] = 0.5 * (vel[a, i] + vel[b, i]) - vf[i]
-            _link_fluid_force(frac * rho, vr, u[j], lj, link_props[j], f)
+            cx = cy = cz = 0.0
+            if not no_current:
+                current_at(0.5 * (za + zb), current, vf)
+                cx, cy, cz = vf[0], vf[1], vf[2]
+            fx, fy, fz = _link_fluid_force(frac * rho, vx - cx, vy - cy, vz - cz, ux, uy, uz, lj, d, cn, ct, cl)
         if has_surface and frac < 1.0 and rho_air > 0.0:
-            for i in range(3):
-                vr[i] = 0.5 * (vel[a, i] + vel[b, i])
-            _link_fluid_force((1.0 - frac) * rho_air, vr, u[j], lj, link_props[j], f)
+            gx, gy, gz = _link_fluid_force((1.0 - frac) * rho_air, vx, vy, vz, ux, uy, uz, lj, d, cn, ct, cl)
+            fx, fy, fz = fx + gx, fy + gy, fz + gz
         m = link_props[j, 1] * lj
         rho_mean = frac * rho + (1.0 - frac) * (rho_air if has_surface else rho)
-        f[2] += (m - rho_mean * link_props[j, 5] * lj) * g
-        for i in range(3):
-            q[a, i] += 0.5 * f[i]
-            q[b, i] += 0.5 * f[i]
+        fz += (m - rho_mean * link_props[j, 5] * lj) * g
+        q[a, 0] += 0.5 * fx
+        q[a, 1] += 0.5 * fy
+        q[a, 2] += 0.5 * fz
+        q[b, 0] += 0.5 * fx
+        q[b, 1] += 0.5 * fy
+        q[b, 2] += 0.5 * fz
         mass[a] += 0.5 * m
         mass[b] += 0.5 * m
     mass_g[:] = mass
