@@ -1,0 +1,122 @@
+"""A rigid body on a short link in vacuum: the two-degree-of-freedom compound pendulum.
+
+Extends REFERENCES V2 (pendulum, double pendulum in vacuum) to a rigid body (paper Eqs. 17-19,
+22-23, 27-29; REFERENCES V4 without fluid). A link of length l, fixed at its top, carries the lumped
+mass mu (half its own mass) at its lower node, where a rigid body (mass m, central moment of inertia
+J about the swing axis) hangs by a spherical joint a distance d above its mass centre. In one
+vertical plane, with theta the link angle and phi the angle of the line joint -> mass centre, both
+from the downward vertical, the Lagrangian is
+
+    T = 1/2 (mu + m) l^2 theta'^2 + m l d cos(theta - phi) theta' phi' + 1/2 (J + m d^2) phi'^2
+    V = -(mu + m) g l cos(theta) - m g d cos(phi)
+
+so small oscillations obey M x'' + K x = 0 with
+    M = [[(mu + m) l^2, m l d], [m l d, J + m d^2]],   K = diag((mu + m) g l, m g d),
+omega^2 the generalized eigenvalues of (K, M). The swing in the x-z plane of M turns the body in
+pitch (J = Iyy, phi = pitch), the swing in the y-z plane in roll (J = Ixx, phi = -roll). Each test
+starts on one mode shape, at rest, and checks that the motion stays on it at its frequency.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.linalg import eigh
+
+import tocabs
+from tocabs import Cable, CableType, Environment, InitialState, RigidBody, Section, System
+from tocabs.analysis.initial import quaternion_from_euler
+
+G = 9.81
+MASS, LINK_LENGTH, DROP = 10.0, 1.0, 0.5  # kg, m, m (joint DROP above the mass centre)
+INERTIA = (1.5, 2.0, 2.5)  # Ixx, Iyy, Izz, kg m^2
+ROD = CableType("rod", diameter=1e-3, mass_per_length=2e-3, normal_drag=0.0, tangential_drag=0.0)
+MU = ROD.mass_per_length * LINK_LENGTH / 2  # lumped at the body's node
+AMPLITUDE = 1e-4  # rad: nonlinear frequency shift ~ amplitude^2 / 16, far below the tolerance
+
+
+def compound_pendulum_modes(m: float, j: float, length: float, d: float, mu: float) -> tuple[np.ndarray, np.ndarray]:
+    """Natural frequencies (rad/s, ascending) and mode shapes (columns: theta, phi) of the 2-DOF pendulum."""
+    mass = np.array([[(mu + m) * length**2, m * length * d], [m * length * d, j + m * d * d]])
+    stiffness = np.diag([(mu + m) * G * length, m * G * d])
+    w2, shapes = eigh(stiffness, mass)
+    return np.sqrt(w2), shapes
+
+
+def system() -> System:
+    body = RigidBody("bob", mass=MASS, inertia=INERTIA, length=1.2, attachment=(0.0, 0.0, -DROP))
+    cable = Cable("rod", (Section("rod", LINK_LENGTH, 1),), body="bob")
+    return System((cable,), (ROD,), (body,), environment=Environment(fluid="vacuum"))
+
+
+def zero_crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:
+    """Times where x changes sign, from a degree-5 polynomial through the 6 samples around each."""
+    found = []
+    s = np.sign(x)
+    for i in np.flatnonzero(s[:-1] * s[1:] < 0):
+        if i < 2 or i + 4 > len(t):
+            continue
+        window = slice(i - 2, i + 4)
+        poly = np.polynomial.Polynomial.fit(t[window], x[window], 5)
+        roots = [r.real for r in poly.roots() if abs(r.imag) < 1e-9 and t[i] <= r.real <= t[i + 1]]
+        assert len(roots) == 1
+        found.append(roots[0])
+    return np.asarray(found)
+
+
+def test_derivation_matches_quoted_pendulum():
+    """The derivation reproduces the frequencies of the issue's quick check (m=10, I=2, l=1, d=0.5, mu=0)."""
+    omega, _ = compound_pendulum_modes(10.0, 2.0, 1.0, 0.5, 0.0)
+    assert omega == pytest.approx([2.4318, 6.3784], abs=1e-4)
+    # limits: a point body (J = 0, d -> 0) is a simple pendulum of length l
+    omega, _ = compound_pendulum_modes(10.0, 1e-12, 1.0, 1e-6, 0.0)
+    assert omega[0] == pytest.approx(math.sqrt(G / 1.0), rel=1e-6)
+
+
+@pytest.mark.parametrize("plane", ["pitch", "roll"])
+@pytest.mark.parametrize("mode", [0, 1])
+def test_compound_pendulum_frequencies(plane, mode):
+    """Started on a mode shape at rest, the link and body swing together at the derived frequency."""
+    j = INERTIA[1] if plane == "pitch" else INERTIA[0]
+    omega, shapes = compound_pendulum_modes(MASS, j, LINK_LENGTH, DROP, MU)
+    shape = shapes[:, mode] / np.max(np.abs(shapes[:, mode]))
+    theta0, phi0 = AMPLITUDE * shape
+    if plane == "pitch":
+        direction = [math.sin(theta0), 0.0, math.cos(theta0)]
+        attitude = quaternion_from_euler(0.0, phi0, 0.0)
+    else:
+        direction = [0.0, math.sin(theta0), math.cos(theta0)]
+        attitude = quaternion_from_euler(0.0, 0.0, -phi0)
+    initial = InitialState(np.array([direction]), np.zeros((1, 3)), attitude[None, :], np.zeros((1, 3)))
+    period = 2 * math.pi / omega[mode]
+    result = tocabs.simulate(system(), duration=12.0, output_interval=0.005, rtol=1e-11, atol=1e-13, initial=initial)
+    assert result.ok, result.status
+    ds = result.dataset
+    node = ds.node_position.isel(node=1).values
+    t = ds.time.values
+    euler = np.radians(ds.body_euler.sel(body="bob").values)
+    if plane == "pitch":
+        theta = np.arctan2(node[:, 0], node[:, 2])
+        phi = euler[:, 1]
+        off_plane = np.abs(node[:, 1]).max() + np.abs(euler[:, [0, 2]]).max()
+    else:
+        theta = np.arctan2(node[:, 1], node[:, 2])
+        phi = -euler[:, 2]
+        off_plane = np.abs(node[:, 0]).max() + np.abs(euler[:, [0, 1]]).max()
+    assert off_plane < 1e-12
+    # frequency from the zero crossings of the link angle: half periods
+    crossings = zero_crossings(t, theta)
+    assert len(crossings) >= 4
+    measured = math.pi * (len(crossings) - 1) / (crossings[-1] - crossings[0])
+    assert measured == pytest.approx(omega[mode], rel=1e-6), (
+        f"{plane} mode {mode}: {measured:.8f} rad/s vs compound pendulum {omega[mode]:.8f} rad/s"
+    )
+    assert crossings[0] == pytest.approx(period / 4, rel=1e-5)
+    # the motion stays on the mode shape: theta = theta0 cos(omega t), phi = phi0 cos(omega t)
+    c = np.cos(omega[mode] * t)
+    assert np.abs(theta - theta0 * c).max() < 1e-5 * AMPLITUDE
+    assert np.abs(phi - phi0 * c).max() < 1e-5 * AMPLITUDE
+    # static part of the link tension: it carries the body and the lumped half link
+    assert ds.link_tension.values[:, 0] == pytest.approx((MASS + MU) * G, rel=1e-6)
