@@ -152,7 +152,7 @@ def _summary(result: Result, output: Path) -> str:
 
 
 def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:
-    """ "node_position:node=-1,axis=z" -> ("node_position", {"node": -1, "axis": "z"})."""
+    """Split a --var spec: node_position:node=-1,axis=z -> ("node_position", {"node": -1, "axis": "z"})."""
     name, _, rest = spec.partition(":")
     select: dict[str, int | str] = {}
     for item in filter(None, rest.split(",")):
