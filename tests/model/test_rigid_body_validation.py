@@ -141,11 +141,18 @@ def test_unknown_hydrodynamic_derivative(name):
     assert "F_a, F_aa or F_ab" in err.expected
 
 
+def test_names_without_underscore_mean_the_same():
+    """DESIGN spells derivatives Xuu, Zuw, Muq: accepted and stored as X_uu, Z_uw, M_uq."""
+    b = body(hydrodynamics=(("Xuu", -1.0), ("Muq", 2.0)), added_mass_coefficients=(("Zwdot", -3.0),))
+    assert dict(b.hydrodynamics) == {"X_uu": -1.0, "M_uq": 2.0}
+    assert b.added_mass_matrix(1025.0)[2, 2] == 3.0
+
+
 def test_non_finite_hydrodynamic_derivative():
     expect(f"bodies.{NAME}.hydrodynamics.X_uu", lambda: body(hydrodynamics=(("X_uu", math.inf),)))
 
 
-@pytest.mark.parametrize("name", ["X_uu", "X_adot", "X_udotdot", "Xudot", "M_qdt"])
+@pytest.mark.parametrize("name", ["X_uu", "X_adot", "X_udotdot", "X__udot", "M_qdt"])
 def test_unknown_added_mass_coefficient(name):
     err = expect(
         f"bodies.{NAME}.added_mass_coefficients.{name}",

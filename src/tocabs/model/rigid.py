@@ -9,7 +9,8 @@ velocity of the mass centre relative to the fluid (u, v, w) and the angular velo
 - ``F_a`` (one letter):            F += F_a * a                        (linear, e.g. Z_w, M_q)
 - ``F_aa`` (a letter twice):       F += F_aa * a * |a|                 (quadratic drag, e.g. X_uu, Z_ww, K_pp)
 - ``F_ab`` (two letters):          F += F_ab * a * b                   (cross terms, e.g. Z_uw, M_uw, M_uq, N_ur)
-with F one of X, Y, Z (forces, N) or K, M, N (moments about x, y, z, N m). Added-mass coefficients
+with F one of X, Y, Z (forces, N) or K, M, N (moments about x, y, z, N m); the underscore may be
+left out (Xuu, Zuw, Muq). Added-mass coefficients
 are named ``F_adot`` (e.g. X_udot, Z_wdot, M_qdot, Z_qdot): F += F_adot * da/dt, so the added-mass
 matrix is A = -[F_adot]; a coefficient given once fills its symmetric partner (ideal-fluid added mass
 is symmetric).
@@ -19,7 +20,7 @@ from __future__ import annotations
 
 import math
 import re
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -28,8 +29,8 @@ from tocabs.model.schedule import Schedule
 
 FORCES = "XYZKMN"
 MOTIONS = "uvwpqr"
-_DERIVATIVE = re.compile(r"^([XYZKMN])_([uvwpqr])([uvwpqr]?)$")
-_ADDED = re.compile(r"^([XYZKMN])_([uvwpqr])dot$")
+_DERIVATIVE = re.compile(r"^([XYZKMN])_?([uvwpqr])([uvwpqr]?)$")
+_ADDED = re.compile(r"^([XYZKMN])_?([uvwpqr])dot$")
 
 
 def _vector(path: str, value: object) -> tuple[float, float, float]:
@@ -196,8 +197,12 @@ class RigidBody:
                     "a derivative named F_a, F_aa or F_ab with F in X Y Z K M N and a, b in u v w p q r",
                 )
             check_finite(f"{p}.hydrodynamics.{name}", value, "a number (SI)")
-        object.__setattr__(self, "hydrodynamics", tuple((n, float(v)) for n, v in hydro))
-        surfaces = tuple(self.surfaces)
+        object.__setattr__(
+            self, "hydrodynamics", tuple((_DERIVATIVE.sub(r"\1_\2\3", n), float(v)) for n, v in hydro)
+        )
+        surfaces = tuple(
+            replace(s, path=f"{p}.surfaces") if s.path == LiftingSurface.path else s for s in self.surfaces
+        )
         names = [s.name for s in surfaces]
         if len(set(names)) != len(names):
             raise ModelError(f"{p}.surfaces", names, "surface names used once each")
@@ -219,6 +224,7 @@ class RigidBody:
             if not m:
                 raise ModelError(f"{p}.{name}", value, "an added-mass coefficient named F_adot (e.g. X_udot, M_qdot)")
             i, j = FORCES.index(m.group(1)), MOTIONS.index(m.group(2))
+            name = f"{m.group(1)}_{m.group(2)}dot"
             a[i, j] = -check_finite(f"{p}.{name}", value, "a number (kg, kg m or kg m^2)")
             given[i, j] = True
         for i in range(6):
