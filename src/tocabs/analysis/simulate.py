@@ -11,12 +11,14 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
 from tocabs.core.arrays import build_arrays
 from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
 from tocabs.core.rhs import RB_OUT, make_work
 from tocabs.core.stepper import (
     OK,
+    REMESH,
     STAT_DRIFT,
     STAT_REJECTED,
     STAT_RHS,
@@ -27,8 +29,8 @@ from tocabs.core.stepper import (
     advance,
 )
 from tocabs.core.topology import Topology, build_topology
-from tocabs.model import ModelError, System
-from tocabs.results.dataset import make_dataset
+from tocabs.model import System
+from tocabs.results.dataset import Layout, make_dataset
 
 log = logging.getLogger("tocabs")
 
@@ -44,6 +46,7 @@ class Result:
     stats: dict[str, float]
     final_state: InitialState
     topology: Topology = field(repr=False)
+    final_system: System | None = field(default=None, repr=False)  # the tree at the end (feed mode changes it)
 
     @property
     def ok(self) -> bool:
@@ -102,61 +105,58 @@ def simulate(
     start = initial if initial is not None else InitialState.straight(n, nr)
     y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT], topo.length[arrays.pay_idx])
     n_out = round(cfg.duration / cfg.output_interval)
-    if abs(n_out * cfg.output_interval - cfg.duration) > 1e-9 * cfg.duration:
-        raise ModelError(
-            "simulation.output_interval", cfg.output_interval, f"a divisor of the duration ({cfg.duration} s)"
-        )
     times = np.arange(n_out + 1) * cfg.output_interval
     kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
     stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
     tab = TABLEAUS[cfg.method]
     te = tab.e if tab.e is not None else np.zeros_like(tab.b)
-    pos = np.full((n_out + 1, n + 1, 3), np.nan)
-    ten = np.full((n_out + 1, n), np.nan)
-    lens = np.full((n_out + 1, n), np.nan)
+    slots = Slots.for_run(system, topo)
+    n_slots = slots.n_links
+    pos = np.full((n_out + 1, n_slots + 1, 3), np.nan)
+    ten = np.full((n_out + 1, n_slots), np.nan)
+    lens = np.full((n_out + 1, n_slots), np.nan)
     tow = np.full((n_out + 1, 3), np.nan)
     body = np.full((n_out + 1, nr, RB_OUT), np.nan)
     defl = np.full((n_out + 1, ns), np.nan)
     stats = np.zeros(STAT_SIZE)
     t, h = 0.0, cfg.step
     done = 0
+    remeshes = 0
     status = "completed"
     chunk = 1
+
+    def step(t_out, out_pos, out_ten, out_len, out_tow, out_body, out_defl):
+        return advance(
+            t, y, h, t_out, stops, tab.a, tab.b, tab.c, te, tab.adaptive, tab.fsal, tab.order, cfg.rtol, cfg.atol,
+            cfg.max_step, arrays, work, out_pos, out_ten, out_len, out_tow, out_body, out_defl, stats,
+        )  # fmt: skip
+
+    step(times[:0], pos[:0, : n + 1], ten[:0, :n], lens[:0, :n], tow[:0], body[:0], defl[:0])  # compile
     wall0 = wallclock.perf_counter()
     while done < n_out + 1:
         hi = min(n_out + 1, done + chunk)
+        link_slot = slots.link_slots(topo)
+        node_slot = np.concatenate([[0], link_slot + 1])
+        c_pos, c_ten, c_len = np.empty((hi - done, n + 1, 3)), np.empty((hi - done, n)), np.empty((hi - done, n))
         c0 = wallclock.perf_counter()
         try:
-            code, t, h, k = advance(
-                t,
-                y,
-                h,
-                times[done:hi],
-                stops,
-                tab.a,
-                tab.b,
-                tab.c,
-                te,
-                tab.adaptive,
-                tab.fsal,
-                tab.order,
-                cfg.rtol,
-                cfg.atol,
-                cfg.max_step,
-                arrays,
-                work,
-                pos[done:hi],
-                ten[done:hi],
-                lens[done:hi],
-                tow[done:hi],
-                body[done:hi],
-                defl[done:hi],
-                stats,
-            )
+            code, t, h, k = step(times[done:hi], c_pos, c_ten, c_len, tow[done:hi], body[done:hi], defl[done:hi])
         except KeyboardInterrupt:
             status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
             break
+        pos[done : done + k] = c_pos[:k, :1]  # unused slots sit at the tow point
+        pos[done : done + k, node_slot] = c_pos[:k]
+        ten[done : done + k, link_slot] = c_ten[:k]
+        lens[done : done + k, link_slot] = c_len[:k]
         done += k
+        if code == REMESH:
+            system, y = remesh(system, topo, y, t)
+            topo = build_topology(system)
+            arrays = build_arrays(system, topo)
+            n = topo.n_links
+            work = make_work(n, len(topo.row_idx), nr, ns, nv)
+            remeshes += 1
+            continue
         if code != OK:
             status = f"failed at t={t:.6g} s: {STATUS_REASON[code]}"
             log.error("simulation %s", status)
@@ -170,16 +170,18 @@ def simulate(
         "n_steps": int(stats[STAT_STEPS]),
         "n_rejected": int(stats[STAT_REJECTED]),
         "n_rhs": int(stats[STAT_RHS]),
+        "n_remesh": remeshes,
         "max_constraint_drift": float(stats[STAT_DRIFT]),
         "wall_time": wall,
     }
+    layout = slots.layout(topo)
     slack = ten[:done] < 0.0
-    _report_slack(times[:done], slack, ten[:done], topo)
+    _report_slack(times[:done], slack, ten[:done], layout)
     ds = make_dataset(
-        system, topo, times[:done], pos[:done], ten[:done], tow[:done], body[:done], defl[:done], lens[:done], status,
-        stats_d, case_text,
+        system, layout, times[:done], pos[:done], ten[:done], tow[:done], body[:done], defl[:done], lens[:done],
+        status, stats_d, case_text,
     )  # fmt: skip
-    return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo)
+    return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo, system)
 
 
 def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int, nv: int) -> InitialState:
@@ -188,7 +190,7 @@ def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int, nv: int) -> I
     return InitialState.from_state_vector(y, n, nr, tp[TP_PSI], tp[TP_PSIDOT], nv)
 
 
-def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: Topology) -> None:
+def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: Layout) -> None:
     """Log one warning per slack episode (a time span during which some link has negative tension)."""
     if not slack.any():
         return

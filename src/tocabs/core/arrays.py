@@ -65,7 +65,7 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
 
 
 def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
-    """Variable links (tow end first), pay-out rate schedule, and (min, max, hand-over) lengths in m."""
+    """Variable links (tow end first), pay-out rate schedule, (min, max, hand-over) lengths in m, feed flag."""
     po = system.payout
     if po is None:
         return {
@@ -81,7 +81,7 @@ def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
         "pay_idx": links.astype(np.int64),
         "pay_t": pay_t,
         "pay_v": pay_v,
-        "pay_lim": np.array([po.min_length, po.max_length, delta]),
+        "pay_lim": np.array([po.min_length, po.max_length, delta, 1.0 if po.mode == "feed" else 0.0]),
     }
 
 

@@ -18,7 +18,7 @@ from numba import njit
 
 from tocabs.core.motion import piecewise_linear
 
-LIM_MIN, LIM_MAX, LIM_DELTA = 0, 1, 2
+LIM_MIN, LIM_MAX, LIM_DELTA, LIM_FEED = 0, 1, 2, 3
 
 
 @njit(cache=True)

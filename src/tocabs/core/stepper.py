@@ -16,9 +16,10 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from tocabs.core.payout import LIM_FEED, LIM_MAX, LIM_MIN
 from tocabs.core.rhs import evaluate, sample
 
-OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP = 0, 1, 2, 3
+OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH = 0, 1, 2, 3, 4
 STATUS_REASON = {
     NONFINITE: "the state became non-finite (NaN or infinite); try a smaller step or tolerance",
     STEP_TOO_SMALL: "the adaptive step fell below 1e-10 s; the motion is too violent or stiff to follow",
@@ -144,11 +145,13 @@ def advance(
     steps must not cross. out_pos (K, N+1, 3), out_ten, out_len (K, N), out_tow (K, 3), out_body (K, R, RB_OUT),
     out_defl (K, S) receive the samples.
     stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
-    Returns (status, t, h, number of outputs written).
+    Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
+    the tow-point link (feed-mode pay-out) and call again.
     """
     ny = y.shape[0]
     n = m.up.shape[0]
     n_rigid = m.rb_node.shape[0]
+    feed = m.pay_idx.shape[0] > 0 and m.pay_lim[LIM_FEED] > 0.0
     s = tb.shape[0]
     k = np.zeros((s, ny))
     ytmp = np.empty(ny)
@@ -225,6 +228,10 @@ def advance(
             have_k0 = fsal and not last
             if have_k0:
                 k[0, :] = k[s - 1]
+            if feed:  # the tow-point link left its range: Python splits or merges it, then resumes
+                lv = y[6 * n + 7 * n_rigid]
+                if lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]:
+                    return REMESH, t, h, i_out
         sample(
             t,
             y,

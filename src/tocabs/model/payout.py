@@ -7,7 +7,7 @@ from dataclasses import dataclass
 from tocabs.model.errors import ModelError, check_positive
 from tocabs.model.schedule import Schedule
 
-MODES = ("paper",)
+MODES = ("paper", "feed")
 
 
 @dataclass(frozen=True)
@@ -22,24 +22,32 @@ class Payout:
     the next is smoothed over ``smoothing`` times (max_length - min_length) of length, so node
     positions, velocities and accelerations stay continuous. Lumped masses follow the link lengths
     (paper Eqs. 11-12); the thrust of the changing mass is neglected, as in the paper.
+
+    mode "feed": only the tow-point link changes length. When it grows past ``max_length`` a link of
+    ``max_length - min_length`` is split off below it (the new node on the straight link, with the
+    velocity of that point of the link: positions and momentum are unchanged); when it shrinks below
+    ``min_length`` it is merged with the link below. Any length can be deployed or recovered. The
+    paid cable must carry no branches.
     """
 
     cable: str
     rate: Schedule
-    variable_links: int
     min_length: float
     max_length: float
+    variable_links: int = 1
     mode: str = "paper"
     smoothing: float = 0.2
 
     def __post_init__(self) -> None:
         p = "payout"
         if self.mode not in MODES:
-            raise ModelError(f"{p}.mode", self.mode, '"paper" (the "feed" mode is not available in this version)')
+            raise ModelError(f"{p}.mode", self.mode, 'one of "paper", "feed"')
         if not isinstance(self.rate, Schedule):
             raise ModelError(f"{p}.rate", self.rate, "a schedule of pay-out speed in m/s")
         if isinstance(self.variable_links, bool) or not isinstance(self.variable_links, int) or self.variable_links < 1:
             raise ModelError(f"{p}.variable_links", self.variable_links, "an integer >= 1")
+        if self.mode == "feed" and self.variable_links != 1:
+            raise ModelError(f"{p}.variable_links", self.variable_links, '1 in "feed" mode (the tow-point link)')
         lo = check_positive(f"{p}.min_length", self.min_length, "m")
         hi = check_positive(f"{p}.max_length", self.max_length, "m")
         if hi <= lo:

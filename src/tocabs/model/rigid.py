@@ -197,9 +197,7 @@ class RigidBody:
                     "a derivative named F_a, F_aa or F_ab with F in X Y Z K M N and a, b in u v w p q r",
                 )
             check_finite(f"{p}.hydrodynamics.{name}", value, "a number (SI)")
-        object.__setattr__(
-            self, "hydrodynamics", tuple((_DERIVATIVE.sub(r"\1_\2\3", n), float(v)) for n, v in hydro)
-        )
+        object.__setattr__(self, "hydrodynamics", tuple((_DERIVATIVE.sub(r"\1_\2\3", n), float(v)) for n, v in hydro))
         surfaces = tuple(
             replace(s, path=f"{p}.surfaces") if s.path == LiftingSurface.path else s for s in self.surfaces
         )

@@ -46,3 +46,8 @@ class SimulationSettings:
             object.__setattr__(self, "max_step", check_positive(f"{p}.max_step", self.max_step, "s"))
         if self.output_interval > self.duration:
             raise ModelError(f"{p}.output_interval", self.output_interval, f"at most the duration ({self.duration} s)")
+        steps = round(self.duration / self.output_interval)
+        if abs(steps * self.output_interval - self.duration) > 1e-9 * self.duration:
+            raise ModelError(
+                f"{p}.output_interval", self.output_interval, f"a divisor of the duration ({self.duration} s)"
+            )

@@ -66,6 +66,8 @@ class System:
                     raise ModelError(f"cables.{c.name}.body", c.body, f"a body not already on cable {used[c.body]!r}")
                 used[c.body] = c.name
         object.__setattr__(self, "cables", _tree_order(self.cables))
+        for b in sorted(bodies - set(used)):
+            raise ModelError(f"bodies.{b}", b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
             if isinstance(b, RigidBody):
                 _check_body_mass(b, self.environment.density)
@@ -124,20 +126,23 @@ def _check_payout(system: System) -> None:
                 f"variable links between payout.min_length ({po.min_length:g} m) and max_length ({po.max_length:g} m)",
             )
     arc_end = sum(lengths)
+    feed = po.mode == "feed"
     for c in system.cables:
-        if (
-            isinstance(c.origin, BranchPoint)
-            and c.origin.cable == cable.name
-            and c.origin.arc_length <= arc_end + NODE_TOLERANCE
-        ):
-            raise ModelError(
-                f"cables.{c.name}.origin",
-                str(c.origin),
-                f"a branch point below the variable links (beyond {arc_end:g} m)",
+        if not (isinstance(c.origin, BranchPoint) and c.origin.cable == cable.name):
+            continue
+        if feed or c.origin.arc_length <= arc_end + NODE_TOLERANCE:
+            where = (
+                "no branch on a cable paid out in feed mode"
+                if feed
+                else f"a branch point below the variable links (beyond {arc_end:g} m)"
             )
+            raise ModelError(f"cables.{c.name}.origin", str(c.origin), where)
     low, high = po.extremes(system.simulation.duration)
-    room_out = k * po.max_length - arc_end
-    room_in = arc_end - k * po.min_length
+    if feed:
+        shortest = po.min_length + (cable.sections[-1].length / cable.sections[-1].links if cable.body else 0.0)
+        room_out, room_in = np.inf, cable.length - shortest
+    else:
+        room_out, room_in = k * po.max_length - arc_end, arc_end - k * po.min_length
     if high > room_out + 1e-9:
         raise ModelError(
             "payout.rate",
@@ -146,9 +151,7 @@ def _check_payout(system: System) -> None:
         )
     if -low > room_in + 1e-9:
         raise ModelError(
-            "payout.rate",
-            f"{-low:g} m reeled in",
-            f"at most {room_in:g} m ({k} variable links down to min_length {po.min_length:g} m)",
+            "payout.rate", f"{-low:g} m reeled in", f"at most {room_in:g} m (the cable's length above its minimum)"
         )
 
 

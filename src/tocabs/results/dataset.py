@@ -2,11 +2,12 @@
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 import xarray as xr
 
 from tocabs._version import __version__
-from tocabs.core.topology import Topology
 from tocabs.model import System
 
 CONVENTIONS = (
@@ -19,9 +20,39 @@ CONVENTIONS = (
 )
 
 
+@dataclass(frozen=True)
+class Layout:
+    """Link and node numbering of a result. Usually the run's topology; with feed-mode pay-out, fixed
+    slots (tocabs.analysis.feed.Slots) so that a link index names the same piece of cable throughout.
+
+    up (L,) node above each link; link_cable (L,) cable index; link_arc (L,) arc length of each link's
+    lower end from its cable's start at the end of the run, m (NaN: unused slot); cable_links: link
+    indices of each cable; body_node (B,), body_rigid (B,) as in tocabs.core.topology.Topology.
+    """
+
+    up: np.ndarray
+    link_cable: np.ndarray
+    link_arc: np.ndarray
+    cable_links: tuple[np.ndarray, ...]
+    body_node: np.ndarray
+    body_rigid: np.ndarray
+    cable_names: tuple[str, ...]
+    body_names: tuple[str, ...]
+
+    @property
+    def n_links(self) -> int:
+        return len(self.up)
+
+    @classmethod
+    def of(cls, topo) -> Layout:
+        """The layout of a topology (tocabs.core.topology.Topology) whose numbering never changes."""
+        return cls(topo.up, topo.link_cable, topo.link_arc, topo.cable_links, topo.body_node, topo.body_rigid,
+                   topo.cable_names, topo.body_names)  # fmt: skip
+
+
 def make_dataset(
     system: System,
-    topo: Topology,
+    topo: Layout,
     times: np.ndarray,
     pos: np.ndarray,
     ten: np.ndarray,
@@ -50,7 +81,7 @@ def make_dataset(
     theta2 = np.degrees(np.arcsin(np.clip(-u[..., 1], -1.0, 1.0)))
     theta1 = np.degrees(np.arctan2(u[..., 2], -u[..., 0]))
     link_len = lengths
-    cable_len = np.stack([link_len[:, idx].sum(axis=1) for idx in topo.cable_links], axis=1)
+    cable_len = np.stack([np.nansum(link_len[:, idx], axis=1) for idx in topo.cable_links], axis=1)
     bnode = topo.body_node
     cable_names = list(topo.cable_names)
     nb = len(topo.body_names)
@@ -114,6 +145,7 @@ def make_dataset(
             "body": ("body", list(topo.body_names)),
             "cable": ("cable", cable_names),
             "link_cable": ("link", [cable_names[c] for c in topo.link_cable], {"long_name": "cable of the link"}),
+            "link_up": ("link", topo.up, {"long_name": "node at the upper end of the link"}),
             "link_arc": ("link", topo.link_arc, {"units": "m", "long_name": "arc length of the link's lower end"}),
             "node_cable": ("node", ["tow_point" if c < 0 else cable_names[c] for c in node_cable]),
             "node_arc": ("node", node_arc, {"units": "m", "long_name": "arc length along the node's cable"}),
