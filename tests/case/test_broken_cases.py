@@ -35,8 +35,6 @@ def test_cli_refuses_broken_case(case: Path, tmp_path: Path) -> None:
 
 @pytest.mark.parametrize("case", BROKEN, ids=[p.stem for p in BROKEN])
 def test_load_case_raises_case_error_naming_the_key(case: Path) -> None:
-    if case.stem == "output_interval_not_divisor":
-        pytest.skip("a valid case whose duration the run refuses (checked by simulate)")
     with pytest.raises(CaseError) as info:
         load_case(case)
     assert _expected(case) in str(info.value)
