@@ -118,3 +118,18 @@ def test_bad_initial_state_is_rejected(directions: np.ndarray, message: str) -> 
 def test_output_interval_must_divide_duration() -> None:
     with pytest.raises(ModelError, match=r"simulation\.output_interval"):
         tocabs.simulate(_towed(duration=10.0, output_interval=3.0))
+
+
+def test_results_written_while_running(tmp_path) -> None:
+    """With output=path the file is appended chunk by chunk and finished with the final status; it
+    holds exactly the in-memory results."""
+    path = tmp_path / "run.nc"
+    result = tocabs.simulate(_towed(duration=20.0, output_interval=0.1), output=path)
+    back = xr.open_dataset(path, engine="h5netcdf")
+    try:
+        assert back.attrs["status"] == "completed" and back.sizes["time"] == 201
+        xr.testing.assert_equal(back.link_tension, result.dataset.link_tension)
+        xr.testing.assert_equal(back.slack, result.dataset.slack)
+        assert back.attrs["n_steps"] == result.stats["n_steps"]
+    finally:
+        back.close()

@@ -31,10 +31,12 @@ from tocabs.core.stepper import (
 from tocabs.core.topology import Topology, build_topology
 from tocabs.model import System
 from tocabs.results.dataset import Layout, make_dataset
+from tocabs.results.writer import IncrementalWriter
 
 log = logging.getLogger("tocabs")
 
 CHUNK_WALL_TARGET = 0.25  # s of wall time between returns to Python (progress, interrupts)
+CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to the results file
 
 
 @dataclass
@@ -72,13 +74,17 @@ def simulate(
     initial: InitialState | None = None,
     progress: Callable[[float, float], None] | None = None,
     case_text: str = "",
+    output: str | Path | None = None,
 ) -> Result:
     """Simulate ``system`` from t = 0 and return the sampled :class:`Result`.
 
     Keyword arguments override the case's ``[simulation]`` settings. ``initial`` gives link
     directions and rates (else ``simulation.start``). ``progress(t, duration)`` is called after each
     chunk of output steps. A failure (non-finite state, constraint blow-up, step collapse) or Ctrl-C
-    stops the run and keeps every output computed so far; ``result.status`` says why.
+    stops the run and keeps every output computed so far; ``result.status`` says why. With ``output``
+    (a netCDF path) the results are appended to that file after each chunk (about a second of
+    computing), so a killed run still leaves every output step up to its last chunk (its status then
+    reads "incomplete ...").
     """
     changes = {
         k: v
@@ -132,6 +138,14 @@ def simulate(
         )  # fmt: skip
 
     step(times[:0], pos[:0, : n + 1], ten[:0, :n], lens[:0, :n], tow[:0], body[:0], defl[:0])  # compile
+    writer = IncrementalWriter(output) if output is not None else None
+
+    def partial(i0: int, i1: int, note: str, stats_d: dict) -> xr.Dataset:
+        return make_dataset(
+            system, slots.layout(topo), times[i0:i1], pos[i0:i1], ten[i0:i1], tow[i0:i1], body[i0:i1], defl[i0:i1],
+            lens[i0:i1], note, stats_d, case_text,
+        )  # fmt: skip
+
     wall0 = wallclock.perf_counter()
     while done < n_out + 1:
         hi = min(n_out + 1, done + chunk)
@@ -148,6 +162,8 @@ def simulate(
         pos[done : done + k, node_slot] = c_pos[:k]
         ten[done : done + k, link_slot] = c_ten[:k]
         lens[done : done + k, link_slot] = c_len[:k]
+        if writer is not None:
+            writer.append(partial(done, done + k, "running", {}))
         done += k
         if code == REMESH:
             system, y = remesh(system, topo, y, t)
@@ -162,7 +178,8 @@ def simulate(
             log.error("simulation %s", status)
             break
         elapsed = wallclock.perf_counter() - c0
-        chunk = max(1, min(1000, int(chunk * min(4.0, CHUNK_WALL_TARGET / max(elapsed, 1e-6)))))
+        target = CHUNK_WALL_TARGET if writer is None else CHUNK_WALL_TARGET_WRITING
+        chunk = max(1, min(1000, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
         if progress is not None:
             progress(t, cfg.duration)
     wall = wallclock.perf_counter() - wall0
@@ -177,10 +194,9 @@ def simulate(
     layout = slots.layout(topo)
     slack = ten[:done] < 0.0
     _report_slack(times[:done], slack, ten[:done], layout)
-    ds = make_dataset(
-        system, layout, times[:done], pos[:done], ten[:done], tow[:done], body[:done], defl[:done], lens[:done],
-        status, stats_d, case_text,
-    )  # fmt: skip
+    ds = partial(0, done, status, stats_d)
+    if writer is not None:
+        writer.finish(ds)
     return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo, system)
 
 
