@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import logging
 import time as wallclock
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -13,6 +13,8 @@ import xarray as xr
 
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
+from tocabs.control.base import Controller, ControllerError
+from tocabs.control.runtime import ControlRuntime
 from tocabs.core.arrays import build_arrays
 from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
 from tocabs.core.rhs import RB_OUT, make_work
@@ -29,7 +31,7 @@ from tocabs.core.stepper import (
     advance,
 )
 from tocabs.core.topology import Topology, build_topology
-from tocabs.model import System
+from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
 from tocabs.results.writer import IncrementalWriter
 
@@ -75,6 +77,7 @@ def simulate(
     progress: Callable[[float, float], None] | None = None,
     case_text: str = "",
     output: str | Path | None = None,
+    controllers: Sequence[Controller] = (),
 ) -> Result:
     """Simulate ``system`` from t = 0 and return the sampled :class:`Result`.
 
@@ -85,6 +88,8 @@ def simulate(
     (a netCDF path) the results are appended to that file after each chunk (about a second of
     computing), so a killed run still leaves every output step up to its last chunk (its status then
     reads "incomplete ...").
+    ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
+    exception in one stops the run with its name, the time and the message.
     """
     changes = {
         k: v
@@ -143,32 +148,51 @@ def simulate(
     def partial(i0: int, i1: int, note: str, stats_d: dict) -> xr.Dataset:
         return make_dataset(
             system, slots.layout(topo), times[i0:i1], pos[i0:i1], ten[i0:i1], tow[i0:i1], body[i0:i1], defl[i0:i1],
-            lens[i0:i1], note, stats_d, case_text,
+            lens[i0:i1], note, stats_d, case_text, commands[i0:i1],
         )  # fmt: skip
 
+    control = ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
+    commands = np.full((n_out + 1, ns), np.nan)
     wall0 = wallclock.perf_counter()
     while done < n_out + 1:
         hi = min(n_out + 1, done + chunk)
+        t_ctrl = control.next_time() if control is not None else np.inf
+        if t_ctrl <= times[hi - 1] + 1e-9:  # stop at the next control time
+            hi = done + int(np.searchsorted(times[done:hi], t_ctrl + 1e-9))
+        at_ctrl = np.isfinite(t_ctrl) and not (hi > done and abs(times[hi - 1] - t_ctrl) <= 1e-9)
+        t_list = np.append(times[done:hi], t_ctrl) if at_ctrl else times[done:hi]
+        m_rows = len(t_list)
         link_slot = slots.link_slots(topo)
         node_slot = np.concatenate([[0], link_slot + 1])
-        c_pos, c_ten, c_len = np.empty((hi - done, n + 1, 3)), np.empty((hi - done, n)), np.empty((hi - done, n))
+        c_pos, c_ten, c_len = np.empty((m_rows, n + 1, 3)), np.empty((m_rows, n)), np.empty((m_rows, n))
+        c_tow, c_body, c_defl = np.empty((m_rows, 3)), np.empty((m_rows, nr, RB_OUT)), np.empty((m_rows, ns))
         c0 = wallclock.perf_counter()
         try:
-            code, t, h, k = step(times[done:hi], c_pos, c_ten, c_len, tow[done:hi], body[done:hi], defl[done:hi])
+            code, t, h, k = step(t_list, c_pos, c_ten, c_len, c_tow, c_body, c_defl)
         except KeyboardInterrupt:
             status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
             break
-        pos[done : done + k] = c_pos[:k, :1]  # unused slots sit at the tow point
-        pos[done : done + k, node_slot] = c_pos[:k]
-        ten[done : done + k, link_slot] = c_ten[:k]
-        lens[done : done + k, link_slot] = c_len[:k]
+        real = min(k, hi - done)
+        pos[done : done + real] = c_pos[:real, :1]  # unused slots sit at the tow point
+        pos[done : done + real, node_slot] = c_pos[:real]
+        ten[done : done + real, link_slot] = c_ten[:real]
+        lens[done : done + real, link_slot] = c_len[:real]
+        tow[done : done + real], body[done : done + real], defl[done : done + real] = (
+            c_tow[:real],
+            c_body[:real],
+            c_defl[:real],
+        )
+        if control is not None:
+            commands[done : done + real] = control.command
         if writer is not None:
-            writer.append(partial(done, done + k, "running", {}))
-        done += k
+            writer.append(partial(done, done + real, "running", {}))
+        done += real
         if code == REMESH:
+            commands_in_force = arrays.srf_cmd.copy()
             system, y = remesh(system, topo, y, t)
             topo = build_topology(system)
             arrays = build_arrays(system, topo)
+            arrays.srf_cmd[:] = commands_in_force
             n = topo.n_links
             work = make_work(n, len(topo.row_idx), nr, ns, nv)
             remeshes += 1
@@ -177,6 +201,14 @@ def simulate(
             status = f"failed at t={t:.6g} s: {STATUS_REASON[code]}"
             log.error("simulation %s", status)
             break
+        if control is not None and k == m_rows and abs(t - t_ctrl) <= 1e-9:
+            row = _control_record(topo, c_pos[-1], c_ten[-1], c_tow[-1], c_body[-1], c_defl[-1])
+            try:
+                control.update(t_ctrl, arrays, row)
+            except ControllerError as error:
+                status = f"failed at t={t:.6g} s: {error}"
+                log.error("simulation %s", status)
+                break
         elapsed = wallclock.perf_counter() - c0
         target = CHUNK_WALL_TARGET if writer is None else CHUNK_WALL_TARGET_WRITING
         chunk = max(1, min(1000, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
@@ -198,6 +230,27 @@ def simulate(
     if writer is not None:
         writer.finish(ds)
     return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo, system)
+
+
+def _surface_names(system: System) -> list[str]:
+    return [f"{b.name}.{sf.name}" for b in system.bodies if isinstance(b, RigidBody) for sf in b.surfaces]
+
+
+def _control_record(topo: Topology, pos, ten, tow, body, defl) -> dict[str, np.ndarray]:
+    """One sampled row as sensor quantities per body (SI, rad), for the controllers."""
+    nb = len(topo.body_names)
+    rigid = topo.body_rigid >= 0
+    position = pos[topo.body_node].copy()
+    euler = np.full((nb, 3), np.nan)
+    vel = np.full((nb, 3), np.nan)
+    omega = np.full((nb, 3), np.nan)
+    rows = topo.body_rigid[rigid]
+    position[rigid] = body[rows, 0:3]
+    euler[rigid], vel[rigid], omega[rigid] = body[rows, 3:6], body[rows, 6:9], body[rows, 9:12]
+    return {
+        "body_position": position, "body_euler": euler, "body_velocity": vel, "body_angular_velocity": omega,
+        "body_tension": ten[topo.body_node - 1], "tow_force": tow, "deflection": defl,
+    }  # fmt: skip
 
 
 def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int, nv: int) -> InitialState:

@@ -150,5 +150,5 @@ def rigid_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
         "defl_ptr": np.asarray(defl_ptr, dtype=np.int64),
         "defl_t": np.asarray(defl_t, dtype=np.float64),
         "defl_v": np.asarray(defl_v, dtype=np.float64),
-        "srf_cmd": np.zeros(len(srf)),
+        "srf_cmd": np.tile([0.0, 0.0, 0.0, 1.0], (len(srf), 1)),
     }

@@ -50,6 +50,8 @@ def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, de
 
     srf row: area, position (3), span (3), chord (3), lift slope, zero-lift drag, induced-drag factor,
     stall angle. vr: mass-centre velocity relative to the fluid, om: angular velocity (body axes).
+    cmd (S, 4): controller command ramps (from value, to value, from time, to time), added to the
+    scheduled deflection.
     """
     area = srf[k, 0]
     px, py, pz = srf[k, 1], srf[k, 2], srf[k, 3]
@@ -61,7 +63,10 @@ def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, de
     vx, vy, vz = vx - vs * sx, vy - vs * sy, vz - vs * sz
     v2 = vx * vx + vy * vy + vz * vz
     d0, _ = piecewise_linear(t, defl_t[defl_ptr[k] : defl_ptr[k + 1]], defl_v[defl_ptr[k] : defl_ptr[k + 1]])
-    delta = d0 + cmd[k]
+    # controller command: a ramp from cmd[k, 0] at cmd[k, 2] to cmd[k, 1] at cmd[k, 3] (the actuator)
+    span = cmd[k, 3] - cmd[k, 2]
+    f = 1.0 if span <= 0.0 else min(1.0, max(0.0, (t - cmd[k, 2]) / span))
+    delta = d0 + cmd[k, 0] + f * (cmd[k, 1] - cmd[k, 0])
     defl_out[k] = delta
     if v2 <= 0.0 or rho <= 0.0:
         return

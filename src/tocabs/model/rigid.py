@@ -62,8 +62,9 @@ class LiftingSurface:
     n = chord x span; lift 0.5 rho S |v_p|^2 CL along span x v_p/|v_p|, CL = lift_slope * alpha, held
     at lift_slope * stall_angle beyond the stall angle; drag 0.5 rho S |v_p|^2 (zero_lift_drag +
     induced_drag CL^2) against v_p. A horizontal wing (span +y, chord +x) lifts up for positive alpha;
-    span -y makes it a depressor. deflection: rad, fixed or a schedule; controlled = True adds the
-    command of a controller channel named after the surface.
+    span -y makes it a depressor. deflection: rad, fixed or a schedule (the trim); controlled = True
+    adds the command of a controller (tocabs.control) for the channel "body.surface", moved by an
+    actuator within max_deflection (rad, on the total) and max_rate (rad/s).
     """
 
     name: str
@@ -77,6 +78,8 @@ class LiftingSurface:
     stall_angle: float = math.radians(15.0)
     deflection: float | Schedule = 0.0
     controlled: bool = False
+    max_deflection: float = math.radians(30.0)
+    max_rate: float = math.radians(60.0)
     path: str = "surfaces"
 
     def __post_init__(self) -> None:
@@ -96,6 +99,8 @@ class LiftingSurface:
         if stall > math.pi / 2:
             raise ModelError(f"{p}.stall_angle", self.stall_angle, "an angle in (0, pi/2] rad")
         object.__setattr__(self, "stall_angle", stall)
+        object.__setattr__(self, "max_deflection", check_positive(f"{p}.max_deflection", self.max_deflection, "rad"))
+        object.__setattr__(self, "max_rate", check_positive(f"{p}.max_rate", self.max_rate, "rad/s"))
         if not isinstance(self.deflection, Schedule):
             d = check_finite(f"{p}.deflection", self.deflection, "an angle in rad or a schedule")
             object.__setattr__(self, "deflection", Schedule.constant(d, f"{p}.deflection"))

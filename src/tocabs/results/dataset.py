@@ -63,6 +63,7 @@ def make_dataset(
     status: str,
     stats: dict[str, float],
     case_text: str = "",
+    commands: np.ndarray | None = None,
 ) -> xr.Dataset:
     """Build the result dataset.
 
@@ -124,6 +125,12 @@ def make_dataset(
             "force of the cable on the body at the attachment point, body axes",
         ),
         "surface_deflection": (("time", "surface"), np.degrees(defl), "deg", "lifting-surface deflection"),
+        "control_command": (
+            ("time", "surface"),
+            np.degrees(np.full_like(defl, np.nan) if commands is None else commands),
+            "deg",
+            "latest controller command (before actuator limits; NaN: none)",
+        ),
         "link_length": (("time", "link"), link_len, "m", "link length"),
         "cable_length": (("time", "cable"), cable_len, "m", "cable length"),
         "link_theta1": (("time", "link"), theta1, "deg", "link angle theta1 (rotation about y of M, Eq. 2)"),

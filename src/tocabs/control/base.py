@@ -1,0 +1,127 @@
+"""The controller contract.
+
+A controller is called every ``period`` seconds (from t = 0) with a read-only :class:`Sensors`
+snapshot and returns commanded deflections (rad) for named surfaces ("body.surface", surfaces
+declared ``controlled``). Between calls the command is held (zero-order hold); the actuator moves the
+surface from its present command towards the new one within its rate limit and saturation
+(``LiftingSurface.max_rate``, ``max_deflection``), so limits hold at every instant. The command is
+added to the surface's scheduled deflection (its trim). Sensor noise (standard deviations per
+quantity) and a delay of whole periods are optional. An exception raised by a controller stops the
+run; its status names the controller, the time and the original message, and the results are kept.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping
+from dataclasses import dataclass, field
+
+import numpy as np
+
+NOISY = ("depth", "yaw", "pitch", "roll", "tension", "tow_tension")
+
+
+@dataclass(frozen=True)
+class BodySensors:
+    """What a body's sensors read. SI units, angles in rad.
+
+    depth m; position (3,) mass centre in M, m; euler (yaw, pitch, roll) relative to M; velocity (3,)
+    relative to the fluid, body axes, m/s (NaN for point bodies); angular_velocity (3,) body axes,
+    rad/s (NaN for point bodies); tension: of the link the body hangs from, N.
+    """
+
+    depth: float
+    position: np.ndarray
+    euler: np.ndarray
+    velocity: np.ndarray
+    angular_velocity: np.ndarray
+    tension: float
+
+    @property
+    def yaw(self) -> float:
+        return float(self.euler[0])
+
+    @property
+    def pitch(self) -> float:
+        return float(self.euler[1])
+
+    @property
+    def roll(self) -> float:
+        return float(self.euler[2])
+
+
+@dataclass(frozen=True)
+class Sensors:
+    """Snapshot at ``time`` (s): tow-point tension (N), each body's sensors, surface deflections (rad)."""
+
+    time: float
+    tow_tension: float
+    bodies: Mapping[str, BodySensors]
+    deflections: Mapping[str, float]
+
+
+@dataclass
+class Controller:
+    """A control law ``law(sensors) -> {surface: deflection}`` called every ``period`` s.
+
+    noise: standard deviation of Gaussian noise added to the sensed quantities named in NOISY
+    (m, rad, N); delay: the law sees the snapshot of ``delay`` periods earlier; seed: noise seed.
+    """
+
+    name: str
+    period: float
+    law: Callable[[Sensors], Mapping[str, float]]
+    noise: Mapping[str, float] = field(default_factory=dict)
+    delay: int = 0
+    seed: int = 0
+
+    def __post_init__(self) -> None:
+        if not self.period > 0:
+            raise ValueError(f"controllers.{self.name}.period: got {self.period!r}, expected a positive time in s")
+        unknown = set(self.noise) - set(NOISY)
+        if unknown:
+            raise ValueError(
+                f"controllers.{self.name}.noise: got {sorted(unknown)}, expected quantities among {', '.join(NOISY)}"
+            )
+        if self.delay < 0:
+            raise ValueError(f"controllers.{self.name}.delay: got {self.delay!r}, expected a whole number >= 0")
+        self.reset()
+
+    def reset(self) -> None:
+        """Forget past snapshots (and reset the law if it has state)."""
+        self._rng = np.random.default_rng(self.seed)
+        self._queue: list[Sensors] = []
+        if hasattr(self.law, "reset"):
+            self.law.reset()
+
+    def __call__(self, sensors: Sensors) -> Mapping[str, float]:
+        self._queue.append(self._noisy(sensors))
+        seen = self._queue[0] if len(self._queue) > self.delay else None
+        if len(self._queue) > self.delay:
+            self._queue.pop(0)
+        return {} if seen is None else self.law(seen)
+
+    def _noisy(self, s: Sensors) -> Sensors:
+        if not self.noise:
+            return s
+        rng = self._rng
+        sd = self.noise
+
+        def jitter(b: BodySensors) -> BodySensors:
+            euler = b.euler + rng.normal(0.0, [sd.get("yaw", 0.0), sd.get("pitch", 0.0), sd.get("roll", 0.0)])
+            return BodySensors(
+                b.depth + rng.normal(0.0, sd.get("depth", 0.0)), b.position, euler, b.velocity,
+                b.angular_velocity, b.tension + rng.normal(0.0, sd.get("tension", 0.0)),
+            )  # fmt: skip
+
+        return Sensors(
+            s.time, s.tow_tension + rng.normal(0.0, sd.get("tow_tension", 0.0)),
+            {k: jitter(b) for k, b in s.bodies.items()}, s.deflections,
+        )  # fmt: skip
+
+
+class ControllerError(RuntimeError):
+    """A controller raised: carries its name, the time and the original exception."""
+
+    def __init__(self, name: str, time: float, error: BaseException) -> None:
+        self.name, self.time, self.error = name, time, error
+        super().__init__(f"controller {name!r} raised at t={time:g} s: {type(error).__name__}: {error}")

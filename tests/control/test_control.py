@@ -1,0 +1,133 @@
+"""Closed-loop control of lifting surfaces: limits, autopilots, controller contract (issue 7)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import tocabs
+from tocabs import Cable, CableType, Harmonic, LiftingSurface, RigidBody, Section, Ship, SimulationSettings, System
+from tocabs.control import PID, Controller, DepthAutopilot
+
+MAX_DEFLECTION, MAX_RATE = 0.35, 1.0  # rad, rad/s
+TRIM = 0.05  # rad
+
+
+def _system(heave: float, duration: float, output_interval: float = 0.1) -> System:
+    """A 50 kg depressor body on a 30 m wire towed at 3 m/s; its wing (span -y) is controlled."""
+    surfaces = (
+        LiftingSurface("wing", area=0.12, span_axis=(0, -1, 0), deflection=TRIM, induced_drag=0.05, controlled=True,
+                       max_deflection=MAX_DEFLECTION, max_rate=MAX_RATE, path="bodies.fish.surfaces"),
+        LiftingSurface("tail", area=0.03, position=(-0.6, 0, 0), span_axis=(0, 1, 0), path="bodies.fish.surfaces"),
+        LiftingSurface("fin", area=0.03, position=(-0.6, 0, -0.1), span_axis=(0, 0, -1), path="bodies.fish.surfaces"),
+    )  # fmt: skip
+    body = RigidBody(
+        "fish", mass=50.0, inertia=(2.0, 8.0, 8.0), length=1.5, volume=(50.0 * 9.81 - 50.0) / (1025.0 * 9.81),
+        centre_of_buoyancy=(0, 0, -0.03), attachment=(0.25, 0, -0.2), spheroid_diameter=0.25,
+        hydrodynamics={"X_uu": -10.0, "Y_vv": -100.0, "Z_ww": -100.0, "Z_uw": -30.0, "Y_uv": -30.0, "M_uw": 5.0,
+                       "N_uv": -5.0, "M_q": -20.0, "N_r": -20.0, "K_p": -2.0},
+        surfaces=surfaces,
+    )  # fmt: skip
+    motion = (Harmonic("z", heave, 8.0),) if heave else ()
+    return System(
+        (Cable("tow", (Section("wire", 30.0, 10),), body="fish"),),
+        (CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01),),
+        (body,),
+        ship=Ship(speed=3.0, tow_point_motion=motion),
+        simulation=SimulationSettings(duration=duration, output_interval=output_interval),
+    )
+
+
+@pytest.fixture(scope="module")
+def settled() -> tocabs.Result:
+    result = tocabs.simulate(_system(0.0, 200.0))
+    assert result.ok
+    return result
+
+
+def test_depth_autopilot_narrows_the_depth_band(settled: tocabs.Result) -> None:
+    """Issue 7: under the same 1 m, 8 s tow-point heave, a depth autopilot on the wing keeps the body's
+    depth standard deviation at least 5 times below the open-loop one (measured 8.4x)."""
+    depth0 = float(settled.dataset.body_depth.values[-1, 0])
+    open_loop = tocabs.simulate(_system(1.0, 120.0), initial=settled.final_state)
+    pilot = DepthAutopilot("depth", "fish", "fish.wing", depth0, kp=3.0, ki=0.5, kd=3.0, period=0.05, limit=0.3)
+    closed = tocabs.simulate(_system(1.0, 120.0), initial=settled.final_state, controllers=[pilot])
+    assert open_loop.ok and closed.ok
+    window = slice(30.0, None)
+    spread_open = open_loop.dataset.body_depth.sel(time=window).std().item()
+    spread_closed = closed.dataset.body_depth.sel(time=window).std().item()
+    assert spread_open / spread_closed >= 5.0
+    assert abs(closed.dataset.body_depth.sel(time=window).mean().item() - depth0) < 0.02
+    commands = closed.dataset.control_command.sel(surface="fish.wing").values
+    assert np.isfinite(commands[1:]).all() and np.isnan(open_loop.dataset.control_command.values).all()
+
+
+def test_saturation_and_rate_limits_hold_at_every_output(settled: tocabs.Result) -> None:
+    """A bang-bang law asking +-1 rad every 0.5 s: the surface stays within +-max_deflection and moves
+    at most max_rate (checked between outputs 0.01 s apart)."""
+    flips = Controller("bang", 0.5, lambda s: {"fish.wing": 1.0 if int(s.time / 0.5) % 2 == 0 else -1.0})
+    result = tocabs.simulate(_system(0.0, 6.0, 0.01), initial=settled.final_state, controllers=[flips])
+    assert result.ok
+    deflection = np.radians(result.dataset.surface_deflection.sel(surface="fish.wing").values)
+    assert np.abs(deflection).max() <= MAX_DEFLECTION + 1e-12
+    assert np.abs(deflection).max() == pytest.approx(MAX_DEFLECTION)  # it does reach the stop
+    rate = np.abs(np.diff(deflection)) / 0.01
+    assert rate.max() <= MAX_RATE * (1 + 1e-9)
+    assert rate.max() == pytest.approx(MAX_RATE)
+    assert np.degrees(1.0) == pytest.approx(result.dataset.control_command.sel(surface="fish.wing").values[10])
+
+
+def test_controller_exception_stops_the_run_and_keeps_results(settled: tocabs.Result) -> None:
+    def law(sensors):
+        if sensors.time >= 1.0:
+            raise ZeroDivisionError("gain schedule hit zero")
+        return {"fish.wing": 0.0}
+
+    result = tocabs.simulate(
+        _system(0.0, 5.0), initial=settled.final_state, controllers=[Controller("mine", 0.25, law)]
+    )
+    assert not result.ok
+    assert "controller 'mine'" in result.status and "t=1" in result.status
+    assert "ZeroDivisionError: gain schedule hit zero" in result.status
+    assert result.dataset.time.values[-1] == pytest.approx(1.0)
+    assert result.dataset.attrs["status"] == result.status
+
+
+@pytest.mark.parametrize(
+    ("surface", "reason"), [("fish.rudder", "unknown surface"), ("fish.tail", "not declared controlled")]
+)
+def test_commands_for_wrong_surfaces_are_refused(settled: tocabs.Result, surface: str, reason: str) -> None:
+    law = Controller("bad", 0.1, lambda s: {surface: 0.1})
+    result = tocabs.simulate(_system(0.0, 1.0), initial=settled.final_state, controllers=[law])
+    assert not result.ok and reason in result.status and "controller 'bad'" in result.status
+
+
+def test_sensor_delay_and_snapshot_contents(settled: tocabs.Result) -> None:
+    """With delay = 2 the law sees the snapshot of two periods earlier; the snapshot carries depth,
+    attitude (rad), rates and tensions of each body."""
+    seen: list[tuple[float, float]] = []
+
+    def law(sensors):
+        seen.append((sensors.time, sensors.bodies["fish"].depth))
+        assert math.isfinite(sensors.bodies["fish"].pitch) and sensors.tow_tension > 0
+        assert sensors.bodies["fish"].tension > 0 and "fish.wing" in sensors.deflections
+        return {}
+
+    tocabs.simulate(_system(0.0, 1.0), initial=settled.final_state, controllers=[Controller("log", 0.2, law, delay=2)])
+    times = [t for t, _ in seen]
+    np.testing.assert_allclose(times, [0.0, 0.2, 0.4, 0.6], atol=1e-9)  # calls at 0.4..1.0 see 0.0..0.6
+    depth0 = float(settled.dataset.body_depth.values[-1, 0])
+    assert seen[0][1] == pytest.approx(depth0, abs=1e-6)
+
+
+def test_pid_anti_windup_and_derivative_on_measurement() -> None:
+    pid = PID(kp=1.0, ki=1.0, kd=0.0, lo=-1.0, hi=1.0)
+    for _ in range(100):  # a large error saturates the output: the integral must not grow
+        assert pid.update(10.0, 0.0, 0.1) == 1.0
+    assert pid.integral == 0.0
+    assert pid.update(0.0, 0.5, 0.1) == pytest.approx(-0.5 - 0.05)  # leaves saturation at once
+    d = PID(kp=0.0, kd=2.0)
+    d.update(0.0, 1.0, 0.5)
+    assert d.update(5.0, 2.0, 0.5) == pytest.approx(-4.0)  # setpoint step gives no derivative kick
