@@ -2,7 +2,9 @@
 
 from tocabs._version import __version__
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.linearize import LinearModel, linearize
 from tocabs.analysis.simulate import Result, simulate
+from tocabs.analysis.steady import SteadyState, SteadyStateError, steady_state
 from tocabs.case import load_case
 from tocabs.model import (
     BranchPoint,
@@ -30,6 +32,7 @@ __all__ = [
     "Harmonic",
     "InitialState",
     "LiftingSurface",
+    "LinearModel",
     "ModelError",
     "Payout",
     "PointBody",
@@ -39,8 +42,12 @@ __all__ = [
     "Section",
     "Ship",
     "SimulationSettings",
+    "SteadyState",
+    "SteadyStateError",
     "System",
     "__version__",
+    "linearize",
     "load_case",
     "simulate",
+    "steady_state",
 ]

@@ -1,0 +1,283 @@
+"""Steady state: the equilibrium of the system in the uniformly moving mean ship frame M.
+
+With the ship at constant speed and heading (their values at t = 0), the tow-point oscillation
+off and the current profile on, an equilibrium is a state at rest relative to M: every link rate and
+body angular velocity is zero and so is every link's tangential acceleration u'' and every body's
+angular acceleration (the right-hand side of :func:`tocabs.core.rhs.evaluate`, so the equilibrium is
+exactly the one a dynamic run holds). Pay-out is off (links keep their section lengths) and surface
+deflections take their t = 0 values.
+
+Method: leaf-to-root sweeps (:func:`tocabs.core.equilibrium.sweep`) give the tensioned equilibrium
+of any tree: each link is turned along the force its lower node carries, each rigid body trimmed to
+zero moment about its attachment, repeated while depth-dependent loads (current, free surface)
+change. Newton iterations on the minimal coordinates (2 angles per link, 3 rotation parameters per
+rigid body; forward-difference Jacobian of the compiled right-hand side, backtracking line search)
+then converge to round-off and verify the equilibrium. When there is none with the cable taut (e.g.
+a body buoyant in water but heavy in air, hung from above a free surface: rigid links then balance
+only in compression) :class:`SteadyStateError` says so.
+"""
+
+from __future__ import annotations
+
+import math
+import time as wallclock
+import warnings
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import scipy.linalg
+import xarray as xr
+
+from tocabs.analysis.initial import InitialState
+from tocabs.core.arrays import build_arrays
+from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, n_outputs, respond, sweep
+from tocabs.core.rhs import Arrays, Work, make_work
+from tocabs.core.topology import Topology, build_topology
+from tocabs.model import RigidBody, System
+from tocabs.results.dataset import Layout, make_dataset
+
+MAX_SWEEPS = 50  # leaf-to-root sweeps at most before Newton takes over
+SWEEP_TOLERANCE = 1e-8  # rad: sweeps stop when no link turns more; Newton finishes
+FD_STEP = 1e-7  # rad: forward-difference step of the Newton Jacobian
+MAX_STEP = 0.5  # rad: largest Newton step in any coordinate
+
+
+class SteadyStateError(RuntimeError):
+    """No equilibrium was found; the message says where the balance fails and what may cause it."""
+
+
+@dataclass(frozen=True)
+class SteadyState:
+    """The equilibrium of a system in the steady frame.
+
+    dataset: like a one-instant :func:`tocabs.simulate` result (time of length 1, DESIGN §3 names,
+    attrs ``analysis = "steady_state"``, iteration counts and the largest residual).
+    initial_state: the equilibrium as an :class:`InitialState` (directions in M, zero rates), to
+    start :func:`tocabs.simulate` from. state: (6N + 7R + K,) the full state vector in R.
+    heading: psi of M, rad. speed: ship speed, m/s. sweeps, iterations: sweeps and Newton
+    iterations used. residual: largest remaining tangential link or angular body acceleration, 1/s^2.
+    """
+
+    dataset: xr.Dataset
+    initial_state: InitialState
+    state: np.ndarray
+    heading: float
+    speed: float
+    sweeps: int
+    iterations: int
+    residual: float
+    topology: Topology = field(repr=False)
+
+    def to_netcdf(self, path: str | Path) -> Path:
+        """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
+        path = Path(path)
+        self.dataset.to_netcdf(path, engine="h5netcdf")
+        return path
+
+
+def steady_frame(system: System) -> tuple[Topology, Arrays, float, float]:
+    """Topology and kernel arrays of ``system`` in steady uniform motion, with its heading and speed.
+
+    Speed and heading are frozen at their t = 0 values, the tow-point oscillation and the pay-out
+    are removed; the speed is held as a two-point schedule through t = 0 (times -1, 1 s) so that
+    its value and slope at t = 0 can be perturbed in place (linearisation). Returns
+    (topology, arrays, heading psi in rad, speed in m/s).
+    """
+    topo = build_topology(system)
+    speed = float(system.ship.speed(0.0))
+    psi = float(system.ship.heading(0.0))
+    arrays = build_arrays(system, topo)._replace(
+        speed_t=np.array([-1.0, 1.0]),
+        speed_v=np.full(2, speed),
+        head_t=np.zeros(1),
+        head_v=np.full(1, psi),
+        harm=np.zeros((0, 5)),
+        pay_t=np.zeros(1),
+        pay_v=np.zeros(1),
+    )
+    return topo, arrays, psi, speed
+
+
+def tangent_basis(y: np.ndarray, n_links: int, psi: float) -> np.ndarray:
+    """Orthonormal tangent bases (N, 2, 3) of the link directions in the state y (R axes).
+
+    e2 is the lateral axis y of M made normal to the link (x of M for links within 30 deg of +-y),
+    e1 = e2 x u: for a link in the x-z plane of M, a1 turns it in that plane (towards its lower end's
+    forward-down normal), a2 turns it sideways (towards starboard).
+    """
+    u = y[: 3 * n_links].reshape(n_links, 3)
+    lateral = np.array([-math.sin(psi), math.cos(psi), 0.0])
+    forward = np.array([math.cos(psi), math.sin(psi), 0.0])
+    e2 = lateral - (u @ lateral)[:, None] * u
+    near = np.linalg.norm(e2, axis=1) < 0.5
+    e2[near] = forward - (u[near] @ forward)[:, None] * u[near]
+    e2 /= np.linalg.norm(e2, axis=1)[:, None]
+    e1 = np.cross(e2, u)
+    return np.ascontiguousarray(np.stack([e1, e2], axis=1))
+
+
+def default_guess(n_links: int, n_rigid: int) -> InitialState:
+    """Every link 45 deg down and aft in M, bodies aligned with M (the sweeps' starting point)."""
+    d = np.tile([-math.sqrt(0.5), 0.0, math.sqrt(0.5)], (n_links, 1))
+    att = np.tile([1.0, 0.0, 0.0, 0.0], (n_rigid, 1))
+    return InitialState(d, np.zeros((n_links, 3)), att, np.zeros((n_rigid, 3)))
+
+
+def steady_state(
+    system: System,
+    *,
+    guess: InitialState | None = None,
+    tolerance: float = 1e-10,
+    max_iterations: int = 30,
+) -> SteadyState:
+    """The equilibrium of ``system`` in the mean ship frame moving at its t = 0 speed and heading.
+
+    guess: link directions (and rigid-body attitudes) to start the sweeps from (default: links 45 deg
+    down and aft, bodies aligned with M); rates in it are ignored. tolerance: Newton stops when no
+    coordinate moves by more than this (rad). Raises :class:`SteadyStateError` when no equilibrium
+    is found within ``max_iterations`` Newton iterations, or when the only one found needs a link in
+    compression (a cable cannot push: there is no steady state with the cable taut).
+    """
+    wall0 = wallclock.perf_counter()
+    topo, arrays, psi, speed = steady_frame(system)
+    n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
+    work = make_work(n, len(topo.row_idx), nr, ns, len(arrays.pay_idx))
+    start = guess if guess is not None else default_guess(n, nr)
+    y = start.state_vector(n, nr, psi, 0.0, topo.length[arrays.pay_idx])
+    sweeps, _ = sweep(0.0, y, arrays, work, MAX_SWEEPS, SWEEP_TOLERANCE)
+    pb = make_probe(n, nr, ns, len(y))
+    iterations, residual = _newton(y, n, nr, psi, arrays, work, pb, tolerance, max_iterations, system, topo)
+    f = np.empty(2 * n + 3 * nr + n_outputs(n, nr))
+    respond(0.0, y, tangent_basis(y, n, psi), np.zeros(2 * (2 * n + 3 * nr)), arrays, work, pb, f)
+    if pb.ten.min(initial=0.0) < -1e-9 * np.abs(pb.ten).max(initial=0.0):
+        j = int(np.argmin(pb.ten))
+        raise SteadyStateError(
+            f"no steady state with a taut cable: the only balance found pushes {_link(topo, j)} with "
+            f"{-pb.ten[j]:.4g} N of compression, which a cable cannot carry. " + _causes(system)
+        )
+    stats = {
+        "analysis": "steady_state",
+        "sweeps": sweeps,
+        "newton_iterations": iterations,
+        "max_residual": residual,
+        "wall_time": wallclock.perf_counter() - wall0,
+    }
+    ds = make_dataset(
+        system, Layout.of(topo), np.zeros(1), pb.pos[None], pb.ten[None], pb.tow[None], pb.body[None], pb.defl[None],
+        pb.len[None], "completed", stats,
+    )  # fmt: skip
+    initial = InitialState.from_state_vector(y, n, nr, psi, 0.0, len(arrays.pay_idx))
+    return SteadyState(ds, initial, y.copy(), psi, speed, sweeps, iterations, residual, topo)
+
+
+def _newton(
+    y: np.ndarray,
+    n: int,
+    nr: int,
+    psi: float,
+    arrays: Arrays,
+    work: Work,
+    pb: Probe,
+    tolerance: float,
+    max_iterations: int,
+    system: System,
+    topo: Topology,
+) -> tuple[int, float]:
+    """Newton iterations on the minimal coordinates, y updated in place; (iterations, max residual).
+
+    The Jacobian is kept while the steps shrink at least tenfold per iteration (chord steps), and
+    recomputed at the current state otherwise.
+    """
+    nq = 2 * n + 3 * nr
+    z = np.zeros(2 * nq)
+    f = np.empty(nq)
+    trial = np.empty(nq)
+    jac = np.empty((nq, nq))
+    steps = np.full(nq, FD_STEP)
+    wrap = np.zeros(nq, dtype=np.bool_)
+    ynew = np.empty_like(y)
+    solve = None
+    previous = math.inf
+    for it in range(1, max_iterations + 1):
+        basis = tangent_basis(y, n, psi)
+        z[:] = 0.0
+        respond(0.0, y, basis, z, arrays, work, pb, f)
+        if solve is None:
+            jacobian(0.0, y, basis, arrays, work, pb, steps, False, wrap, f, jac)
+            solve = _factor(jac)
+        dz = solve(-f)
+        biggest = np.max(np.abs(dz), initial=0.0)
+        if biggest > MAX_STEP:
+            dz *= MAX_STEP / biggest
+            biggest = MAX_STEP
+        norm0 = np.linalg.norm(f)
+        lam = 1.0
+        while True:  # backtracking: accept the first step that lowers the residual
+            z[:nq] = lam * dz
+            respond(0.0, y, basis, z, arrays, work, pb, trial)
+            if np.linalg.norm(trial) < norm0 or lam * biggest < tolerance or lam < 1.0 / 64:
+                break
+            lam *= 0.5
+        embed(y, basis, z, n, nr, ynew)
+        y[:] = ynew
+        moved = lam * biggest
+        if moved < tolerance:
+            return it, float(np.max(np.abs(trial), initial=0.0))
+        if moved > 0.1 * previous or lam < 1.0:
+            solve = None
+        previous = moved
+    z[:] = 0.0
+    respond(0.0, y, tangent_basis(y, n, psi), z, arrays, work, pb, f)
+    raise SteadyStateError(_failure_message(f, n, max_iterations, system, topo))
+
+
+def _factor(jac: np.ndarray):
+    """Solver of jac x = b: LU, or least squares (minimum norm) where jac is (nearly) singular."""
+    with warnings.catch_warnings():  # a singular jac is expected (free directions) and handled below
+        warnings.simplefilter("ignore", scipy.linalg.LinAlgWarning)
+        lu, piv = scipy.linalg.lu_factor(jac, check_finite=False)
+    d = np.abs(np.diag(lu))
+    if d.size and np.all(np.isfinite(d)) and d.min() > 1e-11 * d.max():
+        return lambda b: scipy.linalg.lu_solve((lu, piv), b, check_finite=False)
+    pinv = np.linalg.pinv(jac, rcond=1e-10)
+    return lambda b: pinv @ b
+
+
+def _failure_message(f: np.ndarray, n: int, iterations: int, system: System, topo: Topology) -> str:
+    """Where the balance fails most (f: minimal accelerations) and what may cause it."""
+    k = int(np.argmax(np.abs(f)))
+    if k < 2 * n:
+        where = _link(topo, k // 2)
+    else:
+        rigid = [b.name for b in system.bodies if isinstance(b, RigidBody)]
+        where = f"rigid body {rigid[(k - 2 * n) // 3]!r} (moment balance)"
+    return (
+        f"no steady state found after {iterations} Newton iterations: the largest residual acceleration, "
+        f"{abs(f[k]):.3g} 1/s^2, is at {where}. " + _causes(system)
+    )
+
+
+def _link(topo: Topology, j: int) -> str:
+    return f"link {j} (cable {topo.cable_names[topo.link_cable[j]]!r}, {topo.link_arc[j]:.4g} m from its start)"
+
+
+def _causes(system: System) -> str:
+    """What commonly leaves a system without a steady state, naming the bodies concerned."""
+    env = system.environment
+    hints = []
+    if env.free_surface is not None:
+        floats = [b.name for b in system.bodies if env.density * b.volume > b.mass]
+        if floats:
+            hints.append(
+                f"a body buoyant in water but heavy in air ({', '.join(map(repr, floats))}) held from above the free "
+                f"surface z = {env.free_surface:g} m rises while submerged and falls once out: it settles nowhere"
+            )
+    hints += [
+        "a rigid body whose moments cannot balance at any attitude (e.g. stalled or over-deflected surfaces)",
+        "no net load to set a direction (neutrally buoyant cable and bodies in still fluid)",
+    ]
+    return (
+        "Possible causes: " + "; ".join(hints) + '. A dynamic run (tocabs.simulate, start "straight") shows what '
+        "the system does instead."
+    )
