@@ -184,8 +184,13 @@ def simulate(
         )
         if control is not None:
             commands[done : done + real] = control.command
-        if writer is not None:
-            writer.append(partial(done, done + real, "running", {}))
+        try:
+            if writer is not None:
+                writer.append(partial(done, done + real, "running", {}))
+        except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
+            status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
+            done += real
+            break
         done += real
         if code == REMESH:
             commands_in_force = arrays.srf_cmd.copy()

@@ -121,15 +121,14 @@ def _override(value: str | None, flag: str) -> float | None:
 
 
 def _simulate_and_save(system: System, text: str, output: Path, quiet: bool, **settings: float | None) -> Result:
-    """Run, write the netCDF file (also after a failure) and report; exits 1 on failure, 2 on bad settings."""
-    try:
-        with _ProgressBar(enabled=not quiet) as progress:
-            result = simulate(system, progress=progress, case_text=text, **settings)
-    except ModelError as e:
-        raise _bad_input(str(e)) from None
+    """Run, writing the netCDF file as the run goes (a killed run leaves every output so far), and
+    report; exits 1 on failure, 2 on bad settings or an unwritable output."""
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
-        result.to_netcdf(output)
+        with _ProgressBar(enabled=not quiet) as progress:
+            result = simulate(system, progress=progress, case_text=text, output=output, **settings)
+    except ModelError as e:
+        raise _bad_input(str(e)) from None
     except OSError as e:
         raise _bad_input(f"cannot write {output}: {e}") from None
     if not result.ok:

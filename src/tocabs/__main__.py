@@ -1,0 +1,5 @@
+"""`python -m tocabs ...` runs the command line."""
+
+from tocabs.cli.main import app
+
+app()
