@@ -212,7 +212,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     step: finite-difference step in every coordinate and input (rad, rad/s, m, m/s, m/s^2).
     """
     st = steady if steady is not None else steady_state(system)
-    topo, arrays, psi, speed = steady_frame(system)
+    topo, arrays, psi, _ = steady_frame(system)
     # six zero-amplitude probes of tow-point motion (omega 1 rad/s): per axis, a sine (velocity at
     # t = 0) and a cosine (displacement and acceleration at t = 0)
     probes = np.array([[i, 0.0, 1.0, ph, 0.0] for i in range(3) for ph in (0.0, 0.5 * math.pi)])
@@ -220,7 +220,11 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
     y0 = np.asarray(st.state, dtype=np.float64)
     if st.topology.n_links != n or st.topology.n_rigid != nr or abs(st.heading - psi) > 1e-12:
-        raise ModelError("steady", f"a steady state of {st.topology.n_links} links", f"one of this system ({n} links)")
+        raise ModelError(
+            "steady",
+            f"a steady state of {st.topology.n_links} links at heading {st.heading:g} rad",
+            f"the steady state of this system ({n} links, heading {psi:g} rad)",
+        )
     nq = 2 * n + 3 * nr
     basis = tangent_basis(y0, n, psi)
     work = make_work(n, len(topo.row_idx), nr, ns, len(arrays.pay_idx))
@@ -237,52 +241,35 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     jac = np.empty((nf, 2 * nq))
     jacobian(0.0, y0, basis, arrays, work, pb, np.full(2 * nq, step), True, wrap, f0, jac)
 
-    def probe(change) -> np.ndarray:
-        """Central difference of the response to a change (h -> None) of the arrays, in place."""
+    def probe(terms: list[tuple[np.ndarray, tuple[int, ...], float]]) -> np.ndarray:
+        """Central difference of the response to moving entries of the arrays: arr[idx] += c h."""
+        base = [float(arr[idx]) for arr, idx, _ in terms]
         fp, fm = np.empty(nf), np.empty(nf)
         for h, f in ((step, fp), (-step, fm)):
-            change(h)
+            for (arr, idx, c), v in zip(terms, base, strict=True):
+                arr[idx] = v + c * h
             respond(0.0, y0, basis, zero, arrays, work, pb, f)
-            change(0.0)
+        for (arr, idx, _), v in zip(terms, base, strict=True):
+            arr[idx] = v
         df = fp - fm
         df[wrap] = (df[wrap] + math.pi) % (2 * math.pi) - math.pi
         return df / (2 * step)
 
-    tp0 = arrays.tp0.copy()
-
-    def shift(i: int):
-        def change(h: float) -> None:
-            arrays.tp0[i] = tp0[i] + h
-
-        return change
-
-    def harmonic(row: int, compensate: bool):
-        def change(h: float) -> None:
-            arrays.harm[row, 1] = -h if compensate else h
-            i = int(arrays.harm[row, 0])
-            arrays.tp0[i] = tp0[i] + (h if compensate else 0.0)
-
-        return change
-
-    def speed_change(h: float) -> None:
-        arrays.speed_v[:] = speed + h
-
-    def speed_rate(h: float) -> None:
-        arrays.speed_v[:] = (speed - h, speed + h)
-
-    def surface(k: int):
-        def change(h: float) -> None:
-            arrays.srf_cmd[k] = h
-
-        return change
-
-    ext = np.stack([probe(c) for c in (*(shift(i) for i in range(3)), *(harmonic(2 * i, False) for i in range(3)),
-                                       speed_change)], axis=1)  # fmt: skip
+    # frame states: tow-point displacement (tp0) and velocity (sine probes), ship speed; inputs:
+    # tow-point acceleration (cosine probes, their displacement taken back from tp0), speed rate (the
+    # slope of the two-point speed schedule through t = 0), commanded surface deflections (both ends
+    # of the actuator ramp srf_cmd[k] = (from, to, t_from, t_to) move together: a constant offset)
+    tp0, harm, sv, cmd = arrays.tp0, arrays.harm, arrays.speed_v, arrays.srf_cmd
+    ext = np.stack(
+        [probe([(tp0, (i,), 1.0)]) for i in range(3)]
+        + [probe([(harm, (2 * i, 1), 1.0)]) for i in range(3)]
+        + [probe([(sv, (0,), 1.0), (sv, (1,), 1.0)])],
+        axis=1,
+    )
     inp = np.stack(
-        [
-            probe(c)
-            for c in (*(harmonic(2 * i + 1, True) for i in range(3)), speed_rate, *(surface(k) for k in range(ns)))
-        ],
+        [probe([(harm, (2 * i + 1, 1), -1.0), (tp0, (i,), 1.0)]) for i in range(3)]
+        + [probe([(sv, (0,), -1.0), (sv, (1,), 1.0)])]
+        + [probe([(cmd, (k, 0), 1.0), (cmd, (k, 1), 1.0)]) for k in range(ns)],
         axis=1,
     )
     nx = 2 * nq + len(FRAME_STATES)
@@ -301,7 +288,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     c = np.hstack([jac[rows], ext[rows]])
     d = inp[rows]
     node_jac = _node_jacobian(topo, basis, psi)
-    m_q = _mass_matrix(arrays, topo, node_jac, basis, psi, mass, rot, medium)
+    m_q = _mass_matrix(arrays, topo, node_jac, psi, mass, rot, medium)
     surfaces = [f"{bd.name}.{sf.name}" for bd in system.bodies if isinstance(bd, RigidBody) for sf in bd.surfaces]
     coords = [f"link{j}.a{k}" for j in range(n) for k in (1, 2)]
     rigid = [bd.name for bd in system.bodies if isinstance(bd, RigidBody)]
@@ -363,7 +350,7 @@ def _node_jacobian(topo, basis: np.ndarray, psi: float) -> np.ndarray:
     return jac
 
 
-def _mass_matrix(arrays, topo, node_jac, basis, psi, mass, rot, medium) -> np.ndarray:
+def _mass_matrix(arrays, topo, node_jac: np.ndarray, psi: float, mass, rot, medium) -> np.ndarray:
     """Kinetic-energy matrix (nq, nq) of the minimal coordinates: sum of m_b J_b^T J_b over nodes,
     plus nu^T M6 nu of each rigid body, nu = (mass-centre velocity, angular velocity) in body axes."""
     n = topo.n_links
