@@ -29,6 +29,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
 from discrete_statics import towed_chain_statics
 
 RHO, RHO_AIR, G = 1025.0, 1.225, 9.81
+EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.toml"))
 
 
 def towed(
@@ -375,3 +376,12 @@ def test_sweeps_choose_the_tensioned_equilibrium() -> None:
     ds = tocabs.steady_state(system, guess=up).dataset
     np.testing.assert_allclose(ds.node_position.values[0, :, 2], [0.0, 5.0, 10.0], atol=1e-12)
     np.testing.assert_allclose(ds.link_tension.values[0], [G * (10.0 + 7.5), G * (10.0 + 2.5)], rtol=1e-12)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=lambda p: p.stem)
+def test_every_example_case_has_a_taut_steady_state(path: Path) -> None:
+    """Each case in examples/ (towed, branched with rigid bodies and pay-out, tethered, in air, turning)
+    has a steady state from the default guess, converged to round-off, with every link taut."""
+    steady = tocabs.steady_state(tocabs.load_case(path))
+    assert steady.residual < 1e-9
+    assert np.all(steady.dataset.link_tension.values > 0.0)
