@@ -23,7 +23,7 @@ from numba import njit
 
 from tocabs.core.bodies import body_forces
 from tocabs.core.loads import ENV_G, node_loads
-from tocabs.core.motion import TP_POS, TP_SIZE, TP_VEL, tow_point
+from tocabs.core.motion import TP_POS, TP_VEL, tow_point
 from tocabs.core.rhs import RB_OUT, evaluate, kinematics, sample
 
 Probe = namedtuple("Probe", "y dydt pos ten len tow body defl")
@@ -347,11 +347,9 @@ def sweep(t, y, m, wk, max_sweeps, tol):
         nn = math.sqrt(y[3 * j] ** 2 + y[3 * j + 1] ** 2 + y[3 * j + 2] ** 2)
         for i in range(3):
             u[j, i] = y[3 * j + i] / nn
-    tp = np.zeros(TP_SIZE)
-    tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, tp)
-    wk.tp[:] = tp
-    vel_tow = tp[TP_VEL : TP_VEL + 3]
-    zoff = tp[TP_POS + 2]
+    tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, wk.tp)
+    vel_tow = wk.tp[TP_VEL : TP_VEL + 3]
+    zoff = wk.tp[TP_POS + 2]
     lb = (np.zeros(1, dtype=np.int64), np.full(2, -1, dtype=np.int64), np.zeros((2, 3)), np.zeros((2, 3)),
           np.zeros((1, 3)), np.zeros((2, 3)), np.zeros(2), np.zeros(2), np.zeros(9))  # fmt: skip
     carried = np.zeros((n + 1, 3))
