@@ -32,7 +32,7 @@ def _towed(
         cable_types=[CableType("c", d, mass_per_length, normal_drag=cn, tangential_drag=ct)],
         bodies=[body],
         ship=Ship(speed=speed),
-        simulation=SimulationSettings(duration=duration, output_interval=duration / 10),
+        simulation=SimulationSettings(duration=duration, output_interval=duration / 10, start="straight"),
     )
 
 

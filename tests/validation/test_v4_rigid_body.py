@@ -210,7 +210,7 @@ def test_constant_thrust_acceleration():
     a = 0.5
     body = remus(REMUS_ADDED)
     system = one_link_system(body, Ship(speed=Schedule((0.0, 8.0), (0.0, 8.0 * a))))
-    result = tocabs.simulate(system, duration=4.0, output_interval=0.25, rtol=1e-10, atol=1e-10)
+    result = tocabs.simulate(system, duration=4.0, output_interval=0.25, rtol=1e-10, atol=1e-10, start="straight")
     assert result.ok, result.status
     ds = result.dataset.isel(time=slice(1, None))
     m1 = REMUS_MASS + 0.93

@@ -166,7 +166,9 @@ def equilibrium_pitch(span_y: float, deflection: float) -> float:
 @cache
 def settled(span_y: float, deflection: float):
     """The dataset of a 60 s run from the straight start (links along -x of M, body level, at rest in M)."""
-    result = tocabs.simulate(towed_system(span_y, deflection), duration=60.0, output_interval=0.5, rtol=1e-9, atol=1e-9)
+    result = tocabs.simulate(
+        towed_system(span_y, deflection), duration=60.0, output_interval=0.5, rtol=1e-9, atol=1e-9, start="straight"
+    )
     assert result.ok, result.status
     return result.dataset
 

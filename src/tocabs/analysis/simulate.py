@@ -13,6 +13,7 @@ import xarray as xr
 
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
 from tocabs.core.arrays import build_arrays
@@ -73,6 +74,7 @@ def simulate(
     atol: float | None = None,
     step: float | None = None,
     max_step: float | None = None,
+    start: str | None = None,
     initial: InitialState | None = None,
     progress: Callable[[float, float], None] | None = None,
     case_text: str = "",
@@ -82,7 +84,8 @@ def simulate(
     """Simulate ``system`` from t = 0 and return the sampled :class:`Result`.
 
     Keyword arguments override the case's ``[simulation]`` settings. ``initial`` gives link
-    directions and rates (else ``simulation.start``). ``progress(t, duration)`` is called after each
+    directions and rates (else ``simulation.start``: the steady state, tocabs.steady_state, raising
+    tocabs.SteadyStateError where there is none, or "straight"). ``progress(t, duration)`` is called after each
     chunk of output steps. A failure (non-finite state, constraint blow-up, step collapse) or Ctrl-C
     stops the run and keeps every output computed so far; ``result.status`` says why. With ``output``
     (a netCDF path) the results are appended to that file after each chunk (about a second of
@@ -101,6 +104,7 @@ def simulate(
             atol=atol,
             step=step,
             max_step=max_step,
+            start=start,
         ).items()
         if v is not None
     }
@@ -113,7 +117,12 @@ def simulate(
     work = make_work(n, len(topo.row_idx), nr, ns, nv)
     tp = np.zeros(TP_SIZE)
     tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
-    start = initial if initial is not None else InitialState.straight(n, nr)
+    if initial is not None:
+        start = initial
+    elif cfg.start == "steady":
+        start = steady_state(system).initial_state
+    else:
+        start = InitialState.straight(n, nr)
     y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT], topo.length[arrays.pay_idx])
     n_out = round(cfg.duration / cfg.output_interval)
     times = np.arange(n_out + 1) * cfg.output_interval

@@ -8,15 +8,16 @@ from dataclasses import dataclass
 from tocabs.model.errors import ModelError, check_positive
 
 METHODS = ("dopri5", "bs32", "rk4")
-STARTS = ("straight",)
+STARTS = ("steady", "straight")
 
 
 @dataclass(frozen=True)
 class SimulationSettings:
     """Integration settings.
 
-    duration, output_interval: s. start: initial condition ("straight": every link along -x of M, at
-    rest relative to M). method: "dopri5" (adaptive Dormand-Prince 5(4), default), "bs32" (adaptive
+    duration, output_interval: s. start: initial condition: "steady" (default: the equilibrium in M at
+    the t = 0 speed and heading, tocabs.steady_state) or "straight" (every link along -x of M, bodies
+    aligned with M, at rest relative to M). method: "dopri5" (adaptive Dormand-Prince 5(4), default), "bs32" (adaptive
     Bogacki-Shampine 3(2)) or "rk4" (classical, fixed step). rtol, atol: error tolerances of the
     adaptive methods on link directions (1) and their rates (1/s). step: the fixed step of "rk4", s
     (also the first trial step of the adaptive methods). max_step: upper bound on adaptive steps, s.
@@ -24,7 +25,7 @@ class SimulationSettings:
 
     duration: float = 60.0
     output_interval: float = 0.1
-    start: str = "straight"
+    start: str = "steady"
     method: str = "dopri5"
     rtol: float = 1e-6
     atol: float = 1e-6
@@ -46,7 +47,11 @@ class SimulationSettings:
             object.__setattr__(self, "max_step", check_positive(f"{p}.max_step", self.max_step, "s"))
         if self.output_interval > self.duration:
             raise ModelError(f"{p}.output_interval", self.output_interval, f"at most the duration ({self.duration} s)")
-        steps = round(self.duration / self.output_interval)
+        ratio = self.duration / self.output_interval
+        if not ratio <= 1e9:
+            expected = f"at most 1e9 outputs in {self.duration:g} s"
+            raise ModelError(f"{p}.output_interval", self.output_interval, expected)
+        steps = round(ratio)
         if abs(steps * self.output_interval - self.duration) > 1e-9 * self.duration:
             raise ModelError(
                 f"{p}.output_interval", self.output_interval, f"a divisor of the duration ({self.duration} s)"
