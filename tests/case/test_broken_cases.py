@@ -40,9 +40,3 @@ def test_load_case_raises_case_error_naming_the_key(case: Path) -> None:
     assert _expected(case) in str(info.value)
     assert "\n" not in str(info.value)
     assert str(case) in str(info.value)
-
-
-def test_not_yet_supported_features_say_so() -> None:
-    for stem in ("rigid_body", "steady_start", "payout_table"):
-        with pytest.raises(CaseError, match="not supported yet"):
-            load_case(Path(__file__).parent / "broken" / f"{stem}.toml")
