@@ -6,13 +6,26 @@ import math
 
 import numpy as np
 import pytest
+import scipy.linalg
 
 import tocabs
-from tocabs import Cable, CableType, Harmonic, LiftingSurface, RigidBody, Section, Ship, SimulationSettings, System
+from tocabs import (
+    Cable,
+    CableType,
+    Harmonic,
+    LiftingSurface,
+    RigidBody,
+    Schedule,
+    Section,
+    Ship,
+    SimulationSettings,
+    System,
+)
 from tocabs.control import PID, Controller, DepthAutopilot
 
 MAX_DEFLECTION, MAX_RATE = 0.35, 1.0  # rad, rad/s
 TRIM = 0.05  # rad
+GAINS = {"kp": 2.0, "ki": 0.4, "kd": 0.1}  # rad/m, rad/(m s), rad s/m
 
 
 def _system(heave: float, duration: float, output_interval: float = 0.1) -> System:
@@ -49,10 +62,11 @@ def settled() -> tocabs.Result:
 
 def test_depth_autopilot_narrows_the_depth_band(settled: tocabs.Result) -> None:
     """Issue 7: under the same 1 m, 8 s tow-point heave, a depth autopilot on the wing keeps the body's
-    depth standard deviation at least 5 times below the open-loop one (measured 8.4x)."""
+    depth standard deviation at least 5 times below the open-loop one (measured 9.5x), with commands
+    well inside the actuator limits (measured at most 6 deg), i.e. as a linear design, not bang-bang."""
     depth0 = float(settled.dataset.body_depth.values[-1, 0])
     open_loop = tocabs.simulate(_system(1.0, 120.0), initial=settled.final_state)
-    pilot = DepthAutopilot("depth", "fish", "fish.wing", depth0, kp=3.0, ki=0.5, kd=3.0, period=0.05, limit=0.3)
+    pilot = DepthAutopilot("depth", "fish", "fish.wing", depth0, period=0.05, limit=0.3, **GAINS)
     closed = tocabs.simulate(_system(1.0, 120.0), initial=settled.final_state, controllers=[pilot])
     assert open_loop.ok and closed.ok
     window = slice(30.0, None)
@@ -62,6 +76,50 @@ def test_depth_autopilot_narrows_the_depth_band(settled: tocabs.Result) -> None:
     assert abs(closed.dataset.body_depth.sel(time=window).mean().item() - depth0) < 0.02
     commands = closed.dataset.control_command.sel(surface="fish.wing").values
     assert np.isfinite(commands[1:]).all() and np.isnan(open_loop.dataset.control_command.values).all()
+    assert np.abs(commands[1:]).max() < 0.5 * np.degrees(MAX_DEFLECTION - TRIM)
+
+
+def _step_metrics(t: np.ndarray, y: np.ndarray, step: float, t0: float) -> tuple[float, float]:
+    """Overshoot (fraction of the step) and settling time into a 5% band after a step at t0."""
+    after = t >= t0
+    outside = np.flatnonzero((np.abs(y - step) > 0.05 * step) & after)
+    return (y[after].max() - step) / step, (t[outside[-1]] - t0 if len(outside) else 0.0)
+
+
+def test_setpoint_step_follows_the_linear_model_prediction() -> None:
+    """Issue 7: a 2 cm depth-setpoint step at t = 1 s: the overshoot and 5% settling time of the
+    nonlinear closed loop are those the same gains give on tocabs.linearize's model (within 20%; here
+    the loop stays linear: commands of 0.04 rad within the 0.05 rad a period the actuator can move).
+    The linear loop is the exact discretisation over each 0.05 s period of x' = A x + B delta with the
+    actuator's ramp delta(t) from the last command to the new one, and the same PID object."""
+    system = _system(0.0, 30.0, 0.05)
+    lin = tocabs.linearize(system)
+    depth0 = float(lin.steady.dataset.body_depth.values[0, 0])
+    col = list(lin.input_names).index("fish.wing")
+    row = list(lin.output_names).index("fish.depth")
+    a, b, c, period, step = lin.A, lin.B[:, col], lin.C[row], 0.05, 0.02
+    n = a.shape[0]
+    aug = np.zeros((n + 2, n + 2))
+    aug[:n, :n], aug[:n, n], aug[n, n + 1] = a * period, b * period, 1.0
+    e = scipy.linalg.expm(aug)  # x+ = Phi x + G0 u_prev + G1 (u - u_prev) for a ramp over the period
+    phi, g0, g1 = e[:n, :n], e[:n, n], e[:n, n + 1]
+    pid, x, u_prev, ys = PID(GAINS["kp"], GAINS["ki"], GAINS["kd"], -0.3, 0.3), np.zeros(n), 0.0, []
+    times = np.arange(round(30.0 / period) + 1) * period
+    for t in times:
+        ys.append(c @ x)
+        u = pid.update(step if t >= 1.0 else 0.0, ys[-1], period)
+        x = phi @ x + g0 * u_prev + g1 * (u - u_prev)
+        u_prev = u
+    over_lin, settle_lin = _step_metrics(times, np.array(ys), step, 1.0)
+    setpoint = Schedule((0.0, 1.0 - 1e-9, 1.0), (depth0, depth0, depth0 + step))
+    pilot = DepthAutopilot("depth", "fish", "fish.wing", setpoint, period=period, limit=0.3, **GAINS)
+    result = tocabs.simulate(system, controllers=[pilot])
+    assert result.ok
+    y = result.dataset.body_depth.values[:, 0] - depth0
+    over, settle = _step_metrics(result.dataset.time.values, y, step, 1.0)
+    assert over_lin > 0.02 and settle_lin > 0.5  # a real overshoot and settling to compare
+    assert over == pytest.approx(over_lin, rel=0.2)
+    assert settle == pytest.approx(settle_lin, rel=0.2)
 
 
 def test_saturation_and_rate_limits_hold_at_every_output(settled: tocabs.Result) -> None:
