@@ -10,15 +10,18 @@ from pydantic import BaseModel
 
 from tocabs.case import load_case_text
 from tocabs.case.schema import (
-    BodyCase,
     CableCase,
     CableTypeCase,
     CaseModel,
     EnvironmentCase,
     HarmonicCase,
+    PayoutCase,
+    PointBodyCase,
+    RigidBodyCase,
     SectionCase,
     ShipCase,
     SimulationCase,
+    SurfaceCase,
 )
 
 DOC = (Path(__file__).parents[2] / "docs" / "case-file.md").read_text()
@@ -31,7 +34,10 @@ HEADINGS = {
     CableTypeCase: "## `[cable_types.NAME]`",
     CableCase: "## `[[cables]]`",
     SectionCase: "### `sections`",
-    BodyCase: "## `[bodies.NAME]`",
+    PointBodyCase: '### Point bodies (`kind = "point"`)',
+    RigidBodyCase: '### Rigid bodies (`kind = "rigid"`)',
+    SurfaceCase: "### `[[bodies.NAME.surfaces]]`",
+    PayoutCase: "## `[payout]`",
 }
 
 

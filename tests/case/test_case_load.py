@@ -6,6 +6,7 @@ import logging
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import tocabs
@@ -207,3 +208,102 @@ def test_warns_of_plain_number_angles_that_look_like_degrees(ship: str, path: st
 
 def test_small_plain_angles_are_radians_without_warning(caplog: pytest.LogCaptureFixture) -> None:
     assert _warnings(_case("[ship]\nheading = 1.5\n"), caplog) == []
+
+
+# --- rigid bodies and pay-out --------------------------------------------------------------------------
+
+RIGID = """
+[[cables]]
+name = "tow"
+sections = [{ type = "c", length = "50 ft", links = 5 }, { type = "c", length = 30, links = 3 }]
+to = "fish"
+[bodies.fish]
+kind = "rigid"
+mass = "200 kg"
+inertia = [["5 kg m^2", 0, 0], [0, "949 lb ft^2", 0], [0, 0, 40]]
+length = "2 m"
+volume = "100 L"
+centre_of_buoyancy = ["0 m", "0 m", "-2 in"]
+attachment = [0.2, 0, "-30 cm"]
+spheroid_diameter = "0.4 m"
+hydrodynamics = { X_uu = -10.0, Zww = -200.0, Muq = -4.0 }
+added_mass_coefficients = { X_udot = -5.0, M_wdot = -2.0 }
+[[bodies.fish.surfaces]]
+name = "wing"
+area = "0.3 m^2"
+position = ["10 cm", 0, 0]
+span_axis = [0, -2, 0]
+stall_angle = "12 deg"
+deflection = [[0, "0 deg"], ["5 s", "6 deg"]]
+[[bodies.fish.surfaces]]
+name = "fin"
+area = 0.05
+span_axis = [0, 0, -1]
+controlled = true
+[payout]
+cable = "tow"
+rate = [["0 s", 0], ["1 s", "2 ft/s"], ["5 s", "2 ft/s"], ["6 s", 0]]
+min_length = "1 ft"
+max_length = "20 ft"
+variable_links = 5
+"""
+
+
+def test_rigid_body_and_payout_in_the_model() -> None:
+    system = load_case_text(MINIMAL + RIGID)
+    fish = system.body("fish")
+    assert isinstance(fish, tocabs.RigidBody)
+    assert np.diag(fish.inertia) == pytest.approx([5.0, 40.0, 40.0], rel=1e-3)  # 949 lb ft^2 = 39.99 kg m^2
+    assert (fish.mass, fish.length, fish.volume) == (200.0, 2.0, pytest.approx(0.1))
+    assert fish.centre_of_buoyancy == pytest.approx((0.0, 0.0, -0.0508))
+    assert fish.attachment == pytest.approx((0.2, 0.0, -0.3)) and fish.spheroid_diameter == 0.4
+    assert dict(fish.hydrodynamics) == {"X_uu": -10.0, "Z_ww": -200.0, "M_uq": -4.0}  # SI numbers, as given
+    added = fish.added_mass_matrix(1025.0)
+    assert added[4, 2] == added[2, 4] == 2.0 and added[0, 0] > 5.0  # M_wdot fills Z_qdot; X_udot adds to Lamb's
+    wing, fin = fish.surfaces
+    assert wing.position == pytest.approx((0.1, 0.0, 0.0)) and wing.span_axis == (0.0, -1.0, 0.0)
+    assert wing.stall_angle == pytest.approx(math.radians(12)) and wing.deflection(5.0) == pytest.approx(math.radians(6))
+    assert fin.deflection(3.0) == 0.0 and fin.controlled and fin.chord_axis == (1.0, 0.0, 0.0)
+    po = system.payout
+    assert (po.cable, po.mode, po.variable_links, po.smoothing) == ("tow", "paper", 5, 0.2)
+    assert (po.min_length, po.max_length) == (pytest.approx(0.3048), pytest.approx(6.096))
+    assert po.rate.times == (0.0, 1.0, 5.0, 6.0) and po.rate(3.0) == pytest.approx(0.6096)
+
+
+def test_inertia_as_principal_moments() -> None:
+    text = RIGID.replace('inertia = [["5 kg m^2", 0, 0], [0, "949 lb ft^2", 0], [0, 0, 40]]', "inertia = [5, 40, 40]")
+    system = load_case_text(MINIMAL + text)
+    assert system.body("fish").inertia == ((5.0, 0.0, 0.0), (0.0, 40.0, 0.0), (0.0, 0.0, 40.0))
+
+
+def test_unknown_key_of_a_rigid_body_suggests_its_keys() -> None:
+    with pytest.raises(CaseError, match=r'bodies\.fish\.inertias: unknown key \(did you mean "inertia"\?\); the keys '
+                       r"here are kind, mass, inertia, length"):  # fmt: skip
+        load_case_text(MINIMAL + RIGID.replace('length = "2 m"', 'length = "2 m"\ninertias = 1'))
+
+
+def test_surface_paths_in_case_spelling() -> None:
+    surfaces = {("fish", "wing"): 0, ("fish", "fin"): 1}
+    assert case_path("bodies.fish.surfaces.fin.chord_axis", {}, surfaces) == "bodies.fish.surfaces[1].chord_axis"
+    assert case_path("bodies.fish.surfaces", {}, surfaces) == "bodies.fish.surfaces"
+
+
+def test_schema_tells_body_kinds_apart() -> None:
+    schema = case_schema()
+    (bodies,) = schema["properties"]["bodies"]["patternProperties"].values()
+    assert bodies["discriminator"]["propertyName"] == "kind"
+    assert set(bodies["discriminator"]["mapping"]) == {"point", "rigid"}
+    payout = schema["$defs"]["PayoutCase"]
+    assert set(payout["required"]) == {"cable", "rate", "min_length", "max_length"}
+
+
+def test_warns_of_payout_and_deflection_schedules_past_the_end(caplog: pytest.LogCaptureFixture) -> None:
+    late = RIGID.replace('["5 s", "6 deg"]', '["2 min", "6 deg"]').replace('["6 s", 0]', '["6 s", 0], ["90 s", 0]')
+    text = MINIMAL + late
+    msgs = _warnings(text, caplog)
+    assert [m.split(":")[0] for m in msgs] == ["payout.rate[4][0]", "bodies.fish.surfaces[0].deflection[1][0]"]
+
+
+def test_warns_of_a_plain_number_deflection(caplog: pytest.LogCaptureFixture) -> None:
+    (msg,) = _warnings(MINIMAL + RIGID.replace("controlled = true", "deflection = 10"), caplog)
+    assert msg.startswith("bodies.fish.surfaces[1].deflection: 10 is read as 10 rad")

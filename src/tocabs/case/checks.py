@@ -7,7 +7,7 @@ import math
 from collections.abc import Mapping
 from typing import Any
 
-from tocabs.case.schema import CableCase, CaseModel
+from tocabs.case.schema import CableCase, CaseModel, RigidBodyCase
 from tocabs.model import BranchPoint
 
 log = logging.getLogger("tocabs")
@@ -86,14 +86,22 @@ def _output_count(case: CaseModel) -> None:
 
 def _after_end(case: CaseModel) -> None:
     end = case.simulation.duration
-    for key in ("speed", "heading"):
-        pairs = getattr(case.ship, key)
+    schedules = [(f"ship.{key}", getattr(case.ship, key)) for key in ("speed", "heading")]
+    if case.payout is not None:
+        schedules.append(("payout.rate", case.payout.rate))
+    schedules += [
+        (f"bodies.{name}.surfaces[{i}].deflection", s.deflection)
+        for name, b in case.bodies.items()
+        if isinstance(b, RigidBodyCase)
+        for i, s in enumerate(b.surfaces)
+    ]
+    for path, pairs in schedules:
         late = next((j for j, (t, _) in enumerate(pairs) if t > end), None)
         if late is not None and len(pairs) > 1:
             log.warning(
-                "ship.%s[%d][0]: the schedule goes on after the end of the run (%g s > duration %g s); that part is "
+                "%s[%d][0]: the schedule goes on after the end of the run (%g s > duration %g s); that part is "
                 "never reached. Is the time unit right (plain numbers are seconds)?",
-                key,
+                path,
                 late,
                 pairs[late][0],
                 end,
@@ -119,13 +127,13 @@ def _after_end(case: CaseModel) -> None:
 
 def _plain_angles(data: Mapping[str, Any]) -> None:
     ship = data.get("ship", {})
-    heading = ship.get("heading")
-    angles = [("ship.heading", heading)]
-    if isinstance(heading, list):
-        angles = [(f"ship.heading[{j}][1]", pair[1]) for j, pair in enumerate(heading)]
+    angles = _angle_or_schedule("ship.heading", ship.get("heading"))
     angles += [
         (f"ship.tow_point_motion[{j}].phase", h.get("phase")) for j, h in enumerate(ship.get("tow_point_motion", []))
     ]
+    for name, body in data.get("bodies", {}).items():
+        for i, surface in enumerate(body.get("surfaces", [])):
+            angles += _angle_or_schedule(f"bodies.{name}.surfaces[{i}].deflection", surface.get("deflection"))
     for path, value in angles:
         if isinstance(value, (int, float)) and not isinstance(value, bool) and abs(value) > 2 * math.pi:
             log.warning(
@@ -135,3 +143,10 @@ def _plain_angles(data: Mapping[str, Any]) -> None:
                 value,
                 value,
             )
+
+
+def _angle_or_schedule(path: str, value: object) -> list[tuple[str, object]]:
+    """(path, value) of an angle, or of each angle of a (validated) schedule [[time, angle], ...]."""
+    if isinstance(value, list):
+        return [(f"{path}[{j}][1]", pair[1]) for j, pair in enumerate(value)]
+    return [(path, value)]

@@ -3,16 +3,20 @@
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
 
 from tocabs.case.errors import CaseError, show
-from tocabs.case.schema import CableCase, CaseModel
+from tocabs.case.schema import CableCase, CaseModel, PayoutCase, PointBodyCase, RigidBodyCase, SurfaceCase
 from tocabs.model import (
     Cable,
     CableType,
     Environment,
     Harmonic,
+    LiftingSurface,
     ModelError,
+    Payout,
     PointBody,
+    RigidBody,
     Schedule,
     Section,
     Ship,
@@ -23,6 +27,8 @@ from tocabs.model import (
 # the model names a cable's keys "cables.NAME.origin"; the case file has an array "cables[i].from"
 _CABLE_PATH = re.compile(r"cables\.([^.\[]+)(\.body|\.origin|\.sections.*)?")
 _CABLE_KEYS = {None: ".name", ".body": ".to", ".origin": ".from"}
+# and a surface's keys "bodies.BODY.surfaces.NAME.area" where the case file has "bodies.BODY.surfaces[i].area"
+_SURFACE_PATH = re.compile(r"bodies\.([^.\[]+)\.surfaces\.([^.\[]+)(.*)")
 
 
 def to_system(case: CaseModel, source: str = "case") -> System:
@@ -31,23 +37,38 @@ def to_system(case: CaseModel, source: str = "case") -> System:
         system = System(
             cables=tuple(_cable(i, c) for i, c in enumerate(case.cables)),
             cable_types=tuple(CableType(name, **t.model_dump()) for name, t in case.cable_types.items()),
-            bodies=tuple(PointBody(name, **b.model_dump(exclude={"kind"})) for name, b in case.bodies.items()),
+            bodies=tuple(_body(name, b) for name, b in case.bodies.items()),
             environment=Environment(**case.environment.model_dump()),
             ship=_ship(case),
             simulation=SimulationSettings(**case.simulation.model_dump(exclude_none=True)),
+            payout=_payout(case.payout) if case.payout is not None else None,
             title=case.title,
         )
     except ModelError as e:
-        index = {c.name: i for i, c in enumerate(case.cables)}
+        cables = {c.name: i for i, c in enumerate(case.cables)}
+        surfaces = {
+            (name, s.name): i
+            for name, b in case.bodies.items()
+            if isinstance(b, RigidBodyCase)
+            for i, s in reversed(list(enumerate(b.surfaces)))  # a name used twice: the first
+        }
         raise CaseError.single(
-            case_path(e.path, index), f"got {show(e.value)}, expected {e.expected}", source
+            case_path(e.path, cables, surfaces), f"got {show(e.value)}, expected {e.expected}", source
         ) from None
     _check_bodies_attached(case, source)
     return system
 
 
-def case_path(model_path: str, cable_index: dict[str, int]) -> str:
-    """A model error's key path as spelled in the case file (cables by index, ``to`` and ``from``)."""
+def case_path(
+    model_path: str, cable_index: Mapping[str, int], surface_index: Mapping[tuple[str, str], int] | None = None
+) -> str:
+    """A model error's key path as spelled in the case file (cables and surfaces by index, ``to`` and ``from``).
+
+    ``surface_index`` maps (body, surface name) to the surface's index in ``[[bodies.BODY.surfaces]]``.
+    """
+    m = _SURFACE_PATH.fullmatch(model_path)
+    if m is not None and surface_index and (m[1], m[2]) in surface_index:
+        return f"bodies.{m[1]}.surfaces[{surface_index[m[1], m[2]]}]{m[3]}"
     m = _CABLE_PATH.fullmatch(model_path)
     if m is None or m[1] not in cable_index:
         return model_path
@@ -59,6 +80,30 @@ def _cable(i: int, c: CableCase) -> Cable:
         Section(s.type, s.length, s.links, path=f"cables[{i}].sections[{k}]") for k, s in enumerate(c.sections)
     )
     return Cable(c.name, sections, origin=c.from_, body=c.to)
+
+
+def _body(name: str, b: PointBodyCase | RigidBodyCase) -> PointBody | RigidBody:
+    if isinstance(b, PointBodyCase):
+        return PointBody(name, **b.model_dump(exclude={"kind"}))
+    return RigidBody(
+        name,
+        **b.model_dump(exclude={"kind", "added_mass_coefficients", "hydrodynamics", "surfaces"}),
+        added_mass_coefficients=tuple(b.added_mass_coefficients.items()),
+        hydrodynamics=tuple(b.hydrodynamics.items()),
+        surfaces=tuple(_surface(f"bodies.{name}.surfaces", i, s) for i, s in enumerate(b.surfaces)),
+    )
+
+
+def _surface(path: str, i: int, s: SurfaceCase) -> LiftingSurface:
+    return LiftingSurface(
+        **s.model_dump(exclude={"deflection"}),
+        deflection=_schedule(s.deflection, f"{path}[{i}].deflection"),
+        path=path,
+    )
+
+
+def _payout(p: PayoutCase) -> Payout:
+    return Payout(**p.model_dump(exclude={"rate"}), rate=_schedule(p.rate, "payout.rate"))
 
 
 def _ship(case: CaseModel) -> Ship:

@@ -63,6 +63,7 @@ _EXPECTED = {
     "bool_type": "true or false",
     "dict_type": "a table",
     "model_type": "a table",
+    "model_attributes_type": "a table",
     "list_type": "a list",
     "tuple_type": "a list",
     "string_pattern_mismatch": "a name of letters, digits, '_' and '-', starting with a letter",
@@ -78,11 +79,16 @@ def from_validation_error(err: ValidationError, model: type[BaseModel], source: 
     """Translate pydantic's errors into one :class:`CaseError`, suggesting spellings for unknown keys."""
     problems = []
     for e in err.errors(include_url=False):
-        loc, kind = e["loc"], e["type"]
+        loc, kind = _walk(model, e["loc"])[0], e["type"]
         if kind == "missing":
             message = "missing (this list is too short)" if isinstance(loc[-1], int) else "missing (a required key)"
         elif kind == "extra_forbidden":
-            message = "unknown key" + _suggestion(model, loc)
+            message = "unknown key" + _suggestion(model, e["loc"])
+        elif kind in ("union_tag_invalid", "union_tag_not_found"):  # the `kind` of a table picks no model
+            ctx = e["ctx"]
+            loc = (*loc, ctx["discriminator"].strip("'"))
+            tags = ctx.get("expected_tags", "").replace("'", '"')
+            message = f"got {show(ctx['tag'])}, expected one of {tags}" if "tag" in ctx else "missing (a required key)"
         else:
             template = _EXPECTED.get(kind)
             expected = template.format(**e.get("ctx", {})) if template else e["msg"].removeprefix("Input should be ")
@@ -94,7 +100,9 @@ def from_validation_error(err: ValidationError, model: type[BaseModel], source: 
 
 
 def _suggestion(model: type[BaseModel], loc: tuple[int | str, ...]) -> str:
-    allowed = _keys_at(model, loc[:-1])
+    """Nearest spelling and the keys allowed, for the unknown key at pydantic's ``loc``."""
+    table = _walk(model, loc[:-1])[1]
+    allowed = [f.alias or n for n, f in table.model_fields.items()] if table is not None else []
     if not allowed:
         return ""
     close = difflib.get_close_matches(str(loc[-1]), allowed, n=1)
@@ -102,31 +110,53 @@ def _suggestion(model: type[BaseModel], loc: tuple[int | str, ...]) -> str:
     return f"{hint}; the keys here are {', '.join(allowed)}"
 
 
-def _keys_at(model: type[BaseModel], loc: tuple[int | str, ...]) -> list[str]:
-    """The keys allowed in the table at ``loc`` (a list index or a table name between fields is skipped)."""
+def _walk(model: type[BaseModel], loc: tuple[int | str, ...]) -> tuple[tuple[int | str, ...], type[BaseModel] | None]:
+    """Follow pydantic's error location through the models: (the key path, the model of the table it ends in).
+
+    List indices and table names between fields are kept; the tag pydantic inserts after a tagged
+    union (``("bodies", "fish", "rigid", "mass")``) picks the member model and is dropped.
+    """
+    path: list[int | str] = []
     current: type[BaseModel] | None = model
-    skip = 0
-    for part in loc:
-        if skip:
-            skip -= 1
-            continue
-        fields = {f.alias or n: f for n, f in current.model_fields.items()}
+    i = 0
+    while i < len(loc):
+        part = loc[i]
+        path.append(part)
+        i += 1
+        fields = {f.alias or n: f for n, f in current.model_fields.items()} if current is not None else {}
         if part not in fields:
-            return []
-        current, skip = _inner_model(fields[part].annotation)
-        if current is None:
-            return []
-    return [f.alias or n for n, f in current.model_fields.items()]
+            current = None
+            continue
+        members, depth = _inner_models(fields[part].annotation)
+        path += loc[i : i + depth]
+        i += depth
+        current = members[0] if len(members) == 1 else None
+        if len(members) > 1 and i < len(loc):
+            current = next((m for m in members if loc[i] in _tags(m)), None)
+            i += current is not None
+    return tuple(path), current
 
 
-def _inner_model(annotation: object, depth: int = 0) -> tuple[type[BaseModel] | None, int]:
-    """The model inside a field annotation and how many list/dict levels wrap it."""
+def _tags(model: type[BaseModel]) -> set[object]:
+    """The values of the single-valued Literal fields of a model (a tagged-union member's tag)."""
+    return {
+        typing.get_args(f.annotation)[0]
+        for f in model.model_fields.values()
+        if typing.get_origin(f.annotation) is typing.Literal and len(typing.get_args(f.annotation)) == 1
+    }
+
+
+def _inner_models(annotation: object, depth: int = 0) -> tuple[list[type[BaseModel]], int]:
+    """The models inside a field annotation (several for a union) and how many list/dict levels wrap them."""
     if isinstance(annotation, type) and issubclass(annotation, BaseModel):
-        return annotation, depth
+        return [annotation], depth
     origin = typing.get_origin(annotation)
     inner = depth + 1 if origin in (list, dict) else depth
+    found: list[type[BaseModel]] = []
+    level = 0
     for arg in typing.get_args(annotation):
-        found, d = _inner_model(arg, inner)
-        if found is not None:
-            return found, d
-    return None, 0
+        models, d = _inner_models(arg, inner)
+        if models:
+            found += models
+            level = d
+    return found, level

@@ -23,6 +23,7 @@ from tocabs.case.units import (
     NonNegativeTime,
     NonNegativeVolume,
     Number,
+    PositiveArea,
     PositiveLength,
     PositiveMass,
     PositiveMassPerLength,
@@ -30,18 +31,30 @@ from tocabs.case.units import (
     PositiveTime,
     Speed,
     Time,
+    json_schema,
     quantity,
     to_si,
     validator,
 )
-from tocabs.model import BranchPoint, CableType, Environment, PointBody, SimulationSettings
+from tocabs.model import (
+    BranchPoint,
+    CableType,
+    Environment,
+    LiftingSurface,
+    Payout,
+    PointBody,
+    RigidBody,
+    SimulationSettings,
+)
 from tocabs.model.environment import FLUID_DENSITY
+from tocabs.model.payout import MODES
 from tocabs.model.settings import METHODS, STARTS
 from tocabs.model.ship import AXES
 
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_-]*$"
-BODY_KINDS = ("point",)
 Name = Annotated[str, StringConstraints(pattern=NAME_PATTERN)]
+Vector = tuple[Length, Length, Length]
+Direction = tuple[Number, Number, Number]
 
 
 def _default(cls: type, name: str) -> Any:
@@ -105,6 +118,52 @@ Origin = Annotated[
     str | BranchPoint,
     PlainValidator(_origin),
     WithJsonSchema({"type": "string", "description": '"tow_point" or "<cable>@<arc length>", e.g. "main@100 m"'}),
+]
+
+
+def _inertia(value: object) -> tuple[float, ...] | tuple[tuple[float, ...], ...]:
+    """3 principal moments or a 3x3 matrix, each element a moment of inertia (SI kg m^2)."""
+    read = validator("kg m^2")
+
+    def element(x: object, where: str) -> float:
+        try:
+            return read(x)
+        except PydanticCustomError as e:
+            raise PydanticCustomError("inertia", "in {where} {reason}", {"where": where, "reason": str(e)}) from None
+
+    if isinstance(value, list) and len(value) == 3:
+        if all(isinstance(row, list) and len(row) == 3 for row in value):
+            return tuple(tuple(element(x, f"[{i}][{j}]") for j, x in enumerate(row)) for i, row in enumerate(value))
+        if not any(isinstance(x, (list, dict)) for x in value):
+            return tuple(element(x, f"[{i}]") for i, x in enumerate(value))
+    raise PydanticCustomError(
+        "inertia",
+        "3 principal moments [Ixx, Iyy, Izz] or a 3x3 matrix [[Ixx, Ixy, Ixz], [...], [...]] in kg m^2 (numbers, or "
+        'strings with a unit, e.g. "250 lb ft^2")',
+    )
+
+
+_MOMENT = json_schema("kg m^2")
+Inertia = Annotated[
+    tuple,
+    PlainValidator(_inertia),
+    WithJsonSchema(
+        {
+            "anyOf": [
+                {"type": "array", "items": _MOMENT, "minItems": 3, "maxItems": 3},
+                {
+                    "type": "array",
+                    "items": {"type": "array", "items": _MOMENT, "minItems": 3, "maxItems": 3},
+                    "minItems": 3,
+                    "maxItems": 3,
+                },
+            ],
+            "description": "3 principal moments or a 3x3 matrix, kg m^2",
+        }
+    ),
+]
+AddedMass = Annotated[
+    list[Annotated[list[Number], Field(min_length=6, max_length=6)]], Field(min_length=6, max_length=6)
 ]
 
 
@@ -201,12 +260,10 @@ class CableCase(_Table):
     to: Name | None = Field(None, description="name of the body at the lower end (omit for a free end)")
 
 
-class BodyCase(_Table):
-    """[bodies.NAME]: a body at a cable end."""
+class PointBodyCase(_Table):
+    """[bodies.NAME] with kind = "point": a point mass at a cable end (3 DOF)."""
 
-    kind: Annotated[
-        Literal[BODY_KINDS], _planned(BODY_KINDS, {"rigid": "rigid 6-DOF bodies are not supported yet"})
-    ] = Field(description='"point" (3 DOF point mass)')
+    kind: Literal["point"] = Field(description='"point": a point mass (3 DOF)')
     mass: PositiveMass = Field(description="mass in air")
     volume: NonNegativeVolume = Field(_default(PointBody, "volume"), description="displaced volume (buoyancy)")
     drag_area: NonNegativeArea = Field(_default(PointBody, "drag_area"), description="drag area Cd*A")
@@ -215,8 +272,80 @@ class BodyCase(_Table):
     )
 
 
-def _no_payout(value: object) -> None:
-    raise PydanticCustomError("not_supported", "no [payout] table: pay-out and reel-in are not supported yet")
+class SurfaceCase(_Table):
+    """[[bodies.NAME.surfaces]]: a wing, fin or depressor plane of a rigid body."""
+
+    name: Name = Field(description="name of the surface (unique on its body)")
+    area: PositiveArea = Field(description="planform area S")
+    position: Vector = Field(
+        _default(LiftingSurface, "position"), description="centre of pressure [x, y, z], body axes from the mass centre"
+    )
+    span_axis: Direction = Field(_default(LiftingSurface, "span_axis"), description="span direction, body axes")
+    chord_axis: Direction = Field(
+        _default(LiftingSurface, "chord_axis"), description="zero-lift flow direction, body axes, normal to the span"
+    )
+    lift_slope: NonNegativeNumber = Field(_default(LiftingSurface, "lift_slope"), description="dCL/dalpha, per rad")
+    zero_lift_drag: NonNegativeNumber = Field(
+        _default(LiftingSurface, "zero_lift_drag"), description="drag coefficient at zero lift"
+    )
+    induced_drag: NonNegativeNumber = Field(
+        _default(LiftingSurface, "induced_drag"), description="induced-drag factor k: CD = CD0 + k CL^2"
+    )
+    stall_angle: Angle = Field(
+        _default(LiftingSurface, "stall_angle"), description="angle of attack beyond which CL stays constant"
+    )
+    deflection: _schedule("rad", "deflection added to the angle of attack") = [(0.0, 0.0)]
+    controlled: bool = Field(
+        _default(LiftingSurface, "controlled"), description="add the command of a controller channel of this name"
+    )
+
+
+class RigidBodyCase(_Table):
+    """[bodies.NAME] with kind = "rigid": a 6-DOF towed body (SI coefficients, body axes at the mass centre)."""
+
+    kind: Literal["rigid"] = Field(description='"rigid": a 6-DOF rigid body')
+    mass: PositiveMass = Field(description="mass in air")
+    inertia: Inertia = Field(description="central inertia: 3 principal moments or a 3x3 matrix, body axes")
+    length: PositiveLength = Field(description="overall length")
+    volume: NonNegativeVolume = Field(_default(RigidBody, "volume"), description="displaced volume (buoyancy)")
+    centre_of_buoyancy: Vector = Field(
+        _default(RigidBody, "centre_of_buoyancy"), description="[x, y, z] body axes from the mass centre"
+    )
+    attachment: Vector = Field(
+        _default(RigidBody, "attachment"), description="cable joint [x, y, z], body axes from the mass centre"
+    )
+    added_mass: AddedMass | None = Field(None, description="6x6 added-mass matrix A about the mass centre, SI")
+    added_mass_coefficients: dict[str, Number] = Field(
+        {}, description="SNAME added-mass coefficients {X_udot = ..., M_qdot = ...}, SI (A = -coefficients)"
+    )
+    spheroid_diameter: PositiveLength | None = Field(
+        None, description="add Lamb's added mass of a prolate spheroid of this diameter and the body's length"
+    )
+    hydrodynamics: dict[str, Number] = Field(
+        {}, description="SNAME hydrodynamic derivatives {X_uu = ..., Z_ww = ..., M_q = ...}, SI"
+    )
+    surfaces: list[SurfaceCase] = Field([], description="lifting surfaces")
+
+
+BodyCase = Annotated[PointBodyCase | RigidBodyCase, Field(discriminator="kind")]
+
+
+class PayoutCase(_Table):
+    """[payout]: pay-out and reel-in of a cable at the tow point."""
+
+    cable: Name = Field(description="the cable paid out (it starts at the tow point)")
+    mode: Literal[MODES] = Field(
+        _default(Payout, "mode"), description='"paper" (fixed number of links) or "feed" (links added and removed)'
+    )
+    rate: _schedule("m/s", "pay-out speed at the tow point (negative: reel-in)")
+    min_length: PositiveLength = Field(description="shortest variable link")
+    max_length: PositiveLength = Field(description="longest variable link")
+    variable_links: Annotated[int, Field(strict=True, ge=1)] = Field(
+        _default(Payout, "variable_links"), description="number of variable links at the tow end (paper mode)"
+    )
+    smoothing: PositiveNumber = Field(
+        _default(Payout, "smoothing"), description="hand-over between links, fraction of (max - min) length"
+    )
 
 
 class CaseModel(_Table):
@@ -229,6 +358,4 @@ class CaseModel(_Table):
     cable_types: dict[Name, CableTypeCase] = Field(min_length=1, description="cable types by name")
     cables: list[CableCase] = Field(min_length=1, description="the cables of the tree")
     bodies: dict[Name, BodyCase] = Field({}, description="bodies by name")
-    payout: Annotated[dict[str, Any] | None, BeforeValidator(_no_payout)] = Field(
-        None, description="reserved for pay-out and reel-in (not supported yet)"
-    )
+    payout: PayoutCase | None = Field(None, description="pay-out and reel-in at the tow point")

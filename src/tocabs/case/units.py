@@ -27,6 +27,7 @@ DIMENSIONS = {
     "kg/m": ("mass per length", "1.2 lb/ft"),
     "kg/m^3": ("density", "1025 kg/m^3"),
     "m/s^2": ("acceleration", "9.81 m/s^2"),
+    "kg m^2": ("moment of inertia", "250 lb ft^2"),
     "rad": ("angle", "30 deg"),
     "1": ("number", "1.5"),
 }
@@ -104,20 +105,25 @@ def validator(unit: str, *, gt: float | None = None, ge: float | None = None) ->
     return validate
 
 
-def quantity(unit: str, *, gt: float | None = None, ge: float | None = None) -> Any:
-    """A pydantic field type: a quantity of ``unit``'s dimension, validated and converted to SI."""
+def json_schema(unit: str, *, gt: float | None = None, ge: float | None = None) -> dict[str, Any]:
+    """The JSON schema of a quantity of ``unit``'s dimension: a number in ``unit`` or a string with a unit."""
     number: dict[str, Any] = {"type": "number"}
     if gt is not None:
         number["exclusiveMinimum"] = gt
     if ge is not None:
         number["minimum"] = ge
     if unit == "1":
-        schema: dict[str, Any] = number
-    else:
-        number["description"] = f"in {unit}"
-        text = {"type": "string", "description": f'{DIMENSIONS[unit][0]} with a unit, e.g. "{DIMENSIONS[unit][1]}"'}
-        schema = {"anyOf": [number, text]}
-    return Annotated[float, PlainValidator(validator(unit, gt=gt, ge=ge)), WithJsonSchema(schema)]
+        return number
+    number["description"] = f"in {unit}"
+    text = {"type": "string", "description": f'{DIMENSIONS[unit][0]} with a unit, e.g. "{DIMENSIONS[unit][1]}"'}
+    return {"anyOf": [number, text]}
+
+
+def quantity(unit: str, *, gt: float | None = None, ge: float | None = None) -> Any:
+    """A pydantic field type: a quantity of ``unit``'s dimension, validated and converted to SI."""
+    return Annotated[
+        float, PlainValidator(validator(unit, gt=gt, ge=ge)), WithJsonSchema(json_schema(unit, gt=gt, ge=ge))
+    ]
 
 
 Length = quantity("m")
@@ -128,6 +134,7 @@ Time = quantity("s")
 PositiveTime = quantity("s", gt=0)
 NonNegativeTime = quantity("s", ge=0)
 PositiveMass = quantity("kg", gt=0)
+PositiveArea = quantity("m^2", gt=0)
 NonNegativeArea = quantity("m^2", ge=0)
 NonNegativeVolume = quantity("m^3", ge=0)
 PositiveMassPerLength = quantity("kg/m", gt=0)
