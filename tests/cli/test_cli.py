@@ -1,4 +1,5 @@
-"""`tocabs` commands: run (every example, shortened), failures and exit codes, plot, schema, demo, help."""
+"""`tocabs` commands: run (every example, shortened), failures and exit codes, plot, schema, help; the
+demo is tested with the paper's example (tests/examples/test_kamman_huston.py)."""
 
 from __future__ import annotations
 
@@ -13,6 +14,7 @@ from rich.console import Console
 from typer.testing import CliRunner
 
 from tocabs.cli import main
+from tocabs.cli.demo import DEMO_CASE
 from tocabs.cli.main import app
 
 ROOT = Path(__file__).parents[2]
@@ -168,19 +170,11 @@ def test_schema_prints_the_json_schema() -> None:
     assert schema["additionalProperties"] is False
 
 
-def test_demo_writes_results_and_figures(tmp_path: Path) -> None:
-    result = _run("demo", "-o", tmp_path)
-    assert result.exit_code == 0, result.output
-    for name in ("towed_body.nc", "tow_tension.png", "body_depth.png", "towed_body_shape_side.png"):
-        assert (tmp_path / name).exists()
-        assert str(tmp_path / name) in result.output
-    with xr.open_dataset(tmp_path / "towed_body.nc", engine="h5netcdf") as ds:
-        assert ds.attrs["status"] == "completed" and float(ds["time"][-1]) == 120.0
-
-
-def test_packaged_demo_case_is_the_example() -> None:
-    packaged = files("tocabs") / "examples" / "towed_body.toml"
-    assert packaged.read_bytes() == TOWED.read_bytes()
+def test_packaged_examples_are_the_examples() -> None:
+    packaged = [p for p in (files("tocabs") / "examples").iterdir() if p.name.endswith(".toml")]
+    assert DEMO_CASE in {p.name for p in packaged}  # `tocabs demo` runs the packaged copy (tests/examples)
+    for case in packaged:
+        assert case.read_bytes() == (ROOT / "examples" / case.name).read_bytes(), case.name
 
 
 @pytest.mark.parametrize("command", [[], ["run"], ["plot"], ["schema"], ["demo"]])

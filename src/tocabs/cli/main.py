@@ -10,7 +10,6 @@ import json
 import logging
 import re
 import time
-from importlib.resources import files
 from pathlib import Path
 from typing import Annotated
 
@@ -20,15 +19,16 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
 from tocabs.analysis.simulate import Result, simulate
+from tocabs.analysis.steady import SteadyStateError
 from tocabs.case import CaseError, case_schema, load_case_text, to_si
 from tocabs.case.errors import show
 from tocabs.case.units import describe
+from tocabs.cli.demo import figures, paper_case, run_rates
 from tocabs.model import ModelError, System
 from tocabs.plot import open_result, plot_shapes, plot_timeseries
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
-DEMO_CASE = "towed_body.toml"
 
 app = typer.Typer(
     name="tocabs",
@@ -274,10 +274,12 @@ def demo(
         "tocabs-demo"
     ),
 ) -> None:
-    """Run the towed-body example and write its results and figures.
+    """Run the paper's example (Kamman & Huston, Figs. 6-9) and write its results and figures.
 
-    A point body on a 50-link cable settles from a straight start at 8 kn, then the ship slows to
-    5 kn. Writes towed_body.nc, tow_tension.png, body_depth.png and the cable shape views.
+    Two branches and two towed bodies at 12 kn; 50, 100 and 150 ft of cable paid out at 2, 4 and
+    6 ft/s from the steady tow. Writes payout_2ftps.nc, payout_4ftps.nc, payout_6ftps.nc, the
+    analogues of the paper's Fig. 7 (tension at the ship), Fig. 8 (pitch of body 1) and Fig. 9
+    (depth of body 1), and a side view of the system before and after the pay-out.
 
     Examples:
 
@@ -286,9 +288,22 @@ def demo(
       tocabs demo -o /tmp/demo
     """
     _setup_logging(quiet=False)
-    text = (files("tocabs") / "examples" / DEMO_CASE).read_text(encoding="utf-8")
-    system = _load(text, DEMO_CASE)
-    output = output_dir / "towed_body.nc"
-    result = _simulate_and_save(system, text, output, quiet=False)
-    for path in _save_figures([result.dataset], ["towed_body"], ["tow_tension", "body_depth"], output_dir):
-        typer.echo(f"wrote {path}")
+    system, text = paper_case()
+    started = time.perf_counter()
+    try:
+        runs = run_rates(system, text)
+    except SteadyStateError as e:
+        typer.echo(f"error: no steady state to start from: {e}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    output_dir.mkdir(parents=True, exist_ok=True)
+    for rate, result in runs.items():
+        output = result.to_netcdf(output_dir / f"payout_{rate:g}ftps.nc")
+        if not result.ok:
+            typer.echo(f"error: the {rate:g} ft/s run {result.status}; its results are in {output}", err=True)
+            raise typer.Exit(EXIT_FAILED)
+        typer.echo(_summary(result, output))
+    stop = max(system.payout.rate.times)
+    for name, fig in figures(runs, stop).items():
+        fig.savefig(output_dir / f"{name}.png", dpi=150)
+        typer.echo(f"wrote {output_dir / f'{name}.png'}")
+    typer.echo(f"the paper's example in {time.perf_counter() - started:.2g} s: results and figures in {output_dir}")
