@@ -262,7 +262,8 @@ def test_rigid_body_and_payout_in_the_model() -> None:
     assert added[4, 2] == added[2, 4] == 2.0 and added[0, 0] > 5.0  # M_wdot fills Z_qdot; X_udot adds to Lamb's
     wing, fin = fish.surfaces
     assert wing.position == pytest.approx((0.1, 0.0, 0.0)) and wing.span_axis == (0.0, -1.0, 0.0)
-    assert wing.stall_angle == pytest.approx(math.radians(12)) and wing.deflection(5.0) == pytest.approx(math.radians(6))
+    assert wing.stall_angle == pytest.approx(math.radians(12))
+    assert wing.deflection(5.0) == pytest.approx(math.radians(6))
     assert fin.deflection(3.0) == 0.0 and fin.controlled and fin.chord_axis == (1.0, 0.0, 0.0)
     po = system.payout
     assert (po.cable, po.mode, po.variable_links, po.smoothing) == ("tow", "paper", 5, 0.2)
