@@ -1,4 +1,4 @@
-"""`tocabs steady` and `tocabs modes` (issue 6 CLI)."""
+"""`tocabs steady`, `tocabs modes` (issue 6) and `tocabs animate` (issue 5)."""
 
 from __future__ import annotations
 
@@ -60,3 +60,13 @@ drag_area = "0.1 m^2"
     result = runner.invoke(app, ["steady", str(case), "-o", str(tmp_path / "s.nc")])
     assert result.exit_code == 1, result.output
     assert "Traceback" not in result.output and "error:" in result.output
+
+
+def test_animate_writes_a_gif(tmp_path: Path) -> None:
+    run = runner.invoke(app, ["run", EXAMPLE, "-o", str(tmp_path / "r.nc"), "--duration", "10 s", "-q"])
+    assert run.exit_code == 0, run.output
+    result = runner.invoke(app, ["animate", str(tmp_path / "r.nc"), "-o", str(tmp_path / "r.gif"), "--frames", "5"])
+    assert result.exit_code == 0, result.output
+    assert (tmp_path / "r.gif").stat().st_size > 1000
+    bad = runner.invoke(app, ["animate", str(tmp_path / "r.nc"), "-o", str(tmp_path / "x.gif"), "--view", "front"])
+    assert bad.exit_code == 2 and "Traceback" not in bad.output

@@ -181,7 +181,8 @@ class SimulationCase(_Table):
     start: Annotated[Literal[STARTS], _planned(STARTS, {"steady": "the steady-state start is not supported yet"})] = (
         Field(
             _default(SimulationSettings, "start"),
-            description='initial condition: "straight" (links along -x of M, at rest)',
+            description='initial condition: "steady" (the equilibrium in M at the t = 0 speed and heading) or '
+            '"straight" (links along -x of M, at rest)',
         )
     )
     method: Literal[METHODS] = Field(

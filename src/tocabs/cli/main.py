@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import json
 import logging
+import math
 import re
 import time
 from pathlib import Path
@@ -18,14 +19,15 @@ import xarray as xr
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+from tocabs.analysis.linearize import linearize
 from tocabs.analysis.simulate import Result, simulate
-from tocabs.analysis.steady import SteadyStateError
+from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_text, to_si
 from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli.demo import figures, paper_case, run_rates
 from tocabs.model import ModelError, System
-from tocabs.plot import open_result, plot_shapes, plot_timeseries
+from tocabs.plot import animate_shapes, open_result, plot_mode_shape, plot_shapes, plot_timeseries
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
@@ -131,6 +133,9 @@ def _simulate_and_save(system: System, text: str, output: Path, quiet: bool, **s
         raise _bad_input(str(e)) from None
     except OSError as e:
         raise _bad_input(f"cannot write {output}: {e}") from None
+    except SteadyStateError as e:
+        typer.echo(f"error: {e}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
     if not result.ok:
         last = float(result.dataset["time"][-1]) if result.dataset.sizes["time"] else 0.0
         typer.echo(f"error: the run stopped early; results up to t={last:g} s saved in {output}", err=True)
@@ -307,3 +312,98 @@ def demo(
         fig.savefig(output_dir / f"{name}.png", dpi=150)
         typer.echo(f"wrote {output_dir / f'{name}.png'}")
     typer.echo(f"the paper's example in {time.perf_counter() - started:.2g} s: results and figures in {output_dir}")
+
+
+@app.command()
+def steady(
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
+    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file for the steady state")],
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary line")] = False,
+) -> None:
+    """Solve the steady tow (equilibrium in the mean ship frame at the t = 0 speed and heading).
+
+    Writes a one-instant result (same variables as `tocabs run`). Exit 1 when no equilibrium exists.
+
+    Examples:
+
+      tocabs steady examples/towed_body.toml -o steady.nc
+    """
+    _setup_logging(quiet)
+    system = _load(case.read_text(encoding="utf-8"), str(case))
+    try:
+        state = steady_state(system)
+    except SteadyStateError as e:
+        typer.echo(f"error: {e}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    output.parent.mkdir(parents=True, exist_ok=True)
+    state.to_netcdf(output)
+    if not quiet:
+        ds = state.dataset
+        parts = [f"steady state: tow tension {float(ds['tow_tension'][0]):.4g} N"]
+        parts += [f"{b} at depth {float(ds['body_depth'][0, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+        typer.echo("; ".join(parts) + f"; written to {output}")
+
+
+@app.command()
+def modes(
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
+    count: Annotated[int, typer.Option("--count", "-n", min=1, help="how many of the lowest modes")] = 10,
+    plot: Annotated[Path | None, typer.Option("--plot", help="folder for mode-shape figures")] = None,
+) -> None:
+    """Natural frequencies, damping ratios and shapes of the linearised system about its steady tow.
+
+    Examples:
+
+      tocabs modes examples/towed_body.toml
+
+      tocabs modes examples/towed_body.toml -n 4 --plot modes
+    """
+    _setup_logging(quiet=True)
+    system = _load(case.read_text(encoding="utf-8"), str(case))
+    try:
+        lin = linearize(system)
+    except SteadyStateError as e:
+        typer.echo(f"error: {e}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    m = lin.modes(count=count)
+    console = Console()
+    console.print(f"{'mode':>4} {'omega (rad/s)':>14} {'f (Hz)':>10} {'period (s)':>11} {'damping':>9}")
+    for k in range(m.sizes["mode"]):
+        omega = float(m["natural_frequency"][k])
+        lam = complex(m["eigenvalue"][k].item())
+        period = f"{2 * math.pi / abs(lam.imag):11.4g}" if lam.imag != 0 else f"{'-':>11}"
+        zeta = float(m["damping_ratio"][k])
+        console.print(f"{k:4d} {omega:14.5g} {omega / (2 * math.pi):10.4g} {period} {zeta:9.4f}")
+    if plot is not None:
+        plot.mkdir(parents=True, exist_ok=True)
+        steady_ds = lin.steady.dataset
+        scale = 0.1 * float(abs(steady_ds["node_position"].values).max() or 1.0)
+        for k in range(m.sizes["mode"]):
+            shape = m["node_shape"].isel(mode=k).real.values
+            fig = plot_mode_shape(steady_ds, shape, scale, f"mode {k}: {float(m['natural_frequency'][k]):.4g} rad/s")
+            fig.savefig(plot / f"mode_{k}.png", dpi=120)
+        typer.echo(f"mode shapes written to {plot}")
+
+
+@app.command()
+def animate(
+    result_file: Annotated[Path, typer.Argument(help="result file (netCDF)", exists=True, dir_okay=False)],
+    output: Annotated[Path, typer.Option("--output", "-o", help="GIF file to write")],
+    view: Annotated[str, typer.Option("--view", help='"side" (x-z of M) or "top" (x-y)')] = "side",
+    fps: Annotated[int, typer.Option("--fps", min=1, help="frames per second")] = 10,
+    frames: Annotated[int, typer.Option("--frames", min=2, help="at most this many frames")] = 200,
+) -> None:
+    """Animate the cable shape over time as a GIF.
+
+    Examples:
+
+      tocabs animate towed.nc -o towed.gif
+
+      tocabs animate turn.nc -o turn.gif --view top --frames 100
+    """
+    if view not in ("side", "top"):
+        raise _bad_input(f'--view: got {show(view)}, expected "side" or "top"')
+    ds, _ = open_result(result_file)
+    output.parent.mkdir(parents=True, exist_ok=True)
+    path = animate_shapes(ds, output, view=view, fps=fps, max_frames=frames)
+    typer.echo(f"wrote {path}")
