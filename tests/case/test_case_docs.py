@@ -6,16 +6,21 @@ import typing
 from pathlib import Path
 
 import pytest
-from pydantic import BaseModel
+from pydantic import BaseModel, TypeAdapter
 
-from tocabs.case import load_case_text
+from tocabs.case import load_case_text, read_tables
 from tocabs.case.schema import (
     CableCase,
     CableTypeCase,
     CaseModel,
+    ControllerCase,
+    DepthControllerCase,
+    DepthPitchControllerCase,
     EnvironmentCase,
     HarmonicCase,
+    NoiseCase,
     PayoutCase,
+    PitchControllerCase,
     PointBodyCase,
     RigidBodyCase,
     SectionCase,
@@ -38,6 +43,10 @@ HEADINGS = {
     RigidBodyCase: '### Rigid bodies (`kind = "rigid"`)',
     SurfaceCase: "### `[[bodies.NAME.surfaces]]`",
     PayoutCase: "## `[payout]`",
+    DepthControllerCase: "## `[[controllers]]`",
+    PitchControllerCase: "## `[[controllers]]`",
+    DepthPitchControllerCase: "## `[[controllers]]`",
+    NoiseCase: "### `noise`",
 }
 
 
@@ -71,6 +80,16 @@ def test_every_key_is_documented_in_its_section(model: type[BaseModel]) -> None:
         assert f"| `{field.alias or name}` |" in section, f"{field.alias or name} of {model.__name__}"
 
 
+def _toml_block(heading: str) -> str:
+    return _section(heading).split("```toml\n")[1].split("```")[0]
+
+
 def test_the_documented_example_loads() -> None:
-    example = DOC.split("```toml\n")[1].split("```")[0]
-    assert load_case_text(example).cable("main").n_links == 50
+    assert load_case_text(_toml_block("## Example")).cable("main").n_links == 50
+
+
+def test_the_documented_controller_is_valid() -> None:
+    (table,) = read_tables(_toml_block("## `[[controllers]]`"))["controllers"]
+    pilot = TypeAdapter(ControllerCase).validate_python(table)
+    assert isinstance(pilot, DepthControllerCase) and pilot.setpoint[-1] == (90.0, 100.0)
+    assert pilot.noise.depth == 0.02 and pilot.limit == pytest.approx(0.2443461)

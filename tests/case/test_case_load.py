@@ -127,7 +127,7 @@ def test_model_paths_in_case_spelling(model_path: str, case: str) -> None:
 def test_schema_lists_every_table() -> None:
     schema = case_schema()
     assert set(schema["properties"]) == {
-        "title", "simulation", "environment", "ship", "cable_types", "cables", "bodies", "payout",
+        "title", "simulation", "environment", "ship", "cable_types", "cables", "bodies", "payout", "controllers",
     }  # fmt: skip
     assert schema["required"] == ["cable_types", "cables"]
 

@@ -1,7 +1,7 @@
 """Case files: TOML with units on every quantity, validated by pydantic, converted to the model."""
 
 from tocabs.case.errors import CaseError, Problem
-from tocabs.case.load import load_case, load_case_data, load_case_text, read_tables
+from tocabs.case.load import load_case, load_case_data, load_case_text, load_controllers, read_tables
 from tocabs.case.schema import CaseModel
 from tocabs.case.units import to_si
 
@@ -19,6 +19,7 @@ __all__ = [
     "load_case",
     "load_case_data",
     "load_case_text",
+    "load_controllers",
     "read_tables",
     "to_si",
 ]

@@ -95,6 +95,7 @@ def _after_end(case: CaseModel) -> None:
         if isinstance(b, RigidBodyCase)
         for i, s in enumerate(b.surfaces)
     ]
+    schedules += [(f"controllers[{i}].setpoint", c.setpoint) for i, c in enumerate(case.controllers)]
     for path, pairs in schedules:
         late = next((j for j, (t, _) in enumerate(pairs) if t > end), None)
         if late is not None and len(pairs) > 1:
@@ -126,27 +127,42 @@ def _after_end(case: CaseModel) -> None:
 
 
 def _plain_angles(data: Mapping[str, Any]) -> None:
+    """Warn of plain-number angles (rad) and angular rates (rad/s) beyond 2 pi, in the file's order."""
     ship = data.get("ship", {})
     angles = _angle_or_schedule("ship.heading", ship.get("heading"))
     angles += [
-        (f"ship.tow_point_motion[{j}].phase", h.get("phase")) for j, h in enumerate(ship.get("tow_point_motion", []))
+        (f"ship.tow_point_motion[{j}].phase", h.get("phase"), "rad")
+        for j, h in enumerate(ship.get("tow_point_motion", []))
     ]
     for name, body in data.get("bodies", {}).items():
         for i, surface in enumerate(body.get("surfaces", [])):
-            angles += _angle_or_schedule(f"bodies.{name}.surfaces[{i}].deflection", surface.get("deflection"))
-    for path, value in angles:
+            path = f"bodies.{name}.surfaces[{i}]"
+            angles += _angle_or_schedule(f"{path}.deflection", surface.get("deflection"))
+            angles += [
+                (f"{path}.max_deflection", surface.get("max_deflection"), "rad"),
+                (f"{path}.max_rate", surface.get("max_rate"), "rad/s"),
+            ]
+    for i, c in enumerate(data.get("controllers", [])):
+        path = f"controllers[{i}]"
+        if c.get("kind") == "pitch":
+            angles += _angle_or_schedule(f"{path}.setpoint", c.get("setpoint"))
+        angles += [(f"{path}.{key}", c.get(key), "rad") for key in ("limit", "max_pitch")]
+        angles += [(f"{path}.noise.{key}", c.get("noise", {}).get(key), "rad") for key in ("pitch", "roll", "yaw")]
+    for path, value, unit in angles:
         if isinstance(value, (int, float)) and not isinstance(value, bool) and abs(value) > 2 * math.pi:
             log.warning(
-                '%s: %g is read as %g rad, because plain numbers are SI; write "%g deg" if degrees were meant.',
+                '%s: %g is read as %g %s, because plain numbers are SI; write "%g %s" if degrees were meant.',
                 path,
                 value,
                 value,
+                unit,
                 value,
+                unit.replace("rad", "deg"),
             )
 
 
-def _angle_or_schedule(path: str, value: object) -> list[tuple[str, object]]:
-    """(path, value) of an angle, or of each angle of a (validated) schedule [[time, angle], ...]."""
+def _angle_or_schedule(path: str, value: object) -> list[tuple[str, object, str]]:
+    """(path, value, "rad") of an angle, or of each angle of a (validated) schedule [[time, angle], ...]."""
     if isinstance(value, list):
-        return [(f"{path}[{j}][1]", pair[1]) for j, pair in enumerate(value)]
-    return [(path, value)]
+        return [(f"{path}[{j}][1]", pair[1], "rad") for j, pair in enumerate(value)]
+    return [(path, value, "rad")]

@@ -2,11 +2,24 @@
 
 from __future__ import annotations
 
+import math
 import re
 from collections.abc import Mapping
 
-from tocabs.case.errors import CaseError, show
-from tocabs.case.schema import CableCase, CaseModel, PayoutCase, PointBodyCase, RigidBodyCase, SurfaceCase
+from tocabs.case.errors import CaseError, Problem, show
+from tocabs.case.schema import (
+    CableCase,
+    CaseModel,
+    ControllerCase,
+    DepthControllerCase,
+    DepthPitchControllerCase,
+    NoiseCase,
+    PayoutCase,
+    PointBodyCase,
+    RigidBodyCase,
+    SurfaceCase,
+)
+from tocabs.control import Controller, DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
 from tocabs.model import (
     Cable,
     CableType,
@@ -56,6 +69,7 @@ def to_system(case: CaseModel, source: str = "case") -> System:
             case_path(e.path, cables, surfaces), f"got {show(e.value)}, expected {e.expected}", source
         ) from None
     _check_bodies_attached(case, source)
+    _check_stops(case, source)
     return system
 
 
@@ -131,3 +145,85 @@ def _check_bodies_attached(case: CaseModel, source: str) -> None:
                 f'defined, but no cable ends at it: add to = "{name}" to a cable, or remove it',
                 source,
             )
+
+
+def _check_stops(case: CaseModel, source: str) -> None:
+    """A controlled surface's scheduled deflection (its trim) must lie within its max_deflection."""
+    for name, b in case.bodies.items():
+        if not isinstance(b, RigidBodyCase):
+            continue
+        for i, sf in enumerate(b.surfaces):
+            trim = max(abs(v) for _, v in sf.deflection)
+            if sf.controlled and trim > sf.max_deflection:
+                raise CaseError.single(
+                    f"bodies.{name}.surfaces[{i}].max_deflection",
+                    f"got {math.degrees(sf.max_deflection):.4g} deg, expected at least the largest scheduled "
+                    f"deflection ({math.degrees(trim):.4g} deg): the actuator's stops bound trim plus command",
+                    source,
+                )
+
+
+def check_controllers(case: CaseModel, source: str = "case") -> None:
+    """The references of ``[[controllers]]``: unique names, rigid bodies, controlled surfaces (one
+    controller each) and setpoint schedules; raises one :class:`CaseError` listing every problem."""
+    problems: list[Problem] = []
+    names: dict[str, int] = {}
+    channels: dict[tuple[str, str], int] = {}
+    rigid = {name: b for name, b in case.bodies.items() if isinstance(b, RigidBodyCase)}
+    pilotable = [name for name, b in rigid.items() if any(sf.controlled for sf in b.surfaces)]
+
+    def refuse(key: str, value: object, expected: str) -> None:
+        problems.append(Problem(key, f"got {show(value)}, expected {expected}"))
+
+    for i, c in enumerate(case.controllers):
+        at = f"controllers[{i}]"
+        if c.name in names:
+            refuse(f"{at}.name", c.name, f"a name no other controller has (controllers[{names[c.name]}] has it)")
+        names.setdefault(c.name, i)
+        try:
+            _schedule(c.setpoint, f"{at}.setpoint")
+        except ModelError as e:
+            refuse(e.path, e.value, e.expected)
+        if c.body not in rigid:
+            listed = ", ".join(pilotable) or "none is (set controlled = true on a surface of a rigid body)"
+            refuse(f"{at}.body", c.body, f"a rigid body with a controlled surface: {listed}")
+            continue
+        controlled = [sf.name for sf in rigid[c.body].surfaces if sf.controlled]
+        if c.surface not in controlled:
+            listed = ", ".join(controlled) or f"none is (set controlled = true in [[bodies.{c.body}.surfaces]])"
+            refuse(f"{at}.surface", c.surface, f"a controlled surface of body {show(c.body)}: {listed}")
+        elif (c.body, c.surface) in channels:
+            other = channels[c.body, c.surface]
+            refuse(f"{at}.surface", c.surface, f"a surface no other controller commands (controllers[{other}] does)")
+        channels.setdefault((c.body, c.surface), i)
+    if problems:
+        raise CaseError(problems, source)
+
+
+def to_controllers(case: CaseModel, source: str = "case") -> list[Controller]:
+    """The controllers ``[[controllers]]`` of a validated case describes; raises :class:`CaseError`."""
+    check_controllers(case, source)
+    return [_controller(i, c, case) for i, c in enumerate(case.controllers)]
+
+
+def _controller(i: int, c: ControllerCase, case: CaseModel) -> Controller:
+    surface = next(sf for sf in case.bodies[c.body].surfaces if sf.name == c.surface)
+    options = {
+        "period": c.period,
+        "limit": c.limit if c.limit is not None else surface.max_deflection,
+        "delay": c.delay,
+        "noise": _noise(c.noise),
+    }
+    channel = f"{c.body}.{c.surface}"
+    setpoint = _schedule(c.setpoint, f"controllers[{i}].setpoint")
+    if isinstance(c, DepthPitchControllerCase):
+        return DepthPitchAutopilot(
+            c.name, c.body, channel, setpoint, c.depth_gains, c.pitch_gains, max_pitch=c.max_pitch, **options
+        )
+    factory = DepthAutopilot if isinstance(c, DepthControllerCase) else PitchAutopilot
+    return factory(c.name, c.body, channel, setpoint, c.kp, c.ki, c.kd, **options)
+
+
+def _noise(noise: NoiseCase) -> dict[str, float]:
+    """The standard deviations that are not zero, by the sensed quantity's name."""
+    return {quantity: sd for quantity, sd in noise.model_dump().items() if sd > 0}

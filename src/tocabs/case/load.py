@@ -1,4 +1,5 @@
-"""Entry points: a TOML case file (path, text or parsed tables) -> validated :class:`tocabs.model.System`."""
+"""Entry points: a TOML case file (path, text or parsed tables) -> validated :class:`tocabs.model.System`,
+and the controllers its ``[[controllers]]`` tables describe."""
 
 from __future__ import annotations
 
@@ -10,9 +11,10 @@ from typing import Any
 from pydantic import ValidationError
 
 from tocabs.case.checks import warn_doubtful
-from tocabs.case.convert import to_system
+from tocabs.case.convert import check_controllers, to_controllers, to_system
 from tocabs.case.errors import CaseError, from_validation_error
 from tocabs.case.schema import CaseModel
+from tocabs.control import Controller
 from tocabs.model import System
 
 if sys.version_info >= (3, 11):
@@ -22,13 +24,34 @@ else:
 
 
 def load_case(path: str | Path) -> System:
-    """Read, validate and convert the case file at ``path``; raises :class:`CaseError` for a bad case."""
-    path = Path(path)
+    """Read, validate and convert the case file at ``path``; raises :class:`CaseError` for a bad case.
+
+    The case's ``[[controllers]]`` are checked too; :func:`load_controllers` builds them."""
+    return load_case_text(_read(Path(path)), source=str(path))
+
+
+def load_controllers(case: str | Path, source: str | None = None) -> list[Controller]:
+    """The controllers (tocabs.control autopilots) of a case's ``[[controllers]]`` tables, for
+    ``tocabs.simulate(system, controllers=...)``; an empty list for a case without any.
+
+    ``case`` is the path of a case file, or its TOML text (a str with a line break: every case has
+    several lines). The whole case is validated as :func:`load_case` does (without logging its
+    warnings again); raises :class:`CaseError` for a bad case. ``source`` names the case in messages.
+    """
+    if isinstance(case, Path) or "\n" not in case:
+        text, source = _read(Path(case)), source or str(case)
+    else:
+        text, source = case, source or "case"
+    model = _validate(read_tables(text, source), source)
+    to_system(model, source)
+    return to_controllers(model, source)
+
+
+def _read(path: Path) -> str:
     try:
-        text = path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8")
     except UnicodeDecodeError as e:
         raise CaseError.single("", f"not UTF-8 text ({e.reason} at byte {e.start})", str(path)) from None
-    return load_case_text(text, source=str(path))
 
 
 def load_case_text(text: str, source: str = "case") -> System:
@@ -46,10 +69,15 @@ def read_tables(text: str, source: str = "case") -> dict[str, Any]:
 
 def load_case_data(data: Mapping[str, Any], source: str = "case") -> System:
     """Validate and convert a case given as parsed TOML tables (nested dicts and lists)."""
-    try:
-        case = CaseModel.model_validate(data)
-    except ValidationError as e:
-        raise from_validation_error(e, CaseModel, source) from None
+    case = _validate(data, source)
     system = to_system(case, source)
+    check_controllers(case, source)
     warn_doubtful(case, data)
     return system
+
+
+def _validate(data: Mapping[str, Any], source: str) -> CaseModel:
+    try:
+        return CaseModel.model_validate(data)
+    except ValidationError as e:
+        raise from_validation_error(e, CaseModel, source) from None

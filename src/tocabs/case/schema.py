@@ -6,8 +6,10 @@ are errors, so a misspelt key never silently falls back to a default.
 """
 
 import dataclasses
+import inspect
 import math
 import re
+from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PlainValidator, StringConstraints, WithJsonSchema
@@ -18,11 +20,16 @@ from tocabs.case.units import (
     Angle,
     Density,
     Length,
+    NonNegativeAngle,
     NonNegativeArea,
+    NonNegativeForce,
+    NonNegativeLength,
     NonNegativeNumber,
     NonNegativeTime,
     NonNegativeVolume,
     Number,
+    PositiveAngle,
+    PositiveAngularRate,
     PositiveArea,
     PositiveLength,
     PositiveMass,
@@ -36,6 +43,7 @@ from tocabs.case.units import (
     to_si,
     validator,
 )
+from tocabs.control import DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
 from tocabs.model import (
     BranchPoint,
     CableType,
@@ -59,6 +67,11 @@ Direction = tuple[Number, Number, Number]
 
 def _default(cls: type, name: str) -> Any:
     return next(f.default for f in dataclasses.fields(cls) if f.name == name)
+
+
+def _parameter(function: Callable[..., Any], name: str) -> Any:
+    """The default of a keyword parameter of ``function`` (a controller factory)."""
+    return inspect.signature(function).parameters[name].default
 
 
 def _planned(allowed: tuple[str, ...], features: dict[str, str]) -> BeforeValidator:
@@ -297,7 +310,14 @@ class SurfaceCase(_Table):
     )
     deflection: _schedule("rad", "deflection added to the angle of attack") = [(0.0, 0.0)]
     controlled: bool = Field(
-        _default(LiftingSurface, "controlled"), description="add the command of a controller channel of this name"
+        _default(LiftingSurface, "controlled"), description="add the command of a controller ([[controllers]])"
+    )
+    max_deflection: PositiveAngle = Field(
+        _default(LiftingSurface, "max_deflection"),
+        description="actuator stop of a controlled surface: largest |deflection| (trim plus command)",
+    )
+    max_rate: PositiveAngularRate = Field(
+        _default(LiftingSurface, "max_rate"), description="actuator rate limit of a controlled surface"
     )
 
 
@@ -349,6 +369,74 @@ class PayoutCase(_Table):
     )
 
 
+class NoiseCase(_Table):
+    """noise = { ... } of a controller: standard deviations of Gaussian noise on what its sensors read."""
+
+    depth: NonNegativeLength = Field(0.0, description="depth noise")
+    pitch: NonNegativeAngle = Field(0.0, description="pitch noise")
+    roll: NonNegativeAngle = Field(0.0, description="roll noise")
+    yaw: NonNegativeAngle = Field(0.0, description="yaw noise")
+    tension: NonNegativeForce = Field(0.0, description="noise on the tension of the link the body hangs from")
+
+
+class _ControllerCase(_Table):
+    """The keys every [[controllers]] table has: what it commands, how often, limits, sensor imperfections."""
+
+    kind: str = Field(description="the control law")  # each kind narrows it to its Literal; first in the key lists
+    name: Name = Field(description="name of the controller (unique; names it in messages)")
+    body: Name = Field(description="the rigid body whose sensors the controller reads")
+    surface: Name = Field(description="the surface of that body it commands (controlled = true)")
+    period: PositiveTime = Field(_parameter(DepthAutopilot, "period"), description="time between calls")
+    limit: PositiveAngle | None = Field(
+        None, description="clamp of the command (anti-windup); default the surface's max_deflection"
+    )
+    delay: Annotated[int, Field(strict=True, ge=0)] = Field(
+        0, description="the controller sees the sensors of this many periods earlier"
+    )
+    noise: NoiseCase = Field(NoiseCase(), description="standard deviations of sensor noise")
+
+
+class DepthControllerCase(_ControllerCase):
+    """[[controllers]] with kind = "depth": PID from the body's depth error to the surface."""
+
+    kind: Literal["depth"] = Field(description='"depth": PID depth autopilot')
+    setpoint: _schedule("m", "depth to hold")
+    kp: Number = Field(description="proportional gain, rad/m")
+    ki: Number = Field(_parameter(DepthAutopilot, "ki"), description="integral gain, rad/(m s)")
+    kd: Number = Field(_parameter(DepthAutopilot, "kd"), description="derivative gain, rad s/m")
+
+
+class PitchControllerCase(_ControllerCase):
+    """[[controllers]] with kind = "pitch": PID from the body's pitch error to the surface."""
+
+    kind: Literal["pitch"] = Field(description='"pitch": PID pitch autopilot')
+    setpoint: _schedule("rad", "pitch to hold (nose up positive)")
+    kp: Number = Field(description="proportional gain, rad/rad")
+    ki: Number = Field(_parameter(PitchAutopilot, "ki"), description="integral gain, 1/s")
+    kd: Number = Field(_parameter(PitchAutopilot, "kd"), description="derivative gain on the pitch rate, s")
+
+
+class DepthPitchControllerCase(_ControllerCase):
+    """[[controllers]] with kind = "depth_pitch": outer depth loop commanding pitch, inner pitch loop."""
+
+    kind: Literal["depth_pitch"] = Field(description='"depth_pitch": depth loop over a pitch loop')
+    setpoint: _schedule("m", "depth to hold")
+    depth_gains: tuple[Number, Number, Number] = Field(
+        description="[kp, ki, kd] of the depth loop: rad/m, rad/(m s), rad s/m (pitch command per depth error)"
+    )
+    pitch_gains: tuple[Number, Number, Number] = Field(
+        description="[kp, ki, kd] of the pitch loop: 1, 1/s, s (deflection per pitch error)"
+    )
+    max_pitch: PositiveAngle = Field(
+        _parameter(DepthPitchAutopilot, "max_pitch"), description="clamp of the pitch the depth loop commands"
+    )
+
+
+ControllerCase = Annotated[
+    DepthControllerCase | PitchControllerCase | DepthPitchControllerCase, Field(discriminator="kind")
+]
+
+
 class CaseModel(_Table):
     """A tocabs case file."""
 
@@ -360,3 +448,4 @@ class CaseModel(_Table):
     cables: list[CableCase] = Field(min_length=1, description="the cables of the tree")
     bodies: dict[Name, BodyCase] = Field({}, description="bodies by name")
     payout: PayoutCase | None = Field(None, description="pay-out and reel-in at the tow point")
+    controllers: list[ControllerCase] = Field([], description="autopilots commanding controlled surfaces")

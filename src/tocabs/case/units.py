@@ -29,6 +29,8 @@ DIMENSIONS = {
     "m/s^2": ("acceleration", "9.81 m/s^2"),
     "kg m^2": ("moment of inertia", "250 lb ft^2"),
     "rad": ("angle", "30 deg"),
+    "rad/s": ("angular rate", "30 deg/s"),
+    "N": ("force", "500 lbf"),
     "1": ("number", "1.5"),
 }
 
@@ -84,7 +86,8 @@ def describe(unit: str, gt: float | None = None, ge: float | None = None) -> str
     bound = f" > {gt:g}" if gt is not None else f" >= {ge:g}" if ge is not None else ""
     if unit == "1":
         return f"a number{bound}"
-    return f'a {what}{bound} (a number in {unit} or a string with a unit, e.g. "{example}")'
+    article = "an" if what[0] in "aeiou" else "a"
+    return f'{article} {what}{bound} (a number in {unit} or a string with a unit, e.g. "{example}")'
 
 
 def validator(unit: str, *, gt: float | None = None, ge: float | None = None) -> Callable[[object], float]:
@@ -141,6 +144,10 @@ PositiveMassPerLength = quantity("kg/m", gt=0)
 Density = quantity("kg/m^3", ge=0)
 Acceleration = quantity("m/s^2", ge=0)
 Angle = quantity("rad")
+PositiveAngle = quantity("rad", gt=0)
+NonNegativeAngle = quantity("rad", ge=0)
+PositiveAngularRate = quantity("rad/s", gt=0)
+NonNegativeForce = quantity("N", ge=0)
 Number = quantity("1")
 NonNegativeNumber = quantity("1", ge=0)
 PositiveNumber = quantity("1", gt=0)

@@ -22,10 +22,11 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from tocabs.analysis.linearize import linearize
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.analysis.steady import SteadyStateError, steady_state
-from tocabs.case import CaseError, case_schema, load_case_text, to_si
+from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
 from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli.demo import figures, paper_case, run_rates
+from tocabs.control import Controller
 from tocabs.model import ModelError, System
 from tocabs.plot import animate_shapes, open_result, plot_mode_shape, plot_shapes, plot_timeseries
 
@@ -122,13 +123,22 @@ def _override(value: str | None, flag: str) -> float | None:
         raise _bad_input(f"{flag}: got {show(value)}, expected {describe('s', gt=0)}: {e}.") from None
 
 
-def _simulate_and_save(system: System, text: str, output: Path, quiet: bool, **settings: float | None) -> Result:
-    """Run, writing the netCDF file as the run goes (a killed run leaves every output so far), and
-    report; exits 1 on failure, 2 on bad settings or an unwritable output."""
+def _simulate_and_save(
+    system: System,
+    text: str,
+    output: Path,
+    quiet: bool,
+    controllers: list[Controller],
+    **settings: float | None,
+) -> Result:
+    """Run with ``controllers``, writing the netCDF file as the run goes (a killed run leaves every output
+    so far), and report; exits 1 on failure, 2 on bad settings or an unwritable output."""
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
         with _ProgressBar(enabled=not quiet) as progress:
-            result = simulate(system, progress=progress, case_text=text, output=output, **settings)
+            result = simulate(
+                system, progress=progress, case_text=text, output=output, controllers=controllers, **settings
+            )
     except ModelError as e:
         raise _bad_input(str(e)) from None
     except OSError as e:
@@ -196,7 +206,7 @@ def run(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
 ) -> None:
-    """Simulate a case and write the results to a netCDF file.
+    """Simulate a case (with the autopilots of its [[controllers]]) and write the results to a netCDF file.
 
     Prints one summary line: status, final tow tension, body depths and where the results are.
     Exit code 0 on success, 1 if the simulation failed (partial results are written), 2 on bad input.
@@ -210,11 +220,12 @@ def run(
     _setup_logging(quiet)
     text = _read_text(case)
     system = _load(text, str(case))
+    controllers = load_controllers(text, str(case))  # the case is valid: _load checked it
     settings = {
         "duration": _override(duration, "--duration"),
         "output_interval": _override(output_interval, "--output-interval"),
     }
-    _simulate_and_save(system, text, output, quiet, **settings)
+    _simulate_and_save(system, text, output, quiet, controllers, **settings)
 
 
 def _read_text(path: Path) -> str:
