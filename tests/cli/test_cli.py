@@ -8,6 +8,7 @@ import json
 from importlib.resources import files
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 from rich.console import Console
@@ -29,6 +30,7 @@ def _run(*args: str):
 
 def test_all_four_examples_are_there() -> None:
     assert {p.stem for p in EXAMPLES} >= {"towed_body", "tethered_buoy", "helicopter_tow", "ship_turn"}
+    assert "kamman_huston_autopilot" in {p.stem for p in EXAMPLES}  # the case with [[controllers]]
 
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=[p.stem for p in EXAMPLES])
@@ -42,6 +44,8 @@ def test_example_runs_shortened(example: Path, tmp_path: Path) -> None:
         assert ds.attrs["status"] == "completed"
         assert float(ds["time"][-1]) == 2.0
         assert ds.attrs["case"] == example.read_text()
+        commanded = bool(np.isfinite(ds["control_command"].values).any())
+        assert commanded == ("[[controllers]]" in example.read_text())  # run passes the case's autopilots
 
 
 def test_summary_names_tension_and_body_depth(tmp_path: Path) -> None:
