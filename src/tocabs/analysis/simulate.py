@@ -88,9 +88,9 @@ def simulate(
     tocabs.SteadyStateError where there is none, or "straight"). ``progress(t, duration)`` is called after each
     chunk of output steps. A failure (non-finite state, constraint blow-up, step collapse) or Ctrl-C
     stops the run and keeps every output computed so far; ``result.status`` says why. With ``output``
-    (a netCDF path) the results are appended to that file after each chunk (about a second of
-    computing), so a killed run still leaves every output step up to its last chunk (its status then
-    reads "incomplete ...").
+    (a netCDF path) the results are appended to that file about once a second of computing, so a
+    killed run still leaves every output step up to the last append (its status then reads
+    "incomplete ...").
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
@@ -163,6 +163,7 @@ def simulate(
     control = ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
     commands = np.full((n_out + 1, ns), np.nan)
     wall0 = wallclock.perf_counter()
+    written, last_write = 0, -np.inf  # rows already in the output file; the first chunk goes at once
     while done < n_out + 1:
         hi = min(n_out + 1, done + chunk)
         t_ctrl = control.next_time() if control is not None else np.inf
@@ -193,14 +194,14 @@ def simulate(
         )
         if control is not None:
             commands[done : done + real] = control.command
+        done += real
         try:
-            if writer is not None:
-                writer.append(partial(done, done + real, "running", {}))
+            if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
+                writer.append(partial(written, done, "running", {}))
+                written, last_write = done, wallclock.perf_counter()
         except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
             status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
-            done += real
             break
-        done += real
         if code == REMESH:
             commands_in_force = arrays.srf_cmd.copy()
             system, y = remesh(system, topo, y, t)
@@ -242,6 +243,7 @@ def simulate(
     _report_slack(times[:done], slack, ten[:done], layout)
     ds = partial(0, done, status, stats_d)
     if writer is not None:
+        writer.append(partial(written, done, "running", {}))
         writer.finish(ds)
     return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo, system)
 
