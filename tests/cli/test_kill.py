@@ -25,17 +25,20 @@ def test_killed_run_leaves_a_readable_file(tmp_path: Path) -> None:
     cmd = [sys.executable, "-m", "tocabs", "run", str(EXAMPLE), "-o", str(out), "--duration", "200000 s", "-q"]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
     try:
-        seen, last, changed, deadline = 0, None, 0.0, time.monotonic() + 240.0
+        bursts, last, changed, counted = 0, None, 0.0, True
+        deadline = time.monotonic() + 240.0
         while time.monotonic() < deadline and proc.poll() is None:
             stamp = out.stat().st_mtime_ns if out.exists() else None
             now = time.monotonic()
             if stamp is not None and stamp != last:
-                seen, last, changed = seen + 1, stamp, now
-            elif seen >= 3 and now - changed > 0.3:  # the last append has finished; the next is ~1 s away
-                break
+                last, changed, counted = stamp, now, False
+            elif not counted and now - changed > 0.3:  # a write (a burst of changes) has finished
+                bursts, counted = bursts + 1, True
+                if bursts >= 3:  # the next append is ~1 s away: kill between two appends
+                    break
             time.sleep(0.005)
         assert proc.poll() is None, proc.stderr.read().decode()
-        assert seen >= 3, "the run never appended to its results file"
+        assert bursts >= 3, "the run never appended to its results file"
         os.kill(proc.pid, signal.SIGKILL)
         proc.wait(timeout=30)
     finally:
