@@ -19,16 +19,13 @@ import xarray as xr
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-from tocabs.analysis.linearize import linearize
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
 from tocabs.case.errors import show
 from tocabs.case.units import describe
-from tocabs.cli.demo import figures, paper_case, run_rates
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
-from tocabs.plot import animate_shapes, open_result, plot_mode_shape, plot_shapes, plot_timeseries
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
@@ -179,6 +176,8 @@ def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:
 
 def _save_figures(sources: list[xr.Dataset], labels: list[str], specs: list[str], out_dir: Path) -> list[Path]:
     """Time series of each variable spec (results overlaid) and side and top shape views of each result."""
+    from tocabs.plot import plot_shapes, plot_timeseries  # matplotlib only when drawing
+
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
     try:
@@ -259,6 +258,8 @@ def plot(
 
       tocabs plot towed.nc -o figures --var "node_position:node=-1,axis=z"
     """
+    from tocabs.plot import open_result
+
     _setup_logging(quiet=False)
     try:
         opened = [open_result(p) for p in results]
@@ -303,6 +304,8 @@ def demo(
 
       tocabs demo -o /tmp/demo
     """
+    from tocabs.cli.demo import figures, paper_case, run_rates
+
     _setup_logging(quiet=False)
     system, text = paper_case()
     started = time.perf_counter()
@@ -369,6 +372,9 @@ def modes(
 
       tocabs modes examples/towed_body.toml -n 4 --plot modes
     """
+    from tocabs.analysis.linearize import linearize
+    from tocabs.plot import plot_mode_shape
+
     _setup_logging(quiet=True)
     system = _load(case.read_text(encoding="utf-8"), str(case))
     try:
@@ -412,6 +418,8 @@ def animate(
 
       tocabs animate turn.nc -o turn.gif --view top --frames 100
     """
+    from tocabs.plot import animate_shapes, open_result
+
     if view not in ("side", "top"):
         raise _bad_input(f'--view: got {show(view)}, expected "side" or "top"')
     ds, _ = open_result(result_file)

@@ -51,7 +51,7 @@ def submerged_fraction(za, zb, z_surface):
     return (hi - z_surface) / (hi - lo)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def node_loads(
     up, length, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch
 ):

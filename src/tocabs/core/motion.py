@@ -25,7 +25,7 @@ def piecewise_linear(t, ts, vs):
     return vs[k] + slope * (t - ts[k]), slope
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
     """Tow-point kinematics at time ``t`` into ``out`` (layout TP_*).
 

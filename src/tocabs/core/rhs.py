@@ -59,7 +59,7 @@ def make_work(n_links: int, nnz: int, n_rigid: int = 0, n_surfaces: int = 0, n_v
     )  # fmt: skip
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
     """Node positions relative to the tow point and node velocities in R (paper Eqs. 1-4), (N+1, 3)."""
     pos[0, :] = 0.0
