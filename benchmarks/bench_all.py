@@ -1,0 +1,541 @@
+"""Every performance target of DESIGN §6 measured in one run, with MoorDyn side by side.
+
+Run: python benchmarks/bench_all.py            (prints the tables; nothing here is a unit test)
+     python benchmarks/bench_all.py --readme   (also writes them into README.md, "## Performance")
+
+1. Right-hand-side cost versus links, and the 50-link tow in waves (benchmarks/bench_core.py).
+2. tocabs against MoorDyn v2 on the same towed cables (tests/crosscheck/moordyn_cases.py
+   ``bench_tow``: 500 m at 3 m/s, 500 kg body, tow point 20 m deep heaving 1.5 m at 8 s, with 20, 40
+   and 80 links; and ``TOWED_HEAVE``, the 100 m tow of the agreement tests, with 20 and 40 links:
+   shorter segments, so shorter MoorDyn steps), 60 s from the steady tow. Matched accuracy: each
+   code's tow-point tension time series (every 0.1 s) within 1% of the mean tension of that code's
+   own converged answer at the same links (tocabs: dopri5 at rtol 1e-10; MoorDyn: EA = 1e8 N, the
+   inextensible stand-in of REFERENCES V7, RK2 at a time step of 0.2 of a segment's axial crossing
+   time, coupled at every step).
+   Each code runs at the cheapest of its settings that meets this: tocabs over integrators and
+   tolerances; MoorDyn over EA (1e8 N and the softer 1e7 N), time scheme (LEuler, Euler, RK2, RK4;
+   Heun and AB2-AB4 diverged at once from a loaded state), time step (1.2 to 0.4 of the crossing
+   time) and coupling interval (5 ms, 1 ms). The gap between the two converged answers
+   (the lumping difference of tests/crosscheck, ~1/N^2) is reported beside them. Wall times are the
+   time loops only, after compilation: tocabs ``stats["wall_time"]``, best of 3; MoorDyn's
+   ``moordyn.Step`` loop from Python, once (the Python cost per call is measured and reported).
+3. The paper's example (examples/kamman_huston_fig6.toml), after compilation.
+4. Steady state and linearisation with eigen-analysis of a 100-link tow (if tocabs has them).
+5. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
+"""
+
+from __future__ import annotations
+
+import argparse
+import itertools
+import logging
+import os
+import platform
+import re
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(ROOT / "tests" / "crosscheck"))
+
+import moordyn_cases as mc  # noqa: E402
+
+import bench_core  # noqa: E402
+import tocabs  # noqa: E402
+
+DURATION = 60.0
+OUTPUT = 0.1
+ACCURACY = 0.01  # matched accuracy: max |T - T_ref| / mean(T_ref) of the tow-point tension
+# (cable, case at N links, numbers of links): the benchmark tow of bench_core (long segments: MoorDyn's
+# steps of ms) and the 100 m heaving tow of tests/crosscheck (short segments: steps of 0.1-0.3 ms)
+DUELS = (
+    ("500 m", mc.bench_tow, (20, 40, 80)),
+    ("100 m", mc.TOWED_HEAVE.with_links, (20, 40)),
+)
+# (method, rtol = atol) for the adaptive methods, (method, step in s) for rk4
+TOCABS_SETTINGS = (
+    ("rk4", 0.1),
+    ("rk4", 0.05),
+    ("bs32", 1e-3),
+    ("bs32", 1e-4),
+    ("dopri5", 1e-4),
+    ("dopri5", 1e-5),
+    ("dopri5", 1e-6),
+)
+MOORDYN_RHS_PER_STEP = {"LEuler": 1, "Euler": 1, "RK2": 2, "RK4": 4}
+TOCABS_RHS_PER_STEP = {"rk4": 4, "bs32": 3, "dopri5": 6}  # first-same-as-last: one stage reused
+MOORDYN_EA = (1e8, 1e7)
+MOORDYN_SCHEMES = ("LEuler", "Euler", "RK2", "RK4")  # Heun and AB2-AB4 diverged at once from a loaded state
+MOORDYN_FACTORS = (1.2, 1.0, 0.8, 0.6, 0.4)  # time step / axial crossing time of a segment
+MOORDYN_COUPLING = (5e-3, 1e-3)
+
+
+def machine() -> str:
+    cpu = platform.processor() or platform.machine()
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                cpu = line.split(":", 1)[1].strip()
+                break
+    except OSError:
+        pass
+    return f"{cpu}, {os.cpu_count()} cores, Python {platform.python_version()}, numba, moordyn {moordyn_version()}"
+
+
+def moordyn_version() -> str:
+    try:
+        from importlib.metadata import version
+
+        return version("moordyn")
+    except Exception:
+        return "not installed"
+
+
+def tension_error(series: mc.Series, ref: mc.Series) -> float:
+    """max |T - T_ref| / mean(T_ref) of the tow-point tension after t = 0 (inf if it failed)."""
+    if series.status != "completed":
+        return np.inf
+    err = np.abs(series.tow_tension[1:] - ref.tow_tension[1:])
+    return float(np.max(err) / np.mean(ref.tow_tension[1:])) if np.all(np.isfinite(err)) else np.inf
+
+
+def start_state(case: mc.CrossCase) -> tocabs.InitialState:
+    """The steady tow of ``case`` (tocabs.steady_state when it exists, else a long settle)."""
+    if hasattr(tocabs, "steady_state"):
+        return tocabs.steady_state(mc.tocabs_system(case, motion=False)).initial_state
+    return mc.settled_state(case, settle=1500.0)
+
+
+def moordyn_call_overhead(case: mc.CrossCase, calls: int = 20000) -> float:
+    """Seconds per ``moordyn.Step`` call spent outside MoorDyn's integration (a zero-length step)."""
+    import moordyn
+
+    with tempfile.TemporaryDirectory() as tmp:
+        path = mc.moordyn_input(case, Path(tmp))
+        cwd = os.getcwd()
+        os.chdir(tmp)
+        try:
+            with mc._quiet():
+                system = moordyn.Create(str(path))
+                moordyn.Init_NoIC(system, [0.0, 0.0, -case.tow_depth], [0.0, 0.0, 0.0])
+            x, v = [0.0, 0.0, -case.tow_depth], [0.0, 0.0, 0.0]
+            t0 = time.perf_counter()
+            for _ in range(calls):
+                moordyn.Step(system, x, v, 0.0, 0.0)
+            per = (time.perf_counter() - t0) / calls
+            with mc._quiet():
+                moordyn.Close(system)
+        finally:
+            os.chdir(cwd)
+    return per
+
+
+def versus_moordyn(cable: str, make, links: int, log) -> dict:
+    """Cheapest tocabs and MoorDyn settings within ACCURACY of their own converged answers on
+    make(links), and the gap between the two converged answers."""
+    case = make(links)
+    state = start_state(case)
+    nodes = mc.state_nodes(case, state)
+    ten = mc.state_tensions(case, state, current=False)
+    ref = mc.run_tocabs(case, state, DURATION, OUTPUT, rtol=1e-10, atol=1e-10)
+    best_t = None
+    tried: dict[str, dict] = {}
+    quiet = logging.getLogger("tocabs")
+    level = quiet.level
+    quiet.setLevel(logging.CRITICAL)  # an rk4 step past its stability limit fails loudly: expected here
+    try:
+        for method, value in TOCABS_SETTINGS:
+            opts = dict(step=value) if method == "rk4" else dict(rtol=value, atol=value)
+            name = f"rk4 step {value:g} s" if method == "rk4" else f"{method} rtol {value:g}"
+            runs = [mc.run_tocabs(case, state, DURATION, OUTPUT, method=method, **opts) for _ in range(3)]
+            wall = min(r.wall for r in runs)
+            err = tension_error(runs[0], ref)
+            log(f"  tocabs {links:3d} links {name}: error {err:.2e}, {wall:.4f} s, {runs[0].steps} rhs")
+            tried[name] = dict(err=err, wall=wall, rhs=runs[0].steps)
+            if err <= ACCURACY and (best_t is None or wall < best_t["wall"]):
+                rate = runs[0].steps / DURATION
+                best_t = dict(setting=name, err=err, wall=wall, rhs_rate=rate, step=TOCABS_RHS_PER_STEP[method] / rate)
+    finally:
+        quiet.setLevel(level)
+    overhead = moordyn_call_overhead(case)
+    done: dict[tuple[float, float, float], dict] = {}
+
+    def moordyn_run(ea: float, factor: float, coupling: float, against: mc.Series | None, scheme: str = "RK2") -> dict:
+        dtm, dtc = mc.moordyn_steps(case, ea=ea, factor=factor, coupling=coupling)
+        key = (ea, dtm, dtc, scheme)
+        if key in done:
+            return done[key]
+        run = mc.run_moordyn(case, nodes, ten, DURATION, OUTPUT, ea=ea, dtm=dtm, coupling=dtc, scheme=scheme)
+        calls = round(DURATION / dtc)
+        row = dict(
+            setting=f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms",
+            err=tension_error(run, against) if against is not None else 0.0,
+            wall=run.wall,
+            core=run.wall - calls * overhead,
+            series=run,
+            rhs_rate=MOORDYN_RHS_PER_STEP[scheme] / dtm,
+            dtm=dtm,
+        )
+        done[key] = row
+        log(f"  MoorDyn {links:3d} links {row['setting']}: error {row['err']:.2e}, {run.wall:.3f} s")
+        return row
+
+    # MoorDyn's converged answer: the inextensible stand-in EA of V7, RK2 at a fifth of the axial
+    # crossing time, coupled at every step
+    conv = moordyn_run(mc.EA_DEFAULT, 0.2, 0.0, None)
+    gap = tension_error(conv["series"], ref)
+    log(f"  converged answers of tocabs and MoorDyn differ by {gap:.2e} of the mean tension")
+    best_m = None
+    for ea in MOORDYN_EA:
+        for scheme in MOORDYN_SCHEMES:
+            found = False
+            for factor in MOORDYN_FACTORS:  # largest step first: the first one within ACCURACY is the cheapest
+                for coupling in MOORDYN_COUPLING:  # longest coupling interval first, likewise
+                    row = moordyn_run(ea, factor, coupling, conv["series"], scheme)
+                    if row["err"] <= ACCURACY:
+                        found = True
+                        if best_m is None or row["wall"] < best_m["wall"]:
+                            best_m = row
+                        break
+                    if row["series"].status != "completed":
+                        break  # diverged: a shorter coupling interval will not save this step
+                if found:
+                    break
+                if ea != mc.EA_DEFAULT and row["err"] < 10 * ACCURACY:
+                    break  # a stable step: the softer line's error is its elasticity, shorter steps keep it
+    default = moordyn_run(mc.EA_DEFAULT, 0.6, 5e-4, conv["series"])  # the settings of the agreement tests
+    soft = [r["err"] for (ea, *_), r in done.items() if ea != mc.EA_DEFAULT and np.isfinite(r["err"])]
+    return dict(
+        cable=cable,
+        links=links,
+        tocabs_tried=tried,
+        segment=case.link_length,
+        tocabs=best_t,
+        moordyn=best_m,
+        moordyn_default=default,
+        overhead=overhead,
+        gap=gap,
+        soft_error=min(soft, default=np.nan),
+    )
+
+
+def paper_example(log) -> tuple[float, float] | None:
+    """(wall of the whole simulate call, of its time loop) for the paper's example, s, best of 3."""
+    path = ROOT / "examples" / "kamman_huston_fig6.toml"
+    if not path.exists():
+        log("  examples/kamman_huston_fig6.toml is missing: paper example skipped")
+        return None
+    system = tocabs.load_case(path)
+    tocabs.simulate(system)  # compile
+    best = (np.inf, np.inf)
+    for _ in range(3):
+        t0 = time.perf_counter()
+        result = tocabs.simulate(system)
+        best = min(best, (time.perf_counter() - t0, result.stats["wall_time"]))
+    log(f"  paper example: {best[0]:.4f} s per simulate call, {best[1]:.4f} s in its time loop")
+    return best
+
+
+def analyses(log) -> dict[str, float]:
+    """Seconds for the steady state, the linearisation and the eigen-analysis of a 100-link tow."""
+    out: dict[str, float] = {}
+    if not hasattr(tocabs, "steady_state"):
+        log("  tocabs.steady_state is missing: steady state skipped")
+        return out
+    system = bench_core.towed_system(100)
+    st = tocabs.steady_state(system)  # compile
+    out["steady"] = min(_timed(lambda: tocabs.steady_state(system)) for _ in range(3))
+    if not hasattr(tocabs, "linearize"):
+        log("  tocabs.linearize is missing: linearisation skipped")
+        return out
+    lin = tocabs.linearize(system, steady=st)  # compile
+    lin.modes()
+    out["linearize"] = min(_timed(lambda: tocabs.linearize(system, steady=st)) for _ in range(3))
+    out["modes"] = min(_timed(lin.modes) for _ in range(3))
+    log(f"  steady {out['steady'] * 1e3:.1f} ms, linearize {out['linearize']:.3f} s, modes {out['modes']:.3f} s")
+    return out
+
+
+def _timed(fn) -> float:
+    t0 = time.perf_counter()
+    fn()
+    return time.perf_counter() - t0
+
+
+BREAKDOWN = """
+import json, sys, tempfile, time
+t0 = time.perf_counter()
+import tocabs
+t1 = time.perf_counter()
+system = tocabs.load_case(sys.argv[1])
+t2 = time.perf_counter()
+result = tocabs.simulate(system)
+t3 = time.perf_counter()
+with tempfile.TemporaryDirectory() as tmp:
+    result.to_netcdf(tmp + "/out.nc")
+t4 = time.perf_counter()
+print(json.dumps(dict(imports=t1 - t0, load_case=t2 - t1, simulate=t3 - t2, loop=result.stats["wall_time"],
+                      write=t4 - t3)))
+"""
+
+
+def second_start(log) -> dict[str, float]:
+    """Wall of the second ``tocabs run`` (total, and its time loop), and where a fresh process spends it."""
+    import json
+
+    import xarray as xr
+
+    case = ROOT / "examples" / "towed_body.toml"
+    exe = Path(sys.executable).with_name("tocabs")
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "tocabs.cli.main"]
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "towed.nc"
+        run = [*cmd, "run", str(case), "-o", str(out)]
+        subprocess.run(run, check=True, capture_output=True)  # the first run compiles and caches
+        t0 = time.perf_counter()
+        subprocess.run(run, check=True, capture_output=True)
+        total = time.perf_counter() - t0
+        with xr.open_dataset(out, engine="h5netcdf") as ds:
+            loop = float(ds.attrs.get("wall_time", np.nan))
+    proc = subprocess.run([sys.executable, "-c", BREAKDOWN, str(case)], check=True, capture_output=True, text=True)
+    parts = json.loads(proc.stdout.strip().splitlines()[-1])
+    log(f"  second tocabs run: {total:.2f} s in all, {loop:.2f} s time loop; in a fresh process: {parts}")
+    return dict(total=total, loop=loop, **{f"part_{k}": v for k, v in parts.items()})
+
+
+def fmt_ratio(x: float) -> str:
+    return f"{x:.0f}x" if x >= 10 else f"{x:.1f}x"
+
+
+def _yes(ok: bool) -> str:
+    return "yes" if ok else "**no**"
+
+
+def crossover(duel: list[dict], target: float) -> tuple[float, bool] | None:
+    """Links at which the MoorDyn/tocabs wall-time ratio of one cable reaches ``target`` (log-log
+    interpolation, or extrapolation from the last two points: then the flag is True)."""
+    pts = [(d["links"], d["moordyn"]["wall"] / d["tocabs"]["wall"]) for d in duel if d["tocabs"] and d["moordyn"]]
+    for (n0, r0), (n1, r1) in itertools.pairwise(pts):
+        if r0 < target <= r1 or (n1 == pts[-1][0] and r1 < target and r1 > r0):
+            at = float(np.exp(np.log(n0) + (np.log(target) - np.log(r0)) * np.log(n1 / n0) / np.log(r1 / r0)))
+            return at, at > n1
+    return None
+
+
+def report(core, rtf, duel, paper, ana, start, host) -> str:
+    sizes, costs, p = core
+    load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
+    lines = [
+        f"`python benchmarks/bench_all.py --readme` on {host} (load average {load} at the end: other jobs "
+        "shared the machine; figures vary by about 20% with load).",
+        "",
+        "| target (DESIGN §6) | measured | target | met |",
+        "| --- | --- | --- | --- |",
+    ]
+    notes = []
+    per_link = costs[-1] / sizes[-1] * 1e6
+    lines.append(
+        f"| right-hand side, {sizes[0]}-{sizes[-1]} links | exponent {p:.2f}, {per_link:.2f} us/link "
+        f"at {sizes[-1]} | exponent <= 1.1, ~0.1 us/link | {_yes(p <= 1.1)} |"
+    )
+    ok = [r for r in rtf if r[1] <= ACCURACY]
+    if ok:
+        name, err, _wall, factor, _ = max(ok, key=lambda r: r[3])
+        lines.append(
+            f"| 50-link tow in waves, 60 s | {factor:.0f}x real time ({name}, tension error "
+            f"{err * 100:.2g}%) | >= 1000x at 1% | {_yes(factor >= 1000)} |"
+        )
+    for d in duel:
+        t, m = d["tocabs"], d["moordyn"]
+        what = f"vs MoorDyn, {d['cable']} tow, {d['links']} links ({d['segment']:.3g} m segments)"
+        if t is None or m is None:
+            lines.append(f"| {what} | no setting within 1% | >= 50x | **no** |")
+            continue
+        ratio = m["wall"] / t["wall"]
+        lines.append(
+            f"| {what}, 60 s at 1% | tocabs {t['wall'] * 1e3:.0f} ms, MoorDyn {m['wall']:.2f} s: "
+            f"{fmt_ratio(ratio)} | >= 50x | {_yes(ratio >= 50)} |"
+        )
+    missed = [d for d in duel if d["tocabs"] and d["moordyn"] and d["moordyn"]["wall"] / d["tocabs"]["wall"] < 50]
+    if missed:
+        short = ", ".join(
+            f"{d['cable']} at {d['links']} links by {50 / (d['moordyn']['wall'] / d['tocabs']['wall']):.1f}x"
+            for d in missed
+        )
+        where = []
+        for cable, _, _ in DUELS:
+            cross = crossover([d for d in duel if d["cable"] == cable], 50.0)
+            if cross is not None:
+                where.append(f"the {cable} tow near {cross[0]:.0f} links{' (extrapolated)' if cross[1] else ''}")
+        good = [d for d in duel if d["tocabs"] and d["moordyn"]]
+        m_steps = [d["moordyn"]["dtm"] * 1e3 for d in good]
+        m_rate = [d["moordyn"]["rhs_rate"] for d in good]
+        t_rate = [d["tocabs"]["rhs_rate"] for d in good]
+        m_cost = [d["moordyn"]["wall"] / (d["moordyn"]["rhs_rate"] * DURATION) / (d["links"] + 1) * 1e6 for d in good]
+        t_cost = [d["tocabs"]["wall"] / (d["tocabs"]["rhs_rate"] * DURATION) / d["links"] * 1e6 for d in good]
+        soft = [d for d in good if not d["moordyn"]["setting"].split(", ")[1].startswith("EA 1e+08")]
+        t_step = [d["tocabs"]["step"] * 1e3 for d in good]
+        schemes = {d["moordyn"]["setting"].split(",")[0] for d in good}
+        bs_more = [
+            d["tocabs_tried"]["bs32 rtol 0.0001"]["rhs"] / d["tocabs_tried"]["bs32 rtol 0.001"]["rhs"] for d in good
+        ]
+        notes.append(
+            f"MoorDyn ratio missed: {short}. DESIGN §6 assumed MoorDyn's default RK2 at ~0.5 ms steps, 4000 "
+            "right-hand sides per simulated second. Within 1% MoorDyn does better: its cheapest passing "
+            f"settings ({', '.join(sorted(schemes))}) take {min(m_steps):.2g}-{max(m_steps):.2g} ms steps"
+            + (
+                f" (with EA = 1e7 N on {len(soft)} of the {len(good)} cases, where the softer line's 3x longer "
+                "steps still stay within 1%)"
+                if soft
+                else ""
+            )
+            + f", {min(m_rate):.0f}-{max(m_rate):.0f} right-hand sides per simulated second, at "
+            f"{min(m_cost):.2f}-{max(m_cost):.2f} us per node. tocabs needs {min(t_rate):.0f}-{max(t_rate):.0f} "
+            f"right-hand sides per second at {min(t_cost):.2f}-{max(t_cost):.2f} us per link (the cost per call "
+            f"dominates at 20 links); its steps ({min(t_step):.0f}-{max(t_step):.0f} ms) are held by the "
+            "stability of the explicit integrators on the chain's fastest transverse modes, which also quicken "
+            "as links shorten, more than by accuracy (bs32 needs "
+            f"{min(bs_more):.2f}-{max(bs_more):.2f}x the right-hand sides at rtol 1e-4 as at 1e-3), so the "
+            "ratio grows only slowly with N"
+            + (f"; it reaches 50x on {', '.join(where)}" if where else "")
+            + ". Reaching 50x at 20-40 links needs fewer tocabs right-hand sides per second (an integrator not "
+            "bound by the fastest link modes) or a cheaper right-hand side at small N."
+        )
+    if paper is not None:
+        call, loop = paper
+        lines.append(
+            f"| paper's example (Fig. 6), 60 s with pay-out | {call:.3f} s per `simulate` call "
+            f"({loop:.3f} s time loop) | < 0.5 s | {_yes(call < 0.5)} |"
+        )
+    if "steady" in ana:
+        lines.append(
+            f"| steady state, 100 links | {ana['steady'] * 1e3:.1f} ms | < 50 ms | {_yes(ana['steady'] < 0.05)} |"
+        )
+    if "modes" in ana:
+        both = ana["linearize"] + ana["modes"]
+        lines.append(
+            f"| linearisation + modes, 100 links | {both:.2f} s ({ana['linearize']:.2f} s linearize, "
+            f"{ana['modes']:.2f} s modes) | < 2 s | {_yes(both < 2)} |"
+        )
+    if start:
+        total, loop = start["total"], start["loop"]
+        lines.append(
+            f"| second `tocabs run examples/towed_body.toml` | {total:.2f} s ({loop:.2f} s of it the time loop "
+            f"of the 120 s run) | < 3 s | {_yes(total < 3)} |"
+        )
+        if total >= 3:
+            notes.append(
+                f"Second start missed by {total - 3:.2f} s ({(total / 3 - 1) * 100:.0f}%). A fresh process spends "
+                f"{start['part_imports']:.2f} s importing tocabs (numba, scipy.linalg, xarray with pandas, pint, "
+                f"pydantic), {start['part_load_case']:.2f} s in load_case (building pint's unit registry), "
+                f"{start['part_simulate'] - start['part_loop']:.2f} s in simulate outside its time loop (loading "
+                f"the cached kernels, building the dataset) and {start['part_write']:.2f} s writing the netCDF "
+                "file; the CLI adds typer and rich."
+            )
+    lines += [
+        "",
+        "Right-hand side (towed cable, compiled loop):",
+        "",
+        "| links | us per right-hand side | us per link |",
+        "| ---: | ---: | ---: |",
+    ]
+    lines += [f"| {n} | {c * 1e6:.3g} | {c * 1e6 / n:.3f} |" for n, c in zip(sizes, costs, strict=True)]
+    lines += [
+        "",
+        "50-link tow in 1.5 m, 8 s waves, 60 s (benchmarks/bench_core.py; error against rtol 1e-9):",
+        "",
+        "| setting | tension error | wall s | x real time | rhs |",
+        "| --- | ---: | ---: | ---: | ---: |",
+    ]
+    lines += [f"| {n} | {e * 100:.3f}% | {w:.4f} | {f:.0f} | {k} |" for n, e, w, f, k in rtf]
+    if duel:
+        lines += [
+            "",
+            "tocabs and MoorDyn on the same tows, 60 s from the steady tow: the 500 m tow (3 m/s, 500 kg body, "
+            "tow point 20 m deep heaving 1.5 m at 8 s; tests/crosscheck/moordyn_cases.py `bench_tow`) and the "
+            "100 m tow of the agreement tests (2 m/s, 200 kg body, 1.5 m at 8 s; `TOWED_HEAVE`). Each code at "
+            "its cheapest setting whose tow-point tension series (every 0.1 s) stays within 1% of the mean "
+            "tension of that code's converged answer at the same links (tocabs: dopri5 rtol 1e-10; MoorDyn: "
+            "EA 1e8 N, RK2 at 0.2 of a segment's axial crossing time, coupled every step), searched over "
+            "integrators and tolerances (tocabs) and over EA 1e8/1e7 N, schemes LEuler/Euler/RK2/RK4, steps "
+            "1.2-0.4 of the crossing time and coupling 5/1 ms (MoorDyn). 'gap': the largest difference "
+            "between the two converged answers (the lumping difference of tests/crosscheck, ~1/N^2). Wall "
+            "times: time loops after compilation; MoorDyn's includes "
+            f"{duel[0]['overhead'] * 1e6:.1f} us of Python per `moordyn.Step` call (measured), under 1% here.",
+            "",
+            "| cable | links | tocabs setting | error | rhs/s | wall s | MoorDyn setting | error | rhs/s | wall s "
+            "| ratio | gap | MoorDyn as in the tests |",
+            "| --- | ---: | --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |",
+        ]
+        for d in duel:
+            t, m, m0 = d["tocabs"], d["moordyn"], d["moordyn_default"]
+            ts = (
+                f"{t['setting']} | {t['err'] * 100:.2f}% | {t['rhs_rate']:.0f} | {t['wall']:.4f}"
+                if t
+                else "none | - | - | -"
+            )
+            ms = (
+                f"{m['setting']} | {m['err'] * 100:.2f}% | {m['rhs_rate']:.0f} | {m['wall']:.3f}"
+                if m
+                else "none | - | - | -"
+            )
+            ratio = fmt_ratio(m["wall"] / t["wall"]) if t and m else "-"
+            m0s = f"{m0['setting']}: {m0['err'] * 100:.2f}%, {m0['wall']:.2f} s"
+            lines.append(f"| {d['cable']} | {d['links']} | {ts} | {ms} | {ratio} | {d['gap'] * 100:.2f}% | {m0s} |")
+    else:
+        lines += ["", "(moordyn is not installed: `pip install moordyn` for the comparison)"]
+    if notes:
+        lines += ["", *notes]
+    return "\n".join(lines)
+
+
+def write_readme(table: str) -> None:
+    path = ROOT / "README.md"
+    text = path.read_text()
+    m = re.search(r"^## Performance\n(.*?)(?=^## )", text, flags=re.S | re.M)
+    if m is None:
+        raise SystemExit("README.md has no '## Performance' section followed by another section")
+    path.write_text(text[: m.start(1)] + "\n" + table + "\n\n" + text[m.end(1) :])
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--readme", action="store_true", help="write the tables into README.md")
+    parser.add_argument("--quiet", action="store_true", help="only the final tables")
+    args = parser.parse_args()
+
+    def log(msg: str) -> None:
+        if not args.quiet:
+            print(msg, flush=True)
+
+    log("right-hand side cost (bench_core)")
+    sizes = [10, 20, 50, 100, 200, 500, 1000]
+    costs = [bench_core.rhs_cost(n) for n in sizes]
+    p = float(np.polyfit(np.log(sizes), np.log(costs), 1)[0])
+    log("50-link tow in waves (bench_core)")
+    rtf = bench_core.realtime_factor()
+    log("tocabs versus MoorDyn")
+    duel = []
+    if moordyn_version() != "not installed":
+        duel = [versus_moordyn(cable, make, n, log) for cable, make, links in DUELS for n in links]
+    log("paper example")
+    paper = paper_example(log)
+    log("steady state and linearisation")
+    ana = analyses(log)
+    log("second start of tocabs run")
+    start = second_start(log)
+    table = report((sizes, costs, p), rtf, duel, paper, ana, start, machine())
+    print(table)
+    if args.readme:
+        write_readme(table)
+        log("README.md updated")
+
+
+if __name__ == "__main__":
+    main()
