@@ -22,6 +22,9 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
 3. The paper's example (examples/kamman_huston_fig6.toml), after compilation.
 4. Steady state and linearisation with eigen-analysis of a 100-link tow (if tocabs has them).
 5. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
+
+BLAS runs on one thread (unless OPENBLAS_NUM_THREADS etc. are set): on a shared machine threaded
+eigen-solvers time erratically.
 """
 
 from __future__ import annotations
@@ -38,7 +41,10 @@ import tempfile
 import time
 from pathlib import Path
 
-import numpy as np
+for _var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ.setdefault(_var, "1")  # one core for everything (set before numpy loads BLAS)
+
+import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
@@ -226,7 +232,7 @@ def versus_moordyn(cable: str, make, links: int, log) -> dict:
 
 
 def paper_example(log) -> tuple[float, float] | None:
-    """(wall of the whole simulate call, of its time loop) for the paper's example, s, best of 3."""
+    """(wall of the whole simulate call, of its time loop) for the paper's example, s, best of 5."""
     path = ROOT / "examples" / "kamman_huston_fig6.toml"
     if not path.exists():
         log("  examples/kamman_huston_fig6.toml is missing: paper example skipped")
@@ -234,7 +240,7 @@ def paper_example(log) -> tuple[float, float] | None:
     system = tocabs.load_case(path)
     tocabs.simulate(system)  # compile
     best = (np.inf, np.inf)
-    for _ in range(3):
+    for _ in range(5):
         t0 = time.perf_counter()
         result = tocabs.simulate(system)
         best = min(best, (time.perf_counter() - t0, result.stats["wall_time"]))
@@ -250,14 +256,14 @@ def analyses(log) -> dict[str, float]:
         return out
     system = bench_core.towed_system(100)
     st = tocabs.steady_state(system)  # compile
-    out["steady"] = min(_timed(lambda: tocabs.steady_state(system)) for _ in range(3))
+    out["steady"] = min(_timed(lambda: tocabs.steady_state(system)) for _ in range(10))
     if not hasattr(tocabs, "linearize"):
         log("  tocabs.linearize is missing: linearisation skipped")
         return out
     lin = tocabs.linearize(system, steady=st)  # compile
     lin.modes()
-    out["linearize"] = min(_timed(lambda: tocabs.linearize(system, steady=st)) for _ in range(3))
-    out["modes"] = min(_timed(lin.modes) for _ in range(3))
+    out["linearize"] = min(_timed(lambda: tocabs.linearize(system, steady=st)) for _ in range(5))
+    out["modes"] = min(_timed(lin.modes) for _ in range(5))
     log(f"  steady {out['steady'] * 1e3:.1f} ms, linearize {out['linearize']:.3f} s, modes {out['modes']:.3f} s")
     return out
 
@@ -286,7 +292,8 @@ print(json.dumps(dict(imports=t1 - t0, load_case=t2 - t1, simulate=t3 - t2, loop
 
 
 def second_start(log) -> dict[str, float]:
-    """Wall of the second ``tocabs run`` (total, and its time loop), and where a fresh process spends it."""
+    """Wall of a later ``tocabs run`` (best of 3 after the first; and its time loop), and where a fresh
+    process spends it."""
     import json
 
     import xarray as xr
@@ -298,9 +305,11 @@ def second_start(log) -> dict[str, float]:
         out = Path(tmp) / "towed.nc"
         run = [*cmd, "run", str(case), "-o", str(out)]
         subprocess.run(run, check=True, capture_output=True)  # the first run compiles and caches
-        t0 = time.perf_counter()
-        subprocess.run(run, check=True, capture_output=True)
-        total = time.perf_counter() - t0
+        total = np.inf
+        for _ in range(3):  # best of three later starts
+            t0 = time.perf_counter()
+            subprocess.run(run, check=True, capture_output=True)
+            total = min(total, time.perf_counter() - t0)
         with xr.open_dataset(out, engine="h5netcdf") as ds:
             loop = float(ds.attrs.get("wall_time", np.nan))
     proc = subprocess.run([sys.executable, "-c", BREAKDOWN, str(case)], check=True, capture_output=True, text=True)
@@ -332,8 +341,9 @@ def report(core, rtf, duel, paper, ana, start, host) -> str:
     sizes, costs, p = core
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = [
-        f"`python benchmarks/bench_all.py --readme` on {host} (load average {load} at the end: other jobs "
-        "shared the machine; figures vary by about 20% with load).",
+        f"`python benchmarks/bench_all.py --readme` on {host}, BLAS on one thread (load average {load} at "
+        "the end: other jobs shared the machine; figures vary by about 20% with load, timings are best of "
+        "3 to 10 except MoorDyn's, run once).",
         "",
         "| target (DESIGN §6) | measured | target | met |",
         "| --- | --- | --- | --- |",
@@ -490,8 +500,8 @@ def report(core, rtf, duel, paper, ana, start, host) -> str:
             lines.append(f"| {d['cable']} | {d['links']} | {ts} | {ms} | {ratio} | {d['gap'] * 100:.2f}% | {m0s} |")
     else:
         lines += ["", "(moordyn is not installed: `pip install moordyn` for the comparison)"]
-    if notes:
-        lines += ["", *notes]
+    for note in notes:
+        lines += ["", note]
     return "\n".join(lines)
 
 
