@@ -68,7 +68,6 @@ def to_system(case: CaseModel, source: str = "case") -> System:
         raise CaseError.single(
             case_path(e.path, cables, surfaces), f"got {show(e.value)}, expected {e.expected}", source
         ) from None
-    _check_bodies_attached(case, source)
     _check_stops(case, source)
     return system
 
@@ -134,17 +133,6 @@ def _ship(case: CaseModel) -> Ship:
 
 def _schedule(pairs: list[tuple[float, float]], path: str) -> Schedule:
     return Schedule(tuple(t for t, _ in pairs), tuple(v for _, v in pairs), path)
-
-
-def _check_bodies_attached(case: CaseModel, source: str) -> None:
-    carried = {c.to for c in case.cables}
-    for name in case.bodies:
-        if name not in carried:
-            raise CaseError.single(
-                f"bodies.{name}",
-                f'defined, but no cable ends at it: add to = "{name}" to a cable, or remove it',
-                source,
-            )
 
 
 def _check_stops(case: CaseModel, source: str) -> None:

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
@@ -71,19 +70,7 @@ class Ship:
             if not isinstance(h, Harmonic):
                 raise ModelError("ship.tow_point_motion", h, "a list of Harmonic")
 
-    @property
-    def heading_rate_max(self) -> float:
-        """Largest |d psi/dt| of the heading schedule, rad/s."""
-        t, v = self.heading.times, self.heading.values
-        rates = [abs((v[i + 1] - v[i]) / (t[i + 1] - t[i])) for i in range(len(t) - 1)]
-        return max(rates, default=0.0)
-
     def breakpoints(self) -> tuple[float, ...]:
         """Times where the prescribed motion has a kink (schedule breakpoints, harmonic starts)."""
         ts = set(self.speed.times) | set(self.heading.times) | {h.start for h in self.tow_point_motion}
         return tuple(sorted(ts))
-
-
-def degrees(value: float) -> float:
-    """Degrees to radians (for building models in Python with angles in degrees)."""
-    return math.radians(value)
