@@ -20,9 +20,8 @@ from numba import njit
 import tocabs
 from tocabs import Cable, CableType, Harmonic, PointBody, Section, Ship, SimulationSettings, System
 from tocabs.analysis.initial import InitialState
-from tocabs.core.arrays import build_arrays
-from tocabs.core.rhs import evaluate, make_work
-from tocabs.core.topology import build_topology
+from tocabs.core.prepared import prepare
+from tocabs.core.rhs import evaluate
 
 
 def towed_system(n_links: int, length: float = 500.0, waves: bool = False, duration: float = 60.0) -> System:
@@ -37,29 +36,27 @@ def towed_system(n_links: int, length: float = 500.0, waves: bool = False, durat
 
 
 @njit
-def _rhs_loop(count, y, dydt, m, wk):
+def _rhs_loop(count, y, dydt, m, dr, wk):
     acc = 0.0
     for i in range(count):
-        evaluate(0.001 * i, y, dydt, m, wk)
+        evaluate(0.001 * i, y, dydt, m, dr, wk)
         acc += dydt[0]
     return acc
 
 
 def rhs_cost(n_links: int) -> float:
     """Seconds per right-hand-side evaluation for a towed cable of ``n_links`` links."""
-    system = towed_system(n_links)
-    topo = build_topology(system)
-    m = build_arrays(system, topo)
-    wk = make_work(topo.n_links, len(topo.row_idx))
+    pr = prepare(towed_system(n_links))
+    m, dr, wk = pr.arrays, pr.drive, pr.work
     d = np.tile([-np.cos(0.5), 0.0, np.sin(0.5)], (n_links, 1))
-    y = InitialState(d, np.zeros((n_links, 3))).state_vector(n_links, 0, 0.0, 0.0)
+    y = InitialState(d, np.zeros((n_links, 3))).state_vector(pr.layout, 0.0, 0.0)
     dydt = np.zeros_like(y)
-    _rhs_loop(10, y, dydt, m, wk)
+    _rhs_loop(10, y, dydt, m, dr, wk)
     count = max(200, int(2e6 / n_links))
     best = np.inf
     for _ in range(5):
         t0 = time.perf_counter()
-        _rhs_loop(count, y, dydt, m, wk)
+        _rhs_loop(count, y, dydt, m, dr, wk)
         best = min(best, (time.perf_counter() - t0) / count)
     return best
 

@@ -21,10 +21,9 @@ from scipy.integrate import quad, solve_ivp
 
 import tocabs
 from tocabs import Cable, CableType, RigidBody, Schedule, Section, Ship, System
-from tocabs.core.arrays import build_arrays
 from tocabs.core.bodies import body_forces
-from tocabs.core.rhs import make_work
-from tocabs.core.topology import build_topology
+from tocabs.core.layout import body_rates, quaternions
+from tocabs.core.prepared import prepare
 from tocabs.model.rigid import lamb_spheroid_coefficients
 
 RHO = 1025.0
@@ -91,14 +90,11 @@ class FreeBody:
 
     def __init__(self, body: RigidBody) -> None:
         assert body.attachment == (0.0, 0.0, 0.0) and body.centre_of_buoyancy == (0.0, 0.0, 0.0)
-        system = one_link_system(body)
-        topo = build_topology(system)
-        self.arrays = build_arrays(system, topo)
-        self.work = make_work(topo.n_links, len(topo.row_idx), topo.n_rigid, len(self.arrays.srf))
-        self.n = topo.n_links
-        self.node = int(topo.rb_node[0])
-        self.y = np.zeros(6 * self.n + 7)
-        self.y[0] = -1.0  # the (unused) link direction
+        pr = prepare(one_link_system(body))
+        self.arrays, self.drive, self.work, self.lay = pr.arrays, pr.drive, pr.work, pr.layout
+        self.node = int(pr.topology.rb_node[0])
+        self.y = np.zeros(self.lay.size)
+        self.y[self.lay.u] = -1.0  # the (unused) link direction
         self.mass_matrix = body.rigid_mass_matrix() + body.added_mass_matrix(RHO)
         self.minv = np.linalg.inv(self.mass_matrix)
 
@@ -107,9 +103,9 @@ class FreeBody:
         wk.tp[:] = 0.0
         wk.pos[self.node] = 0.0 if x is None else x
         wk.vel[self.node] = rotation(q) @ nu[:3]  # attachment at the mass centre: node velocity = its velocity
-        self.y[6 * self.n : 6 * self.n + 4] = q
-        self.y[6 * self.n + 4 : 6 * self.n + 7] = nu[3:]
-        body_forces(t, self.arrays, wk, self.y, self.n)
+        quaternions(self.y, self.lay)[0] = q
+        body_rates(self.y, self.lay)[0] = nu[3:]
+        body_forces(t, self.arrays, self.drive, wk, self.y)
         return wk.rb_f0[0].copy()
 
     def rhs(self, t: float, s: np.ndarray) -> np.ndarray:

@@ -16,24 +16,31 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from tocabs.core.layout import (
+    StateLayout,
+    body_rates,
+    directions,
+    quaternions,
+    rates,
+    state_layout,
+    variable_lengths,
+)
 from tocabs.core.topology import Topology
 from tocabs.model import ModelError, Section, System
 from tocabs.results.dataset import Layout
 
 
-def remesh(system: System, topo: Topology, y: np.ndarray, t: float) -> tuple[System, np.ndarray]:
-    """The system with its tow-point link split or merged, and the state mapped onto it."""
+def remesh(system: System, topo: Topology, lay: StateLayout, y: np.ndarray, t: float) -> tuple[System, np.ndarray]:
+    """The system with its tow-point link split or merged, and the state y (layout lay) mapped onto it."""
     po = system.payout
     assert po is not None
     ci = topo.cable_names.index(po.cable)
     cable = system.cables[ci]
     links = [(s.type, s.length / s.links) for s in cable.sections for _ in range(s.links)]
-    n, nr = topo.n_links, topo.n_rigid
     j0 = int(topo.cable_links[ci][0])
-    base = 6 * n + 7 * nr
-    l0 = float(y[base])
-    u = y[: 3 * n].reshape(n, 3)
-    w = y[3 * n : 6 * n].reshape(n, 3)
+    l0 = float(variable_lengths(y, lay)[0])
+    u = directions(y, lay)
+    w = rates(y, lay)
     if l0 > po.max_length:
         split = po.max_length - po.min_length
         links = [(links[0][0], l0 - split), (links[0][0], split), *links[1:]]
@@ -61,7 +68,13 @@ def remesh(system: System, topo: Topology, y: np.ndarray, t: float) -> tuple[Sys
     path = f"cables.{cable.name}.sections"
     sections = tuple(Section(kind, length, 1, f"{path}[{i}]") for i, (kind, length) in enumerate(links))
     cables = tuple(replace(c, sections=sections) if k == ci else c for k, c in enumerate(system.cables))
-    new_y = np.concatenate([u.ravel(), w.ravel(), y[6 * n : base], [new_l0]])
+    new_lay = state_layout(len(u), lay.n_rigid, lay.n_variable)
+    new_y = np.empty(new_lay.size)
+    directions(new_y, new_lay)[:] = u
+    rates(new_y, new_lay)[:] = w
+    quaternions(new_y, new_lay)[:] = quaternions(y, lay)
+    body_rates(new_y, new_lay)[:] = body_rates(y, lay)
+    variable_lengths(new_y, new_lay)[:] = new_l0
     return replace(system, cables=cables), new_y
 
 

@@ -7,6 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from tocabs.core.layout import StateLayout, body_rates, directions, quaternions, rates, variable_lengths
 from tocabs.model import ModelError
 
 
@@ -82,12 +83,13 @@ class InitialState:
         return cls(d, np.zeros((n_links, 3)), att, np.zeros((n_rigid, 3)))
 
     def state_vector(
-        self, n_links: int, n_rigid: int, psi: float, psi_rate: float, lengths: np.ndarray | None = None
+        self, lay: StateLayout, psi: float, psi_rate: float, lengths: np.ndarray | None = None
     ) -> np.ndarray:
-        """The integrator state in R for heading psi and heading rate psi_rate (rad, rad/s).
+        """The integrator state in R (layout ``lay``) for heading psi and heading rate psi_rate (rad, rad/s).
 
         lengths: (K,) default lengths of the variable links, used unless ``variable_lengths`` is set.
         """
+        n_links, n_rigid = lay.n_links, lay.n_rigid
         d = np.asarray(self.directions, dtype=np.float64)
         r = np.asarray(self.rates, dtype=np.float64)
         att = np.asarray(self.body_attitudes, dtype=np.float64)
@@ -116,28 +118,30 @@ class InitialState:
         q_r = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, math.sin(psi / 2)]), att)
         # body angular velocity in R-terms adds M's turn rate, expressed in body axes: R_bM^T (0, 0, psi')
         w_b = brate + psi_rate * quaternion_matrix(att)[:, 2, :]
-        lv = np.zeros(0) if lengths is None else np.asarray(lengths, dtype=np.float64)
+        lv = np.zeros(lay.n_variable) if lengths is None else np.asarray(lengths, dtype=np.float64)
         if self.variable_lengths is not None:
             given = np.asarray(self.variable_lengths, dtype=np.float64)
             if given.shape != lv.shape or not np.all(given > 0):
                 raise ModelError("initial.variable_lengths", given.tolist(), f"{lv.size} positive lengths in m")
             lv = given
-        return np.concatenate([(d @ rot.T).ravel(), (r @ rot.T).ravel(), q_r.ravel(), w_b.ravel(), lv])
+        y = np.empty(lay.size)
+        directions(y, lay)[:] = d @ rot.T
+        rates(y, lay)[:] = r @ rot.T
+        quaternions(y, lay)[:] = q_r
+        body_rates(y, lay)[:] = w_b
+        variable_lengths(y, lay)[:] = lv
+        return y
 
     @classmethod
-    def from_state_vector(
-        cls, y: np.ndarray, n_links: int, n_rigid: int, psi: float, psi_rate: float, n_variable: int = 0
-    ) -> InitialState:
+    def from_state_vector(cls, y: np.ndarray, lay: StateLayout, psi: float, psi_rate: float) -> InitialState:
         """Inverse of :meth:`state_vector`: the state y in R back to directions and rates relative to M."""
-        n = n_links
+        n = lay.n_links
         c, s = math.cos(psi), math.sin(psi)
         rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        d = y[: 3 * n].reshape(n, 3) @ rot
-        w = y[3 * n : 6 * n].reshape(n, 3) @ rot
+        d = directions(y, lay) @ rot
+        w = rates(y, lay) @ rot
         w = w - psi_rate * np.stack([-d[:, 1], d[:, 0], np.zeros(n)], axis=1)
-        q_r = y[6 * n : 6 * n + 4 * n_rigid].reshape(n_rigid, 4)
-        att = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)]), q_r)
-        base = 6 * n + 7 * n_rigid
-        w_b = y[6 * n + 4 * n_rigid : base].reshape(n_rigid, 3) - psi_rate * quaternion_matrix(att)[:, 2, :]
-        lv = y[base : base + n_variable].copy() if n_variable else None
+        att = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)]), quaternions(y, lay))
+        w_b = body_rates(y, lay) - psi_rate * quaternion_matrix(att)[:, 2, :]
+        lv = variable_lengths(y, lay).copy() if lay.n_variable else None
         return cls(d, w, att, w_b, lv)

@@ -36,9 +36,25 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
-from tocabs.analysis.steady import SteadyState, steady_frame, steady_state, tangent_basis
-from tocabs.core.equilibrium import jacobian, make_probe, n_outputs, respond
-from tocabs.core.rhs import RB_OUT, make_work
+from tocabs.analysis.steady import SteadyState, solve_steady, tangent_basis
+from tocabs.core.equilibrium import jacobian, make_probe, respond
+from tocabs.core.layout import (
+    BODY_COORDS,
+    CMD_FROM,
+    CMD_TO,
+    LINK_COORDS,
+    RB_ATTACH,
+    RB_OUT,
+    RB_OUT_EULER,
+    RB_OUT_POS,
+    SPEED_RATE,
+    SPEED_VALUE,
+    TOW_ACC,
+    TOW_POS,
+    TOW_VEL,
+    response_layout,
+)
+from tocabs.core.prepared import prepare
 from tocabs.model import ModelError, RigidBody, System
 from tocabs.model.ship import AXES
 
@@ -211,13 +227,11 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
 
     step: finite-difference step in every coordinate and input (rad, rad/s, m, m/s, m/s^2).
     """
-    st = steady if steady is not None else steady_state(system)
-    topo, arrays, psi, _ = steady_frame(system)
-    # six zero-amplitude probes of tow-point motion (omega 1 rad/s): per axis, a sine (velocity at
-    # t = 0) and a cosine (displacement and acceleration at t = 0)
-    probes = np.array([[i, 0.0, 1.0, ph, 0.0] for i in range(3) for ph in (0.0, 0.5 * math.pi)])
-    arrays = arrays._replace(harm=probes)
-    n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
+    pr = prepare(system, steady=True)
+    st = steady if steady is not None else solve_steady(pr)
+    topo, arrays, drive, work, lay = pr.topology, pr.arrays, pr.drive, pr.work, pr.layout
+    psi = float(system.ship.heading(0.0))
+    n, nr, ns = lay.n_links, lay.n_rigid, pr.n_surfaces
     y0 = np.asarray(st.state, dtype=np.float64)
     if st.topology.n_links != n or st.topology.n_rigid != nr or abs(st.heading - psi) > 1e-12:
         raise ModelError(
@@ -225,51 +239,47 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
             f"a steady state of {st.topology.n_links} links at heading {st.heading:g} rad",
             f"the steady state of this system ({n} links, heading {psi:g} rad)",
         )
-    nq = 2 * n + 3 * nr
-    basis = tangent_basis(y0, n, psi)
-    work = make_work(n, len(topo.row_idx), nr, ns, len(arrays.pay_idx))
-    pb = make_probe(n, nr, ns, len(y0))
-    nf = nq + n_outputs(n, nr)
+    nq = lay.nq
+    basis = tangent_basis(y0, lay, psi)
+    pb = make_probe(arrays)
+    rl = response_layout(n, nr)
+    nf = nq + rl.size
     wrap = np.zeros(nf, dtype=np.bool_)
-    body0 = nq + 4 + n + 3 * (n + 1)
     for r in range(nr):
-        wrap[body0 + RB_OUT * r + 3 : body0 + RB_OUT * r + 6] = True
+        k = nq + rl.body + RB_OUT * r + RB_OUT_EULER
+        wrap[k : k + 3] = True
     zero = np.zeros(2 * nq)
     f0 = np.empty(nf)
-    respond(0.0, y0, basis, zero, arrays, work, pb, f0)
+    respond(0.0, y0, basis, zero, arrays, drive, work, pb, f0)
     mass, rot, medium = work.mass.copy(), work.rb_rot.copy(), work.rb_medium.copy()
     jac = np.empty((nf, 2 * nq))
-    jacobian(0.0, y0, basis, arrays, work, pb, np.full(2 * nq, step), True, wrap, f0, jac)
+    jacobian(0.0, y0, basis, arrays, drive, work, pb, np.full(2 * nq, step), True, wrap, f0, jac)
 
-    def probe(terms: list[tuple[np.ndarray, tuple[int, ...], float]]) -> np.ndarray:
-        """Central difference of the response to moving entries of the arrays: arr[idx] += c h."""
-        base = [float(arr[idx]) for arr, idx, _ in terms]
+    def probe(arr: np.ndarray, idx: tuple[int, ...]) -> np.ndarray:
+        """Central difference of the response to moving the drive entries arr[idx] (all together) by h."""
         fp, fm = np.empty(nf), np.empty(nf)
         for h, f in ((step, fp), (-step, fm)):
-            for (arr, idx, c), v in zip(terms, base, strict=True):
-                arr[idx] = v + c * h
-            respond(0.0, y0, basis, zero, arrays, work, pb, f)
-        for (arr, idx, _), v in zip(terms, base, strict=True):
-            arr[idx] = v
+            arr[idx] = h
+            respond(0.0, y0, basis, zero, arrays, drive, work, pb, f)
+        arr[idx] = 0.0
         df = fp - fm
         df[wrap] = (df[wrap] + math.pi) % (2 * math.pi) - math.pi
         return df / (2 * step)
 
-    # frame states: tow-point displacement (tp0) and velocity (sine probes), ship speed; inputs:
-    # tow-point acceleration (cosine probes, their displacement taken back from tp0), speed rate (the
-    # slope of the two-point speed schedule through t = 0), commanded surface deflections (both ends
-    # of the actuator ramp srf_cmd[k] = (from, to, t_from, t_to) move together: a constant offset)
-    tp0, harm, sv, cmd = arrays.tp0, arrays.harm, arrays.speed_v, arrays.srf_cmd
+    # frame states: extra tow-point displacement and velocity in M, extra ship speed; inputs: extra
+    # tow-point acceleration, speed rate, commanded surface deflections (both ends of the actuator
+    # ramp move together: a constant offset)
+    tow, speed, cmd = drive.tow, drive.speed, drive.srf_cmd
     ext = np.stack(
-        [probe([(tp0, (i,), 1.0)]) for i in range(3)]
-        + [probe([(harm, (2 * i, 1), 1.0)]) for i in range(3)]
-        + [probe([(sv, (0,), 1.0), (sv, (1,), 1.0)])],
+        [probe(tow, (TOW_POS + i,)) for i in range(3)]
+        + [probe(tow, (TOW_VEL + i,)) for i in range(3)]
+        + [probe(speed, (SPEED_VALUE,))],
         axis=1,
     )
     inp = np.stack(
-        [probe([(harm, (2 * i + 1, 1), -1.0), (tp0, (i,), 1.0)]) for i in range(3)]
-        + [probe([(sv, (0,), -1.0), (sv, (1,), 1.0)])]
-        + [probe([(cmd, (k, 0), 1.0), (cmd, (k, 1), 1.0)]) for k in range(ns)],
+        [probe(tow, (TOW_ACC + i,)) for i in range(3)]
+        + [probe(speed, (SPEED_RATE,))]
+        + [probe(cmd, (k, [CMD_FROM, CMD_TO])) for k in range(ns)],
         axis=1,
     )
     nx = 2 * nq + len(FRAME_STATES)
@@ -284,7 +294,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     for i in range(3):
         b[2 * nq + 3 + i, i] = 1.0
     b[2 * nq + 6, 3] = 1.0
-    rows, out_names, out_units = _output_rows(system, topo, nq)
+    rows, out_names, out_units = _output_rows(system, topo, nq, rl)
     c = np.hstack([jac[rows], ext[rows]])
     d = inp[rows]
     node_jac = _node_jacobian(topo, basis, psi)
@@ -311,25 +321,27 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     )
 
 
-def _output_rows(system: System, topo, nq: int) -> tuple[np.ndarray, tuple[str, ...], tuple[str, ...]]:
-    """Rows of the response vector (:func:`tocabs.core.equilibrium.respond`) for each named output."""
+def _output_rows(system: System, topo, nq: int, rl) -> tuple[np.ndarray, tuple[str, ...], tuple[str, ...]]:
+    """Rows of the response vector (:func:`tocabs.core.equilibrium.respond`, offsets rl) for each named output."""
     n = topo.n_links
-    pos0 = nq + 4 + n
-    body0 = pos0 + 3 * (n + 1)
-    rows = [nq + 3, nq, nq + 1, nq + 2]
+    pos0 = nq + rl.position
+    body0 = nq + rl.body
+    tow0 = nq + rl.tow_force
+    rows = [nq + rl.tow_tension, tow0, tow0 + 1, tow0 + 2]
     names = ["tow_tension", "tow_force.x", "tow_force.y", "tow_force.z"]
     units = ["N"] * 4
     for b, body in enumerate(system.bodies):
         r = int(topo.body_rigid[b])
         if r >= 0:
-            rows += [body0 + RB_OUT * r + k for k in range(6)]
+            rows += [body0 + RB_OUT * r + RB_OUT_POS + k for k in range(3)]
+            rows += [body0 + RB_OUT * r + RB_OUT_EULER + k for k in range(3)]
             names += [f"{body.name}.{q}" for q in ("x", "y", "depth", "yaw", "pitch", "roll")]
             units += ["m"] * 3 + ["rad"] * 3
         else:
             rows += [pos0 + 3 * int(topo.body_node[b]) + k for k in range(3)]
             names += [f"{body.name}.{q}" for q in ("x", "y", "depth")]
             units += ["m"] * 3
-    rows += [nq + 4 + j for j in range(n)]
+    rows += [nq + rl.tension + j for j in range(n)]
     names += [f"link_tension.{j}" for j in range(n)]
     units += ["N"] * n
     rows += [pos0 + k for k in range(3 * (n + 1))]
@@ -343,10 +355,11 @@ def _node_jacobian(topo, basis: np.ndarray, psi: float) -> np.ndarray:
     n, nr = topo.n_links, topo.n_rigid
     c, s = math.cos(psi), math.sin(psi)
     to_m = np.array([[c, s, 0.0], [-s, c, 0.0], [0.0, 0.0, 1.0]])
-    jac = np.zeros((n + 1, 3, 2 * n + 3 * nr))
+    jac = np.zeros((n + 1, 3, LINK_COORDS * n + BODY_COORDS * nr))
     for j in range(n):
         jac[j + 1] = jac[topo.up[j]]
-        jac[j + 1, :, 2 * j : 2 * j + 2] += topo.length[j] * (to_m @ basis[j].T)
+        k = LINK_COORDS * j
+        jac[j + 1, :, k : k + LINK_COORDS] += topo.length[j] * (to_m @ basis[j].T)
     return jac
 
 
@@ -358,10 +371,10 @@ def _mass_matrix(arrays, topo, node_jac: np.ndarray, psi: float, mass, rot, medi
     c, s = math.cos(psi), math.sin(psi)
     to_r = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
     for r in range(topo.n_rigid):
-        ax, ay, az = arrays.rb_vec[r, 0]
+        ax, ay, az = arrays.rb_vec[r, RB_ATTACH]
         jv = np.zeros((6, m_q.shape[0]))
         jv[:3] = rot[r].T @ to_r @ node_jac[topo.rb_node[r]]
-        k = 2 * n + 3 * r
+        k = LINK_COORDS * n + BODY_COORDS * r
         jv[:3, k : k + 3] += np.array([[0.0, -az, ay], [az, 0.0, -ax], [-ay, ax, 0.0]])  # r x omega
         jv[3:, k : k + 3] = np.eye(3)
         m6 = np.linalg.inv(arrays.rb_minv[r, medium[r]])

@@ -1,4 +1,9 @@
-"""Dynamic simulation: :func:`simulate` runs the compiled stepper chunk by chunk."""
+"""Dynamic simulation: :func:`simulate` and the run loop it drives, in pieces (:class:`Run`).
+
+A run advances the compiled stepper (tocabs.core.stepper.advance) chunk by chunk of output times,
+returning to Python between chunks to store the samples, remesh the tree (feed-mode pay-out), call
+the controllers, append to the results file and report progress.
+"""
 
 from __future__ import annotations
 
@@ -11,35 +16,42 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from tocabs.analysis.actuators import Actuators
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
-from tocabs.core.arrays import build_arrays
-from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
-from tocabs.core.rhs import RB_OUT, make_work
-from tocabs.core.stepper import (
-    OK,
-    REMESH,
+from tocabs.core.layout import (
+    RB_OUT_EULER,
+    RB_OUT_OMEGA,
+    RB_OUT_POS,
+    RB_OUT_VEL,
     STAT_DRIFT,
     STAT_REJECTED,
     STAT_RHS,
     STAT_SIZE,
     STAT_STEPS,
-    STATUS_REASON,
-    TABLEAUS,
-    advance,
+    TP_PSI,
+    TP_PSIDOT,
+    TP_SIZE,
 )
-from tocabs.core.topology import Topology, build_topology
+from tocabs.core.motion import frame_motion
+from tocabs.core.prepared import prepare
+from tocabs.core.rhs import Outputs, make_outputs
+from tocabs.core.stepper import OK, REMESH, STATUS_REASON, TABLEAUS, advance
+from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
+from tocabs.results.samples import Samples
 from tocabs.results.writer import IncrementalWriter
 
 log = logging.getLogger("tocabs")
 
 CHUNK_WALL_TARGET = 0.25  # s of wall time between returns to Python (progress, interrupts)
 CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to the results file
+MAX_CHUNK = 1000  # output times per chunk at most
+INTERRUPTED = "interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
 
 
 @dataclass
@@ -94,189 +106,205 @@ def simulate(
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
-    changes = {
-        k: v
-        for k, v in dict(
-            duration=duration,
-            output_interval=output_interval,
-            method=method,
-            rtol=rtol,
-            atol=atol,
-            step=step,
-            max_step=max_step,
-            start=start,
-        ).items()
-        if v is not None
-    }
+    changes = dict(duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol,
+                   step=step, max_step=max_step, start=start)  # fmt: skip
+    changes = {k: v for k, v in changes.items() if v is not None}
     if changes:
         system = system.with_settings(**changes)
-    cfg = system.simulation
-    topo = build_topology(system)
-    arrays = build_arrays(system, topo)
-    n, nr, ns, nv = topo.n_links, topo.n_rigid, len(arrays.srf), len(arrays.pay_idx)
-    work = make_work(n, len(topo.row_idx), nr, ns, nv)
-    tp = np.zeros(TP_SIZE)
-    tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
-    if initial is not None:
-        start = initial
-    elif cfg.start == "steady":
-        start = steady_state(system).initial_state
-    else:
-        start = InitialState.straight(n, nr)
-    y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT], topo.length[arrays.pay_idx])
-    n_out = round(cfg.duration / cfg.output_interval)
-    times = np.arange(n_out + 1) * cfg.output_interval
-    kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
-    stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
-    tab = TABLEAUS[cfg.method]
-    te = tab.e if tab.e is not None else np.zeros_like(tab.b)
-    slots = Slots.for_run(system, topo)
-    n_slots = slots.n_links
-    pos = np.full((n_out + 1, n_slots + 1, 3), np.nan)
-    ten = np.full((n_out + 1, n_slots), np.nan)
-    lens = np.full((n_out + 1, n_slots), np.nan)
-    tow = np.full((n_out + 1, 3), np.nan)
-    body = np.full((n_out + 1, nr, RB_OUT), np.nan)
-    defl = np.full((n_out + 1, ns), np.nan)
-    stats = np.zeros(STAT_SIZE)
-    t, h = 0.0, cfg.step
-    done = 0
-    remeshes = 0
-    status = "completed"
-    chunk = 1
+    run = Run(system, initial=initial, controllers=controllers, case_text=case_text)
+    return run.execute(output=output, progress=progress)
 
-    def step(t_out, out_pos, out_ten, out_len, out_tow, out_body, out_defl):
-        return advance(
-            t, y, h, t_out, stops, tab.a, tab.b, tab.c, te, tab.adaptive, tab.fsal, tab.order, cfg.rtol, cfg.atol,
-            cfg.max_step, arrays, work, out_pos, out_ten, out_len, out_tow, out_body, out_defl, stats,
-        )  # fmt: skip
 
-    step(times[:0], pos[:0, : n + 1], ten[:0, :n], lens[:0, :n], tow[:0], body[:0], defl[:0])  # compile
-    writer = IncrementalWriter(output) if output is not None else None
+class Run:
+    """One dynamic run of ``system``: the prepared problem, the state, the samples and the pieces of
+    the loop (:meth:`advance_chunk`, :meth:`remesh`, :meth:`control`, :meth:`write`), which
+    :meth:`execute` strings together."""
 
-    def partial(i0: int, i1: int, note: str, stats_d: dict) -> xr.Dataset:
-        return make_dataset(
-            system, slots.layout(topo), times[i0:i1], pos[i0:i1], ten[i0:i1], tow[i0:i1], body[i0:i1], defl[i0:i1],
-            lens[i0:i1], note, stats_d, case_text, commands[i0:i1],
-        )  # fmt: skip
-
-    control = ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
-    commands = np.full((n_out + 1, ns), np.nan)
-    wall0 = wallclock.perf_counter()
-    written, last_write = 0, -np.inf  # rows already in the output file; the first chunk goes at once
-    while done < n_out + 1:
-        hi = min(n_out + 1, done + chunk)
-        t_ctrl = control.next_time() if control is not None else np.inf
-        if t_ctrl <= times[hi - 1] + 1e-9:  # stop at the next control time
-            hi = done + int(np.searchsorted(times[done:hi], t_ctrl + 1e-9))
-        at_ctrl = np.isfinite(t_ctrl) and not (hi > done and abs(times[hi - 1] - t_ctrl) <= 1e-9)
-        t_list = np.append(times[done:hi], t_ctrl) if at_ctrl else times[done:hi]
-        m_rows = len(t_list)
-        link_slot = slots.link_slots(topo)
-        node_slot = np.concatenate([[0], link_slot + 1])
-        c_pos, c_ten, c_len = np.empty((m_rows, n + 1, 3)), np.empty((m_rows, n)), np.empty((m_rows, n))
-        c_tow, c_body, c_defl = np.empty((m_rows, 3)), np.empty((m_rows, nr, RB_OUT)), np.empty((m_rows, ns))
-        c0 = wallclock.perf_counter()
-        try:
-            code, t, h, k = step(t_list, c_pos, c_ten, c_len, c_tow, c_body, c_defl)
-        except KeyboardInterrupt:
-            status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
-            break
-        real = min(k, hi - done)
-        pos[done : done + real] = c_pos[:real, :1]  # unused slots sit at the tow point
-        pos[done : done + real, node_slot] = c_pos[:real]
-        ten[done : done + real, link_slot] = c_ten[:real]
-        lens[done : done + real, link_slot] = c_len[:real]
-        tow[done : done + real], body[done : done + real], defl[done : done + real] = (
-            c_tow[:real],
-            c_body[:real],
-            c_defl[:real],
+    def __init__(
+        self,
+        system: System,
+        *,
+        initial: InitialState | None = None,
+        controllers: Sequence[Controller] = (),
+        case_text: str = "",
+    ) -> None:
+        cfg = system.simulation
+        self.system = system
+        self.case_text = case_text
+        self.pr = prepare(system)
+        lay = self.pr.layout
+        self.y = self._initial_state(initial)
+        n_out = round(cfg.duration / cfg.output_interval)
+        self.times = np.arange(n_out + 1) * cfg.output_interval
+        kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
+        self.stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
+        self.method = TABLEAUS[cfg.method].method(cfg.rtol, cfg.atol, cfg.max_step)
+        self.slots = Slots.for_run(system, self.pr.topology)
+        self.samples = Samples.empty(self.times, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces)
+        self.stats = np.zeros(STAT_SIZE)
+        self.t, self.h = 0.0, cfg.step
+        self.remeshes = 0
+        self.controls = (
+            ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
         )
-        if control is not None:
-            commands[done : done + real] = control.command
-        done += real
-        try:
-            if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
-                writer.append(partial(written, done, "running", {}))
-                written, last_write = done, wallclock.perf_counter()
-        except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
-            status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
-            break
-        if code == REMESH:
-            commands_in_force = arrays.srf_cmd.copy()
-            system, y = remesh(system, topo, y, t)
-            topo = build_topology(system)
-            arrays = build_arrays(system, topo)
-            arrays.srf_cmd[:] = commands_in_force
-            n = topo.n_links
-            work = make_work(n, len(topo.row_idx), nr, ns, nv)
-            remeshes += 1
-            continue
-        if code != OK:
-            status = f"failed at t={t:.6g} s: {STATUS_REASON[code]}"
-            log.error("simulation %s", status)
-            break
-        if control is not None and k == m_rows and abs(t - t_ctrl) <= 1e-9:
-            row = _control_record(topo, c_pos[-1], c_ten[-1], c_tow[-1], c_body[-1], c_defl[-1])
+        self.actuators = Actuators(system)
+
+    def _initial_state(self, initial: InitialState | None) -> np.ndarray:
+        pr, cfg = self.pr, self.system.simulation
+        if initial is None:
+            n, nr = pr.layout.n_links, pr.layout.n_rigid
+            initial = steady_state(self.system).initial_state if cfg.start == "steady" else InitialState.straight(n, nr)
+        tp = self.frame(0.0)
+        return initial.state_vector(pr.layout, tp[TP_PSI], tp[TP_PSIDOT], pr.topology.length[pr.arrays.pay_idx])
+
+    def frame(self, t: float) -> np.ndarray:
+        """The tow-point record (layout TP_*) at t."""
+        tp = np.zeros(TP_SIZE)
+        frame_motion(t, self.pr.arrays, self.pr.drive, tp)
+        return tp
+
+    def advance_chunk(self, t_list: np.ndarray) -> tuple[int, int, Outputs]:
+        """Integrate through the times t_list, sampling there: (stepper status, outputs written, outputs)."""
+        pr = self.pr
+        lay = pr.layout
+        out = make_outputs(len(t_list), lay.n_links, lay.n_rigid, pr.n_surfaces)
+        code, self.t, self.h, k = advance(
+            self.t, self.y, self.h, t_list, self.stops, self.method, pr.arrays, pr.drive, pr.work, out, self.stats
+        )
+        return code, k, out
+
+    def remesh(self) -> None:
+        """Split or merge the tow-point link (feed-mode pay-out); actuator commands carry over."""
+        commands = self.pr.drive.srf_cmd.copy()
+        system, self.y = remesh(self.pr.system, self.pr.topology, self.pr.layout, self.y, self.t)
+        self.pr = prepare(system)
+        self.pr.drive.srf_cmd[:] = commands
+        self.remeshes += 1
+
+    def control(self, t: float, row: Outputs) -> None:
+        """Call the controllers due at t with the sampled row (one-row Outputs) and start their actuators."""
+        assert self.controls is not None
+        for c in self.controls.update(t, _control_record(self.pr.topology, row)):
+            self.actuators.apply(self.pr.drive.srf_cmd, c.surface, c.value, t, c.period)
+
+    def dataset(self, i0: int, i1: int, status: str, stats: dict) -> xr.Dataset:
+        """The dataset of sample rows i0:i1."""
+        layout = self.slots.layout(self.pr.topology)
+        return make_dataset(self.pr.system, layout, self.samples.rows(i0, i1), status, stats, self.case_text)
+
+    def statistics(self, wall: float) -> dict[str, float]:
+        st = self.stats
+        return {
+            "n_steps": int(st[STAT_STEPS]),
+            "n_rejected": int(st[STAT_REJECTED]),
+            "n_rhs": int(st[STAT_RHS]),
+            "n_remesh": self.remeshes,
+            "max_constraint_drift": float(st[STAT_DRIFT]),
+            "wall_time": wall,
+        }
+
+    def final_state(self) -> InitialState:
+        tp = self.frame(self.t)
+        return InitialState.from_state_vector(self.y, self.pr.layout, tp[TP_PSI], tp[TP_PSIDOT])
+
+    def next_times(self, chunk: int) -> tuple[np.ndarray, int, float]:
+        """The output times of the next chunk (at most ``chunk``), ended early at the next control time,
+        which is appended when it is not an output time: (times, output rows among them, control time)."""
+        done = self.samples.done
+        hi = min(len(self.times), done + chunk)
+        t_ctrl = self.controls.next_time() if self.controls is not None else np.inf
+        if t_ctrl <= self.times[hi - 1] + 1e-9:
+            hi = done + int(np.searchsorted(self.times[done:hi], t_ctrl + 1e-9))
+        extra = np.isfinite(t_ctrl) and not (hi > done and abs(self.times[hi - 1] - t_ctrl) <= 1e-9)
+        t_list = np.append(self.times[done:hi], t_ctrl) if extra else self.times[done:hi]
+        return t_list, hi - done, t_ctrl
+
+    def execute(
+        self, *, output: str | Path | None = None, progress: Callable[[float, float], None] | None = None
+    ) -> Result:
+        """Run to the end (or to a failure or Ctrl-C), appending to ``output`` as it goes."""
+        cfg = self.system.simulation
+        self.advance_chunk(self.times[:0])  # compile before the clock starts
+        writer = IncrementalWriter(output) if output is not None else None
+        target = CHUNK_WALL_TARGET if writer is None else CHUNK_WALL_TARGET_WRITING
+        samples = self.samples
+        wall0 = wallclock.perf_counter()
+        written, last_write = 0, -np.inf  # rows already in the output file; the first chunk goes at once
+        status = "completed"
+        chunk = 1
+        while samples.done < len(self.times):
+            t_list, rows, t_ctrl = self.next_times(chunk)
+            c0 = wallclock.perf_counter()
             try:
-                control.update(t_ctrl, arrays, row)
-            except ControllerError as error:
-                status = f"failed at t={t:.6g} s: {error}"
+                code, k, out = self.advance_chunk(t_list)
+            except KeyboardInterrupt:
+                status = INTERRUPTED.format(t=self.t)
+                break
+            commands = self.controls.command if self.controls is not None else None
+            samples.store(out, min(k, rows), self.slots.link_slots(self.pr.topology), commands)
+            try:
+                if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
+                    writer.append(self.dataset(written, samples.done, "running", {}))
+                    written, last_write = samples.done, wallclock.perf_counter()
+            except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
+                status = INTERRUPTED.format(t=self.t)
+                break
+            if code == REMESH:
+                self.remesh()
+                continue
+            if code != OK:
+                status = f"failed at t={self.t:.6g} s: {STATUS_REASON[code]}"
                 log.error("simulation %s", status)
                 break
-        elapsed = wallclock.perf_counter() - c0
-        target = CHUNK_WALL_TARGET if writer is None else CHUNK_WALL_TARGET_WRITING
-        chunk = max(1, min(1000, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
-        if progress is not None:
-            progress(t, cfg.duration)
-    wall = wallclock.perf_counter() - wall0
-    stats_d = {
-        "n_steps": int(stats[STAT_STEPS]),
-        "n_rejected": int(stats[STAT_REJECTED]),
-        "n_rhs": int(stats[STAT_RHS]),
-        "n_remesh": remeshes,
-        "max_constraint_drift": float(stats[STAT_DRIFT]),
-        "wall_time": wall,
-    }
-    layout = slots.layout(topo)
-    slack = ten[:done] < 0.0
-    _report_slack(times[:done], slack, ten[:done], layout)
-    ds = partial(0, done, status, stats_d)
-    if writer is not None:
-        writer.append(partial(written, done, "running", {}))
-        writer.finish(ds)
-    return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo, system)
+            if self.controls is not None and k == len(t_list) and abs(self.t - t_ctrl) <= 1e-9:
+                try:
+                    self.control(t_ctrl, Outputs(*(a[k - 1 : k] for a in out)))
+                except ControllerError as error:
+                    status = f"failed at t={self.t:.6g} s: {error}"
+                    log.error("simulation %s", status)
+                    break
+            elapsed = wallclock.perf_counter() - c0
+            chunk = max(1, min(MAX_CHUNK, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
+            if progress is not None:
+                progress(self.t, cfg.duration)
+        stats = self.statistics(wallclock.perf_counter() - wall0)
+        done = samples.done
+        layout = self.slots.layout(self.pr.topology)
+        _report_slack(self.times[:done], samples.out.ten[:done], layout)
+        ds = self.dataset(0, done, status, stats)
+        if writer is not None:
+            writer.append(self.dataset(written, done, "running", {}))
+            writer.finish(ds)
+        return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system)
 
 
 def _surface_names(system: System) -> list[str]:
     return [f"{b.name}.{sf.name}" for b in system.bodies if isinstance(b, RigidBody) for sf in b.surfaces]
 
 
-def _control_record(topo: Topology, pos, ten, tow, body, defl) -> dict[str, np.ndarray]:
-    """One sampled row as sensor quantities per body (SI, rad), for the controllers."""
+def _control_record(topo: Topology, row: Outputs) -> dict[str, np.ndarray]:
+    """One sampled row (the run's numbering) as sensor quantities per body (SI, rad), for the controllers."""
     nb = len(topo.body_names)
     rigid = topo.body_rigid >= 0
-    position = pos[topo.body_node].copy()
+    body = row.body[0]
+    position = row.pos[0, topo.body_node].copy()
     euler = np.full((nb, 3), np.nan)
     vel = np.full((nb, 3), np.nan)
     omega = np.full((nb, 3), np.nan)
     rows = topo.body_rigid[rigid]
-    position[rigid] = body[rows, 0:3]
-    euler[rigid], vel[rigid], omega[rigid] = body[rows, 3:6], body[rows, 6:9], body[rows, 9:12]
+    position[rigid] = body[rows, RB_OUT_POS : RB_OUT_POS + 3]
+    euler[rigid] = body[rows, RB_OUT_EULER : RB_OUT_EULER + 3]
+    vel[rigid] = body[rows, RB_OUT_VEL : RB_OUT_VEL + 3]
+    omega[rigid] = body[rows, RB_OUT_OMEGA : RB_OUT_OMEGA + 3]
     return {
         "body_position": position, "body_euler": euler, "body_velocity": vel, "body_angular_velocity": omega,
-        "body_tension": ten[topo.body_node - 1], "tow_force": tow, "deflection": defl,
+        "body_tension": row.ten[0, topo.body_node - 1], "tow_force": row.tow[0], "deflection": row.defl[0],
     }  # fmt: skip
 
 
-def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int, nv: int) -> InitialState:
-    tp = np.zeros(TP_SIZE)
-    tow_point(t, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
-    return InitialState.from_state_vector(y, n, nr, tp[TP_PSI], tp[TP_PSIDOT], nv)
-
-
-def _report_slack(times: np.ndarray, slack: np.ndarray, ten: np.ndarray, topo: Layout) -> None:
+def _report_slack(times: np.ndarray, ten: np.ndarray, topo: Layout) -> None:
     """Log one warning per slack episode (a time span during which some link has negative tension)."""
+    slack = ten < 0.0
     if not slack.any():
         return
     any_slack = slack.any(axis=1).astype(np.int8)

@@ -24,18 +24,21 @@ import time as wallclock
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
 import xarray as xr
 
 from tocabs.analysis.initial import InitialState
-from tocabs.core.arrays import build_arrays
-from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, n_outputs, respond, sweep
-from tocabs.core.rhs import Arrays, Work, make_work
-from tocabs.core.topology import Topology, build_topology
+from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
+from tocabs.core.layout import StateLayout, directions, response_layout
+from tocabs.core.prepared import Prepared, prepare
+from tocabs.core.rhs import Outputs
+from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
+from tocabs.results.samples import Samples
 
 MAX_SWEEPS = 50  # leaf-to-root sweeps at most before Newton takes over
 SWEEP_TOLERANCE = 1e-8  # rad: sweeps stop when no link turns more; Newton finishes
@@ -54,7 +57,7 @@ class SteadyState:
     dataset: like a one-instant :func:`tocabs.simulate` result (time of length 1, DESIGN §3 names,
     attrs ``analysis = "steady_state"``, iteration counts and the largest residual).
     initial_state: the equilibrium as an :class:`InitialState` (directions in M, zero rates), to
-    start :func:`tocabs.simulate` from. state: (6N + 7R + K,) the full state vector in R.
+    start :func:`tocabs.simulate` from. state: the full state vector in R (tocabs.core.layout).
     heading: psi of M, rad. speed: ship speed, m/s. sweeps, iterations: sweeps and Newton
     iterations used. residual: largest remaining tangential link or angular body acceleration, 1/s^2.
     """
@@ -76,37 +79,14 @@ class SteadyState:
         return path
 
 
-def steady_frame(system: System) -> tuple[Topology, Arrays, float, float]:
-    """Topology and kernel arrays of ``system`` in steady uniform motion, with its heading and speed.
-
-    Speed and heading are frozen at their t = 0 values, the tow-point oscillation and the pay-out
-    are removed; the speed is held as a two-point schedule through t = 0 (times -1, 1 s) so that
-    its value and slope at t = 0 can be perturbed in place (linearisation). Returns
-    (topology, arrays, heading psi in rad, speed in m/s).
-    """
-    topo = build_topology(system)
-    speed = float(system.ship.speed(0.0))
-    psi = float(system.ship.heading(0.0))
-    arrays = build_arrays(system, topo)._replace(
-        speed_t=np.array([-1.0, 1.0]),
-        speed_v=np.full(2, speed),
-        head_t=np.zeros(1),
-        head_v=np.full(1, psi),
-        harm=np.zeros((0, 5)),
-        pay_t=np.zeros(1),
-        pay_v=np.zeros(1),
-    )
-    return topo, arrays, psi, speed
-
-
-def tangent_basis(y: np.ndarray, n_links: int, psi: float) -> np.ndarray:
+def tangent_basis(y: np.ndarray, lay: StateLayout, psi: float) -> np.ndarray:
     """Orthonormal tangent bases (N, 2, 3) of the link directions in the state y (R axes).
 
     e2 is the lateral axis y of M made normal to the link (x of M for links within 30 deg of +-y),
     e1 = e2 x u: for a link in the x-z plane of M, a1 turns it in that plane (towards its lower end's
     forward-down normal), a2 turns it sideways (towards starboard).
     """
-    u = y[: 3 * n_links].reshape(n_links, 3)
+    u = directions(y, lay)
     lateral = np.array([-math.sin(psi), math.cos(psi), 0.0])
     forward = np.array([math.cos(psi), math.sin(psi), 0.0])
     e2 = lateral - (u @ lateral)[:, None] * u
@@ -124,6 +104,27 @@ def default_guess(n_links: int, n_rigid: int) -> InitialState:
     return InitialState(d, np.zeros((n_links, 3)), att, np.zeros((n_rigid, 3)))
 
 
+class Equilibrium(NamedTuple):
+    """A solved equilibrium as arrays (what :func:`steady_state` builds its dataset from; sweeps of
+    many steady states use it directly).
+
+    topology; layout: the state layout; state: the state vector in R; outputs: the sampled outputs at
+    it (tocabs.core.rhs.Outputs, one row); heading psi, rad; speed, m/s; sweeps and Newton iterations
+    used; residual: largest remaining minimal acceleration, 1/s^2; wall_time, s.
+    """
+
+    topology: Topology
+    layout: StateLayout
+    state: np.ndarray
+    outputs: Outputs
+    heading: float
+    speed: float
+    sweeps: int
+    iterations: int
+    residual: float
+    wall_time: float
+
+
 def steady_state(
     system: System,
     *,
@@ -139,57 +140,74 @@ def steady_state(
     is found within ``max_iterations`` Newton iterations, or when the only one found needs a link in
     compression (a cable cannot push: there is no steady state with the cable taut).
     """
-    wall0 = wallclock.perf_counter()
-    topo, arrays, psi, speed = steady_frame(system)
-    n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
-    work = make_work(n, len(topo.row_idx), nr, ns, len(arrays.pay_idx))
-    start = guess if guess is not None else default_guess(n, nr)
-    y = start.state_vector(n, nr, psi, 0.0, topo.length[arrays.pay_idx])
-    sweeps, _ = sweep(0.0, y, arrays, work, MAX_SWEEPS, SWEEP_TOLERANCE)
-    pb = make_probe(n, nr, ns, len(y))
-    iterations, residual = _newton(y, n, nr, psi, arrays, work, pb, tolerance, max_iterations, system, topo)
-    f = np.empty(2 * n + 3 * nr + n_outputs(n, nr))
-    respond(0.0, y, tangent_basis(y, n, psi), np.zeros(2 * (2 * n + 3 * nr)), arrays, work, pb, f)
-    if pb.ten.min(initial=0.0) < -1e-9 * np.abs(pb.ten).max(initial=0.0):
-        j = int(np.argmin(pb.ten))
-        raise SteadyStateError(
-            f"no steady state with a taut cable: the only balance found pushes {_link(topo, j)} with "
-            f"{-pb.ten[j]:.4g} N of compression, which a cable cannot carry. " + _causes(system)
-        )
+    return solve_steady(prepare(system, steady=True), guess=guess, tolerance=tolerance, max_iterations=max_iterations)
+
+
+def solve_steady(
+    pr: Prepared, *, guess: InitialState | None = None, tolerance: float = 1e-10, max_iterations: int = 30
+) -> SteadyState:
+    """:func:`steady_state` of a problem prepared in the steady frame (``prepare(system, steady=True)``)."""
+    eq = equilibrium(pr, guess=guess, tolerance=tolerance, max_iterations=max_iterations)
     stats = {
         "analysis": "steady_state",
-        "sweeps": sweeps,
-        "newton_iterations": iterations,
-        "max_residual": residual,
-        "wall_time": wallclock.perf_counter() - wall0,
+        "sweeps": eq.sweeps,
+        "newton_iterations": eq.iterations,
+        "max_residual": eq.residual,
+        "wall_time": eq.wall_time,
     }
-    ds = make_dataset(
-        system, Layout.of(topo), np.zeros(1), pb.pos[None], pb.ten[None], pb.tow[None], pb.body[None], pb.defl[None],
-        pb.len[None], "completed", stats,
-    )  # fmt: skip
-    initial = InitialState.from_state_vector(y, n, nr, psi, 0.0, len(arrays.pay_idx))
-    return SteadyState(ds, initial, y.copy(), psi, speed, sweeps, iterations, residual, topo)
+    ds = make_dataset(pr.system, Layout.of(eq.topology), Samples.single(0.0, eq.outputs), "completed", stats)
+    initial = InitialState.from_state_vector(eq.state, eq.layout, eq.heading, 0.0)
+    return SteadyState(
+        ds, initial, eq.state.copy(), eq.heading, eq.speed, eq.sweeps, eq.iterations, eq.residual, eq.topology
+    )
+
+
+def solve_equilibrium(
+    system: System, *, guess: InitialState | None = None, tolerance: float = 1e-10, max_iterations: int = 30
+) -> Equilibrium:
+    """The equilibrium of :func:`steady_state` as arrays, without its dataset; same arguments and errors."""
+    return equilibrium(prepare(system, steady=True), guess=guess, tolerance=tolerance, max_iterations=max_iterations)
+
+
+def equilibrium(
+    pr: Prepared, *, guess: InitialState | None = None, tolerance: float = 1e-10, max_iterations: int = 30
+) -> Equilibrium:
+    """:func:`solve_equilibrium` of a problem prepared in the steady frame (``prepare(system, steady=True)``)."""
+    if not pr.steady:
+        raise ValueError("the equilibrium needs a problem prepared with prepare(system, steady=True)")
+    wall0 = wallclock.perf_counter()
+    system = pr.system
+    topo, arrays, lay = pr.topology, pr.arrays, pr.layout
+    psi, speed = float(system.ship.heading(0.0)), float(system.ship.speed(0.0))
+    n, nr = lay.n_links, lay.n_rigid
+    start = guess if guess is not None else default_guess(n, nr)
+    y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
+    sweeps, _ = sweep(0.0, y, arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
+    pb = make_probe(arrays)
+    iterations, residual = _newton(y, psi, pr, pb, tolerance, max_iterations)
+    f = np.empty(lay.nq + response_layout(n, nr).size)
+    respond(0.0, y, tangent_basis(y, lay, psi), np.zeros(2 * lay.nq), arrays, pr.drive, pr.work, pb, f)
+    ten = pb.out.ten[0]
+    if ten.min(initial=0.0) < -1e-9 * np.abs(ten).max(initial=0.0):
+        j = int(np.argmin(ten))
+        raise SteadyStateError(
+            f"no steady state with a taut cable: the only balance found pushes {_link(topo, j)} with "
+            f"{-ten[j]:.4g} N of compression, which a cable cannot carry. " + _causes(system)
+        )
+    wall = wallclock.perf_counter() - wall0
+    return Equilibrium(topo, lay, y, pb.out, psi, speed, sweeps, iterations, residual, wall)
 
 
 def _newton(
-    y: np.ndarray,
-    n: int,
-    nr: int,
-    psi: float,
-    arrays: Arrays,
-    work: Work,
-    pb: Probe,
-    tolerance: float,
-    max_iterations: int,
-    system: System,
-    topo: Topology,
+    y: np.ndarray, psi: float, pr: Prepared, pb: Probe, tolerance: float, max_iterations: int
 ) -> tuple[int, float]:
     """Newton iterations on the minimal coordinates, y updated in place; (iterations, max residual).
 
     The Jacobian is kept while the steps shrink at least tenfold per iteration (chord steps), and
     recomputed at the current state otherwise.
     """
-    nq = 2 * n + 3 * nr
+    arrays, drive, work, lay = pr.arrays, pr.drive, pr.work, pr.layout
+    n, nq = lay.n_links, lay.nq
     z = np.zeros(2 * nq)
     f = np.empty(nq)
     trial = np.empty(nq)
@@ -200,11 +218,11 @@ def _newton(
     solve = None
     previous = math.inf
     for it in range(1, max_iterations + 1):
-        basis = tangent_basis(y, n, psi)
+        basis = tangent_basis(y, lay, psi)
         z[:] = 0.0
-        respond(0.0, y, basis, z, arrays, work, pb, f)
+        respond(0.0, y, basis, z, arrays, drive, work, pb, f)
         if solve is None:
-            jacobian(0.0, y, basis, arrays, work, pb, steps, False, wrap, f, jac)
+            jacobian(0.0, y, basis, arrays, drive, work, pb, steps, False, wrap, f, jac)
             solve = _factor(jac)
         dz = solve(-f)
         biggest = np.max(np.abs(dz), initial=0.0)
@@ -215,11 +233,11 @@ def _newton(
         lam = 1.0
         while True:  # backtracking: accept the first step that lowers the residual
             z[:nq] = lam * dz
-            respond(0.0, y, basis, z, arrays, work, pb, trial)
+            respond(0.0, y, basis, z, arrays, drive, work, pb, trial)
             if np.linalg.norm(trial) < norm0 or lam * biggest < tolerance or lam < 1.0 / 64:
                 break
             lam *= 0.5
-        embed(y, basis, z, n, nr, ynew)
+        embed(y, basis, z, lay, ynew)
         y[:] = ynew
         moved = lam * biggest
         if moved < tolerance:
@@ -228,8 +246,8 @@ def _newton(
             solve = None
         previous = moved
     z[:] = 0.0
-    respond(0.0, y, tangent_basis(y, n, psi), z, arrays, work, pb, f)
-    raise SteadyStateError(_failure_message(f, n, max_iterations, system, topo))
+    respond(0.0, y, tangent_basis(y, lay, psi), z, arrays, drive, work, pb, f)
+    raise SteadyStateError(_failure_message(f, n, max_iterations, pr.system, pr.topology))
 
 
 def _factor(jac: np.ndarray):

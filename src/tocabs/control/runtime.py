@@ -1,27 +1,36 @@
-"""Drives controllers during a run: sensor snapshots from the sampled outputs, actuator limits."""
+"""Drives controllers during a run: sensor snapshots from the sampled outputs in, commands out."""
 
 from __future__ import annotations
+
+from typing import NamedTuple
 
 import numpy as np
 
 from tocabs.control.base import BodySensors, Controller, ControllerError, Sensors
-from tocabs.core.rhs import Arrays
 from tocabs.model import ModelError, RigidBody, System
 
 EPS = 1e-9
 
 
+class Command(NamedTuple):
+    """A controller's command for one surface: surface index, deflection (rad), hold period (s)."""
+
+    surface: int
+    value: float
+    period: float
+
+
 class ControlRuntime:
-    """Holds the controllers of a run and applies their commands to ``arrays.srf_cmd``."""
+    """Holds the controllers of a run, calls those that are due and returns their commands.
+
+    The run loop applies the commands to the actuators (tocabs.analysis.actuators).
+    """
 
     def __init__(self, system: System, controllers: list[Controller], surface_names: list[str]) -> None:
         self.controllers = list(controllers)
         self.names = surface_names
         surfaces = [sf for b in system.bodies if isinstance(b, RigidBody) for sf in b.surfaces]
         self.controlled = np.array([sf.controlled for sf in surfaces], dtype=bool)
-        self.max_deflection = np.array([sf.max_deflection for sf in surfaces])
-        self.max_rate = np.array([sf.max_rate for sf in surfaces])
-        self.trim = [sf.deflection for sf in surfaces]
         self.bodies = [b.name for b in system.bodies]
         self.command = np.full(len(surfaces), np.nan)  # latest raw command per surface
         seen: set[str] = set()
@@ -35,9 +44,11 @@ class ControlRuntime:
     def next_time(self) -> float:
         return float(self.next.min()) if len(self.next) else np.inf
 
-    def update(self, t: float, arrays: Arrays, record: dict[str, np.ndarray]) -> None:
-        """Call the controllers due at t with the snapshot ``record`` (one sampled output row)."""
+    def update(self, t: float, record: dict[str, np.ndarray]) -> list[Command]:
+        """Call the controllers due at t with the snapshot ``record`` (one sampled output row); their
+        commands in the order given."""
         sensors = self._sensors(t, record)
+        out: list[Command] = []
         for i, c in enumerate(self.controllers):
             if self.next[i] > t + EPS:
                 continue
@@ -46,24 +57,18 @@ class ControlRuntime:
             except Exception as error:  # the user's code: report it with the controller and time
                 raise ControllerError(c.name, t, error) from error
             for name, value in commands.items():
-                self._actuate(c, name, float(value), t, arrays)
+                out.append(Command(self._surface(c, name, t), float(value), c.period))
+                self.command[out[-1].surface] = out[-1].value
             self.next[i] = t + c.period
+        return out
 
-    def _actuate(self, c: Controller, name: str, value: float, t: float, arrays: Arrays) -> None:
+    def _surface(self, c: Controller, name: str, t: float) -> int:
         if name not in self.names:
             raise ControllerError(c.name, t, KeyError(f"unknown surface {name!r}; surfaces: {', '.join(self.names)}"))
         k = self.names.index(name)
         if not self.controlled[k]:
             raise ControllerError(c.name, t, ValueError(f"surface {name!r} is not declared controlled"))
-        self.command[k] = value
-        cmd = arrays.srf_cmd[k]
-        span = cmd[3] - cmd[2]
-        now = cmd[1] if span <= 0 else cmd[0] + min(1.0, max(0.0, (t - cmd[2]) / span)) * (cmd[1] - cmd[0])
-        trim = float(self.trim[k](t))
-        target = min(max(value, -self.max_deflection[k] - trim), self.max_deflection[k] - trim)
-        step = self.max_rate[k] * c.period
-        target = now + min(max(target - now, -step), step)
-        arrays.srf_cmd[k] = (now, target, t, t + c.period)
+        return k
 
     def _sensors(self, t: float, rec: dict[str, np.ndarray]) -> Sensors:
         bodies = {}

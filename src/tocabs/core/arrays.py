@@ -1,27 +1,106 @@
-"""Model + topology -> the plain arrays the kernels take (:class:`tocabs.core.rhs.Arrays`)."""
+"""Model + topology -> the plain arrays the kernels take.
+
+Three records reach every kernel: :data:`Arrays` (the model: read-only during a run), :data:`Drive`
+(the few inputs that change during a run or are perturbed by the linearisation: actuator commands,
+extra tow-point motion and speed) and :data:`Work` (scratch of one right-hand-side evaluation).
+"""
 
 from __future__ import annotations
 
+from collections import namedtuple
+
 import numpy as np
 
-from tocabs.core.loads import ENV_SIZE
-from tocabs.core.rhs import Arrays
+from tocabs.core.layout import (
+    CMD_SIZE,
+    CMD_T_TO,
+    ENV_G,
+    ENV_HAS_SURFACE,
+    ENV_RHO,
+    ENV_RHO_AIR,
+    ENV_SIZE,
+    ENV_Z_SURFACE,
+    HARM_SIZE,
+    SPEED_SIZE,
+    SRF_SIZE,
+    TOW_SIZE,
+    TP_SIZE,
+    state_layout,
+)
 from tocabs.core.topology import Topology
 from tocabs.model import System
 from tocabs.model.rigid import FORCES, MOTIONS
 from tocabs.model.ship import AXES
 
+ARRAY_FIELDS = (
+    "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v head_t head_v "
+    "tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia rb_ma rb_minv "
+    "rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim"
+)
+Arrays = namedtuple("Arrays", ARRAY_FIELDS)
+Arrays.__doc__ = (
+    "The model as kernel arrays (built by build_arrays; read-only: numpy refuses writes). lay: the "
+    "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length)."
+)
 
-def build_arrays(system: System, topo: Topology) -> Arrays:
-    """Flatten environment, ship motion and tree into kernel arrays (SI units, radians)."""
+Drive = namedtuple("Drive", "srf_cmd tow speed")
+Drive.__doc__ = (
+    "Inputs that change during a run: srf_cmd (S, CMD_SIZE) actuator ramps of the surfaces; tow (TOW_SIZE,) "
+    "extra tow-point displacement, velocity and acceleration in M; speed (SPEED_SIZE,) extra ship speed and "
+    "its rate (tocabs.core.layout). Zero offsets and at-rest actuators by default (make_drive)."
+)
+
+WORK_FIELDS = (
+    "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
+    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc"
+)
+Work = namedtuple("Work", WORK_FIELDS)
+Work.__doc__ = (
+    "Scratch of one right-hand-side evaluation; ``t`` holds tensions (N) then joint forces (3R); length, lrate, "
+    "lacc (N,) the link lengths and their first and second derivatives at the evaluated state."
+)
+
+
+def make_work(m: Arrays, nnz: int) -> Work:
+    """Scratch arrays for the model ``m`` whose tension pattern has ``nnz`` entries."""
+    lay = m.lay
+    n, nr, nv, ns = lay.n_links, lay.n_rigid, lay.n_variable, m.srf.shape[0]
+    nn = n + 1
+    nu = n + 3 * nr
+    return Work(
+        pos=np.zeros((nn, 3)), vel=np.zeros((nn, 3)), q=np.zeros((nn, 3)), mass=np.zeros(nn), mass_g=np.zeros(nn),
+        acc=np.zeros((nn, 3)), diag=np.zeros(nu), val=np.zeros(max(nnz, 1)), rhs=np.zeros(nu), t=np.zeros(nu),
+        tp=np.zeros(TP_SIZE), scratch=np.zeros(9), un=np.zeros((n, 3)), wn=np.zeros((n, 3)),
+        length=np.array(m.length), lrate=np.zeros(n), lacc=np.zeros(n),
+        rb_rot=np.zeros((nr, 3, 3)), rb_cg=np.zeros((nr, 3)),
+        rb_vg=np.zeros((nr, 3)), rb_vr=np.zeros((nr, 3)), rb_f0=np.zeros((nr, 6)),
+        rb_pa=np.zeros((nr, 6)), rb_nudot=np.zeros((nr, 6)), rb_k=np.zeros((nr, 3, 3)),
+        rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
+        pay_rate=np.zeros(nv), pay_acc=np.zeros(nv),
+    )  # fmt: skip
+
+
+def make_drive(n_surfaces: int) -> Drive:
+    """Actuators at rest at zero command, no extra tow-point motion or speed."""
+    cmd = np.zeros((n_surfaces, CMD_SIZE))
+    cmd[:, CMD_T_TO] = 1.0
+    return Drive(srf_cmd=cmd, tow=np.zeros(TOW_SIZE), speed=np.zeros(SPEED_SIZE))
+
+
+def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arrays:
+    """Flatten environment, ship motion and tree into kernel arrays (SI units, radians), read-only.
+
+    steady: the steady frame (speed and heading held at their t = 0 values, no tow-point harmonics,
+    no pay-out; tocabs.core.prepared.prepare).
+    """
     env = system.environment
     e = np.zeros(ENV_SIZE)
-    e[0] = env.density
-    e[1] = env.air_density
-    e[2] = env.gravity
+    e[ENV_RHO] = env.density
+    e[ENV_RHO_AIR] = env.air_density
+    e[ENV_G] = env.gravity
     if env.free_surface is not None:
-        e[3] = 1.0
-        e[4] = env.free_surface
+        e[ENV_HAS_SURFACE] = 1.0
+        e[ENV_Z_SURFACE] = env.free_surface
     current = np.asarray(env.current, dtype=np.float64).reshape(len(env.current), 4)
     ship = system.ship
     speed_t, speed_v = ship.speed.arrays()
@@ -29,15 +108,18 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
     harm = np.array(
         [[AXES.index(h.axis), h.amplitude, 2 * np.pi / h.period, h.phase, h.start] for h in ship.tow_point_motion],
         dtype=np.float64,
-    ).reshape(len(ship.tow_point_motion), 5)
-    n = topo.n_links
+    ).reshape(len(ship.tow_point_motion), HARM_SIZE)
     rigid = rigid_arrays(system, topo)
     pay = payout_arrays(system, topo)
-    return Arrays(
+    if steady:
+        speed_t, speed_v = np.zeros(1), np.full(1, float(ship.speed(0.0)))
+        head_t, head_v = np.zeros(1), np.full(1, float(ship.heading(0.0)))
+        harm = np.zeros((0, HARM_SIZE))
+        pay.update(pay_t=np.zeros(1), pay_v=np.zeros(1))
+    arrays = Arrays(
+        lay=state_layout(topo.n_links, topo.n_rigid, len(pay["pay_idx"])),
         up=topo.up,
         length=topo.length.copy(),
-        lrate=np.zeros(n),
-        lacc=np.zeros(n),
         link_props=topo.link_props,
         child_ptr=topo.child_ptr,
         child_idx=topo.child_idx,
@@ -62,6 +144,9 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
         **rigid,
         **pay,
     )
+    for value in arrays[1:]:
+        value.flags.writeable = False
+    return arrays
 
 
 def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
@@ -72,7 +157,7 @@ def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
             "pay_idx": np.zeros(0, dtype=np.int64),
             "pay_t": np.zeros(1),
             "pay_v": np.zeros(1),
-            "pay_lim": np.ones(3),
+            "pay_lim": np.array([1.0, 1.0, 1.0, 0.0]),  # no pay-out: placeholders, not feed mode
         }
     links = topo.cable_links[topo.cable_names.index(po.cable)][: po.variable_links]
     pay_t, pay_v = po.rate.arrays()
@@ -146,9 +231,8 @@ def rigid_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
         "hyd_idx": np.asarray(hyd_idx, dtype=np.int64).reshape(len(hyd_idx), 3),
         "hyd_c": np.asarray(hyd_c, dtype=np.float64),
         "srf_ptr": srf_ptr,
-        "srf": np.asarray(srf, dtype=np.float64).reshape(len(srf), 14),
+        "srf": np.asarray(srf, dtype=np.float64).reshape(len(srf), SRF_SIZE),
         "defl_ptr": np.asarray(defl_ptr, dtype=np.int64),
         "defl_t": np.asarray(defl_t, dtype=np.float64),
         "defl_v": np.asarray(defl_v, dtype=np.float64),
-        "srf_cmd": np.tile([0.0, 0.0, 0.0, 1.0], (len(srf), 1)),
     }

@@ -21,8 +21,32 @@ import math
 
 from numba import njit
 
-from tocabs.core.loads import ENV_G, ENV_HAS_SURFACE, ENV_RHO, ENV_RHO_AIR, ENV_Z_SURFACE
-from tocabs.core.motion import TP_POS, current_at, piecewise_linear
+from tocabs.core.layout import (
+    CMD_FROM,
+    CMD_T_FROM,
+    CMD_T_TO,
+    CMD_TO,
+    ENV_G,
+    ENV_HAS_SURFACE,
+    ENV_RHO,
+    ENV_RHO_AIR,
+    ENV_Z_SURFACE,
+    JOINT,
+    RB_ATTACH,
+    RB_CB,
+    RB_MASS,
+    RB_VOLUME,
+    SRF_AREA,
+    SRF_CD0,
+    SRF_CDI,
+    SRF_CHORD,
+    SRF_LIFT_SLOPE,
+    SRF_POS,
+    SRF_SPAN,
+    SRF_STALL,
+    TP_POS,
+)
+from tocabs.core.motion import current_at, piecewise_linear
 
 
 @njit(cache=True)
@@ -45,37 +69,41 @@ def _cross(a0, a1, a2, b0, b1, b2):
 
 
 @njit(cache=True)
-def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, defl_out):
-    """Add lift and drag of surface k (a row of srf) to tau (6,), body axes; store its deflection.
+def commanded_deflection(cmd, k, t):
+    """The actuator's position at time t on the ramp cmd[k] (layout CMD_*): the controller command in
+    force, rad (tocabs.core.arrays.Drive.srf_cmd). Used by the kernels and by the run loop alike."""
+    span = cmd[k, CMD_T_TO] - cmd[k, CMD_T_FROM]
+    f = 1.0 if span <= 0.0 else min(1.0, max(0.0, (t - cmd[k, CMD_T_FROM]) / span))
+    return cmd[k, CMD_FROM] + f * (cmd[k, CMD_TO] - cmd[k, CMD_FROM])
 
-    srf row: area, position (3), span (3), chord (3), lift slope, zero-lift drag, induced-drag factor,
-    stall angle. vr: mass-centre velocity relative to the fluid, om: angular velocity (body axes).
-    cmd (S, 4): controller command ramps (from value, to value, from time, to time), added to the
-    scheduled deflection.
+
+@njit(cache=True)
+def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, defl_out):
+    """Add lift and drag of surface k (a row of srf, layout SRF_*) to tau (6,), body axes; store its
+    deflection: the scheduled one plus the controller command (cmd, :func:`commanded_deflection`).
+
+    vr: mass-centre velocity relative to the fluid, om: angular velocity (body axes).
     """
-    area = srf[k, 0]
-    px, py, pz = srf[k, 1], srf[k, 2], srf[k, 3]
-    sx, sy, sz = srf[k, 4], srf[k, 5], srf[k, 6]
-    cx, cy, cz = srf[k, 7], srf[k, 8], srf[k, 9]
+    area = srf[k, SRF_AREA]
+    px, py, pz = srf[k, SRF_POS], srf[k, SRF_POS + 1], srf[k, SRF_POS + 2]
+    sx, sy, sz = srf[k, SRF_SPAN], srf[k, SRF_SPAN + 1], srf[k, SRF_SPAN + 2]
+    cx, cy, cz = srf[k, SRF_CHORD], srf[k, SRF_CHORD + 1], srf[k, SRF_CHORD + 2]
     wx, wy, wz = _cross(om[0], om[1], om[2], px, py, pz)
     vx, vy, vz = vr[0] + wx, vr[1] + wy, vr[2] + wz
     vs = vx * sx + vy * sy + vz * sz
     vx, vy, vz = vx - vs * sx, vy - vs * sy, vz - vs * sz
     v2 = vx * vx + vy * vy + vz * vz
     d0, _ = piecewise_linear(t, defl_t[defl_ptr[k] : defl_ptr[k + 1]], defl_v[defl_ptr[k] : defl_ptr[k + 1]])
-    # controller command: a ramp from cmd[k, 0] at cmd[k, 2] to cmd[k, 1] at cmd[k, 3] (the actuator)
-    span = cmd[k, 3] - cmd[k, 2]
-    f = 1.0 if span <= 0.0 else min(1.0, max(0.0, (t - cmd[k, 2]) / span))
-    delta = d0 + cmd[k, 0] + f * (cmd[k, 1] - cmd[k, 0])
+    delta = d0 + commanded_deflection(cmd, k, t)
     defl_out[k] = delta
     if v2 <= 0.0 or rho <= 0.0:
         return
     nx, ny, nz = _cross(cx, cy, cz, sx, sy, sz)
     alpha = math.atan2(vx * nx + vy * ny + vz * nz, vx * cx + vy * cy + vz * cz) + delta
-    stall = srf[k, 13]
+    stall = srf[k, SRF_STALL]
     alpha_eff = min(max(alpha, -stall), stall)
-    cl = srf[k, 10] * alpha_eff
-    cd = srf[k, 11] + srf[k, 12] * cl * cl
+    cl = srf[k, SRF_LIFT_SLOPE] * alpha_eff
+    cd = srf[k, SRF_CD0] + srf[k, SRF_CDI] * cl * cl
     vmag = math.sqrt(v2)
     qdyn = 0.5 * rho * area * v2
     lx, ly, lz = _cross(sx, sy, sz, vx / vmag, vy / vmag, vz / vmag)
@@ -92,7 +120,7 @@ def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, de
 
 
 @njit(cache=True)
-def body_forces(t, m, wk, y, n_links):
+def body_forces(t, m, dr, wk, y):
     """Kinematics and the cable-free generalized force f0 (body axes) of every rigid body.
 
     Fills wk.rb_rot (R, 3, 3), wk.rb_cg (mass-centre position from the tow point, R axes), wk.rb_vg
@@ -102,17 +130,16 @@ def body_forces(t, m, wk, y, n_links):
     env = m.env
     g = env[ENV_G]
     has_surface = env[ENV_HAS_SURFACE] > 0.0
-    base_q = 6 * n_links
     vf = wk.scratch[0:3]
     for r in range(m.rb_node.shape[0]):
         b = m.rb_node[r]
-        kq = base_q + 4 * r
-        kw = base_q + 4 * m.rb_node.shape[0] + 3 * r
+        kq = m.lay.q + 4 * r
+        kw = m.lay.omega + 3 * r
         rot = wk.rb_rot[r]
         qn = 1.0 / math.sqrt(y[kq] ** 2 + y[kq + 1] ** 2 + y[kq + 2] ** 2 + y[kq + 3] ** 2)
         quat_matrix(y[kq] * qn, y[kq + 1] * qn, y[kq + 2] * qn, y[kq + 3] * qn, rot)
         om = y[kw : kw + 3]
-        ax, ay, az = m.rb_vec[r, 0, 0], m.rb_vec[r, 0, 1], m.rb_vec[r, 0, 2]
+        ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
         # mass centre = joint - R r; its velocity = v_joint + omega x (-r), all in R
         dx, dy, dz = _cross(om[0], om[1], om[2], -ax, -ay, -az)
         for i in range(3):
@@ -140,7 +167,7 @@ def body_forces(t, m, wk, y, n_links):
             vr[i] = v[i] - vc[i]
         tau = wk.rb_f0[r]
         tau[:] = 0.0
-        mass, vol = m.rb_scal[r, 0], m.rb_scal[r, 1]
+        mass, vol = m.rb_scal[r, RB_MASS], m.rb_scal[r, RB_VOLUME]
         # weight at the mass centre, buoyancy at the centre of buoyancy; Z of R in body axes = row 2 of R
         zb0, zb1, zb2 = rot[2, 0], rot[2, 1], rot[2, 2]
         wgt = mass * g
@@ -148,7 +175,7 @@ def body_forces(t, m, wk, y, n_links):
         tau[0] += (wgt + buoy) * zb0
         tau[1] += (wgt + buoy) * zb1
         tau[2] += (wgt + buoy) * zb2
-        bx, by, bz = m.rb_vec[r, 1, 0], m.rb_vec[r, 1, 1], m.rb_vec[r, 1, 2]
+        bx, by, bz = m.rb_vec[r, RB_CB, 0], m.rb_vec[r, RB_CB, 1], m.rb_vec[r, RB_CB, 2]
         mx, my, mz = _cross(bx, by, bz, buoy * zb0, buoy * zb1, buoy * zb2)
         tau[3] += mx
         tau[4] += my
@@ -164,7 +191,7 @@ def body_forces(t, m, wk, y, n_links):
                     term *= abs(xb) if bb == a else xb
                 tau[f] += term
         for k in range(m.srf_ptr[r], m.srf_ptr[r + 1]):
-            surface_loads(t, rho, k, m.srf, m.defl_ptr, m.defl_t, m.defl_v, m.srf_cmd, vr, om, tau, wk.srf_defl)
+            surface_loads(t, rho, k, m.srf, m.defl_ptr, m.defl_t, m.defl_v, dr.srf_cmd, vr, om, tau, wk.srf_defl)
         # Kirchhoff terms with the added mass of the medium the body is in
         ma = m.rb_ma[r]
         pa = wk.rb_pa[r]
@@ -192,13 +219,12 @@ def body_forces(t, m, wk, y, n_links):
 
 
 @njit(cache=True)
-def body_joint_rows(m, wk, y, n_links, u, diag, val, rhs):
+def body_joint_rows(m, wk, y, u, diag, val, rhs):
     """Add the three joint-force equations of each rigid body to the tension system (after assemble)."""
-    base_w = 6 * n_links + 4 * m.rb_node.shape[0]
     for r in range(m.rb_node.shape[0]):
         b = m.rb_node[r]
         j = b - 1
-        c = n_links + 3 * r
+        c = m.lay.n_links + JOINT * r
         mub = 1.0 / wk.mass[b]
         rot = wk.rb_rot[r]
         medium = wk.rb_medium[r]
@@ -221,7 +247,7 @@ def body_joint_rows(m, wk, y, n_links, u, diag, val, rhs):
         for i in range(3):
             val[pos[i]] = -mub * u[j, i]
         # right side: R (C M^-1 f0 + omega x v + omega x (omega x r)) - mu_b Q_b, in body axes first
-        om = y[base_w + 3 * r : base_w + 3 * r + 3]
+        om = y[m.lay.omega + 3 * r : m.lay.omega + 3 * r + 3]
         minv = m.rb_minv[r, medium]
         f0 = wk.rb_f0[r]
         nud = wk.rb_nudot[r]
@@ -230,7 +256,7 @@ def body_joint_rows(m, wk, y, n_links, u, diag, val, rhs):
             for k in range(6):
                 acc += minv[i, k] * f0[k]
             nud[i] = acc
-        ax, ay, az = m.rb_vec[r, 0, 0], m.rb_vec[r, 0, 1], m.rb_vec[r, 0, 2]
+        ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
         rx, ry, rz = _cross(nud[3], nud[4], nud[5], ax, ay, az)
         vb = wk.scratch[3:6]
         for i in range(3):
@@ -244,14 +270,11 @@ def body_joint_rows(m, wk, y, n_links, u, diag, val, rhs):
 
 
 @njit(cache=True)
-def body_accelerations(m, wk, y, dydt, n_links, ten):
+def body_accelerations(m, wk, y, dydt, ten):
     """Joint forces into the node accelerations' numerators, and q', omega' of every rigid body."""
-    nr = m.rb_node.shape[0]
-    base_q = 6 * n_links
-    base_w = base_q + 4 * nr
-    for r in range(nr):
+    for r in range(m.rb_node.shape[0]):
         b = m.rb_node[r]
-        c = n_links + 3 * r
+        c = m.lay.n_links + JOINT * r
         rot = wk.rb_rot[r]
         fx, fy, fz = ten[c], ten[c + 1], ten[c + 2]
         wk.acc[b, 0] += fx
@@ -264,15 +287,15 @@ def body_accelerations(m, wk, y, dydt, n_links, ten):
         wk.rb_fb[r, 0] = -f0
         wk.rb_fb[r, 1] = -f1
         wk.rb_fb[r, 2] = -f2
-        ax, ay, az = m.rb_vec[r, 0, 0], m.rb_vec[r, 0, 1], m.rb_vec[r, 0, 2]
+        ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
         t0, t1, t2 = _cross(ax, ay, az, f0, f1, f2)
         minv = m.rb_minv[r, wk.rb_medium[r]]
         nud = wk.rb_nudot[r]
         for i in range(6):
             nud[i] -= minv[i, 0] * f0 + minv[i, 1] * f1 + minv[i, 2] * f2
             nud[i] -= minv[i, 3] * t0 + minv[i, 4] * t1 + minv[i, 5] * t2
-        kq = base_q + 4 * r
-        kw = base_w + 3 * r
+        kq = m.lay.q + 4 * r
+        kw = m.lay.omega + 3 * r
         qn = 1.0 / math.sqrt(y[kq] ** 2 + y[kq + 1] ** 2 + y[kq + 2] ** 2 + y[kq + 3] ** 2)
         q0, q1, q2, q3 = y[kq] * qn, y[kq + 1] * qn, y[kq + 2] * qn, y[kq + 3] * qn
         w0, w1, w2 = y[kw], y[kw + 1], y[kw + 2]

@@ -22,32 +22,31 @@ import numpy as np
 from numba import njit
 
 from tocabs.core.bodies import body_forces
-from tocabs.core.loads import ENV_G, node_loads
-from tocabs.core.motion import TP_POS, TP_VEL, tow_point
-from tocabs.core.rhs import RB_OUT, evaluate, kinematics, sample
+from tocabs.core.layout import (
+    BODY_COORDS,
+    ENV_G,
+    LINK_COORDS,
+    LP_MASS,
+    RB_ATTACH,
+    TP_POS,
+    TP_VEL,
+    response_layout,
+)
+from tocabs.core.loads import node_loads
+from tocabs.core.motion import frame_motion
+from tocabs.core.rhs import evaluate, kinematics, make_outputs, sample
 
-Probe = namedtuple("Probe", "y dydt pos ten len tow body defl")
-Probe.__doc__ = "Scratch of one probe of the model: a full state, its derivative and the sampled outputs."
+Probe = namedtuple("Probe", "y dydt out")
+Probe.__doc__ = (
+    "Scratch of one probe of the model: a full state y, its derivative dydt (lay.size,) and one row of "
+    "sampled outputs (tocabs.core.rhs.Outputs)."
+)
 
 
-def make_probe(n_links: int, n_rigid: int, n_surfaces: int, n_state: int) -> Probe:
-    """Scratch for :func:`respond`: state and derivative (n_state,), and the outputs of ``sample``."""
-    return Probe(
-        y=np.zeros(n_state),
-        dydt=np.zeros(n_state),
-        pos=np.zeros((n_links + 1, 3)),
-        ten=np.zeros(n_links),
-        len=np.zeros(n_links),
-        tow=np.zeros(3),
-        body=np.zeros((n_rigid, RB_OUT)),
-        defl=np.zeros(n_surfaces),
-    )
-
-
-def n_outputs(n_links: int, n_rigid: int) -> int:
-    """Length of the packed output record of :func:`respond`: tow force (3), tow tension (1), link
-    tensions (N), node positions in M (3 (N + 1)), rigid-body records (R RB_OUT)."""
-    return 4 + n_links + 3 * (n_links + 1) + RB_OUT * n_rigid
+def make_probe(m) -> Probe:
+    """Scratch for :func:`respond` on the model m (tocabs.core.arrays.Arrays)."""
+    lay = m.lay
+    return Probe(np.zeros(lay.size), np.zeros(lay.size), make_outputs(1, lay.n_links, lay.n_rigid, m.srf.shape[0]))
 
 
 @njit(cache=True)
@@ -65,12 +64,13 @@ def _quat_rotate(q, theta, out):
 
 
 @njit(cache=True)
-def embed(y0, basis, z, n, nr, y):
+def embed(y0, basis, z, lay, y):
     """The full state y of minimal coordinates z (2 nq,) about the reference y0 at rest (module docstring).
 
-    Entries of y beyond the links and bodies (variable link lengths) are copied from y0.
+    lay: the state layout. Entries of y beyond the links and bodies (variable link lengths) are copied
+    from y0.
     """
-    nq = 2 * n + 3 * nr
+    n, nr, nq = lay.n_links, lay.n_rigid, lay.nq
     y[:] = y0
     for j in range(n):
         a1, a2 = z[2 * j], z[2 * j + 1]
@@ -80,79 +80,75 @@ def embed(y0, basis, z, n, nr, y):
         s = math.sin(th) / th if th > 1e-8 else 1.0 - th * th / 6.0
         for i in range(3):
             e1, e2 = basis[j, 0, i], basis[j, 1, i]
-            y[3 * j + i] = c * y0[3 * j + i] + s * (a1 * e1 + a2 * e2)
-            y[3 * n + 3 * j + i] = r1 * e1 + r2 * e2
-    base_q = 6 * n
-    base_w = base_q + 4 * nr
+            y[lay.u + 3 * j + i] = c * y0[lay.u + 3 * j + i] + s * (a1 * e1 + a2 * e2)
+            y[lay.w + 3 * j + i] = r1 * e1 + r2 * e2
+    base_q = lay.q
+    base_w = lay.omega
     for r in range(nr):
-        k = 2 * n + 3 * r
+        k = LINK_COORDS * n + BODY_COORDS * r
         _quat_rotate(y0[base_q + 4 * r : base_q + 4 * r + 4], z[k : k + 3], y[base_q + 4 * r : base_q + 4 * r + 4])
         for i in range(3):
             y[base_w + 3 * r + i] = z[nq + k + i]
 
 
 @njit(cache=True)
-def minimal_accelerations(dydt, basis, n, nr, out):
+def minimal_accelerations(dydt, basis, lay, out):
     """out[:nq] = a'' (2N, tangential parts of the link accelerations) then omega' (3R) from dydt."""
+    n = lay.n_links
     for j in range(n):
         for k in range(2):
             acc = 0.0
             for i in range(3):
-                acc += basis[j, k, i] * dydt[3 * n + 3 * j + i]
+                acc += basis[j, k, i] * dydt[lay.w + 3 * j + i]
             out[2 * j + k] = acc
-    base_w = 6 * n + 4 * nr
-    for r in range(nr):
+    for r in range(lay.n_rigid):
         for i in range(3):
-            out[2 * n + 3 * r + i] = dydt[base_w + 3 * r + i]
+            out[LINK_COORDS * n + BODY_COORDS * r + i] = dydt[lay.omega + 3 * r + i]
 
 
 @njit(cache=True)
-def respond(t, y0, basis, z, m, wk, pb, f):
+def respond(t, y0, basis, z, m, dr, wk, pb, f):
     """Response f of the model at minimal coordinates z about y0.
 
-    f[:nq]: minimal accelerations; if f is longer, f[nq:] is the packed output record (see
-    :func:`n_outputs`) sampled by :func:`tocabs.core.rhs.sample`.
+    f[:nq]: minimal accelerations; if f is longer, f[nq:] is the packed output record
+    (tocabs.core.layout.response_layout) sampled by :func:`tocabs.core.rhs.sample`.
     """
-    n = m.up.shape[0]
-    nr = m.rb_node.shape[0]
-    nq = 2 * n + 3 * nr
-    embed(y0, basis, z, n, nr, pb.y)
+    lay = m.lay
+    n, nq = lay.n_links, lay.nq
+    embed(y0, basis, z, lay, pb.y)
     if f.shape[0] > nq:
-        sample(t, pb.y, pb.dydt, m, wk, pb.pos, pb.ten, pb.len, pb.tow, pb.body, pb.defl)
-        k = nq
-        f[k : k + 3] = pb.tow
-        f[k + 3] = math.sqrt(pb.tow[0] ** 2 + pb.tow[1] ** 2 + pb.tow[2] ** 2)
-        k += 4
-        f[k : k + n] = pb.ten
-        k += n
-        f[k : k + 3 * (n + 1)] = pb.pos.ravel()
-        k += 3 * (n + 1)
-        f[k : k + RB_OUT * nr] = pb.body.ravel()
+        sample(t, pb.y, pb.dydt, m, dr, wk, pb.out, 0)
+        rl = response_layout(n, lay.n_rigid)
+        o = pb.out
+        tow = o.tow[0]
+        f[nq + rl.tow_force : nq + rl.tow_force + 3] = tow
+        f[nq + rl.tow_tension] = math.sqrt(tow[0] ** 2 + tow[1] ** 2 + tow[2] ** 2)
+        f[nq + rl.tension : nq + rl.tension + n] = o.ten[0]
+        f[nq + rl.position : nq + rl.position + 3 * (n + 1)] = o.pos[0].ravel()
+        f[nq + rl.body : nq + rl.size] = o.body[0].ravel()
     else:
-        evaluate(t, pb.y, pb.dydt, m, wk)
-    minimal_accelerations(pb.dydt, basis, n, nr, f)
+        evaluate(t, pb.y, pb.dydt, m, dr, wk)
+    minimal_accelerations(pb.dydt, basis, lay, f)
 
 
 @njit(cache=True)
-def jacobian(t, y0, basis, m, wk, pb, steps, central, wrap, f0, jac):
+def jacobian(t, y0, basis, m, dr, wk, pb, steps, central, wrap, f0, jac):
     """Finite-difference Jacobian jac (nf, K) of :func:`respond` in the first K = len(steps) entries of z.
 
     steps (K,): difference steps; central: central differences, else forward from f0 (nf,), the
     response at z = 0. wrap (nf,) bool marks angle outputs, whose differences are wrapped to (-pi, pi].
     """
-    n = m.up.shape[0]
-    nr = m.rb_node.shape[0]
     nf = f0.shape[0]
-    z = np.zeros(2 * (2 * n + 3 * nr))
+    z = np.zeros(2 * m.lay.nq)
     fp = np.empty(nf)
     fm = np.empty(nf)
     for k in range(steps.shape[0]):
         h = steps[k]
         z[k] = h
-        respond(t, y0, basis, z, m, wk, pb, fp)
+        respond(t, y0, basis, z, m, dr, wk, pb, fp)
         if central:
             z[k] = -h
-            respond(t, y0, basis, z, m, wk, pb, fm)
+            respond(t, y0, basis, z, m, dr, wk, pb, fm)
             d = 2.0 * h
         else:
             fm[:] = f0
@@ -188,21 +184,21 @@ def _perpendicular(u, e1, e2):
 
 
 @njit(cache=True)
-def _half_load(m, j, u, za, vel_tow, lb, out):
+def _half_load(m, wk, j, u, za, vel_tow, lb, out):
     """Half of link j's load (what it puts on each end node) with direction u (3,), upper end at depth za.
 
     The link is evaluated by :func:`tocabs.core.loads.node_loads` on its own (lb: one-link scratch),
     moving with the tow point as every node does in the steady state.
     """
     up1, nb1, pos2, vel2, u1, q2, mass2, mg2, scratch = lb
-    lj = m.length[j]
+    lj = wk.length[j]
     for i in range(3):
         u1[0, i] = u[i]
         pos2[0, i] = 0.0
         pos2[1, i] = lj * u[i]
         vel2[0, i] = vel_tow[i]
         vel2[1, i] = vel_tow[i]
-    node_loads(up1, m.length[j : j + 1], m.link_props[j : j + 1], nb1, m.body_props, m.env, m.current, za, pos2,
+    node_loads(up1, wk.length[j : j + 1], m.link_props[j : j + 1], nb1, m.body_props, m.env, m.current, za, pos2,
                vel2, u1, q2, mass2, mg2, scratch)  # fmt: skip
     out[:] = q2[1]
 
@@ -218,9 +214,9 @@ def _turn(u, e1, e2, b1, b2, out):
 
 
 @njit(cache=True)
-def _link_residual(m, j, other, u, e1, e2, za, vel_tow, lb, h, r):
+def _link_residual(m, wk, j, other, u, e1, e2, za, vel_tow, lb, h, r):
     """Tangential misalignment r (2,) of u with the force other + half-load(u) its lower node needs."""
-    _half_load(m, j, u, za, vel_tow, lb, h)
+    _half_load(m, wk, j, u, za, vel_tow, lb, h)
     g0, g1, g2 = other[0] + h[0], other[1] + h[1], other[2] + h[2]
     gn = math.sqrt(g0 * g0 + g1 * g1 + g2 * g2)
     r[0] = (g0 * e1[0] + g1 * e1[1] + g2 * e1[2]) / gn - (u[0] * e1[0] + u[1] * e1[1] + u[2] * e1[2])
@@ -228,7 +224,7 @@ def _link_residual(m, j, other, u, e1, e2, za, vel_tow, lb, h, r):
 
 
 @njit(cache=True)
-def _solve_link(m, j, other, u, za, vel_tow, lb):
+def _solve_link(m, wk, j, other, u, za, vel_tow, lb):
     """Turn u (3,) in place to the direction of the force its lower node carries: other + half-load(u).
 
     A 2-D Newton iteration on the tangential misalignment (finite-difference Jacobian, steps of at
@@ -242,11 +238,11 @@ def _solve_link(m, j, other, u, za, vel_tow, lb):
     r0 = np.empty(2)
     r1 = np.empty(2)
     jac = np.empty((2, 2))
-    _half_load(m, j, u, za, vel_tow, lb, h)
+    _half_load(m, wk, j, u, za, vel_tow, lb, h)
     for i in range(3):
         g[i] = other[i] + h[i]
     gn = math.sqrt(g[0] ** 2 + g[1] ** 2 + g[2] ** 2)
-    tiny = 1e-12 * m.link_props[j, 1] * m.length[j] * max(m.env[ENV_G], 1.0)
+    tiny = 1e-12 * m.link_props[j, LP_MASS] * wk.length[j] * max(m.env[ENV_G], 1.0)
     if gn <= tiny:
         return
     for i in range(3):
@@ -254,10 +250,10 @@ def _solve_link(m, j, other, u, za, vel_tow, lb):
     step = 1e-7
     for _ in range(60):
         _perpendicular(u, e1, e2)
-        _link_residual(m, j, other, u, e1, e2, za, vel_tow, lb, h, r0)
+        _link_residual(m, wk, j, other, u, e1, e2, za, vel_tow, lb, h, r0)
         for k in range(2):
             _turn(u, e1, e2, step if k == 0 else 0.0, step if k == 1 else 0.0, ut)
-            _link_residual(m, j, other, ut, e1, e2, za, vel_tow, lb, h, r1)
+            _link_residual(m, wk, j, other, ut, e1, e2, za, vel_tow, lb, h, r1)
             for i in range(2):
                 jac[i, k] = (r1[i] - r0[i]) / step
         det = jac[0, 0] * jac[1, 1] - jac[0, 1] * jac[1, 0]
@@ -276,25 +272,25 @@ def _solve_link(m, j, other, u, za, vel_tow, lb):
 
 
 @njit(cache=True)
-def _body_moment(t, m, wk, y, n, r, out):
+def _body_moment(t, m, dr, wk, y, r, out):
     """Moment (3,) about the attachment point of all loads on rigid body r at rest (body axes)."""
-    body_forces(t, m, wk, y, n)
+    body_forces(t, m, dr, wk, y)
     f = wk.rb_f0[r]
-    ax, ay, az = m.rb_vec[r, 0, 0], m.rb_vec[r, 0, 1], m.rb_vec[r, 0, 2]
+    ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
     out[0] = f[3] - (ay * f[2] - az * f[1])
     out[1] = f[4] - (az * f[0] - ax * f[2])
     out[2] = f[5] - (ax * f[1] - ay * f[0])
 
 
 @njit(cache=True)
-def _trim(t, m, wk, y, n, r):
+def _trim(t, m, dr, wk, y, r):
     """Turn rigid body r (its quaternion in y) to where the moment about its attachment vanishes.
 
     Newton iteration with a finite-difference Jacobian, least-squares steps (an attitude the loads
     leave free, e.g. yaw in still water, is left where it is) of at most 0.5 rad. Returns the
     total rotation applied, rad. Needs wk.pos, wk.vel of the nodes and wk.tp.
     """
-    kq = 6 * n + 4 * r
+    kq = m.lay.q + 4 * r
     q0 = y[kq : kq + 4].copy()
     m0 = np.empty(3)
     m1 = np.empty(3)
@@ -304,12 +300,12 @@ def _trim(t, m, wk, y, n, r):
     step = 1e-7
     for _ in range(60):
         q0[:] = y[kq : kq + 4]
-        _body_moment(t, m, wk, y, n, r, m0)
+        _body_moment(t, m, dr, wk, y, r, m0)
         for k in range(3):
             th[:] = 0.0
             th[k] = step
             _quat_rotate(q0, th, y[kq : kq + 4])
-            _body_moment(t, m, wk, y, n, r, m1)
+            _body_moment(t, m, dr, wk, y, r, m1)
             for i in range(3):
                 jac[i, k] = (m1[i] - m0[i]) / step
         d = np.linalg.lstsq(jac, -m0, 1e-10)[0]
@@ -325,7 +321,7 @@ def _trim(t, m, wk, y, n, r):
 
 
 @njit(cache=True)
-def sweep(t, y, m, wk, max_sweeps, tol):
+def sweep(t, y, m, dr, wk, max_sweeps, tol):
     """Equilibrium of the tree at rest in the steady frame by leaf-to-root sweeps; y updated in place.
 
     In steady uniform motion every node moves with the tow point, so each link must point along the
@@ -336,18 +332,19 @@ def sweep(t, y, m, wk, max_sweeps, tol):
     turns by more than ``tol`` rad. y: full state (its rates are set to zero). Returns the
     number of sweeps and the largest turn in the last one.
     """
-    n = m.up.shape[0]
-    nr = m.rb_node.shape[0]
+    lay = m.lay
+    n, nr = lay.n_links, lay.n_rigid
     u = wk.un
     w = wk.wn
     w[:, :] = 0.0
-    y[3 * n : 6 * n] = 0.0
-    y[6 * n + 4 * nr : 6 * n + 7 * nr] = 0.0
+    y[lay.w : lay.q] = 0.0
+    y[lay.omega : lay.length] = 0.0
     for j in range(n):
-        nn = math.sqrt(y[3 * j] ** 2 + y[3 * j + 1] ** 2 + y[3 * j + 2] ** 2)
+        k = lay.u + 3 * j
+        nn = math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2)
         for i in range(3):
-            u[j, i] = y[3 * j + i] / nn
-    tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, wk.tp)
+            u[j, i] = y[k + i] / nn
+    frame_motion(t, m, dr, wk.tp)
     vel_tow = wk.tp[TP_VEL : TP_VEL + 3]
     zoff = wk.tp[TP_POS + 2]
     lb = (np.zeros(1, dtype=np.int64), np.full(2, -1, dtype=np.int64), np.zeros((2, 3)), np.zeros((2, 3)),
@@ -362,14 +359,14 @@ def sweep(t, y, m, wk, max_sweeps, tol):
     for _ in range(max_sweeps):
         sweeps += 1
         change = 0.0
-        kinematics(m.up, m.length, m.lrate, u, w, vel_tow, wk.pos, wk.vel)
-        node_loads(m.up, m.length, m.link_props, m.node_body, m.body_props, m.env, m.current, zoff, wk.pos,
+        kinematics(m.up, wk.length, wk.lrate, u, w, vel_tow, wk.pos, wk.vel)
+        node_loads(m.up, wk.length, m.link_props, m.node_body, m.body_props, m.env, m.current, zoff, wk.pos,
                    wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
         carried[:, :] = wk.q
         for r in range(nr):
-            change = max(change, _trim(t, m, wk, y, n, r))
+            change = max(change, _trim(t, m, dr, wk, y, r))
         if nr > 0:
-            body_forces(t, m, wk, y, n)
+            body_forces(t, m, dr, wk, y)
         for r in range(nr):  # the body pushes its node with the force f0 it cannot hold itself (R axes)
             b = m.rb_node[r]
             rot = wk.rb_rot[r]
@@ -380,12 +377,12 @@ def sweep(t, y, m, wk, max_sweeps, tol):
             a = m.up[j]
             b = j + 1
             za = zoff + wk.pos[a, 2]
-            _half_load(m, j, u[j], za, vel_tow, lb, h_old)
+            _half_load(m, wk, j, u[j], za, vel_tow, lb, h_old)
             for i in range(3):
                 other[i] = carried[b, i] - h_old[i]
                 unew[i] = u[j, i]
-            _solve_link(m, j, other, unew, za, vel_tow, lb)
-            _half_load(m, j, unew, za, vel_tow, lb, h_new)
+            _solve_link(m, wk, j, other, unew, za, vel_tow, lb)
+            _half_load(m, wk, j, unew, za, vel_tow, lb, h_new)
             tj = 0.0
             for i in range(3):
                 tj += (other[i] + h_new[i]) * unew[i]
@@ -399,5 +396,5 @@ def sweep(t, y, m, wk, max_sweeps, tol):
             break
     for j in range(n):
         for i in range(3):
-            y[3 * j + i] = u[j, i]
+            y[lay.u + 3 * j + i] = u[j, i]
     return sweeps, change

@@ -14,9 +14,24 @@ import math
 
 from numba import njit
 
+from tocabs.core.layout import (
+    BP_CA,
+    BP_CDA,
+    BP_MASS,
+    BP_VOLUME,
+    ENV_G,
+    ENV_HAS_SURFACE,
+    ENV_RHO,
+    ENV_RHO_AIR,
+    ENV_Z_SURFACE,
+    LP_AREA,
+    LP_CL,
+    LP_CN,
+    LP_CT,
+    LP_D,
+    LP_MASS,
+)
 from tocabs.core.motion import current_at
-
-ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2, 3, 4, 5
 
 
 @njit(cache=True)
@@ -74,7 +89,7 @@ def node_loads(
         a = up[j]
         b = j + 1
         lj = length[j]
-        d, cn, ct, cl = link_props[j, 0], link_props[j, 2], link_props[j, 3], link_props[j, 4]
+        d, cn, ct, cl = link_props[j, LP_D], link_props[j, LP_CN], link_props[j, LP_CT], link_props[j, LP_CL]
         ux, uy, uz = u[j, 0], u[j, 1], u[j, 2]
         vx = 0.5 * (vel[a, 0] + vel[b, 0])
         vy = 0.5 * (vel[a, 1] + vel[b, 1])
@@ -92,9 +107,9 @@ def node_loads(
         if has_surface and frac < 1.0 and rho_air > 0.0:
             gx, gy, gz = _link_fluid_force((1.0 - frac) * rho_air, vx, vy, vz, ux, uy, uz, lj, d, cn, ct, cl)
             fx, fy, fz = fx + gx, fy + gy, fz + gz
-        m = link_props[j, 1] * lj
+        m = link_props[j, LP_MASS] * lj
         rho_mean = frac * rho + (1.0 - frac) * (rho_air if has_surface else rho)
-        fz += (m - rho_mean * link_props[j, 5] * lj) * g
+        fz += (m - rho_mean * link_props[j, LP_AREA] * lj) * g
         q[a, 0] += 0.5 * fx
         q[a, 1] += 0.5 * fy
         q[a, 2] += 0.5 * fz
@@ -108,7 +123,7 @@ def node_loads(
         k = node_body[node]
         if k < 0:
             continue
-        mb, vol, cda, ca = body_props[k, 0], body_props[k, 1], body_props[k, 2], body_props[k, 3]
+        mb, vol, cda, ca = body_props[k, BP_MASS], body_props[k, BP_VOLUME], body_props[k, BP_CDA], body_props[k, BP_CA]
         z = zoff + pos[node, 2]
         rho_b = rho
         if has_surface and z < zs:

@@ -7,9 +7,24 @@ import math
 import numpy as np
 from numba import njit
 
-# Layout of the tow-point record written by tow_point(): heading psi (rad), heading rate (rad/s),
-# position in M (3, m), velocity in R (3, m/s), acceleration in R (3, m/s^2), ship speed (m/s).
-TP_PSI, TP_PSIDOT, TP_POS, TP_VEL, TP_ACC, TP_SPEED, TP_SIZE = 0, 1, 2, 5, 8, 11, 12
+from tocabs.core.layout import (
+    HARM_AMP,
+    HARM_AXIS,
+    HARM_OMEGA,
+    HARM_PHASE,
+    HARM_START,
+    SPEED_RATE,
+    SPEED_VALUE,
+    TOW_ACC,
+    TOW_POS,
+    TOW_VEL,
+    TP_ACC,
+    TP_POS,
+    TP_PSI,
+    TP_PSIDOT,
+    TP_SPEED,
+    TP_VEL,
+)
 
 
 @njit(cache=True)
@@ -40,10 +55,10 @@ def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
     pd0 = pd1 = pd2 = 0.0
     pdd0 = pdd1 = pdd2 = 0.0
     for k in range(harm.shape[0]):
-        t0 = harm[k, 4]
+        t0 = harm[k, HARM_START]
         if t >= t0:
-            ax = int(harm[k, 0])
-            a, om, ph = harm[k, 1], harm[k, 2], harm[k, 3]
+            ax = int(harm[k, HARM_AXIS])
+            a, om, ph = harm[k, HARM_AMP], harm[k, HARM_OMEGA], harm[k, HARM_PHASE]
             arg = om * (t - t0) + ph
             d, dd, ddd = a * math.sin(arg), a * om * math.cos(arg), -a * om * om * math.sin(arg)
             if ax == 0:
@@ -69,6 +84,35 @@ def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
     out[TP_ACC + 1] = ud * s + u * psid * c + s * am0 + c * am1
     out[TP_ACC + 2] = pdd2
     out[TP_SPEED] = u
+
+
+@njit(cache=True, inline="always")
+def frame_motion(t, m, dr, out):
+    """Tow-point kinematics of the model m (tocabs.core.arrays.Arrays) at t with the drive's extra
+    tow-point motion dr.tow (in M) and extra speed dr.speed added, into out (layout TP_*)."""
+    tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, out)
+    psi, psid = out[TP_PSI], out[TP_PSIDOT]
+    c, s = math.cos(psi), math.sin(psi)
+    p0, p1 = out[TP_POS], out[TP_POS + 1]
+    d0, d1, d2 = dr.tow[TOW_POS], dr.tow[TOW_POS + 1], dr.tow[TOW_POS + 2]
+    v0, v1, v2 = dr.tow[TOW_VEL], dr.tow[TOW_VEL + 1], dr.tow[TOW_VEL + 2]
+    a0, a1, a2 = dr.tow[TOW_ACC], dr.tow[TOW_ACC + 1], dr.tow[TOW_ACC + 2]
+    du, dud = dr.speed[SPEED_VALUE], dr.speed[SPEED_RATE]
+    # the same moving-frame formulas as tow_point, for the extra displacement d (M axes)
+    vm0 = v0 - psid * d1
+    vm1 = v1 + psid * d0
+    am0 = a0 - 2.0 * psid * v1 - psid * psid * d0
+    am1 = a1 + 2.0 * psid * v0 - psid * psid * d1
+    out[TP_POS] = p0 + d0
+    out[TP_POS + 1] = p1 + d1
+    out[TP_POS + 2] += d2
+    out[TP_VEL] += du * c + c * vm0 - s * vm1
+    out[TP_VEL + 1] += du * s + s * vm0 + c * vm1
+    out[TP_VEL + 2] += v2
+    out[TP_ACC] += dud * c - du * psid * s + c * am0 - s * am1
+    out[TP_ACC + 1] += dud * s + du * psid * c + s * am0 + c * am1
+    out[TP_ACC + 2] += a2
+    out[TP_SPEED] += du
 
 
 @njit(cache=True)

@@ -11,12 +11,13 @@ of output times.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
 
-from tocabs.core.payout import LIM_FEED, LIM_MAX, LIM_MIN
+from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
 from tocabs.core.rhs import evaluate, sample
 
 OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH = 0, 1, 2, 3, 4
@@ -25,8 +26,10 @@ STATUS_REASON = {
     STEP_TOO_SMALL: "the adaptive step fell below 1e-10 s; the motion is too violent or stiff to follow",
     CONSTRAINT_BLOWUP: "link lengths drifted by more than 5% within one step (constraint blow-up); reduce the step",
 }
-STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
 DRIFT_LIMIT = 0.05
+
+Method = namedtuple("Method", "a b c e adaptive fsal order rtol atol max_step")
+Method.__doc__ = "An integration method for :func:`advance`: a tableau's arrays and flags, tolerances, max step."
 
 
 @dataclass(frozen=True)
@@ -48,6 +51,11 @@ class Tableau:
     def fsal(self) -> bool:
         """First same as last: the last stage is the derivative at the new state."""
         return bool(np.isclose(self.c[-1], 1.0) and np.allclose(self.a[-1], self.b))
+
+    def method(self, rtol: float, atol: float, max_step: float) -> Method:
+        """This tableau with its step control settings, as :func:`advance` takes it."""
+        e = self.e if self.e is not None else np.zeros_like(self.b)
+        return Method(self.a, self.b, self.c, e, self.adaptive, self.fsal, self.order, rtol, atol, max_step)
 
 
 def _tableau(name: str, a: list[list[float]], b: list[float], bhat: list[float] | None, order: int) -> Tableau:
@@ -87,24 +95,24 @@ TABLEAUS = {
 
 
 @njit(cache=True)
-def project(y, n, n_rigid):
+def project(y, lay):
     """Renormalise link directions (removing the rates' radial parts) and body quaternions.
 
-    Returns the largest departure from unit length before the projection.
+    lay: the state layout. Returns the largest departure from unit length before the projection.
     """
     drift = 0.0
-    for j in range(n):
-        k = 3 * j
+    for j in range(lay.n_links):
+        k = lay.u + 3 * j
         r = math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2)
         drift = max(drift, abs(r - 1.0))
         for i in range(3):
             y[k + i] /= r
-        kw = 3 * n + k
+        kw = lay.w + 3 * j
         d = y[k] * y[kw] + y[k + 1] * y[kw + 1] + y[k + 2] * y[kw + 2]
         for i in range(3):
             y[kw + i] -= d * y[k + i]
-    for b in range(n_rigid):
-        k = 6 * n + 4 * b
+    for b in range(lay.n_rigid):
+        k = lay.q + 4 * b
         r = math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2 + y[k + 3] ** 2)
         drift = max(drift, abs(r - 1.0))
         for i in range(4):
@@ -113,50 +121,26 @@ def project(y, n, n_rigid):
 
 
 @njit(cache=True)
-def advance(
-    t,
-    y,
-    h,
-    t_out,
-    stops,
-    ta,
-    tb,
-    tc,
-    te,
-    adaptive,
-    fsal,
-    order,
-    rtol,
-    atol,
-    max_step,
-    m,
-    wk,
-    out_pos,
-    out_ten,
-    out_len,
-    out_tow,
-    out_body,
-    out_defl,
-    stats,
-):
+def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
     """Integrate y from t through every time of t_out, sampling outputs there.
 
-    y (6N,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted times the
-    steps must not cross. out_pos (K, N+1, 3), out_ten, out_len (K, N), out_tow (K, 3), out_body (K, R, RB_OUT),
-    out_defl (K, S) receive the samples.
-    stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
+    y (lay.size,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted
+    times the steps must not cross. meth: :data:`Method`. m, dr, wk: model, drive, work
+    (tocabs.core.arrays). out: tocabs.core.rhs.Outputs with at least len(t_out) rows, receiving the
+    samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
     ny = y.shape[0]
-    n = m.up.shape[0]
-    n_rigid = m.rb_node.shape[0]
-    feed = m.pay_idx.shape[0] > 0 and m.pay_lim[LIM_FEED] > 0.0
+    lay = m.lay
+    feed = lay.n_variable > 0 and m.pay_lim[LIM_FEED] > 0.0
+    ta, tb, tc, te = meth.a, meth.b, meth.c, meth.e
+    adaptive, fsal, rtol, atol = meth.adaptive, meth.fsal, meth.rtol, meth.atol
     s = tb.shape[0]
     k = np.zeros((s, ny))
     ytmp = np.empty(ny)
     ynew = np.empty(ny)
-    expo = 1.0 / order
+    expo = 1.0 / meth.order
     ist = 0
     nan_seen = False
     have_k0 = False
@@ -169,7 +153,7 @@ def advance(
             if ist < stops.shape[0] and stops[ist] < target:
                 t_end = stops[ist]
             span = t_end - t
-            hs = min(h, max_step)
+            hs = min(h, meth.max_step)
             last = hs * 1.01 >= span  # stretch by up to 1% rather than leave a sliver before t_end
             if last:
                 hs = span
@@ -177,16 +161,16 @@ def advance(
                 return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
             t_lim = t_end - 1e-12 * max(1.0, abs(t_end))  # stages stay on this side of a breakpoint
             if not have_k0:
-                evaluate(t, y, k[0], m, wk)
-                stats[2] += 1
+                evaluate(t, y, k[0], m, dr, wk)
+                stats[STAT_RHS] += 1
             for st in range(1, s):
                 for i in range(ny):
                     acc = y[i]
                     for q in range(st):
                         acc += hs * ta[st, q] * k[q, i]
                     ytmp[i] = acc
-                evaluate(min(t + tc[st] * hs, t_lim), ytmp, k[st], m, wk)
-            stats[2] += s - 1
+                evaluate(min(t + tc[st] * hs, t_lim), ytmp, k[st], m, dr, wk)
+            stats[STAT_RHS] += s - 1
             for i in range(ny):
                 acc = y[i]
                 for q in range(s):
@@ -202,7 +186,7 @@ def advance(
                     err += (hs * e / sc) ** 2
                 err = math.sqrt(err / ny)
                 if not (err <= 1.0):  # rejected, or NaN
-                    stats[1] += 1
+                    stats[STAT_REJECTED] += 1
                     have_k0 = True
                     nan_seen = err != err
                     if nan_seen:
@@ -216,12 +200,12 @@ def advance(
             for i in range(ny):
                 if not math.isfinite(ynew[i]):
                     return NONFINITE, t, h, i_out
-            drift = project(ynew, n, n_rigid)
-            stats[3] = max(stats[3], drift)
+            drift = project(ynew, lay)
+            stats[STAT_DRIFT] = max(stats[STAT_DRIFT], drift)
             if drift > DRIFT_LIMIT:
                 return CONSTRAINT_BLOWUP, t, h, i_out
             y[:] = ynew
-            stats[0] += 1
+            stats[STAT_STEPS] += 1
             t = t_end if last else t + hs
             # first-same-as-last: the last stage was evaluated at (t, ynew) before the projection, which
             # moved ynew by at most `drift` (~1e-9): within the tolerance, so it is reused
@@ -229,24 +213,12 @@ def advance(
             if have_k0:
                 k[0, :] = k[s - 1]
             if feed:  # the tow-point link left its range: Python splits or merges it, then resumes
-                lv = y[6 * n + 7 * n_rigid]
+                lv = y[lay.length]
                 if lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]:
                     return REMESH, t, h, i_out
-        sample(
-            t,
-            y,
-            ytmp,
-            m,
-            wk,
-            out_pos[i_out],
-            out_ten[i_out],
-            out_len[i_out],
-            out_tow[i_out],
-            out_body[i_out],
-            out_defl[i_out],
-        )
-        stats[2] += 1
-        for j in range(n):
-            if not math.isfinite(out_ten[i_out, j]):
+        sample(t, y, ytmp, m, dr, wk, out, i_out)
+        stats[STAT_RHS] += 1
+        for j in range(lay.n_links):
+            if not math.isfinite(out.ten[i_out, j]):
                 return NONFINITE, t, h, i_out
     return OK, t, h, t_out.shape[0]

@@ -8,7 +8,17 @@ import numpy as np
 import xarray as xr
 
 from tocabs._version import __version__
+from tocabs.core.layout import (
+    RB_OUT_EULER,
+    RB_OUT_FORCE,
+    RB_OUT_OMEGA,
+    RB_OUT_POS,
+    RB_OUT_VEL,
+    SHIP_HEADING,
+    SHIP_SPEED,
+)
 from tocabs.model import System
+from tocabs.results.samples import Samples
 
 CONVENTIONS = (
     "Frames: R inertial, Z down; M the mean ship frame, x forward, y starboard, z down (depth). "
@@ -51,28 +61,16 @@ class Layout:
 
 
 def make_dataset(
-    system: System,
-    topo: Layout,
-    times: np.ndarray,
-    pos: np.ndarray,
-    ten: np.ndarray,
-    tow: np.ndarray,
-    body: np.ndarray,
-    defl: np.ndarray,
-    lengths: np.ndarray,
-    status: str,
-    stats: dict[str, float],
-    case_text: str = "",
-    commands: np.ndarray | None = None,
+    system: System, topo: Layout, samples: Samples, status: str, stats: dict[str, float], case_text: str = ""
 ) -> xr.Dataset:
-    """Build the result dataset.
+    """The result dataset of ``samples`` (numbered as ``topo``), with the run's status and statistics.
 
-    times (K,) s; pos (K, N+1, 3) node positions in M, m; ten (K, N) link tensions, N; tow (K, 3)
-    force on the tow point in M, N; body (K, R, 15) rigid-body records (tocabs.core.rhs.RB_OUT);
-    defl (K, S) surface deflections, rad; lengths (K, N) link lengths, m.
     Point bodies have no attitude: their angles, body-axes velocities and joint forces are NaN.
     """
     n = topo.n_links
+    times = samples.times
+    out = samples.out
+    pos, ten, tow, body, defl, lengths = out.pos, out.ten, out.tow, out.body, out.defl, out.len
     k = len(times)
     node_cable = np.concatenate([[-1], topo.link_cable])
     node_arc = np.concatenate([[0.0], topo.link_arc])
@@ -88,9 +86,15 @@ def make_dataset(
     nb = len(topo.body_names)
     rigid = topo.body_rigid >= 0
     body_pos = pos[:, bnode, :].copy()
-    body_pos[:, rigid, :] = body[:, topo.body_rigid[rigid], 0:3]
-    per_body = np.full((k, nb, 12), np.nan)
-    per_body[:, rigid, :] = body[:, topo.body_rigid[rigid], 3:15]
+    rb = topo.body_rigid[rigid]
+    body_pos[:, rigid, :] = body[:, rb, RB_OUT_POS : RB_OUT_POS + 3]
+
+    def per_body(column: int) -> np.ndarray:
+        """(K, B, 3) rigid-body record columns column:column + 3, NaN for point bodies."""
+        a = np.full((k, nb, 3), np.nan)
+        a[:, rigid, :] = body[:, rb, column : column + 3]
+        return a
+
     surfaces = [f"{system.bodies[b].name}.{sf.name}" for b in np.flatnonzero(rigid) for sf in system.bodies[b].surfaces]
     data = {
         "tow_tension": (("time",), np.linalg.norm(tow, axis=1), "N", "tension at the tow point"),
@@ -98,36 +102,39 @@ def make_dataset(
         "link_tension": (("time", "link"), ten, "N", "link tension"),
         "slack": (("time", "link"), ten < 0.0, "1", "link tension negative (slack cable)"),
         "node_position": (("time", "node", "axis"), pos, "m", "node position in the mean ship frame M"),
+        "node_velocity": (("time", "node", "axis"), out.vel, "m/s", "node velocity in R, components on the axes of M"),
+        "ship_heading": (("time",), np.degrees(out.ship[:, SHIP_HEADING]), "deg", "heading of M (x of M from X of R)"),
+        "ship_speed": (("time",), out.ship[:, SHIP_SPEED], "m/s", "ship speed (of the origin of M)"),
         "body_position": (("time", "body", "axis"), body_pos, "m", "body mass-centre position in M"),
         "body_depth": (("time", "body"), body_pos[:, :, 2], "m", "body mass-centre depth (positive down)"),
         "body_euler": (
             ("time", "body", "angle"),
-            np.degrees(per_body[:, :, 0:3]),
+            np.degrees(per_body(RB_OUT_EULER)),
             "deg",
             "body yaw, pitch, roll relative to M (z-y-x, Kamman & Huston Eqs. 7-9)",
         ),
         "body_velocity": (
             ("time", "body", "axis"),
-            per_body[:, :, 3:6],
+            per_body(RB_OUT_VEL),
             "m/s",
             "mass-centre velocity relative to the fluid, body axes (u, v, w)",
         ),
         "body_angular_velocity": (
             ("time", "body", "axis"),
-            np.degrees(per_body[:, :, 6:9]),
+            np.degrees(per_body(RB_OUT_OMEGA)),
             "deg/s",
             "angular velocity, body axes (p, q, r)",
         ),
         "joint_force": (
             ("time", "body", "axis"),
-            per_body[:, :, 9:12],
+            per_body(RB_OUT_FORCE),
             "N",
             "force of the cable on the body at the attachment point, body axes",
         ),
         "surface_deflection": (("time", "surface"), np.degrees(defl), "deg", "lifting-surface deflection"),
         "control_command": (
             ("time", "surface"),
-            np.degrees(np.full_like(defl, np.nan) if commands is None else commands),
+            np.degrees(samples.commands),
             "deg",
             "latest controller command (before actuator limits; NaN: none)",
         ),

@@ -1,0 +1,145 @@
+"""Where every number lives: the state vector, the minimal coordinates and every packed record.
+
+This module is the only place offsets and column numbers are written; kernels, analyses and
+results read them from here.
+
+State vector y of a run (:func:`state_layout`), all components in R, positions relative to the tow
+point (the coordinate-free form of paper Eq. 6 for the links, Eqs. 17-19 for rigid bodies):
+
+=========  ========  ==========================================================
+block      size      content
+=========  ========  ==========================================================
+u          3N        link unit vectors, upper to lower node
+w          3N        their rates u', 1/s
+q          4R        rigid-body attitude quaternions (body -> R, scalar first)
+omega      3R        rigid-body angular velocities, body axes, rad/s
+length     K         lengths of the variable (pay-out) links, m
+=========  ========  ==========================================================
+
+New state (slack links, contact) is added as further blocks at the end: a field in
+:class:`StateLayout`, its size in :func:`state_layout`, and nothing else changes.
+
+Minimal coordinates (steady state, linearisation; :mod:`tocabs.core.equilibrium`): per link two
+angles, per rigid body a rotation vector, ``nq = 2N + 3R``; then their rates (``2 nq`` in all).
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+
+import numpy as np
+from numba import njit
+
+StateLayout = namedtuple("StateLayout", "n_links n_rigid n_variable u w q omega length size nq")
+StateLayout.__doc__ = (
+    "Offsets (int) of the blocks of the state vector (module docstring) and the count nq of minimal "
+    "coordinates. Kernels take it as ``m.lay``: link j's direction is y[lay.u + 3 j : lay.u + 3 j + 3]."
+)
+
+LINK_COORDS = 2  # minimal coordinates per link (two angles)
+BODY_COORDS = 3  # minimal coordinates per rigid body (a rotation vector)
+
+
+def state_layout(n_links: int, n_rigid: int = 0, n_variable: int = 0) -> StateLayout:
+    """The layout of a system with ``n_links`` links, ``n_rigid`` rigid bodies, ``n_variable`` pay-out links."""
+    u = 0
+    w = u + 3 * n_links
+    q = w + 3 * n_links
+    omega = q + 4 * n_rigid
+    length = omega + 3 * n_rigid
+    size = length + n_variable
+    nq = LINK_COORDS * n_links + BODY_COORDS * n_rigid
+    return StateLayout(n_links, n_rigid, n_variable, u, w, q, omega, length, size, nq)
+
+
+def directions(y: np.ndarray, lay: StateLayout) -> np.ndarray:
+    """View (N, 3) of the link unit vectors in y."""
+    return y[lay.u : lay.w].reshape(lay.n_links, 3)
+
+
+def rates(y: np.ndarray, lay: StateLayout) -> np.ndarray:
+    """View (N, 3) of the link direction rates in y."""
+    return y[lay.w : lay.q].reshape(lay.n_links, 3)
+
+
+def quaternions(y: np.ndarray, lay: StateLayout) -> np.ndarray:
+    """View (R, 4) of the rigid-body quaternions in y."""
+    return y[lay.q : lay.omega].reshape(lay.n_rigid, 4)
+
+
+def body_rates(y: np.ndarray, lay: StateLayout) -> np.ndarray:
+    """View (R, 3) of the rigid-body angular velocities (body axes) in y."""
+    return y[lay.omega : lay.length].reshape(lay.n_rigid, 3)
+
+
+def variable_lengths(y: np.ndarray, lay: StateLayout) -> np.ndarray:
+    """View (K,) of the variable link lengths in y."""
+    return y[lay.length : lay.size]
+
+
+# Unknowns of the tension solve (tocabs.core.tension): N tensions, then 3 joint-force components per
+# rigid body; rigid body r's joint force starts at n_links + JOINT * r.
+JOINT = 3
+
+# ------------------------------------------------------------------------- model records (arrays)
+# environment record env (ENV_SIZE,)
+ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2, 3, 4, 5
+# link_props (N, LP_SIZE): diameter m, mass per length kg/m, Cn, Ct, CL, cross-section area m^2
+LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_SIZE = 0, 1, 2, 3, 4, 5, 6
+# body_props (P, BP_SIZE) of point bodies: mass kg, volume m^3, drag area m^2, added-mass coefficient
+BP_MASS, BP_VOLUME, BP_CDA, BP_CA, BP_SIZE = 0, 1, 2, 3, 4
+# tow-point harmonics harm (H, HARM_SIZE): axis of M (0, 1, 2), amplitude m, omega rad/s, phase rad, start s
+HARM_AXIS, HARM_AMP, HARM_OMEGA, HARM_PHASE, HARM_START, HARM_SIZE = 0, 1, 2, 3, 4, 5
+# rigid bodies: rb_scal (R, 2) mass kg, volume m^3; rb_vec (R, 2, 3) attachment point and centre of
+# buoyancy from the mass centre, body axes, m
+RB_MASS, RB_VOLUME = 0, 1
+RB_ATTACH, RB_CB = 0, 1
+# lifting surfaces srf (S, SRF_SIZE): area m^2, position (3) m, span axis (3), chord axis (3), lift
+# slope 1/rad, zero-lift drag, induced-drag factor, stall angle rad (body axes)
+SRF_AREA, SRF_POS, SRF_SPAN, SRF_CHORD = 0, 1, 4, 7
+SRF_LIFT_SLOPE, SRF_CD0, SRF_CDI, SRF_STALL, SRF_SIZE = 10, 11, 12, 13, 14
+# pay-out limits pay_lim (LIM_SIZE,): min and max length m, hand-over length m, 1 for feed mode
+LIM_MIN, LIM_MAX, LIM_DELTA, LIM_FEED, LIM_SIZE = 0, 1, 2, 3, 4
+
+# ------------------------------------------------------------------------ drive record (mutable)
+# actuator ramp of each surface, drive.srf_cmd (S, CMD_SIZE): the commanded deflection goes from
+# CMD_FROM at CMD_T_FROM to CMD_TO at CMD_T_TO (rad, s), constant outside
+CMD_FROM, CMD_TO, CMD_T_FROM, CMD_T_TO, CMD_SIZE = 0, 1, 2, 3, 4
+# extra tow-point motion in M added to the prescribed one, drive.tow (TOW_SIZE,): displacement (3) m,
+# velocity (3) m/s, acceleration (3) m/s^2; and extra ship speed drive.speed (SPEED_SIZE,): m/s, m/s^2
+TOW_POS, TOW_VEL, TOW_ACC, TOW_SIZE = 0, 3, 6, 9
+SPEED_VALUE, SPEED_RATE, SPEED_SIZE = 0, 1, 2
+
+# ------------------------------------------------------------------------------ work records
+# tow-point record wk.tp (TP_SIZE,) written by tocabs.core.motion.tow_point: heading psi rad, heading
+# rate rad/s, position in M (3) m, velocity in R (3) m/s, acceleration in R (3) m/s^2, ship speed m/s
+TP_PSI, TP_PSIDOT, TP_POS, TP_VEL, TP_ACC, TP_SPEED, TP_SIZE = 0, 1, 2, 5, 8, 11, 12
+# solver statistics (STAT_SIZE,): accepted steps, rejected steps, right-hand sides, largest drift
+STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
+
+# ---------------------------------------------------------------------------- output records
+# per rigid body (RB_OUT,): mass centre in M (3) m, yaw pitch roll relative to M (3) rad, velocity
+# relative to the fluid (3) m/s and angular velocity (3) rad/s in body axes, force of the cable on the
+# body (3) N in body axes
+RB_OUT_POS, RB_OUT_EULER, RB_OUT_VEL, RB_OUT_OMEGA, RB_OUT_FORCE, RB_OUT = 0, 3, 6, 9, 12, 15
+# per output time, ship record (SHIP_SIZE,): heading of M rad, ship speed m/s
+SHIP_HEADING, SHIP_SPEED, SHIP_SIZE = 0, 1, 2
+
+ResponseLayout = namedtuple("ResponseLayout", "tow_force tow_tension tension position body size")
+ResponseLayout.__doc__ = (
+    "Offsets in the packed output record of tocabs.core.equilibrium.respond (after the nq minimal "
+    "accelerations): tow force in M (3), tow tension (1), link tensions (N), node positions in M "
+    "(3 (N + 1)), rigid-body records (R RB_OUT); size is the record's length."
+)
+
+
+@njit(cache=True)
+def response_layout(n_links: int, n_rigid: int) -> ResponseLayout:
+    """Offsets of the packed output record, counted from its start (compiled: kernels call it too)."""
+    tow_force = 0
+    tow_tension = tow_force + 3
+    tension = tow_tension + 1
+    position = tension + n_links
+    body = position + 3 * (n_links + 1)
+    size = body + RB_OUT * n_rigid
+    return ResponseLayout(tow_force, tow_tension, tension, position, body, size)

@@ -1,0 +1,58 @@
+"""The sampled outputs of a run in the result's numbering, filled chunk by chunk."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from tocabs.core.rhs import Outputs, make_outputs
+
+
+@dataclass
+class Samples:
+    """Outputs at ``times`` (K,) s in the result's link and node numbering (tocabs.results.dataset.Layout).
+
+    out: tocabs.core.rhs.Outputs with K rows (NaN where not yet sampled); commands (K, S): the latest
+    controller command of each surface, rad (NaN: none). ``done`` rows are filled.
+    """
+
+    times: np.ndarray
+    out: Outputs
+    commands: np.ndarray
+    done: int = 0
+
+    @classmethod
+    def empty(cls, times: np.ndarray, n_links: int, n_rigid: int, n_surfaces: int) -> Samples:
+        """Room for len(times) rows of a result with ``n_links`` links (slots)."""
+        k = len(times)
+        return cls(times, make_outputs(k, n_links, n_rigid, n_surfaces, np.nan), np.full((k, n_surfaces), np.nan))
+
+    @classmethod
+    def single(cls, time: float, out: Outputs) -> Samples:
+        """One instant (e.g. a steady state) whose numbering is the run's own."""
+        return cls(np.array([time]), out, np.full((1, out.defl.shape[1]), np.nan), 1)
+
+    def store(self, chunk: Outputs, rows: int, link_slot: np.ndarray, commands: np.ndarray | None) -> None:
+        """Append the first ``rows`` rows of ``chunk`` (the run's numbering, links in slots link_slot (N,)).
+
+        Nodes of unused slots sit at the tow point (node 0) and move with it.
+        """
+        i0, i1 = self.done, self.done + rows
+        node_slot = np.concatenate([[0], link_slot + 1])
+        o = self.out
+        for full, part in ((o.pos, chunk.pos), (o.vel, chunk.vel)):
+            full[i0:i1] = part[:rows, :1]
+            full[i0:i1, node_slot] = part[:rows]
+        o.ten[i0:i1, link_slot] = chunk.ten[:rows]
+        o.len[i0:i1, link_slot] = chunk.len[:rows]
+        for name in ("tow", "body", "defl", "ship"):
+            getattr(o, name)[i0:i1] = getattr(chunk, name)[:rows]
+        if commands is not None:
+            self.commands[i0:i1] = commands
+        self.done = i1
+
+    def rows(self, i0: int, i1: int) -> Samples:
+        """Rows i0:i1 (views)."""
+        filled = max(0, min(i1, self.done) - i0)
+        return Samples(self.times[i0:i1], Outputs(*(a[i0:i1] for a in self.out)), self.commands[i0:i1], filled)
