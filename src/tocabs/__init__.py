@@ -4,6 +4,7 @@ from tocabs._version import __version__
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.linearize import LinearModel, linearize
 from tocabs.analysis.simulate import Result, simulate
+from tocabs.analysis.status import Failure, Outcome, SimulationError, Status
 from tocabs.analysis.steady import SteadyState, SteadyStateError, steady_state
 from tocabs.case import load_case
 from tocabs.model import (
@@ -29,11 +30,13 @@ __all__ = [
     "Cable",
     "CableType",
     "Environment",
+    "Failure",
     "Harmonic",
     "InitialState",
     "LiftingSurface",
     "LinearModel",
     "ModelError",
+    "Outcome",
     "Payout",
     "PointBody",
     "Result",
@@ -41,7 +44,9 @@ __all__ = [
     "Schedule",
     "Section",
     "Ship",
+    "SimulationError",
     "SimulationSettings",
+    "Status",
     "SteadyState",
     "SteadyStateError",
     "System",

@@ -175,9 +175,9 @@ def test_shapes_and_names() -> None:
     assert math.degrees(values["fish.pitch"]) == pytest.approx(ds.body_euler.values[0, 0, 1], rel=1e-12)
     assert values["link_tension.3"] == pytest.approx(ds.link_tension.values[0, 3], rel=1e-12)
     assert values["node_position.12.z"] == pytest.approx(ds.node_position.values[0, 12, 2], rel=1e-12)
-    with pytest.raises(ModelError, match=r"fish\.elevator"):
+    with pytest.raises(ValueError, match=r"inputs: got \[.fish\.elevator.\]"):
         lin.frequency_response("fish.elevator", "tow_tension", [1.0])
-    with pytest.raises(ModelError, match="outputs"):
+    with pytest.raises(ValueError, match="outputs: got"):
         lin.frequency_response("tow_z", "depth", [1.0])
 
 

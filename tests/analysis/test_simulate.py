@@ -11,6 +11,7 @@ import xarray as xr
 import tocabs
 from tocabs import Cable, CableType, Environment, Harmonic, InitialState, ModelError, PointBody, Section, Ship, System
 from tocabs import SimulationSettings as Settings
+from tocabs.analysis.status import Failure, Outcome
 
 G = 9.81
 
@@ -65,10 +66,12 @@ def test_failed_run_keeps_results_and_says_why() -> None:
     the outputs computed before the failure are kept, finite."""
     result = tocabs.simulate(_towed(method="rk4", step=2.0, output_interval=0.5))
     assert not result.ok
-    assert result.status.startswith("failed at t=")
-    assert "reduce the step" in result.status or "non-finite" in result.status
+    status = result.status
+    assert status.outcome is Outcome.FAILED and status.failure in (Failure.CONSTRAINT_BLOWUP, Failure.NONFINITE)
+    assert str(status) == f"failed at t={status.time:.6g} s: {status.failure.value}"
+    assert "reduce the step" in str(status) or "non-finite" in str(status)
     ds = result.dataset
-    assert ds.attrs["status"] == result.status
+    assert ds.attrs["status"] == str(status)
     assert 1 <= ds.sizes["time"] < 21
     assert np.all(np.isfinite(ds.link_tension.values))
 

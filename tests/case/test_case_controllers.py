@@ -72,7 +72,7 @@ def test_actuator_limits_are_read_with_units() -> None:
 
 def test_depth_autopilot_is_the_factorys() -> None:
     (pilot,) = load_controllers(CASE + DEPTH)
-    setpoint = Schedule((0.0, 30.0), (60.0, 61.0), "controllers[0].setpoint")
+    setpoint = Schedule((0.0, 30.0), (60.0, 61.0), ("controllers", 0, "setpoint"))
     noise = {"depth": 0.02, "pitch": math.radians(0.5)}
     expected = DepthAutopilot(
         "hold",
@@ -110,11 +110,11 @@ max_pitch = "10 deg"
     first, second = load_controllers(CASE + pitch.replace('"hold"', '"attitude"') + inner)
     noise = {"depth": 0.02, "pitch": math.radians(0.5)}
     assert first == PitchAutopilot(
-        "attitude", "fish", "fish.tail", Schedule((0.0,), (math.radians(2),), "controllers[0].setpoint"),
+        "attitude", "fish", "fish.tail", Schedule((0.0,), (math.radians(2),), ("controllers", 0, "setpoint")),
         0.1, 0.01, 0.05, period=0.05, limit=math.radians(15), delay=2, noise=noise,
     )  # fmt: skip
     assert second == DepthPitchAutopilot(
-        "cascade", "fish", "fish.wing", Schedule((0.0,), (60.0,), "controllers[1].setpoint"), (0.05, 0.0, 0.1),
+        "cascade", "fish", "fish.wing", Schedule((0.0,), (60.0,), ("controllers", 1, "setpoint")), (0.05, 0.0, 0.1),
         (1.0, 0.2, 0.3), max_pitch=math.radians(10), period=0.1, limit=math.radians(20),
     )  # fmt: skip
 

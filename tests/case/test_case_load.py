@@ -11,7 +11,7 @@ import pytest
 
 import tocabs
 from tocabs.case import CaseError, case_schema, load_case, load_case_data, load_case_text, read_tables
-from tocabs.case.convert import case_path
+from tocabs.case.convert import case_location
 from tocabs.model import BranchPoint, Environment, SimulationSettings
 
 ROOT = Path(__file__).parents[2]
@@ -110,18 +110,21 @@ def test_load_case_data_takes_parsed_tables() -> None:
 
 
 @pytest.mark.parametrize(
-    ("model_path", "case"),
+    ("location", "case"),
     [
-        ("cables.side.body", "cables[1].to"),
-        ("cables.side.origin", "cables[1].from"),
-        ("cables.side.sections[0].type", "cables[1].sections[0].type"),
-        ("cables.side", "cables[1].name"),
-        ("cables.other.body", "cables.other.body"),
-        ("bodies.fish.mass", "bodies.fish.mass"),
+        (("cables", "side", "body"), ("cables", 1, "to")),
+        (("cables", "side", "origin"), ("cables", 1, "from")),
+        (("cables", "side", "origin", "arc_length"), ("cables", 1, "from", "arc_length")),
+        (("cables", "side", "sections", 0, "type"), ("cables", 1, "sections", 0, "type")),
+        (("cables", "side"), ("cables", 1, "name")),
+        (("cables", 1, "sections", 0, "length"), ("cables", 1, "sections", 0, "length")),
+        (("cables", "other", "body"), ("cables", "other", "body")),
+        (("bodies", "fish", "mass"), ("bodies", "fish", "mass")),
     ],
 )
-def test_model_paths_in_case_spelling(model_path: str, case: str) -> None:
-    assert case_path(model_path, {"main": 0, "side": 1}) == case
+def test_model_locations_in_case_spelling(location: tuple, case: tuple) -> None:
+    """A model location (cables by name) becomes the case file's (cables by index, ``to``, ``from``)."""
+    assert case_location(location, {"main": 0, "side": 1}) == case
 
 
 def test_schema_lists_every_table() -> None:
@@ -285,8 +288,9 @@ def test_unknown_key_of_a_rigid_body_suggests_its_keys() -> None:
 
 def test_surface_paths_in_case_spelling() -> None:
     surfaces = {("fish", "wing"): 0, ("fish", "fin"): 1}
-    assert case_path("bodies.fish.surfaces.fin.chord_axis", {}, surfaces) == "bodies.fish.surfaces[1].chord_axis"
-    assert case_path("bodies.fish.surfaces", {}, surfaces) == "bodies.fish.surfaces"
+    fin = ("bodies", "fish", "surfaces", "fin", "chord_axis")
+    assert case_location(fin, {}, surfaces) == ("bodies", "fish", "surfaces", 1, "chord_axis")
+    assert case_location(("bodies", "fish", "surfaces"), {}, surfaces) == ("bodies", "fish", "surfaces")
 
 
 def test_schema_tells_body_kinds_apart() -> None:

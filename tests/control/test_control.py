@@ -21,6 +21,7 @@ from tocabs import (
     SimulationSettings,
     System,
 )
+from tocabs.analysis.status import Failure
 from tocabs.control import PID, Controller, DepthAutopilot
 
 MAX_DEFLECTION, MAX_RATE = 0.35, 1.0  # rad, rad/s
@@ -32,9 +33,9 @@ def _system(heave: float, duration: float, output_interval: float = 0.1) -> Syst
     """A 50 kg depressor body on a 30 m wire towed at 3 m/s; its wing (span -y) is controlled."""
     surfaces = (
         LiftingSurface("wing", area=0.12, span_axis=(0, -1, 0), deflection=TRIM, induced_drag=0.05, controlled=True,
-                       max_deflection=MAX_DEFLECTION, max_rate=MAX_RATE, path="bodies.fish.surfaces"),
-        LiftingSurface("tail", area=0.03, position=(-0.6, 0, 0), span_axis=(0, 1, 0), path="bodies.fish.surfaces"),
-        LiftingSurface("fin", area=0.03, position=(-0.6, 0, -0.1), span_axis=(0, 0, -1), path="bodies.fish.surfaces"),
+                       max_deflection=MAX_DEFLECTION, max_rate=MAX_RATE),
+        LiftingSurface("tail", area=0.03, position=(-0.6, 0, 0), span_axis=(0, 1, 0)),
+        LiftingSurface("fin", area=0.03, position=(-0.6, 0, -0.1), span_axis=(0, 0, -1)),
     )  # fmt: skip
     body = RigidBody(
         "fish", mass=50.0, inertia=(2.0, 8.0, 8.0), length=1.5, volume=(50.0 * 9.81 - 50.0) / (1025.0 * 9.81),
@@ -146,11 +147,12 @@ def test_controller_exception_stops_the_run_and_keeps_results(settled: tocabs.Re
     result = tocabs.simulate(
         _system(0.0, 5.0), initial=settled.final_state, controllers=[Controller("mine", 0.25, law)]
     )
-    assert not result.ok
-    assert "controller 'mine'" in result.status and "t=1" in result.status
-    assert "ZeroDivisionError: gain schedule hit zero" in result.status
+    status = result.status
+    assert not result.ok and status.failure is Failure.CONTROLLER and status.time == pytest.approx(1.0)
+    assert "controller 'mine'" in status.reason and "t=1" in status.reason
+    assert "ZeroDivisionError: gain schedule hit zero" in status.reason
     assert result.dataset.time.values[-1] == pytest.approx(1.0)
-    assert result.dataset.attrs["status"] == result.status
+    assert result.dataset.attrs["status"] == str(status) == f"failed at t=1 s: {status.reason}"
 
 
 @pytest.mark.parametrize(
@@ -159,7 +161,8 @@ def test_controller_exception_stops_the_run_and_keeps_results(settled: tocabs.Re
 def test_commands_for_wrong_surfaces_are_refused(settled: tocabs.Result, surface: str, reason: str) -> None:
     law = Controller("bad", 0.1, lambda s: {surface: 0.1})
     result = tocabs.simulate(_system(0.0, 1.0), initial=settled.final_state, controllers=[law])
-    assert not result.ok and reason in result.status and "controller 'bad'" in result.status
+    assert not result.ok and result.status.failure is Failure.CONTROLLER
+    assert reason in result.status.reason and "controller 'bad'" in result.status.reason
 
 
 def test_sensor_delay_and_snapshot_contents(settled: tocabs.Result) -> None:

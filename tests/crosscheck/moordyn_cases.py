@@ -132,8 +132,8 @@ def smooth_harmonics(axis: str, amplitude: float, period: float) -> tuple[Harmon
     acceleration (a plain sine starts with a velocity jump, which an inextensible chain turns into an
     impulsive rigid translation and an elastic line into a wave: not a fair comparison)."""
     return (
-        Harmonic(axis, amplitude, period, path="ship.tow_point_motion[0]"),
-        Harmonic(axis, -0.5 * amplitude, 0.5 * period, path="ship.tow_point_motion[1]"),
+        Harmonic(axis, amplitude, period, location=("ship", "tow_point_motion", 0)),
+        Harmonic(axis, -0.5 * amplitude, 0.5 * period, location=("ship", "tow_point_motion", 1)),
     )
 
 
@@ -323,7 +323,7 @@ def run_tocabs(
         nodes=ds.node_position.values[-1],
         wall=result.stats["wall_time"],
         steps=result.stats["n_rhs"],
-        status=result.status,
+        status=str(result.status),
         extra={"result": result},
     )
 

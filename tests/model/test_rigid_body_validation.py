@@ -40,7 +40,7 @@ def expect(path: str, build) -> ModelError:
 
 
 def surface(**changes) -> LiftingSurface:
-    return LiftingSurface(**({"name": "wing", "area": 0.05, "path": f"bodies.{NAME}.surfaces"} | changes))
+    return LiftingSurface(**({"name": "wing", "area": 0.05, "location": ("bodies", NAME, "surfaces")} | changes))
 
 
 def test_good_body_accepted():

@@ -51,7 +51,7 @@ def alternating_chain(n: int, m: float, a: float) -> System:
     heavy = CableType("heavy", diameter=1e-3, mass_per_length=2 * m / a, normal_drag=0.0, tangential_drag=0.0)
     light = CableType("light", diameter=1e-3, mass_per_length=MASSLESS, normal_drag=0.0, tangential_drag=0.0)
     types = ["heavy" if (n - 1 - k) % 2 == 0 else "light" for k in range(n)]  # link k = 0 at the top
-    sections = tuple(Section(t, a, 1, path=f"cables.chain.sections[{k}]") for k, t in enumerate(types))
+    sections = tuple(Section(t, a, 1, location=("cables", "chain", "sections", k)) for k, t in enumerate(types))
     return System((Cable("chain", sections),), (heavy, light), environment=Environment(fluid="vacuum"))
 
 

@@ -46,7 +46,7 @@ def double_pendulum_sections(length: float, mass: float) -> tuple[System, np.nda
     of 2 m / l kg/m, whose mass is lumped half on each of its end nodes. Node masses m + 5e-10 l and m.
     """
     heavy = CableType("heavy", diameter=1e-3, mass_per_length=2 * mass / length, normal_drag=0.0, tangential_drag=0.0)
-    sections = (Section("rod", length, 1), Section("heavy", length, 1, path="cables.rod.sections[1]"))
+    sections = (Section("rod", length, 1), Section("heavy", length, 1, location=("cables", "rod", "sections", 1)))
     system = System((Cable("rod", sections),), (ROD, heavy), environment=Environment(fluid="vacuum"))
     return system, np.array([mass + MASSLESS * length / 2, mass])
 

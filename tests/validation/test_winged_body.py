@@ -54,12 +54,12 @@ CABLE = CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, t
 
 def surfaces(span_y: float, deflection: float) -> tuple[LiftingSurface, ...]:
     """The main wing (span along span_y * y, zero incidence, deflection in rad), a horizontal tail and a fin."""
-    path = "bodies.fish.surfaces"
+    at = ("bodies", "fish", "surfaces")
     return (
         LiftingSurface("wing", area=0.04, position=(-0.1, 0.0, 0.0), span_axis=(0.0, span_y, 0.0),
-                       deflection=deflection, induced_drag=0.05, path=path),
-        LiftingSurface("tail", area=0.03, position=(-0.6, 0.0, 0.0), span_axis=(0.0, 1.0, 0.0), path=path),
-        LiftingSurface("fin", area=0.03, position=(-0.6, 0.0, -0.1), span_axis=(0.0, 0.0, -1.0), path=path),
+                       deflection=deflection, induced_drag=0.05, location=at),
+        LiftingSurface("tail", area=0.03, position=(-0.6, 0.0, 0.0), span_axis=(0.0, 1.0, 0.0), location=at),
+        LiftingSurface("fin", area=0.03, position=(-0.6, 0.0, -0.1), span_axis=(0.0, 0.0, -1.0), location=at),
     )  # fmt: skip
 
 

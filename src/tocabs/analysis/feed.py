@@ -16,8 +16,9 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from tocabs.analysis.status import SimulationError
 from tocabs.core.topology import Topology
-from tocabs.model import ModelError, Section, System
+from tocabs.model import Section, System
 from tocabs.results.dataset import Layout
 
 
@@ -42,9 +43,8 @@ def remesh(system: System, topo: Topology, y: np.ndarray, t: float) -> tuple[Sys
         new_l0 = l0 - split
     else:
         if len(links) < 2 or (len(links) == 2 and cable.body is not None):
-            raise ModelError(
-                "payout.rate", f"reel-in at t={t:g} s", "cable left to reel in (the cable is at its shortest)"
-            )
+            message = f"payout.rate: reel-in at t={t:g} s with no cable left to reel in (the cable is at its shortest)"
+            raise SimulationError(message, t)
         l1 = links[1][1]
         p = l0 * u[j0] + l1 * u[j0 + 1]
         lm = float(np.linalg.norm(p))
@@ -58,8 +58,8 @@ def remesh(system: System, topo: Topology, y: np.ndarray, t: float) -> tuple[Sys
         w = np.delete(w, j0 + 1, axis=0)
         u[j0], w[j0] = um, wm
         new_l0 = lm
-    path = f"cables.{cable.name}.sections"
-    sections = tuple(Section(kind, length, 1, f"{path}[{i}]") for i, (kind, length) in enumerate(links))
+    at = ("cables", cable.name, "sections")
+    sections = tuple(Section(kind, length, 1, (*at, i)) for i, (kind, length) in enumerate(links))
     cables = tuple(replace(c, sections=sections) if k == ci else c for k, c in enumerate(system.cables))
     new_y = np.concatenate([u.ravel(), w.ravel(), y[6 * n : base], [new_l0]])
     return replace(system, cables=cables), new_y

@@ -99,13 +99,13 @@ class InitialState:
                   ("body_rates", brate, (n_rigid, 3)))  # fmt: skip
         for name, a, shape in shapes:
             if a.shape != shape or not np.all(np.isfinite(a)):
-                raise ModelError(f"initial.{name}", f"array of shape {a.shape}", f"a finite array of shape {shape}")
+                raise ModelError(("initial", name), f"array of shape {a.shape}", f"a finite array of shape {shape}")
         norm = np.linalg.norm(d, axis=1)
         if np.any(norm < 1e-12):
-            raise ModelError("initial.directions", "a zero vector", "non-zero direction vectors")
+            raise ModelError(("initial", "directions"), "a zero vector", "non-zero direction vectors")
         qn = np.linalg.norm(att, axis=1)
         if np.any(qn < 1e-12):
-            raise ModelError("initial.body_attitudes", "a zero quaternion", "unit quaternions")
+            raise ModelError(("initial", "body_attitudes"), "a zero quaternion", "unit quaternions")
         d = d / norm[:, None]
         r = r - np.sum(r * d, axis=1)[:, None] * d
         # seen from R the direction also turns with M: w_R = Rot(psi) (w_M + omega x u_M)
@@ -120,7 +120,7 @@ class InitialState:
         if self.variable_lengths is not None:
             given = np.asarray(self.variable_lengths, dtype=np.float64)
             if given.shape != lv.shape or not np.all(given > 0):
-                raise ModelError("initial.variable_lengths", given.tolist(), f"{lv.size} positive lengths in m")
+                raise ModelError(("initial", "variable_lengths"), given.tolist(), f"{lv.size} positive lengths in m")
             lv = given
         return np.concatenate([(d @ rot.T).ravel(), (r @ rot.T).ravel(), q_r.ravel(), w_b.ravel(), lv])
 

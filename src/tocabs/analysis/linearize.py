@@ -36,10 +36,11 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
+from tocabs.analysis.arguments import check_instance, check_number, check_system
 from tocabs.analysis.steady import SteadyState, steady_frame, steady_state, tangent_basis
 from tocabs.core.equilibrium import jacobian, make_probe, n_outputs, respond
 from tocabs.core.rhs import RB_OUT, make_work
-from tocabs.model import ModelError, RigidBody, System
+from tocabs.model import RigidBody, System
 from tocabs.model.ship import AXES
 
 FRAME_STATES = ("tow_x", "tow_y", "tow_z", "tow_x_rate", "tow_y_rate", "tow_z_rate", "speed")
@@ -211,6 +212,9 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
 
     step: finite-difference step in every coordinate and input (rad, rad/s, m, m/s, m/s^2).
     """
+    check_system("linearize", system)
+    check_instance("linearize", "steady", steady, SteadyState, "a tocabs.SteadyState (tocabs.steady_state(system))")
+    check_number("linearize", "step", step, "(SI units of each coordinate and input)", positive=True)
     st = steady if steady is not None else steady_state(system)
     topo, arrays, psi, _ = steady_frame(system)
     # six zero-amplitude probes of tow-point motion (omega 1 rad/s): per axis, a sine (velocity at
@@ -220,10 +224,9 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
     y0 = np.asarray(st.state, dtype=np.float64)
     if st.topology.n_links != n or st.topology.n_rigid != nr or abs(st.heading - psi) > 1e-12:
-        raise ModelError(
-            "steady",
-            f"a steady state of {st.topology.n_links} links at heading {st.heading:g} rad",
-            f"the steady state of this system ({n} links, heading {psi:g} rad)",
+        raise ValueError(
+            f"linearize(): steady: got a steady state of {st.topology.n_links} links at heading {st.heading:g} rad, "
+            f"expected the steady state of this system ({n} links, heading {psi:g} rad)"
         )
     nq = 2 * n + 3 * nr
     basis = tangent_basis(y0, n, psi)
@@ -411,5 +414,5 @@ def _indices(kind: str, which: str | Sequence[str] | None, names: tuple[str, ...
     missing = [w for w in wanted if w not in lookup]
     if missing:
         shown = ", ".join(names[:12]) + (", ..." if len(names) > 12 else "")
-        raise ModelError(f"{kind}s", missing, f"names of the model's {kind}s: {shown}")
+        raise ValueError(f"{kind}s: got {missing!r}, expected names of the model's {kind}s: {shown}")
     return [lookup[w] for w in wanted]

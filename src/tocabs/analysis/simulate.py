@@ -11,8 +11,10 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from tocabs.analysis.arguments import check_simulate
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.status import Failure, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
@@ -27,7 +29,6 @@ from tocabs.core.stepper import (
     STAT_RHS,
     STAT_SIZE,
     STAT_STEPS,
-    STATUS_REASON,
     TABLEAUS,
     advance,
 )
@@ -44,10 +45,11 @@ CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to 
 
 @dataclass
 class Result:
-    """Outcome of a run: the dataset (DESIGN §3 names), status, solver statistics, final state."""
+    """Outcome of a run: the dataset (DESIGN §3 names), status (str(status) is the dataset's ``status``
+    attribute), solver statistics, final state."""
 
     dataset: xr.Dataset
-    status: str
+    status: Status
     stats: dict[str, float]
     final_state: InitialState
     topology: Topology = field(repr=False)
@@ -55,7 +57,7 @@ class Result:
 
     @property
     def ok(self) -> bool:
-        return self.status == "completed"
+        return self.status.ok
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
@@ -94,20 +96,18 @@ def simulate(
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
-    changes = {
-        k: v
-        for k, v in dict(
-            duration=duration,
-            output_interval=output_interval,
-            method=method,
-            rtol=rtol,
-            atol=atol,
-            step=step,
-            max_step=max_step,
-            start=start,
-        ).items()
-        if v is not None
-    }
+    settings = dict(
+        duration=duration,
+        output_interval=output_interval,
+        method=method,
+        rtol=rtol,
+        atol=atol,
+        step=step,
+        max_step=max_step,
+        start=start,
+    )
+    check_simulate(system, settings, initial, progress, case_text, output, controllers)
+    changes = {k: v for k, v in settings.items() if v is not None}
     if changes:
         system = system.with_settings(**changes)
     cfg = system.simulation
@@ -142,7 +142,7 @@ def simulate(
     t, h = 0.0, cfg.step
     done = 0
     remeshes = 0
-    status = "completed"
+    status = Status.completed()
     chunk = 1
 
     def step(t_out, out_pos, out_ten, out_len, out_tow, out_body, out_defl):
@@ -152,7 +152,7 @@ def simulate(
         )  # fmt: skip
 
     step(times[:0], pos[:0, : n + 1], ten[:0, :n], lens[:0, :n], tow[:0], body[:0], defl[:0])  # compile
-    writer = IncrementalWriter(output) if output is not None else None
+    writer = IncrementalWriter(output, Status.incomplete) if output is not None else None
 
     def partial(i0: int, i1: int, note: str, stats_d: dict) -> xr.Dataset:
         return make_dataset(
@@ -180,7 +180,7 @@ def simulate(
         try:
             code, t, h, k = step(t_list, c_pos, c_ten, c_len, c_tow, c_body, c_defl)
         except KeyboardInterrupt:
-            status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
+            status = Status.interrupted(t)
             break
         real = min(k, hi - done)
         pos[done : done + real] = c_pos[:real, :1]  # unused slots sit at the tow point
@@ -200,7 +200,7 @@ def simulate(
                 writer.append(partial(written, done, "running", {}))
                 written, last_write = done, wallclock.perf_counter()
         except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
-            status = f"interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
+            status = Status.interrupted(t)
             break
         if code == REMESH:
             commands_in_force = arrays.srf_cmd.copy()
@@ -213,7 +213,7 @@ def simulate(
             remeshes += 1
             continue
         if code != OK:
-            status = f"failed at t={t:.6g} s: {STATUS_REASON[code]}"
+            status = Status.from_code(code, t)
             log.error("simulation %s", status)
             break
         if control is not None and k == m_rows and abs(t - t_ctrl) <= 1e-9:
@@ -221,7 +221,7 @@ def simulate(
             try:
                 control.update(t_ctrl, arrays, row)
             except ControllerError as error:
-                status = f"failed at t={t:.6g} s: {error}"
+                status = Status.failed(t, Failure.CONTROLLER, str(error))
                 log.error("simulation %s", status)
                 break
         elapsed = wallclock.perf_counter() - c0
@@ -241,7 +241,7 @@ def simulate(
     layout = slots.layout(topo)
     slack = ten[:done] < 0.0
     _report_slack(times[:done], slack, ten[:done], layout)
-    ds = partial(0, done, status, stats_d)
+    ds = partial(0, done, str(status), stats_d)
     if writer is not None:
         writer.append(partial(written, done, "running", {}))
         writer.finish(ds)

@@ -29,7 +29,9 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
+from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.status import SimulationError
 from tocabs.core.arrays import build_arrays
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, n_outputs, respond, sweep
 from tocabs.core.rhs import Arrays, Work, make_work
@@ -43,7 +45,7 @@ FD_STEP = 1e-7  # rad: forward-difference step of the Newton Jacobian
 MAX_STEP = 0.5  # rad: largest Newton step in any coordinate
 
 
-class SteadyStateError(RuntimeError):
+class SteadyStateError(SimulationError):
     """No equilibrium was found; the message says where the balance fails and what may cause it."""
 
 
@@ -139,6 +141,10 @@ def steady_state(
     is found within ``max_iterations`` Newton iterations, or when the only one found needs a link in
     compression (a cable cannot push: there is no steady state with the cable taut).
     """
+    check_system("steady_state", system)
+    check_instance("steady_state", "guess", guess, InitialState, "a tocabs.InitialState")
+    check_number("steady_state", "tolerance", tolerance, "rad", positive=True)
+    check_count("steady_state", "max_iterations", max_iterations, 1)
     wall0 = wallclock.perf_counter()
     topo, arrays, psi, speed = steady_frame(system)
     n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Mapping
 
 from tocabs.case.errors import CaseError, Problem, show
@@ -36,12 +35,10 @@ from tocabs.model import (
     SimulationSettings,
     System,
 )
+from tocabs.model.errors import Location, key_path
 
-# the model names a cable's keys "cables.NAME.origin"; the case file has an array "cables[i].from"
-_CABLE_PATH = re.compile(r"cables\.([^.\[]+)(\.body|\.origin|\.sections.*)?")
-_CABLE_KEYS = {None: ".name", ".body": ".to", ".origin": ".from"}
-# and a surface's keys "bodies.BODY.surfaces.NAME.area" where the case file has "bodies.BODY.surfaces[i].area"
-_SURFACE_PATH = re.compile(r"bodies\.([^.\[]+)\.surfaces\.([^.\[]+)(.*)")
+# the model names a cable by its name where the case file has an array [[cables]], and two of its keys differ
+CABLE_KEYS = {"origin": "from", "body": "to"}
 
 
 def to_system(case: CaseModel, source: str = "case") -> System:
@@ -65,32 +62,31 @@ def to_system(case: CaseModel, source: str = "case") -> System:
             if isinstance(b, RigidBodyCase)
             for i, s in reversed(list(enumerate(b.surfaces)))  # a name used twice: the first
         }
-        raise CaseError.single(
-            case_path(e.path, cables, surfaces), f"got {show(e.value)}, expected {e.expected}", source
-        ) from None
+        where = key_path(case_location(e.location, cables, surfaces))
+        raise CaseError.single(where, f"got {show(e.value)}, expected {e.expected}", source) from None
     _check_stops(case, source)
     return system
 
 
-def case_path(
-    model_path: str, cable_index: Mapping[str, int], surface_index: Mapping[tuple[str, str], int] | None = None
-) -> str:
-    """A model error's key path as spelled in the case file (cables and surfaces by index, ``to`` and ``from``).
-
-    ``surface_index`` maps (body, surface name) to the surface's index in ``[[bodies.BODY.surfaces]]``.
+def case_location(
+    location: Location, cable_index: Mapping[str, int], surface_index: Mapping[tuple[str, str], int] | None = None
+) -> Location:
+    """A model error's location as spelled in the case file: cables and surfaces by their index in the
+    arrays ``[[cables]]`` and ``[[bodies.BODY.surfaces]]``, a cable's ``origin`` and ``body`` as ``from``
+    and ``to``, a cable's own entry as its ``name``. ``surface_index`` maps (body, surface name) to the index.
     """
-    m = _SURFACE_PATH.fullmatch(model_path)
-    if m is not None and surface_index and (m[1], m[2]) in surface_index:
-        return f"bodies.{m[1]}.surfaces[{surface_index[m[1], m[2]]}]{m[3]}"
-    m = _CABLE_PATH.fullmatch(model_path)
-    if m is None or m[1] not in cable_index:
-        return model_path
-    return f"cables[{cable_index[m[1]]}]{_CABLE_KEYS.get(m[2], m[2])}"
+    head, rest = location[:1], location[1:]
+    if head == ("cables",) and rest and isinstance(rest[0], str) and rest[0] in cable_index:
+        key, *more = rest[1:] or ("name",)
+        return ("cables", cable_index[rest[0]], CABLE_KEYS.get(key, key), *more)
+    if head == ("bodies",) and len(rest) >= 3 and rest[1] == "surfaces" and (rest[0], rest[2]) in (surface_index or {}):
+        return ("bodies", rest[0], "surfaces", surface_index[rest[0], rest[2]], *rest[3:])  # type: ignore[index]
+    return location
 
 
 def _cable(i: int, c: CableCase) -> Cable:
     sections = tuple(
-        Section(s.type, s.length, s.links, path=f"cables[{i}].sections[{k}]") for k, s in enumerate(c.sections)
+        Section(s.type, s.length, s.links, location=("cables", i, "sections", k)) for k, s in enumerate(c.sections)
     )
     return Cable(c.name, sections, origin=c.from_, body=c.to)
 
@@ -103,36 +99,37 @@ def _body(name: str, b: PointBodyCase | RigidBodyCase) -> PointBody | RigidBody:
         **b.model_dump(exclude={"kind", "added_mass_coefficients", "hydrodynamics", "surfaces"}),
         added_mass_coefficients=tuple(b.added_mass_coefficients.items()),
         hydrodynamics=tuple(b.hydrodynamics.items()),
-        surfaces=tuple(_surface(f"bodies.{name}.surfaces", i, s) for i, s in enumerate(b.surfaces)),
+        surfaces=tuple(_surface(("bodies", name, "surfaces"), i, s) for i, s in enumerate(b.surfaces)),
     )
 
 
-def _surface(path: str, i: int, s: SurfaceCase) -> LiftingSurface:
+def _surface(location: Location, i: int, s: SurfaceCase) -> LiftingSurface:
     return LiftingSurface(
         **s.model_dump(exclude={"deflection"}),
-        deflection=_schedule(s.deflection, f"{path}[{i}].deflection"),
-        path=path,
+        deflection=_schedule(s.deflection, (*location, i, "deflection")),
+        location=location,
     )
 
 
 def _payout(p: PayoutCase) -> Payout:
-    return Payout(**p.model_dump(exclude={"rate"}), rate=_schedule(p.rate, "payout.rate"))
+    return Payout(**p.model_dump(exclude={"rate"}), rate=_schedule(p.rate, ("payout", "rate")))
 
 
 def _ship(case: CaseModel) -> Ship:
     s = case.ship
     return Ship(
-        speed=_schedule(s.speed, "ship.speed"),
-        heading=_schedule(s.heading, "ship.heading"),
+        speed=_schedule(s.speed, ("ship", "speed")),
+        heading=_schedule(s.heading, ("ship", "heading")),
         tow_point=s.tow_point,
         tow_point_motion=tuple(
-            Harmonic(**h.model_dump(), path=f"ship.tow_point_motion[{i}]") for i, h in enumerate(s.tow_point_motion)
+            Harmonic(**h.model_dump(), location=("ship", "tow_point_motion", i))
+            for i, h in enumerate(s.tow_point_motion)
         ),
     )
 
 
-def _schedule(pairs: list[tuple[float, float]], path: str) -> Schedule:
-    return Schedule(tuple(t for t, _ in pairs), tuple(v for _, v in pairs), path)
+def _schedule(pairs: list[tuple[float, float]], location: Location) -> Schedule:
+    return Schedule(tuple(t for t, _ in pairs), tuple(v for _, v in pairs), location)
 
 
 def _check_stops(case: CaseModel, source: str) -> None:
@@ -169,7 +166,7 @@ def check_controllers(case: CaseModel, source: str = "case") -> None:
             refuse(f"{at}.name", c.name, f"a name no other controller has (controllers[{names[c.name]}] has it)")
         names.setdefault(c.name, i)
         try:
-            _schedule(c.setpoint, f"{at}.setpoint")
+            _schedule(c.setpoint, ("controllers", i, "setpoint"))
         except ModelError as e:
             refuse(e.path, e.value, e.expected)
         if c.body not in rigid:
@@ -203,7 +200,7 @@ def _controller(i: int, c: ControllerCase, case: CaseModel) -> Controller:
         "noise": _noise(c.noise),
     }
     channel = f"{c.body}.{c.surface}"
-    setpoint = _schedule(c.setpoint, f"controllers[{i}].setpoint")
+    setpoint = _schedule(c.setpoint, ("controllers", i, "setpoint"))
     if isinstance(c, DepthPitchControllerCase):
         return DepthPitchAutopilot(
             c.name, c.body, channel, setpoint, c.depth_gains, c.pitch_gains, max_pitch=c.max_pitch, **options

@@ -9,6 +9,8 @@ from typing import NamedTuple
 
 from pydantic import BaseModel, ValidationError
 
+from tocabs.model.errors import key_path
+
 MAX_SHOWN = 6  # problems listed in one message
 
 
@@ -44,15 +46,10 @@ def show(value: object) -> str:
     return text if len(text) <= 60 else text[:57] + "..."
 
 
-def key_path(loc: tuple[int | str, ...]) -> str:
-    """("cables", 0, "sections", 1, "length") -> "cables[0].sections[1].length"."""
-    out = ""
-    for part in loc:
-        if isinstance(part, int):
-            out += f"[{part}]"
-        elif part != "[key]":  # pydantic's marker for a bad dict key: the path already ends with the key
-            out += f".{part}" if out else part
-    return out
+def pydantic_key_path(loc: tuple[int | str, ...]) -> str:
+    """pydantic's error location as a key path, without its "[key]" marker of a bad table key (the path
+    already ends with the key): ("cables", 0, "sections", 1, "length") -> "cables[0].sections[1].length"."""
+    return key_path(tuple(part for part in loc if part != "[key]"))
 
 
 _EXPECTED = {
@@ -95,7 +92,7 @@ def from_validation_error(err: ValidationError, model: type[BaseModel], source: 
             if kind == "literal_error":
                 expected = expected.replace("'", '"')  # TOML spelling
             message = f"got {show(e['input'])}, expected {expected}"
-        problems.append(Problem(key_path(loc), message))
+        problems.append(Problem(pydantic_key_path(loc), message))
     return CaseError(problems, source)
 
 

@@ -20,6 +20,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
 from tocabs.analysis.simulate import Result, simulate
+from tocabs.analysis.status import SimulationError
 from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
 from tocabs.case.errors import show
@@ -140,7 +141,7 @@ def _simulate_and_save(
         raise _bad_input(str(e)) from None
     except OSError as e:
         raise _bad_input(f"cannot write {output}: {e}") from None
-    except SteadyStateError as e:
+    except SimulationError as e:  # no steady state to start from, or a failure with no results to keep
         typer.echo(f"error: {e}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     if not result.ok:

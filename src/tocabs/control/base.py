@@ -12,8 +12,10 @@ run; its status names the controller, the time and the original message, and the
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from numbers import Integral, Real
 
 import numpy as np
 
@@ -75,16 +77,34 @@ class Controller:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        if not self.period > 0:
-            raise ValueError(f"controllers.{self.name}.period: got {self.period!r}, expected a positive time in s")
-        unknown = set(self.noise) - set(NOISY)
-        if unknown:
-            raise ValueError(
-                f"controllers.{self.name}.noise: got {sorted(unknown)}, expected quantities among {', '.join(NOISY)}"
+        if not isinstance(self.name, str) or not self.name:
+            raise self._refuse(TypeError, "name", self.name, "a non-empty str")
+        if isinstance(self.period, bool) or not isinstance(self.period, Real):
+            raise self._refuse(TypeError, "period", self.period, "a positive time in s")
+        if not (math.isfinite(self.period) and self.period > 0):
+            raise self._refuse(ValueError, "period", self.period, "a positive time in s")
+        if not callable(self.law):
+            raise self._refuse(TypeError, "law", self.law, "a callable law(sensors) -> {surface: deflection in rad}")
+        if not isinstance(self.noise, Mapping):
+            raise self._refuse(
+                TypeError, "noise", self.noise, f"a mapping of standard deviations by {', '.join(NOISY)}"
             )
-        if self.delay < 0:
-            raise ValueError(f"controllers.{self.name}.delay: got {self.delay!r}, expected a whole number >= 0")
+        unknown = sorted(set(self.noise) - set(NOISY))
+        if unknown:
+            raise self._refuse(ValueError, "noise", unknown, f"quantities among {', '.join(NOISY)}")
+        for key, sd in self.noise.items():
+            if isinstance(sd, bool) or not isinstance(sd, Real) or not (math.isfinite(sd) and sd >= 0):
+                raise self._refuse(ValueError, f"noise[{key!r}]", sd, "a standard deviation >= 0 (m, rad or N)")
+        for key in ("delay", "seed"):
+            value = getattr(self, key)
+            if isinstance(value, bool) or not isinstance(value, Integral):
+                raise self._refuse(TypeError, key, value, "a whole number >= 0")
+            if value < 0:
+                raise self._refuse(ValueError, key, value, "a whole number >= 0")
         self.reset()
+
+    def _refuse(self, error: type[Exception], key: str, value: object, expected: str) -> Exception:
+        return error(f"Controller {self.name!r}: {key}: got {value!r}, expected {expected}")
 
     def reset(self) -> None:
         """Forget past snapshots (and reset the law if it has state)."""
@@ -120,7 +140,10 @@ class Controller:
 
 
 class ControllerError(RuntimeError):
-    """A controller raised: carries its name, the time and the original exception."""
+    """A controller failed during a run (it raised, or commanded an unknown or uncontrolled surface):
+    carries its name, the time and the original exception. The run stops with a failed status
+    (tocabs.analysis.status.Failure.CONTROLLER) whose reason is this message; bad arguments to
+    :class:`Controller` raise TypeError or ValueError when it is built."""
 
     def __init__(self, name: str, time: float, error: BaseException) -> None:
         self.name, self.time, self.error = name, time, error

@@ -6,7 +6,7 @@ import numpy as np
 
 from tocabs.control.base import BodySensors, Controller, ControllerError, Sensors
 from tocabs.core.rhs import Arrays
-from tocabs.model import ModelError, RigidBody, System
+from tocabs.model import RigidBody, System
 
 EPS = 1e-9
 
@@ -24,11 +24,7 @@ class ControlRuntime:
         self.trim = [sf.deflection for sf in surfaces]
         self.bodies = [b.name for b in system.bodies]
         self.command = np.full(len(surfaces), np.nan)  # latest raw command per surface
-        seen: set[str] = set()
-        for c in self.controllers:
-            if c.name in seen:
-                raise ModelError(f"controllers.{c.name}", c.name, "a controller name used once")
-            seen.add(c.name)
+        for c in self.controllers:  # (names used once each: checked with simulate's arguments)
             c.reset()
         self.next = np.zeros(len(self.controllers))
 

@@ -19,12 +19,7 @@ from numba import njit
 from tocabs.core.payout import LIM_FEED, LIM_MAX, LIM_MIN
 from tocabs.core.rhs import evaluate, sample
 
-OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH = 0, 1, 2, 3, 4
-STATUS_REASON = {
-    NONFINITE: "the state became non-finite (NaN or infinite); try a smaller step or tolerance",
-    STEP_TOO_SMALL: "the adaptive step fell below 1e-10 s; the motion is too violent or stiff to follow",
-    CONSTRAINT_BLOWUP: "link lengths drifted by more than 5% within one step (constraint blow-up); reduce the step",
-}
+OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH = 0, 1, 2, 3, 4  # messages: tocabs.analysis.status
 STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
 DRIFT_LIMIT = 0.05
 

@@ -22,12 +22,12 @@ class PointBody:
     added_mass_coefficient: float = 0.0
 
     def __post_init__(self) -> None:
-        p = f"bodies.{self.name}"
-        object.__setattr__(self, "mass", check_positive(f"{p}.mass", self.mass, "kg"))
-        object.__setattr__(self, "volume", check_nonnegative(f"{p}.volume", self.volume, "m^3"))
-        object.__setattr__(self, "drag_area", check_nonnegative(f"{p}.drag_area", self.drag_area, "m^2"))
+        p = ("bodies", self.name)
+        object.__setattr__(self, "mass", check_positive((*p, "mass"), self.mass, "kg"))
+        object.__setattr__(self, "volume", check_nonnegative((*p, "volume"), self.volume, "m^3"))
+        object.__setattr__(self, "drag_area", check_nonnegative((*p, "drag_area"), self.drag_area, "m^2"))
         object.__setattr__(
             self,
             "added_mass_coefficient",
-            check_nonnegative(f"{p}.added_mass_coefficient", self.added_mass_coefficient, "(dimensionless)"),
+            check_nonnegative((*p, "added_mass_coefficient"), self.added_mass_coefficient, "(dimensionless)"),
         )

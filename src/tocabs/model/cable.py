@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
 
 
 @dataclass(frozen=True)
@@ -27,19 +27,19 @@ class CableType:
     lift_coefficient: float = 0.0
 
     def __post_init__(self) -> None:
-        p = f"cable_types.{self.name}"
-        object.__setattr__(self, "diameter", check_positive(f"{p}.diameter", self.diameter, "m"))
+        p = ("cable_types", self.name)
+        object.__setattr__(self, "diameter", check_positive((*p, "diameter"), self.diameter, "m"))
         object.__setattr__(
-            self, "mass_per_length", check_positive(f"{p}.mass_per_length", self.mass_per_length, "kg/m")
+            self, "mass_per_length", check_positive((*p, "mass_per_length"), self.mass_per_length, "kg/m")
         )
         object.__setattr__(
-            self, "normal_drag", check_nonnegative(f"{p}.normal_drag", self.normal_drag, "(dimensionless)")
+            self, "normal_drag", check_nonnegative((*p, "normal_drag"), self.normal_drag, "(dimensionless)")
         )
         object.__setattr__(
-            self, "tangential_drag", check_nonnegative(f"{p}.tangential_drag", self.tangential_drag, "(dimensionless)")
+            self, "tangential_drag", check_nonnegative((*p, "tangential_drag"), self.tangential_drag, "(dimensionless)")
         )
         object.__setattr__(
-            self, "lift_coefficient", check_finite(f"{p}.lift_coefficient", self.lift_coefficient, "a number")
+            self, "lift_coefficient", check_finite((*p, "lift_coefficient"), self.lift_coefficient, "a number")
         )
 
 
@@ -50,12 +50,13 @@ class Section:
     type: str
     length: float
     links: int
-    path: str = "cables[0].sections[0]"
+    location: Location = ("section",)  # where the section is, for messages, e.g. ("cables", "main", "sections", 0)
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "length", check_positive(f"{self.path}.length", self.length, "m"))
+        check_location(self.location)
+        object.__setattr__(self, "length", check_positive((*self.location, "length"), self.length, "m"))
         if isinstance(self.links, bool) or not isinstance(self.links, int) or self.links < 1:
-            raise ModelError(f"{self.path}.links", self.links, "an integer >= 1")
+            raise ModelError((*self.location, "links"), self.links, "an integer >= 1")
 
 
 @dataclass(frozen=True)
@@ -64,10 +65,11 @@ class BranchPoint:
 
     cable: str
     arc_length: float
-    path: str = "origin"  # key path of the branch point, for messages (a case file's cables.NAME.from)
+    location: Location = ("origin",)  # where the branch point is, for messages, e.g. ("cables", "side", "origin")
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "arc_length", check_nonnegative(f"{self.path}.arc_length", self.arc_length, "m"))
+        check_location(self.location)
+        object.__setattr__(self, "arc_length", check_nonnegative((*self.location, "arc_length"), self.arc_length, "m"))
 
     def __str__(self) -> str:
         return f"{self.cable}@{self.arc_length:g} m"
@@ -86,14 +88,14 @@ class Cable:
     body: str | None = None
 
     def __post_init__(self) -> None:
-        p = f"cables.{self.name}"
+        p = ("cables", self.name)
         if not self.name:
-            raise ModelError("cables[].name", self.name, "a non-empty name")
+            raise ModelError(("cable", "name"), self.name, "a non-empty name")
         if len(self.sections) == 0:
-            raise ModelError(f"{p}.sections", self.sections, "at least one section")
+            raise ModelError((*p, "sections"), self.sections, "at least one section")
         object.__setattr__(self, "sections", tuple(self.sections))
         if not isinstance(self.origin, BranchPoint) and self.origin != "tow_point":
-            raise ModelError(f"{p}.origin", self.origin, '"tow_point" or a BranchPoint "<cable>@<arc length>"')
+            raise ModelError((*p, "origin"), self.origin, '"tow_point" or a BranchPoint "<cable>@<arc length>"')
 
     @property
     def length(self) -> float:

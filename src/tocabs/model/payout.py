@@ -39,24 +39,24 @@ class Payout:
     smoothing: float = 0.2
 
     def __post_init__(self) -> None:
-        p = "payout"
+        p = ("payout",)
         if self.mode not in MODES:
-            raise ModelError(f"{p}.mode", self.mode, 'one of "paper", "feed"')
+            raise ModelError((*p, "mode"), self.mode, 'one of "paper", "feed"')
         if not isinstance(self.rate, Schedule):
-            raise ModelError(f"{p}.rate", self.rate, "a schedule of pay-out speed in m/s")
+            raise ModelError((*p, "rate"), self.rate, "a schedule of pay-out speed in m/s")
         if isinstance(self.variable_links, bool) or not isinstance(self.variable_links, int) or self.variable_links < 1:
-            raise ModelError(f"{p}.variable_links", self.variable_links, "an integer >= 1")
+            raise ModelError((*p, "variable_links"), self.variable_links, "an integer >= 1")
         if self.mode == "feed" and self.variable_links != 1:
-            raise ModelError(f"{p}.variable_links", self.variable_links, '1 in "feed" mode (the tow-point link)')
-        lo = check_positive(f"{p}.min_length", self.min_length, "m")
-        hi = check_positive(f"{p}.max_length", self.max_length, "m")
+            raise ModelError((*p, "variable_links"), self.variable_links, '1 in "feed" mode (the tow-point link)')
+        lo = check_positive((*p, "min_length"), self.min_length, "m")
+        hi = check_positive((*p, "max_length"), self.max_length, "m")
         if hi <= lo:
-            raise ModelError(f"{p}.max_length", self.max_length, f"a length greater than min_length ({lo:g} m)")
+            raise ModelError((*p, "max_length"), self.max_length, f"a length greater than min_length ({lo:g} m)")
         object.__setattr__(self, "min_length", lo)
         object.__setattr__(self, "max_length", hi)
-        s = check_positive(f"{p}.smoothing", self.smoothing, "(fraction of max_length - min_length)")
+        s = check_positive((*p, "smoothing"), self.smoothing, "(fraction of max_length - min_length)")
         if s > 0.5:
-            raise ModelError(f"{p}.smoothing", self.smoothing, "a fraction in (0, 0.5]")
+            raise ModelError((*p, "smoothing"), self.smoothing, "a fraction in (0, 0.5]")
         object.__setattr__(self, "smoothing", s)
 
     def extremes(self, duration: float) -> tuple[float, float]:

@@ -24,7 +24,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
 from tocabs.model.schedule import Schedule
 
 FORCES = "XYZKMN"
@@ -33,21 +33,21 @@ _DERIVATIVE = re.compile(r"^([XYZKMN])_?([uvwpqr])([uvwpqr]?)$")
 _ADDED = re.compile(r"^([XYZKMN])_?([uvwpqr])dot$")
 
 
-def _vector(path: str, value: object) -> tuple[float, float, float]:
+def _vector(location: Location, value: object) -> tuple[float, float, float]:
     try:
         items = list(value)  # type: ignore[call-overload]
     except TypeError:
-        raise ModelError(path, value, "three numbers [x, y, z] in m") from None
+        raise ModelError(location, value, "three numbers [x, y, z] in m") from None
     if len(items) != 3:
-        raise ModelError(path, value, "three numbers [x, y, z] in m")
-    return tuple(check_finite(f"{path}[{i}]", v, "a number") for i, v in enumerate(items))  # type: ignore[return-value]
+        raise ModelError(location, value, "three numbers [x, y, z] in m")
+    return tuple(check_finite((*location, i), v, "a number") for i, v in enumerate(items))  # type: ignore[return-value]
 
 
-def _unit(path: str, value: object) -> tuple[float, float, float]:
-    v = np.asarray(_vector(path, value))
+def _unit(location: Location, value: object) -> tuple[float, float, float]:
+    v = np.asarray(_vector(location, value))
     n = np.linalg.norm(v)
     if n < 1e-12:
-        raise ModelError(path, value, "a non-zero direction [x, y, z]")
+        raise ModelError(location, value, "a non-zero direction [x, y, z]")
     return tuple(float(x) for x in v / n)  # type: ignore[return-value]
 
 
@@ -80,30 +80,33 @@ class LiftingSurface:
     controlled: bool = False
     max_deflection: float = math.radians(30.0)
     max_rate: float = math.radians(60.0)
-    path: str = "surfaces"
+    location: Location = ("surfaces",)  # where the surface list is, e.g. ("bodies", "fish", "surfaces")
 
     def __post_init__(self) -> None:
-        p = f"{self.path}.{self.name}"
-        object.__setattr__(self, "area", check_positive(f"{p}.area", self.area, "m^2"))
-        object.__setattr__(self, "position", _vector(f"{p}.position", self.position))
-        span = _unit(f"{p}.span_axis", self.span_axis)
-        chord = _unit(f"{p}.chord_axis", self.chord_axis)
+        check_location(self.location)
+        p = (*self.location, self.name)
+        object.__setattr__(self, "area", check_positive((*p, "area"), self.area, "m^2"))
+        object.__setattr__(self, "position", _vector((*p, "position"), self.position))
+        span = _unit((*p, "span_axis"), self.span_axis)
+        chord = _unit((*p, "chord_axis"), self.chord_axis)
         if abs(np.dot(span, chord)) > 1e-6:
-            raise ModelError(f"{p}.chord_axis", self.chord_axis, "a direction perpendicular to span_axis")
+            raise ModelError((*p, "chord_axis"), self.chord_axis, "a direction perpendicular to span_axis")
         object.__setattr__(self, "span_axis", span)
         object.__setattr__(self, "chord_axis", chord)
-        object.__setattr__(self, "lift_slope", check_nonnegative(f"{p}.lift_slope", self.lift_slope, "1/rad"))
-        object.__setattr__(self, "zero_lift_drag", check_nonnegative(f"{p}.zero_lift_drag", self.zero_lift_drag, "(-)"))
-        object.__setattr__(self, "induced_drag", check_nonnegative(f"{p}.induced_drag", self.induced_drag, "(-)"))
-        stall = check_positive(f"{p}.stall_angle", self.stall_angle, "rad")
+        object.__setattr__(self, "lift_slope", check_nonnegative((*p, "lift_slope"), self.lift_slope, "1/rad"))
+        object.__setattr__(
+            self, "zero_lift_drag", check_nonnegative((*p, "zero_lift_drag"), self.zero_lift_drag, "(-)")
+        )
+        object.__setattr__(self, "induced_drag", check_nonnegative((*p, "induced_drag"), self.induced_drag, "(-)"))
+        stall = check_positive((*p, "stall_angle"), self.stall_angle, "rad")
         if stall > math.pi / 2:
-            raise ModelError(f"{p}.stall_angle", self.stall_angle, "an angle in (0, pi/2] rad")
+            raise ModelError((*p, "stall_angle"), self.stall_angle, "an angle in (0, pi/2] rad")
         object.__setattr__(self, "stall_angle", stall)
-        object.__setattr__(self, "max_deflection", check_positive(f"{p}.max_deflection", self.max_deflection, "rad"))
-        object.__setattr__(self, "max_rate", check_positive(f"{p}.max_rate", self.max_rate, "rad/s"))
+        object.__setattr__(self, "max_deflection", check_positive((*p, "max_deflection"), self.max_deflection, "rad"))
+        object.__setattr__(self, "max_rate", check_positive((*p, "max_rate"), self.max_rate, "rad/s"))
         if not isinstance(self.deflection, Schedule):
-            d = check_finite(f"{p}.deflection", self.deflection, "an angle in rad or a schedule")
-            object.__setattr__(self, "deflection", Schedule.constant(d, f"{p}.deflection"))
+            d = check_finite((*p, "deflection"), self.deflection, "an angle in rad or a schedule")
+            object.__setattr__(self, "deflection", Schedule.constant(d, (*p, "deflection")))
 
 
 def lamb_spheroid_coefficients(length: float, diameter: float) -> tuple[float, float, float]:
@@ -157,84 +160,86 @@ class RigidBody:
     surfaces: tuple[LiftingSurface, ...] = ()
 
     def __post_init__(self) -> None:
-        p = f"bodies.{self.name}"
-        object.__setattr__(self, "mass", check_positive(f"{p}.mass", self.mass, "kg"))
-        object.__setattr__(self, "length", check_positive(f"{p}.length", self.length, "m"))
-        object.__setattr__(self, "volume", check_nonnegative(f"{p}.volume", self.volume, "m^3"))
+        p = ("bodies", self.name)
+        object.__setattr__(self, "mass", check_positive((*p, "mass"), self.mass, "kg"))
+        object.__setattr__(self, "length", check_positive((*p, "length"), self.length, "m"))
+        object.__setattr__(self, "volume", check_nonnegative((*p, "volume"), self.volume, "m^3"))
         inertia = np.asarray(self.inertia, dtype=float) if _numeric(self.inertia) else None
         if inertia is not None and inertia.shape == (3,):
             inertia = np.diag(inertia)
         if inertia is None or inertia.shape != (3, 3) or not np.all(np.isfinite(inertia)):
-            raise ModelError(f"{p}.inertia", self.inertia, "3 principal moments or a 3x3 matrix in kg m^2")
+            raise ModelError((*p, "inertia"), self.inertia, "3 principal moments or a 3x3 matrix in kg m^2")
         if not np.allclose(inertia, inertia.T) or np.linalg.eigvalsh(inertia).min() <= 0:
-            raise ModelError(f"{p}.inertia", inertia.tolist(), "a symmetric positive-definite inertia matrix")
+            raise ModelError((*p, "inertia"), inertia.tolist(), "a symmetric positive-definite inertia matrix")
         if np.any(np.linalg.eigvalsh(inertia).sum() < 2 * np.linalg.eigvalsh(inertia) - 1e-9 * np.trace(inertia)):
-            raise ModelError(f"{p}.inertia", inertia.tolist(), "moments obeying the triangle inequality of a real body")
+            raise ModelError(
+                (*p, "inertia"), inertia.tolist(), "moments obeying the triangle inequality of a real body"
+            )
         object.__setattr__(self, "inertia", tuple(map(tuple, inertia.tolist())))
         for key in ("centre_of_buoyancy", "attachment"):
-            v = _vector(f"{p}.{key}", getattr(self, key))
+            v = _vector((*p, key), getattr(self, key))
             if np.linalg.norm(v) > self.length:
                 raise ModelError(
-                    f"{p}.{key}", list(v), f"a point within the body length ({self.length:g} m) of the mass centre"
+                    (*p, key), list(v), f"a point within the body length ({self.length:g} m) of the mass centre"
                 )
             object.__setattr__(self, key, v)
         if self.added_mass is not None:
             am = np.asarray(self.added_mass, dtype=float) if _numeric(self.added_mass) else None
             if am is None or am.shape != (6, 6) or not np.all(np.isfinite(am)):
-                raise ModelError(f"{p}.added_mass", self.added_mass, "a 6x6 matrix (kg, kg m, kg m^2)")
+                raise ModelError((*p, "added_mass"), self.added_mass, "a 6x6 matrix (kg, kg m, kg m^2)")
             if not np.allclose(am, am.T, rtol=1e-9, atol=1e-12 * max(1.0, np.abs(am).max())):
-                raise ModelError(f"{p}.added_mass", am.tolist(), "a symmetric 6x6 added-mass matrix")
+                raise ModelError((*p, "added_mass"), am.tolist(), "a symmetric 6x6 added-mass matrix")
             object.__setattr__(self, "added_mass", tuple(map(tuple, am.tolist())))
         coeffs = tuple(dict(self.added_mass_coefficients).items())
         self._coefficient_matrix(coeffs)
         object.__setattr__(self, "added_mass_coefficients", coeffs)
         if self.spheroid_diameter is not None:
-            d = check_positive(f"{p}.spheroid_diameter", self.spheroid_diameter, "m")
+            d = check_positive((*p, "spheroid_diameter"), self.spheroid_diameter, "m")
             if d >= self.length:
-                raise ModelError(f"{p}.spheroid_diameter", d, f"a diameter below the length ({self.length:g} m)")
+                raise ModelError((*p, "spheroid_diameter"), d, f"a diameter below the length ({self.length:g} m)")
             object.__setattr__(self, "spheroid_diameter", d)
         hydro = tuple(dict(self.hydrodynamics).items())
         for name, value in hydro:
             if not _DERIVATIVE.match(name):
                 raise ModelError(
-                    f"{p}.hydrodynamics.{name}",
+                    (*p, "hydrodynamics", name),
                     value,
                     "a derivative named F_a, F_aa or F_ab with F in X Y Z K M N and a, b in u v w p q r",
                 )
-            check_finite(f"{p}.hydrodynamics.{name}", value, "a number (SI)")
+            check_finite((*p, "hydrodynamics", name), value, "a number (SI)")
         object.__setattr__(self, "hydrodynamics", tuple((_DERIVATIVE.sub(r"\1_\2\3", n), float(v)) for n, v in hydro))
         surfaces = tuple(
-            replace(s, path=f"{p}.surfaces") if s.path == LiftingSurface.path else s for s in self.surfaces
+            replace(s, location=(*p, "surfaces")) if s.location == LiftingSurface.location else s for s in self.surfaces
         )
         names = [s.name for s in surfaces]
         if len(set(names)) != len(names):
-            raise ModelError(f"{p}.surfaces", names, "surface names used once each")
+            raise ModelError((*p, "surfaces"), names, "surface names used once each")
         for s in surfaces:
             if np.linalg.norm(s.position) > self.length:
                 raise ModelError(
-                    f"{p}.surfaces.{s.name}.position",
+                    (*p, "surfaces", s.name, "position"),
                     list(s.position),
                     f"a point within {self.length:g} m of the mass centre",
                 )
         object.__setattr__(self, "surfaces", surfaces)
 
     def _coefficient_matrix(self, coeffs: tuple[tuple[str, float], ...]) -> np.ndarray:
-        p = f"bodies.{self.name}.added_mass_coefficients"
+        p = ("bodies", self.name, "added_mass_coefficients")
         a = np.zeros((6, 6))
         given = np.zeros((6, 6), dtype=bool)
         for name, value in coeffs:
             m = _ADDED.match(name)
             if not m:
-                raise ModelError(f"{p}.{name}", value, "an added-mass coefficient named F_adot (e.g. X_udot, M_qdot)")
+                raise ModelError((*p, name), value, "an added-mass coefficient named F_adot (e.g. X_udot, M_qdot)")
             i, j = FORCES.index(m.group(1)), MOTIONS.index(m.group(2))
             name = f"{m.group(1)}_{m.group(2)}dot"
-            a[i, j] = -check_finite(f"{p}.{name}", value, "a number (kg, kg m or kg m^2)")
+            a[i, j] = -check_finite((*p, name), value, "a number (kg, kg m or kg m^2)")
             given[i, j] = True
         for i in range(6):
             for j in range(i):
                 if given[i, j] and given[j, i] and not math.isclose(a[i, j], a[j, i], rel_tol=1e-9, abs_tol=1e-12):
                     raise ModelError(
-                        f"{p}.{FORCES[i]}_{MOTIONS[j]}dot",
+                        (*p, f"{FORCES[i]}_{MOTIONS[j]}dot"),
                         -a[i, j],
                         f"equal to its symmetric partner {FORCES[j]}_{MOTIONS[i]}dot = {-a[j, i]:g}",
                     )

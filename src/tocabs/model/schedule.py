@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from tocabs.model.errors import ModelError, check_finite
+from tocabs.model.errors import Location, ModelError, check_finite, check_location
 
 
 @dataclass(frozen=True)
@@ -18,27 +18,28 @@ class Schedule:
 
     times: tuple[float, ...]
     values: tuple[float, ...]
-    path: str = "schedule"
+    location: Location = ("schedule",)  # where the schedule is, for messages, e.g. ("ship", "speed")
 
     def __post_init__(self) -> None:
+        check_location(self.location)
         if len(self.times) == 0 or len(self.times) != len(self.values):
             raise ModelError(
-                self.path,
+                self.location,
                 {"times": self.times, "values": self.values},
                 "at least one [time, value] pair",
             )
-        times = tuple(check_finite(f"{self.path}[{i}][0]", t, "a time in s") for i, t in enumerate(self.times))
-        values = tuple(check_finite(f"{self.path}[{i}][1]", v, "a finite number") for i, v in enumerate(self.values))
+        times = tuple(check_finite((*self.location, i, 0), t, "a time in s") for i, t in enumerate(self.times))
+        values = tuple(check_finite((*self.location, i, 1), v, "a finite number") for i, v in enumerate(self.values))
         for i in range(1, len(times)):
             if times[i] <= times[i - 1]:
-                raise ModelError(f"{self.path}[{i}][0]", times[i], f"a time later than {times[i - 1]} s")
+                raise ModelError((*self.location, i, 0), times[i], f"a time later than {times[i - 1]} s")
         object.__setattr__(self, "times", times)
         object.__setattr__(self, "values", values)
 
     @classmethod
-    def constant(cls, value: float, path: str = "schedule") -> Schedule:
+    def constant(cls, value: float, location: Location = ("schedule",)) -> Schedule:
         """A schedule that holds ``value`` for all time."""
-        return cls((0.0,), (float(value),), path)
+        return cls((0.0,), (float(value),), location)
 
     def __call__(self, t: float | np.ndarray) -> float | np.ndarray:
         """Value at time(s) ``t``."""

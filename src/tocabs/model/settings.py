@@ -33,26 +33,26 @@ class SimulationSettings:
     max_step: float = math.inf
 
     def __post_init__(self) -> None:
-        p = "simulation"
-        object.__setattr__(self, "duration", check_positive(f"{p}.duration", self.duration, "s"))
-        object.__setattr__(self, "output_interval", check_positive(f"{p}.output_interval", self.output_interval, "s"))
+        p = ("simulation",)
+        object.__setattr__(self, "duration", check_positive((*p, "duration"), self.duration, "s"))
+        object.__setattr__(self, "output_interval", check_positive((*p, "output_interval"), self.output_interval, "s"))
         if self.start not in STARTS:
-            raise ModelError(f"{p}.start", self.start, " or ".join(f'"{s}"' for s in STARTS))
+            raise ModelError((*p, "start"), self.start, " or ".join(f'"{s}"' for s in STARTS))
         if self.method not in METHODS:
-            raise ModelError(f"{p}.method", self.method, "one of " + ", ".join(f'"{m}"' for m in METHODS))
-        object.__setattr__(self, "rtol", check_positive(f"{p}.rtol", self.rtol, "(relative)"))
-        object.__setattr__(self, "atol", check_positive(f"{p}.atol", self.atol, "(absolute)"))
-        object.__setattr__(self, "step", check_positive(f"{p}.step", self.step, "s"))
+            raise ModelError((*p, "method"), self.method, "one of " + ", ".join(f'"{m}"' for m in METHODS))
+        object.__setattr__(self, "rtol", check_positive((*p, "rtol"), self.rtol, "(relative)"))
+        object.__setattr__(self, "atol", check_positive((*p, "atol"), self.atol, "(absolute)"))
+        object.__setattr__(self, "step", check_positive((*p, "step"), self.step, "s"))
         if self.max_step != math.inf:
-            object.__setattr__(self, "max_step", check_positive(f"{p}.max_step", self.max_step, "s"))
+            object.__setattr__(self, "max_step", check_positive((*p, "max_step"), self.max_step, "s"))
         if self.output_interval > self.duration:
-            raise ModelError(f"{p}.output_interval", self.output_interval, f"at most the duration ({self.duration} s)")
+            raise ModelError((*p, "output_interval"), self.output_interval, f"at most the duration ({self.duration} s)")
         ratio = self.duration / self.output_interval
         if not ratio <= 1e9:
             expected = f"at most 1e9 outputs in {self.duration:g} s"
-            raise ModelError(f"{p}.output_interval", self.output_interval, expected)
+            raise ModelError((*p, "output_interval"), self.output_interval, expected)
         steps = round(ratio)
         if abs(steps * self.output_interval - self.duration) > 1e-9 * self.duration:
             raise ModelError(
-                f"{p}.output_interval", self.output_interval, f"a divisor of the duration ({self.duration} s)"
+                (*p, "output_interval"), self.output_interval, f"a divisor of the duration ({self.duration} s)"
             )

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
-from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
 from tocabs.model.schedule import Schedule
 
 AXES = ("x", "y", "z")
@@ -23,15 +23,18 @@ class Harmonic:
     period: float
     phase: float = 0.0
     start: float = 0.0
-    path: str = "ship.tow_point_motion[0]"
+    location: Location = ("ship", "tow_point_motion", 0)  # where the harmonic is, for messages
 
     def __post_init__(self) -> None:
+        check_location(self.location)
         if self.axis not in AXES:
-            raise ModelError(f"{self.path}.axis", self.axis, 'one of "x", "y", "z"')
-        object.__setattr__(self, "amplitude", check_finite(f"{self.path}.amplitude", self.amplitude, "a length in m"))
-        object.__setattr__(self, "period", check_positive(f"{self.path}.period", self.period, "s"))
-        object.__setattr__(self, "phase", check_finite(f"{self.path}.phase", self.phase, "an angle in rad"))
-        object.__setattr__(self, "start", check_nonnegative(f"{self.path}.start", self.start, "s"))
+            raise ModelError((*self.location, "axis"), self.axis, 'one of "x", "y", "z"')
+        object.__setattr__(
+            self, "amplitude", check_finite((*self.location, "amplitude"), self.amplitude, "a length in m")
+        )
+        object.__setattr__(self, "period", check_positive((*self.location, "period"), self.period, "s"))
+        object.__setattr__(self, "phase", check_finite((*self.location, "phase"), self.phase, "an angle in rad"))
+        object.__setattr__(self, "start", check_nonnegative((*self.location, "start"), self.start, "s"))
 
 
 @dataclass(frozen=True)
@@ -43,32 +46,36 @@ class Ship:
     A speed of zero with a fixed tow point is a tether anchored at that point.
     """
 
-    speed: Schedule = field(default_factory=lambda: Schedule.constant(0.0, "ship.speed"))
-    heading: Schedule = field(default_factory=lambda: Schedule.constant(0.0, "ship.heading"))
+    speed: Schedule = field(default_factory=lambda: Schedule.constant(0.0, ("ship", "speed")))
+    heading: Schedule = field(default_factory=lambda: Schedule.constant(0.0, ("ship", "heading")))
     tow_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
     tow_point_motion: tuple[Harmonic, ...] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.speed, Schedule):
             object.__setattr__(
-                self, "speed", Schedule.constant(check_finite("ship.speed", self.speed, "a speed in m/s"), "ship.speed")
+                self,
+                "speed",
+                Schedule.constant(check_finite(("ship", "speed"), self.speed, "a speed in m/s"), ("ship", "speed")),
             )
         if not isinstance(self.heading, Schedule):
             object.__setattr__(
                 self,
                 "heading",
-                Schedule.constant(check_finite("ship.heading", self.heading, "an angle in rad"), "ship.heading"),
+                Schedule.constant(
+                    check_finite(("ship", "heading"), self.heading, "an angle in rad"), ("ship", "heading")
+                ),
             )
         if len(self.tow_point) != 3:
-            raise ModelError("ship.tow_point", self.tow_point, "three coordinates [x, y, z] in m")
+            raise ModelError(("ship", "tow_point"), self.tow_point, "three coordinates [x, y, z] in m")
         object.__setattr__(
             self,
             "tow_point",
-            tuple(check_finite(f"ship.tow_point[{i}]", v, "a length in m") for i, v in enumerate(self.tow_point)),
+            tuple(check_finite(("ship", "tow_point", i), v, "a length in m") for i, v in enumerate(self.tow_point)),
         )
         for h in self.tow_point_motion:
             if not isinstance(h, Harmonic):
-                raise ModelError("ship.tow_point_motion", h, "a list of Harmonic")
+                raise ModelError(("ship", "tow_point_motion"), h, "a list of Harmonic")
 
     def breakpoints(self) -> tuple[float, ...]:
         """Times where the prescribed motion has a kink (schedule breakpoints, harmonic starts)."""

@@ -9,7 +9,7 @@ import numpy as np
 from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType
 from tocabs.model.environment import Environment
-from tocabs.model.errors import ModelError
+from tocabs.model.errors import Location, ModelError
 from tocabs.model.payout import Payout
 from tocabs.model.rigid import RigidBody
 from tocabs.model.settings import SimulationSettings
@@ -40,10 +40,10 @@ class System:
         object.__setattr__(self, "cable_types", tuple(self.cable_types))
         object.__setattr__(self, "bodies", tuple(self.bodies))
         if not self.cables:
-            raise ModelError("cables", [], "at least one cable")
-        _unique("cable_types", [t.name for t in self.cable_types])
-        _unique("cables", [c.name for c in self.cables])
-        _unique("bodies", [b.name for b in self.bodies])
+            raise ModelError(("cables",), [], "at least one cable")
+        _unique(("cable_types",), [t.name for t in self.cable_types])
+        _unique(("cables",), [c.name for c in self.cables])
+        _unique(("bodies",), [b.name for b in self.bodies])
         types = {t.name for t in self.cable_types}
         bodies = {b.name for b in self.bodies}
         used: dict[str, str] = {}
@@ -51,23 +51,25 @@ class System:
             for i, s in enumerate(c.sections):
                 if s.type not in types:
                     raise ModelError(
-                        f"cables.{c.name}.sections[{i}].type",
+                        ("cables", c.name, "sections", i, "type"),
                         s.type,
                         "one of the cable types: " + ", ".join(sorted(types)),
                     )
             if c.body is not None:
                 if c.body not in bodies:
                     raise ModelError(
-                        f"cables.{c.name}.body",
+                        ("cables", c.name, "body"),
                         c.body,
                         "a defined body: " + (", ".join(sorted(bodies)) or "(none defined)"),
                     )
                 if c.body in used:
-                    raise ModelError(f"cables.{c.name}.body", c.body, f"a body not already on cable {used[c.body]!r}")
+                    raise ModelError(
+                        ("cables", c.name, "body"), c.body, f"a body not already on cable {used[c.body]!r}"
+                    )
                 used[c.body] = c.name
         object.__setattr__(self, "cables", _tree_order(self.cables))
         for b in sorted(bodies - set(used)):
-            raise ModelError(f"bodies.{b}", b, "a body at the end of a cable (no cable ends at it)")
+            raise ModelError(("bodies", b), b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
             if isinstance(b, RigidBody):
                 _check_body_mass(b, self.environment.density)
@@ -80,7 +82,7 @@ class System:
                 parent = carriers[c.origin.cable]
                 if abs(c.origin.arc_length - parent.length) <= NODE_TOLERANCE:
                     raise ModelError(
-                        f"cables.{c.name}.origin",
+                        ("cables", c.name, "origin"),
                         str(c.origin),
                         f"a node above the rigid body {parent.body!r} at the end of cable {parent.name!r}",
                     )
@@ -105,15 +107,15 @@ def _check_payout(system: System) -> None:
     assert po is not None
     names = {c.name: c for c in system.cables}
     if po.cable not in names:
-        raise ModelError("payout.cable", po.cable, "one of the cables: " + ", ".join(names))
+        raise ModelError(("payout", "cable"), po.cable, "one of the cables: " + ", ".join(names))
     cable = names[po.cable]
     if cable.origin != "tow_point":
-        raise ModelError("payout.cable", po.cable, "a cable that starts at the tow point")
+        raise ModelError(("payout", "cable"), po.cable, "a cable that starts at the tow point")
     k = po.variable_links
     limit = cable.n_links - (1 if cable.body is not None else 0)
     if k > limit:
         raise ModelError(
-            "payout.variable_links",
+            ("payout", "variable_links"),
             k,
             f"at most {limit} (links of cable {cable.name!r}; the link at a body keeps its length)",
         )
@@ -121,7 +123,7 @@ def _check_payout(system: System) -> None:
     for i, length in enumerate(lengths):
         if not po.min_length <= length <= po.max_length:
             raise ModelError(
-                f"cables.{cable.name}.sections",
+                ("cables", cable.name, "sections"),
                 f"link {i} of {length:g} m",
                 f"variable links between payout.min_length ({po.min_length:g} m) and max_length ({po.max_length:g} m)",
             )
@@ -136,7 +138,7 @@ def _check_payout(system: System) -> None:
                 if feed
                 else f"a branch point below the variable links (beyond {arc_end:g} m)"
             )
-            raise ModelError(f"cables.{c.name}.origin", str(c.origin), where)
+            raise ModelError(("cables", c.name, "origin"), str(c.origin), where)
     low, high = po.extremes(system.simulation.duration)
     if feed:
         shortest = po.min_length + (cable.sections[-1].length / cable.sections[-1].links if cable.body else 0.0)
@@ -145,13 +147,13 @@ def _check_payout(system: System) -> None:
         room_out, room_in = k * po.max_length - arc_end, arc_end - k * po.min_length
     if high > room_out + 1e-9:
         raise ModelError(
-            "payout.rate",
+            ("payout", "rate"),
             f"{high:g} m paid out",
             f"at most {room_out:g} m ({k} variable links up to max_length {po.max_length:g} m)",
         )
     if -low > room_in + 1e-9:
         raise ModelError(
-            "payout.rate", f"{-low:g} m reeled in", f"at most {room_in:g} m (the cable's length above its minimum)"
+            ("payout", "rate"), f"{-low:g} m reeled in", f"at most {room_in:g} m (the cable's length above its minimum)"
         )
 
 
@@ -159,17 +161,17 @@ def _check_body_mass(body: RigidBody, rho: float) -> None:
     total = body.rigid_mass_matrix() + body.added_mass_matrix(rho)
     if not np.allclose(total, total.T, atol=1e-9 * np.abs(total).max()) or np.linalg.eigvalsh(total).min() <= 0:
         raise ModelError(
-            f"bodies.{body.name}.added_mass",
+            ("bodies", body.name, "added_mass"),
             np.round(body.added_mass_matrix(rho), 6).tolist(),
             "added mass that keeps the 6x6 mass matrix (body + added) symmetric positive definite",
         )
 
 
-def _unique(path: str, names: list[str]) -> None:
+def _unique(location: Location, names: list[str]) -> None:
     seen: set[str] = set()
     for n in names:
         if n in seen:
-            raise ModelError(f"{path}.{n}", n, "a name used only once")
+            raise ModelError((*location, n), n, "a name used only once")
         seen.add(n)
 
 
@@ -180,7 +182,7 @@ def _tree_order(cables: tuple[Cable, ...]) -> tuple[Cable, ...]:
         if isinstance(c.origin, BranchPoint):
             bp = c.origin
             if bp.cable not in by_name or bp.cable == c.name:
-                raise ModelError(f"cables.{c.name}.origin", str(bp), "a point on another defined cable")
+                raise ModelError(("cables", c.name, "origin"), str(bp), "a point on another defined cable")
             _check_on_node(c.name, bp, by_name[bp.cable])
     ordered: list[Cable] = []
     placed: set[str] = set()
@@ -188,7 +190,9 @@ def _tree_order(cables: tuple[Cable, ...]) -> tuple[Cable, ...]:
     while pending:
         ready = [c for c in pending if not isinstance(c.origin, BranchPoint) or c.origin.cable in placed]
         if not ready:
-            raise ModelError(f"cables.{pending[0].name}.origin", str(pending[0].origin), "a tree: branches form a loop")
+            raise ModelError(
+                ("cables", pending[0].name, "origin"), str(pending[0].origin), "a tree: branches form a loop"
+            )
         for c in ready:
             ordered.append(c)
             placed.add(c.name)
@@ -204,7 +208,7 @@ def _check_on_node(name: str, bp: BranchPoint, parent: Cable) -> None:
     nearest = min(arcs[1:], key=lambda a: abs(a - bp.arc_length))
     if abs(nearest - bp.arc_length) > NODE_TOLERANCE:
         raise ModelError(
-            f"cables.{name}.origin",
+            ("cables", name, "origin"),
             str(bp),
             f"an arc length at a node of cable {parent.name!r} below its start (nearest node at {nearest:g} m)",
         )

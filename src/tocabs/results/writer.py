@@ -1,23 +1,27 @@
 """Results written while the run goes on: every chunk of outputs is appended to the netCDF file and
 the file is closed again, so a run that is interrupted, killed or crashes leaves a readable file with
-every output step computed so far. Its ``status`` attribute says "incomplete ..." until the run ends."""
+every output step computed so far. Its ``status`` attribute says "incomplete ..." until the run ends
+(the caller's text, tocabs.analysis.status.Status.incomplete)."""
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
 
 import h5netcdf
 import numpy as np
 import xarray as xr
 
-INCOMPLETE = "incomplete: the run stopped without finishing (killed or crashed) after the output at t={t:g} s"
-
 
 class IncrementalWriter:
-    """Appends time slices of result datasets (same variables, ``time`` first) to one netCDF file."""
+    """Appends time slices of result datasets (same variables, ``time`` first) to one netCDF file.
 
-    def __init__(self, path: str | Path) -> None:
+    ``running(t)``: the file's status while the run goes on, t (s) the time of the last output in it.
+    """
+
+    def __init__(self, path: str | Path, running: Callable[[float], object]) -> None:
         self.path = Path(path)
+        self.running = running
         self.started = False
 
     def append(self, chunk: xr.Dataset) -> None:
@@ -27,7 +31,7 @@ class IncrementalWriter:
         last = float(chunk.time.values[-1])
         if not self.started:
             first = chunk.copy()
-            first.attrs["status"] = INCOMPLETE.format(t=last)
+            first.attrs["status"] = str(self.running(last))
             self.path.parent.mkdir(parents=True, exist_ok=True)
             first.to_netcdf(self.path, engine="h5netcdf", unlimited_dims=["time"])
             self.started = True
@@ -39,7 +43,7 @@ class IncrementalWriter:
             for name, var in chunk.variables.items():
                 if var.dims and var.dims[0] == "time":
                     f.variables[name][n0:n1, ...] = np.asarray(var.values, dtype=f.variables[name].dtype)
-            f.attrs["status"] = INCOMPLETE.format(t=last)
+            f.attrs["status"] = str(self.running(last))
 
     def finish(self, final: xr.Dataset) -> None:
         """Write the final attributes (status, statistics) and coordinates that changed during the run."""
