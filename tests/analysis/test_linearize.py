@@ -19,7 +19,6 @@ from tocabs import (
     Environment,
     Harmonic,
     LiftingSurface,
-    ModelError,
     PointBody,
     RigidBody,
     Section,

@@ -31,7 +31,7 @@ import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.initial import InitialState
-from tocabs.analysis.status import SimulationError
+from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.arrays import build_arrays
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, n_outputs, respond, sweep
 from tocabs.core.rhs import Arrays, Work, make_work
@@ -171,7 +171,7 @@ def steady_state(
     }
     ds = make_dataset(
         system, Layout.of(topo), np.zeros(1), pb.pos[None], pb.ten[None], pb.tow[None], pb.body[None], pb.defl[None],
-        pb.len[None], "completed", stats,
+        pb.len[None], str(Status.completed()), stats,
     )  # fmt: skip
     initial = InitialState.from_state_vector(y, n, nr, psi, 0.0, len(arrays.pay_idx))
     return SteadyState(ds, initial, y.copy(), psi, speed, sweeps, iterations, residual, topo)
