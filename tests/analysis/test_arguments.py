@@ -12,7 +12,7 @@ import tocabs.analysis.linearize
 import tocabs.analysis.simulate
 import tocabs.analysis.steady
 from tocabs import Cable, CableType, PointBody, Section, System
-from tocabs.control import Controller
+from tocabs.control import Controller, DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
 
 SYSTEM = System((Cable("c", (Section("w", 10.0, 2),), body="b"),), (CableType("w", 0.01, 0.5),), (PointBody("b", 5.0),))
 
@@ -122,3 +122,21 @@ CONTROLLER = [
 def test_controller_construction_names_the_argument(change: dict, error: type, message: str) -> None:
     with pytest.raises(error, match=f"^{message}"):
         Controller(**(dict(name="c", period=0.1, law=hold) | change))
+
+
+AUTOPILOTS = [
+    ("setpoint with a unit", lambda: DepthAutopilot("d", "fish", "fish.wing", "40 m", 0.1), TypeError,
+     r"DepthAutopilot 'd': setpoint: got '40 m', expected a number \(m or rad\) or a tocabs\.Schedule"),
+    ("gain as text", lambda: PitchAutopilot("p", "fish", "fish.wing", 0.0, "1.0"), TypeError,
+     r"PitchAutopilot 'p': kp: got '1\.0', expected a number"),
+    ("zero limit", lambda: DepthAutopilot("d", "fish", "fish.wing", 40.0, 0.1, limit=0.0), ValueError,
+     r"DepthAutopilot 'd': limit: got 0\.0, expected a positive angle in rad"),
+    ("two gains", lambda: DepthPitchAutopilot("c", "fish", "fish.wing", 40.0, (0.1, 0.0), (1.0, 0.0, 0.1)),
+     TypeError, r"DepthPitchAutopilot 'c': depth_gains: got \(0\.1, 0\.0\), expected three numbers \(kp, ki, kd\)"),
+]  # fmt: skip
+
+
+@pytest.mark.parametrize(("make", "error", "message"), [c[1:] for c in AUTOPILOTS], ids=[c[0] for c in AUTOPILOTS])
+def test_autopilot_factories_name_the_argument(make, error: type, message: str) -> None:
+    with pytest.raises(error, match=f"^{message}"):
+        make()

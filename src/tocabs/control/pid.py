@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from numbers import Real
 
 from tocabs.control.base import Controller, Sensors
 from tocabs.model.schedule import Schedule
@@ -37,6 +38,29 @@ class PID:
         if u == raw or (u >= self.hi and error < 0) or (u <= self.lo and error > 0):
             self.integral += error * dt
         return u
+
+
+def _check(factory: str, name: str, setpoint: object, **numbers: object) -> None:
+    """TypeError or ValueError naming the argument of an autopilot ``factory`` that is not what it must be:
+    ``setpoint`` a number or a Schedule; each of ``numbers`` a number, or a (kp, ki, kd) triple of them
+    for the arguments named ``*_gains``; ``limit`` and ``max_pitch`` positive."""
+
+    def refuse(error: type[Exception], key: str, value: object, expected: str) -> Exception:
+        return error(f"{factory} {name!r}: {key}: got {value!r}, expected {expected}")
+
+    def real(value: object) -> bool:
+        return isinstance(value, Real) and not isinstance(value, bool)
+
+    if not (isinstance(setpoint, Schedule) or real(setpoint)):
+        raise refuse(TypeError, "setpoint", setpoint, "a number (m or rad) or a tocabs.Schedule of them")
+    for key, value in numbers.items():
+        if key.endswith("_gains"):
+            if not (isinstance(value, (tuple, list)) and len(value) == 3 and all(map(real, value))):
+                raise refuse(TypeError, key, value, "three numbers (kp, ki, kd)")
+        elif not real(value):
+            raise refuse(TypeError, key, value, "a number")
+        elif key in ("limit", "max_pitch") and not value > 0:
+            raise refuse(ValueError, key, value, "a positive angle in rad")
 
 
 def _setpoint(value: float | Schedule, t: float) -> float:
@@ -99,6 +123,7 @@ def DepthAutopilot(
     """Deflection of ``surface`` (rad) from the depth error of ``body`` (m). Gains in rad/m, rad/(m s),
     rad s/m; the sign of kp decides which way the surface acts (positive for a depressor whose positive
     deflection pushes the body down). ``limit`` clamps the command (anti-windup)."""
+    _check("DepthAutopilot", name, setpoint, kp=kp, ki=ki, kd=kd, limit=limit)
     law = _DepthLaw(body, surface, setpoint, PID(kp, ki, kd, -limit, limit), period)
     return Controller(name, period, law, **options)
 
@@ -108,6 +133,7 @@ def PitchAutopilot(
     period: float = 0.1, limit: float = math.inf, **options,
 ) -> Controller:  # fmt: skip
     """Deflection of ``surface`` from the pitch error of ``body`` (rad); the derivative uses the pitch rate q."""
+    _check("PitchAutopilot", name, setpoint, kp=kp, ki=ki, kd=kd, limit=limit)
     law = _PitchLaw(body, surface, setpoint, PID(kp, ki, kd, -limit, limit), period)
     return Controller(name, period, law, **options)
 
@@ -118,6 +144,10 @@ def DepthPitchAutopilot(
     limit: float = math.inf, **options,
 ) -> Controller:  # fmt: skip
     """Outer depth loop commanding pitch (clamped to +-max_pitch) and inner pitch loop commanding the surface."""
+    _check(
+        "DepthPitchAutopilot", name, setpoint, depth_gains=depth_gains, pitch_gains=pitch_gains, max_pitch=max_pitch,
+        limit=limit,
+    )  # fmt: skip
     outer = PID(*depth_gains, -max_pitch, max_pitch)
     inner = PID(*pitch_gains, -limit, limit)
     return Controller(name, period, _DepthPitchLaw(body, surface, setpoint, outer, inner, period), **options)
