@@ -214,7 +214,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     """
     check_system("linearize", system)
     check_instance("linearize", "steady", steady, SteadyState, "a tocabs.SteadyState (tocabs.steady_state(system))")
-    check_number("linearize", "step", step, "(SI units of each coordinate and input)", positive=True)
+    check_number("linearize", "step", step, "", positive=True)
     st = steady if steady is not None else steady_state(system)
     topo, arrays, psi, _ = steady_frame(system)
     # six zero-amplitude probes of tow-point motion (omega 1 rad/s): per axis, a sine (velocity at
