@@ -16,6 +16,7 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
+from tocabs.analysis.status import SimulationError
 from tocabs.core.layout import (
     StateLayout,
     body_rates,
@@ -26,7 +27,7 @@ from tocabs.core.layout import (
     variable_lengths,
 )
 from tocabs.core.topology import Topology
-from tocabs.model import ModelError, Section, System
+from tocabs.model import Section, System
 from tocabs.results.dataset import Layout
 
 
@@ -49,9 +50,8 @@ def remesh(system: System, topo: Topology, lay: StateLayout, y: np.ndarray, t: f
         new_l0 = l0 - split
     else:
         if len(links) < 2 or (len(links) == 2 and cable.body is not None):
-            raise ModelError(
-                "payout.rate", f"reel-in at t={t:g} s", "cable left to reel in (the cable is at its shortest)"
-            )
+            message = f"payout.rate: reel-in at t={t:g} s with no cable left to reel in (the cable is at its shortest)"
+            raise SimulationError(message, t)
         l1 = links[1][1]
         p = l0 * u[j0] + l1 * u[j0 + 1]
         lm = float(np.linalg.norm(p))
@@ -65,8 +65,8 @@ def remesh(system: System, topo: Topology, lay: StateLayout, y: np.ndarray, t: f
         w = np.delete(w, j0 + 1, axis=0)
         u[j0], w[j0] = um, wm
         new_l0 = lm
-    path = f"cables.{cable.name}.sections"
-    sections = tuple(Section(kind, length, 1, f"{path}[{i}]") for i, (kind, length) in enumerate(links))
+    at = ("cables", cable.name, "sections")
+    sections = tuple(Section(kind, length, 1, (*at, i)) for i, (kind, length) in enumerate(links))
     cables = tuple(replace(c, sections=sections) if k == ci else c for k, c in enumerate(system.cables))
     new_lay = state_layout(len(u), lay.n_rigid, lay.n_variable)
     new_y = np.empty(new_lay.size)

@@ -36,6 +36,7 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
+from tocabs.analysis.arguments import check_instance, check_number, check_system
 from tocabs.analysis.steady import SteadyState, solve_steady, tangent_basis
 from tocabs.core.equilibrium import jacobian, make_probe, respond
 from tocabs.core.layout import (
@@ -55,7 +56,7 @@ from tocabs.core.layout import (
     response_layout,
 )
 from tocabs.core.prepared import prepare
-from tocabs.model import ModelError, RigidBody, System
+from tocabs.model import RigidBody, System
 from tocabs.model.ship import AXES
 
 FRAME_STATES = ("tow_x", "tow_y", "tow_z", "tow_x_rate", "tow_y_rate", "tow_z_rate", "speed")
@@ -227,6 +228,9 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
 
     step: finite-difference step in every coordinate and input (rad, rad/s, m, m/s, m/s^2).
     """
+    check_system("linearize", system)
+    check_instance("linearize", "steady", steady, SteadyState, "a tocabs.SteadyState (tocabs.steady_state(system))")
+    check_number("linearize", "step", step, "", positive=True)
     pr = prepare(system, steady=True)
     st = steady if steady is not None else solve_steady(pr)
     topo, arrays, drive, work, lay = pr.topology, pr.arrays, pr.drive, pr.work, pr.layout
@@ -234,10 +238,9 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     n, nr, ns = lay.n_links, lay.n_rigid, pr.n_surfaces
     y0 = np.asarray(st.state, dtype=np.float64)
     if st.topology.n_links != n or st.topology.n_rigid != nr or abs(st.heading - psi) > 1e-12:
-        raise ModelError(
-            "steady",
-            f"a steady state of {st.topology.n_links} links at heading {st.heading:g} rad",
-            f"the steady state of this system ({n} links, heading {psi:g} rad)",
+        raise ValueError(
+            f"linearize(): steady: got a steady state of {st.topology.n_links} links at heading {st.heading:g} rad, "
+            f"expected the steady state of this system ({n} links, heading {psi:g} rad)"
         )
     nq = lay.nq
     basis = tangent_basis(y0, lay, psi)
@@ -424,5 +427,5 @@ def _indices(kind: str, which: str | Sequence[str] | None, names: tuple[str, ...
     missing = [w for w in wanted if w not in lookup]
     if missing:
         shown = ", ".join(names[:12]) + (", ..." if len(names) > 12 else "")
-        raise ModelError(f"{kind}s", missing, f"names of the model's {kind}s: {shown}")
+        raise ValueError(f"{kind}s: got {missing!r}, expected names of the model's {kind}s: {shown}")
     return [lookup[w] for w in wanted]

@@ -17,8 +17,10 @@ import numpy as np
 import xarray as xr
 
 from tocabs.analysis.actuators import Actuators
+from tocabs.analysis.arguments import check_simulate
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.status import Failure, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
@@ -39,7 +41,7 @@ from tocabs.core.layout import (
 from tocabs.core.motion import frame_motion
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import Outputs, make_outputs
-from tocabs.core.stepper import OK, REMESH, STATUS_REASON, TABLEAUS, advance
+from tocabs.core.stepper import OK, REMESH, TABLEAUS, advance
 from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
@@ -51,15 +53,15 @@ log = logging.getLogger("tocabs")
 CHUNK_WALL_TARGET = 0.25  # s of wall time between returns to Python (progress, interrupts)
 CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to the results file
 MAX_CHUNK = 1000  # output times per chunk at most
-INTERRUPTED = "interrupted at t={t:.6g} s: stopped by the user (Ctrl-C)"
 
 
 @dataclass
 class Result:
-    """Outcome of a run: the dataset (DESIGN §3 names), status, solver statistics, final state."""
+    """Outcome of a run: the dataset (DESIGN §3 names), status (str(status) is the dataset's ``status``
+    attribute), solver statistics, final state."""
 
     dataset: xr.Dataset
-    status: str
+    status: Status
     stats: dict[str, float]
     final_state: InitialState
     topology: Topology = field(repr=False)
@@ -67,7 +69,7 @@ class Result:
 
     @property
     def ok(self) -> bool:
-        return self.status == "completed"
+        return self.status.ok
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
@@ -106,9 +108,10 @@ def simulate(
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
-    changes = dict(duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol,
-                   step=step, max_step=max_step, start=start)  # fmt: skip
-    changes = {k: v for k, v in changes.items() if v is not None}
+    settings = dict(duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol,
+                    step=step, max_step=max_step, start=start)  # fmt: skip
+    check_simulate(system, settings, initial, progress, case_text, output, controllers)
+    changes = {k: v for k, v in settings.items() if v is not None}
     if changes:
         system = system.with_settings(**changes)
     run = Run(system, initial=initial, controllers=controllers, case_text=case_text)
@@ -225,12 +228,12 @@ class Run:
         """Run to the end (or to a failure or Ctrl-C), appending to ``output`` as it goes."""
         cfg = self.system.simulation
         self.advance_chunk(self.times[:0])  # compile before the clock starts
-        writer = IncrementalWriter(output) if output is not None else None
+        writer = IncrementalWriter(output, Status.incomplete) if output is not None else None
         target = CHUNK_WALL_TARGET if writer is None else CHUNK_WALL_TARGET_WRITING
         samples = self.samples
         wall0 = wallclock.perf_counter()
         written, last_write = 0, -np.inf  # rows already in the output file; the first chunk goes at once
-        status = "completed"
+        status = Status.completed()
         chunk = 1
         while samples.done < len(self.times):
             t_list, rows, t_ctrl = self.next_times(chunk)
@@ -238,7 +241,7 @@ class Run:
             try:
                 code, k, out = self.advance_chunk(t_list)
             except KeyboardInterrupt:
-                status = INTERRUPTED.format(t=self.t)
+                status = Status.interrupted(self.t)
                 break
             commands = self.controls.command if self.controls is not None else None
             samples.store(out, min(k, rows), self.slots.link_slots(self.pr.topology), commands)
@@ -247,20 +250,20 @@ class Run:
                     writer.append(self.dataset(written, samples.done, "running", {}))
                     written, last_write = samples.done, wallclock.perf_counter()
             except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
-                status = INTERRUPTED.format(t=self.t)
+                status = Status.interrupted(self.t)
                 break
             if code == REMESH:
                 self.remesh()
                 continue
             if code != OK:
-                status = f"failed at t={self.t:.6g} s: {STATUS_REASON[code]}"
+                status = Status.from_code(code, self.t)
                 log.error("simulation %s", status)
                 break
             if self.controls is not None and k == len(t_list) and abs(self.t - t_ctrl) <= 1e-9:
                 try:
                     self.control(t_ctrl, Outputs(*(a[k - 1 : k] for a in out)))
                 except ControllerError as error:
-                    status = f"failed at t={self.t:.6g} s: {error}"
+                    status = Status.failed(self.t, Failure.CONTROLLER, str(error))
                     log.error("simulation %s", status)
                     break
             elapsed = wallclock.perf_counter() - c0
@@ -271,7 +274,7 @@ class Run:
         done = samples.done
         layout = self.slots.layout(self.pr.topology)
         _report_slack(self.times[:done], samples.out.ten[:done], layout)
-        ds = self.dataset(0, done, status, stats)
+        ds = self.dataset(0, done, str(status), stats)
         if writer is not None:
             writer.append(self.dataset(written, done, "running", {}))
             writer.finish(ds)

@@ -30,7 +30,9 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
+from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
 from tocabs.core.layout import StateLayout, directions, response_layout
 from tocabs.core.prepared import Prepared, prepare
@@ -46,7 +48,7 @@ FD_STEP = 1e-7  # rad: forward-difference step of the Newton Jacobian
 MAX_STEP = 0.5  # rad: largest Newton step in any coordinate
 
 
-class SteadyStateError(RuntimeError):
+class SteadyStateError(SimulationError):
     """No equilibrium was found; the message says where the balance fails and what may cause it."""
 
 
@@ -140,6 +142,10 @@ def steady_state(
     is found within ``max_iterations`` Newton iterations, or when the only one found needs a link in
     compression (a cable cannot push: there is no steady state with the cable taut).
     """
+    check_system("steady_state", system)
+    check_instance("steady_state", "guess", guess, InitialState, "a tocabs.InitialState")
+    check_number("steady_state", "tolerance", tolerance, "rad", positive=True)
+    check_count("steady_state", "max_iterations", max_iterations, 1)
     return solve_steady(prepare(system, steady=True), guess=guess, tolerance=tolerance, max_iterations=max_iterations)
 
 
@@ -155,7 +161,8 @@ def solve_steady(
         "max_residual": eq.residual,
         "wall_time": eq.wall_time,
     }
-    ds = make_dataset(pr.system, Layout.of(eq.topology), Samples.single(0.0, eq.outputs), "completed", stats)
+    status = str(Status.completed())
+    ds = make_dataset(pr.system, Layout.of(eq.topology), Samples.single(0.0, eq.outputs), status, stats)
     initial = InitialState.from_state_vector(eq.state, eq.layout, eq.heading, 0.0)
     return SteadyState(
         ds, initial, eq.state.copy(), eq.heading, eq.speed, eq.sweeps, eq.iterations, eq.residual, eq.topology
