@@ -60,6 +60,10 @@ drag_area = "0.1 m^2"
     result = runner.invoke(app, ["steady", str(case), "-o", str(tmp_path / "s.nc")])
     assert result.exit_code == 1, result.output
     assert "Traceback" not in result.output and "error:" in result.output
+    # a run that starts there has no results to keep: its SimulationError is a failed run, exit 1
+    run = runner.invoke(app, ["run", str(case), "-o", str(tmp_path / "r.nc"), "--duration", "1 s"])
+    assert run.exit_code == 1, run.output
+    assert "Traceback" not in run.output and "error: no steady state" in run.output
 
 
 def test_animate_writes_a_gif(tmp_path: Path) -> None:

@@ -25,9 +25,9 @@ class Outcome(Enum):
     """How a run ended."""
 
     COMPLETED = "completed"  # every output step was computed
-    FAILED = "failed"  # the run could not go on (see the status's failure and reason)
-    INTERRUPTED = "interrupted"  # stopped by the user (Ctrl-C)
-    INCOMPLETE = "incomplete"  # the file of a run still going, or of one killed or crashed
+    FAILED = "failed"  # the run could not go on: the status's failure says why and what to try
+    INTERRUPTED = "interrupted"  # stopped by the user (Ctrl-C); simulate(system, initial=result.final_state) goes on
+    INCOMPLETE = "incomplete"  # the file of a run still going, or of one killed or crashed: rerun to finish
 
 
 class Failure(Enum):
