@@ -3,7 +3,7 @@
 from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType, Section
 from tocabs.model.environment import Environment
-from tocabs.model.errors import ModelError
+from tocabs.model.errors import Location, ModelError
 from tocabs.model.payout import Payout
 from tocabs.model.rigid import LiftingSurface, RigidBody
 from tocabs.model.schedule import Schedule
@@ -18,6 +18,7 @@ __all__ = [
     "Environment",
     "Harmonic",
     "LiftingSurface",
+    "Location",
     "ModelError",
     "Payout",
     "PointBody",
