@@ -25,6 +25,7 @@ from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
 from tocabs.case.errors import show
 from tocabs.case.units import describe
+from tocabs.cli import stats as stats_command
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
 
@@ -427,3 +428,7 @@ def animate(
     output.parent.mkdir(parents=True, exist_ok=True)
     path = animate_shapes(ds, output, view=view, fps=fps, max_frames=frames)
     typer.echo(f"wrote {path}")
+
+
+# statistics of result time series (tocabs.cli.stats)
+app.command()(stats_command.stats)
