@@ -4,7 +4,7 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
      python benchmarks/bench_all.py --readme   (also writes them into README.md, "## Performance")
 
 1. Right-hand-side cost versus links, and the 50-link tow in waves (benchmarks/bench_core.py).
-2. tocabs against MoorDyn v2 on the same towed cables (tests/crosscheck/moordyn_cases.py
+2. tocabs against MoorDyn v2 on the same towed cables (tests/_support/moordyn_cases.py
    ``bench_tow``: 500 m at 3 m/s, 500 kg body, tow point 20 m deep heaving 1.5 m at 8 s, with 20, 40
    and 80 links; and ``TOWED_HEAVE``, the 100 m tow of the agreement tests, with 20 and 40 links:
    shorter segments, so shorter MoorDyn steps), 60 s from the steady tow. Matched accuracy: each
@@ -48,12 +48,11 @@ import numpy as np  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(ROOT / "tests" / "crosscheck"))
-
-import moordyn_cases as mc  # noqa: E402
+sys.path.insert(0, str(ROOT / "tests"))
 
 import bench_core  # noqa: E402
 import tocabs  # noqa: E402
+from _support import moordyn_cases as mc  # noqa: E402
 
 DURATION = 60.0
 OUTPUT = 0.1
@@ -468,7 +467,7 @@ def report(core, rtf, duel, paper, ana, start, host) -> str:
         lines += [
             "",
             "tocabs and MoorDyn on the same tows, 60 s from the steady tow: the 500 m tow (3 m/s, 500 kg body, "
-            "tow point 20 m deep heaving 1.5 m at 8 s; tests/crosscheck/moordyn_cases.py `bench_tow`) and the "
+            "tow point 20 m deep heaving 1.5 m at 8 s; tests/_support/moordyn_cases.py `bench_tow`) and the "
             "100 m tow of the agreement tests (2 m/s, 200 kg body, 1.5 m at 8 s; `TOWED_HEAVE`). Each code at "
             "its cheapest setting whose tow-point tension series (every 0.1 s) stays within 1% of the mean "
             "tension of that code's converged answer at the same links (tocabs: dopri5 rtol 1e-10; MoorDyn: "

@@ -12,13 +12,13 @@ from scipy.linalg import eigh
 from scipy.special import roots_laguerre
 
 import tocabs
+from _support.systems import G, half_lumped_chain, one_cable_tow, winged_fish
+from _support.systems import point_mass_chain as chain_of_point_masses
 from tocabs import (
-    BranchPoint,
     Cable,
     CableType,
     Environment,
     Harmonic,
-    LiftingSurface,
     ModelError,
     PointBody,
     RigidBody,
@@ -27,26 +27,10 @@ from tocabs import (
     System,
 )
 
-RHO, G = 1025.0, 9.81
-MASSLESS = 1e-9  # kg/m: the engine needs mass_per_length > 0; shifts frequencies by ~1e-10
-
 
 def point_mass_chain(n: int, m: float, a: float) -> System:
     """REFERENCES V1 exact discrete chain: n point masses m at the lower ends of n massless links of length a."""
-    wire = CableType("wire", diameter=1e-3, mass_per_length=MASSLESS, normal_drag=0.0, tangential_drag=0.0)
-    cables = [
-        Cable(f"link{i}", (Section("wire", a, 1),), origin="tow_point" if i == 0 else BranchPoint(f"link{i - 1}", a),
-              body=f"mass{i}")
-        for i in range(n)
-    ]  # fmt: skip
-    bodies = [PointBody(f"mass{i}", m) for i in range(n)]
-    return System(tuple(cables), (wire,), tuple(bodies), environment=Environment(fluid="vacuum"))
-
-
-def half_lumped_chain(n: int, length: float, ml: float) -> System:
-    chain = CableType("chain", diameter=0.01, mass_per_length=ml, normal_drag=0.0, tangential_drag=0.0)
-    cable = Cable("chain", (Section("chain", length, n),))
-    return System((cable,), (chain,), environment=Environment(fluid="vacuum"))
+    return chain_of_point_masses([m] * n, a)
 
 
 @pytest.mark.parametrize("n", [2, 3, 5, 10])
@@ -114,30 +98,10 @@ def test_rigid_body_pendulum_on_a_link() -> None:
 
 def winged_tow() -> System:
     """A rigid towed body with a depressor wing, tailplane and fin, in a sheared current."""
-    body = RigidBody(
-        "fish",
-        mass=300.0,
-        inertia=(20.0, 80.0, 80.0),
-        length=2.5,
-        volume=0.15,
-        centre_of_buoyancy=(0.0, 0.0, -0.05),
-        attachment=(0.3, 0.0, -0.4),
-        added_mass_coefficients=(("X_udot", -15.0), ("Z_wdot", -150.0), ("M_qdot", -40.0), ("Y_vdot", -150.0)),
-        hydrodynamics=(("X_uu", -25.0), ("Z_ww", -300.0), ("Y_vv", -300.0), ("M_q", -200.0), ("N_r", -200.0)),
-        surfaces=(
-            LiftingSurface("wing", area=0.4, position=(0.1, 0.0, 0.0), span_axis=(0.0, -1.0, 0.0), lift_slope=4.0,
-                           deflection=math.radians(4.0)),
-            LiftingSurface("tail", area=0.2, position=(-1.0, 0.0, 0.0), lift_slope=4.0),
-            LiftingSurface("fin", area=0.15, position=(-1.0, 0.0, -0.2), span_axis=(0.0, 0.0, 1.0), lift_slope=4.0),
-        ),
-    )  # fmt: skip
-    return System(
-        cables=[Cable("main", [Section("c", 100.0, 12)], body="fish")],
-        cable_types=[CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
-        bodies=[body],
-        environment=Environment(current=((0.0, 0.3, 0.0, 0.0), (100.0, 0.0, 0.1, 0.0))),
-        ship=Ship(speed=3.0),
-    )
+    body = winged_fish()
+    cable_type = CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)
+    current = Environment(current=((0.0, 0.3, 0.0, 0.0), (100.0, 0.0, 0.1, 0.0)))
+    return one_cable_tow(cable_type, body, 100.0, 12, ship=Ship(speed=3.0), environment=current)
 
 
 def test_jacobians_agree_at_two_step_sizes() -> None:
@@ -232,12 +196,9 @@ def test_vacuum_chain_tension_follows_tow_point_acceleration() -> None:
 
 def heaved_tow(amplitude: float = 0.0, period: float = 6.0) -> System:
     motion = (Harmonic("z", amplitude, period),) if amplitude else ()
-    return System(
-        cables=[Cable("main", [Section("c", 100.0, 20)], body="fish")],
-        cable_types=[CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
-        bodies=[PointBody("fish", 500.0, volume=0.1, drag_area=0.5, added_mass_coefficient=0.5)],
-        ship=Ship(speed=3.0, tow_point_motion=motion),
-    )
+    cable_type = CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)
+    fish = PointBody("fish", 500.0, volume=0.1, drag_area=0.5, added_mass_coefficient=0.5)
+    return one_cable_tow(cable_type, fish, 100.0, 20, ship=Ship(speed=3.0, tow_point_motion=motion))
 
 
 def test_heave_response_matches_the_nonlinear_simulation() -> None:
@@ -290,11 +251,13 @@ def test_model_is_invariant_to_the_heading() -> None:
 
 
 def test_python_control_state_space() -> None:
-    """to_control() gives a python-control StateSpace with the same matrices and signal names."""
+    """to_control() gives a python-control StateSpace with the same matrices and signal names ("." -> "_")."""
     control = pytest.importorskip("control")
     lin = tocabs.linearize(heaved_tow())
     sys = lin.to_control()
     assert isinstance(sys, control.StateSpace)
     np.testing.assert_array_equal(sys.A, lin.A)
+    np.testing.assert_array_equal(sys.D, lin.D)
     assert sys.input_labels[:4] == ["tow_x_ddot", "tow_y_ddot", "tow_z_ddot", "speed_dot"]
-    assert sys.output_labels[0] == "tow_tension"
+    assert sys.output_labels == [n.replace(".", "_") for n in lin.output_names]
+    assert "fish_depth" in sys.output_labels

@@ -9,31 +9,22 @@ import pytest
 import xarray as xr
 
 import tocabs
-from tocabs import Cable, CableType, Environment, Harmonic, InitialState, ModelError, PointBody, Section, Ship, System
+from _support.systems import G, one_cable_tow, pendulum
+from tocabs import CableType, Harmonic, InitialState, ModelError, PointBody, Ship, System
 from tocabs import SimulationSettings as Settings
-
-G = 9.81
 
 
 def _towed(**settings: object) -> System:
-    return System(
-        cables=[Cable("main", [Section("c", 100.0, 10)], body="fish")],
-        cable_types=[CableType("c", 0.02, 1.0)],
-        bodies=[PointBody("fish", 200.0, drag_area=0.2)],
-        ship=Ship(speed=3.0),
-        simulation=Settings(**{"duration": 10.0, "output_interval": 0.5, **settings}),
-    )
+    cable_type, fish = CableType("c", 0.02, 1.0), PointBody("fish", 200.0, drag_area=0.2)
+    simulation = Settings(**{"duration": 10.0, "output_interval": 0.5, **settings})
+    return one_cable_tow(cable_type, fish, 100.0, 10, ship=Ship(speed=3.0), simulation=simulation)
 
 
 def _heaved_pendulum(amplitude: float, period: float) -> System:
     """One link in vacuum hanging from a tow point that oscillates vertically."""
-    return System(
-        cables=[Cable("p", [Section("c", 2.0, 1)], body="m")],
-        cable_types=[CableType("c", 0.01, 1e-9, normal_drag=0.0, tangential_drag=0.0)],
-        bodies=[PointBody("m", 10.0)],
-        environment=Environment(fluid="vacuum"),
-        ship=Ship(tow_point_motion=(Harmonic("z", amplitude, period),)),
-        simulation=Settings(duration=3.0, output_interval=0.01, rtol=1e-10, atol=1e-10),
+    ship = Ship(tow_point_motion=(Harmonic("z", amplitude, period),))
+    return pendulum(
+        2.0, 10.0, ship=ship, simulation=Settings(duration=3.0, output_interval=0.01, rtol=1e-10, atol=1e-10)
     )
 
 

@@ -3,13 +3,28 @@
 from __future__ import annotations
 
 import math
-import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
 
 import tocabs
+from _support.references import towed_chain_statics
+from _support.systems import (
+    RHO,
+    RHO_AIR,
+    T2,
+    T2_DEPTH,
+    T2_LAYBACK,
+    T2_TENSION,
+    G,
+    helicopter_statics_data,
+    helicopter_tow,
+    one_cable_tow,
+    t1_case,
+    towed_by_weights,
+    winged_fish,
+)
 from tocabs import (
     BranchPoint,
     Cable,
@@ -25,49 +40,7 @@ from tocabs import (
     System,
 )
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "validation"))
-from discrete_statics import towed_chain_statics
-
-RHO, RHO_AIR, G = 1025.0, 1.225, 9.81
 EXAMPLES = sorted((Path(__file__).resolve().parents[2] / "examples").glob("*.toml"))
-
-
-def towed(
-    n: int,
-    *,
-    length: float,
-    d: float,
-    cn: float,
-    ct: float,
-    wet_weight: float,
-    speed: float,
-    body_weight: float,
-    body_drag: float,
-) -> System:
-    """A point body on one cable of ``n`` links, sized from wet weights (N/m, N) and the body drag (N)."""
-    mass_per_length = (wet_weight + RHO * G * np.pi * d**2 / 4) / G
-    body = PointBody("fish", mass=body_weight / G, drag_area=2 * body_drag / (RHO * speed**2))
-    return System(
-        cables=[Cable("main", [Section("c", length, n)], body="fish")],
-        cable_types=[CableType("c", d, mass_per_length, normal_drag=cn, tangential_drag=ct)],
-        bodies=[body],
-        ship=Ship(speed=speed),
-    )
-
-
-T2 = dict(length=300.0, d=0.02, cn=1.5, ct=0.0, wet_weight=0.0, speed=1.5, body_weight=2000.0, body_drag=500.0)
-
-
-def t1_case() -> tuple[dict[str, float], float]:
-    """REFERENCES V3 T1 (Ct chosen so that F_t = 0.02 R on the straight cable) and its critical angle, rad."""
-    d, speed, cn, w = 0.02, 2.0, 1.2, 20.0
-    r = 0.5 * RHO * cn * d * speed**2
-    k = w / r
-    phi_c = math.acos((math.sqrt(k * k + 4) - k) / 2)
-    ct = 0.02 * cn / (math.pi * math.cos(phi_c) ** 2)
-    case = dict(length=500.0, d=d, cn=cn, ct=ct, wet_weight=w, speed=speed, body_weight=1000.0 * math.tan(phi_c),
-                body_drag=1000.0)  # fmt: skip
-    return case, phi_c
 
 
 @pytest.mark.parametrize("n", [20, 50, 100])
@@ -75,27 +48,27 @@ def test_v3_t2_weightless_cable(n: int) -> None:
     """REFERENCES V3 T2: depth 126.29139 m, layback 259.06031 m, tension 2061.5528 N all along.
 
     The steady state equals the exact statics of the same lumped chain (``towed_chain_statics``,
-    computed independently) to round-off, hence Pode's continuous solution within the V3
-    discretisation bound 1.6/N^2; the tow-point force of a weightless cable is exact for any N (the
-    links' own tensions differ from it by the lumped half-link drag: they are checked against the
-    lumped statics).
+    computed independently) to round-off, hence Pode's continuous solution within the lumped chain's
+    discretisation error (V3; measured -0.26/N^2 in depth, +0.099/N^2 in layback, held to 0.5/N^2 and
+    0.2/N^2, about 2x); the tow-point force of a weightless cable is exact for any N (the links' own
+    tensions differ from it by the lumped half-link drag: they are checked against the lumped statics).
     """
-    ds = tocabs.steady_state(towed(n, **T2)).dataset
+    ds = tocabs.steady_state(towed_by_weights(n, **T2)).dataset
     exact = towed_chain_statics(n=n, rho=RHO, **T2)
     depth, layback = ds.body_depth.values[0, 0], -ds.body_position.values[0, 0, 0]
     assert depth == pytest.approx(exact.depth, rel=1e-11)
     assert layback == pytest.approx(exact.layback, rel=1e-11)
-    assert ds.tow_tension.values[0] == pytest.approx(2061.5528, rel=3e-8)  # reference rounded to 8 digits
+    assert ds.tow_tension.values[0] == pytest.approx(T2_TENSION, rel=3e-8)  # reference rounded to 8 digits
     assert ds.link_tension.values[0, 0] == pytest.approx(exact.top_link_tension, rel=1e-11)
-    assert abs(depth / 126.29139 - 1) <= 1.6 / n**2
-    assert abs(layback / 259.06031 - 1) <= 1.6 / n**2
+    assert abs(depth / T2_DEPTH - 1) <= 0.5 / n**2
+    assert abs(layback / T2_LAYBACK - 1) <= 0.2 / n**2
 
 
 def test_v3_t2_depth_converges_at_second_order() -> None:
     """REFERENCES V3 discretisation: steady depth errors at N = 20, 50, 100 fall as 1/N^2 (order 2 +- 0.05)."""
     ns = [20, 50, 100]
-    depths = [tocabs.steady_state(towed(n, **T2)).dataset.body_depth.values[0, 0] for n in ns]
-    errors = np.array(depths) - 126.29139
+    depths = [tocabs.steady_state(towed_by_weights(n, **T2)).dataset.body_depth.values[0, 0] for n in ns]
+    errors = np.array(depths) - T2_DEPTH
     orders = -np.diff(np.log(np.abs(errors))) / np.diff(np.log(ns))
     assert np.all(np.abs(orders - 2.0) < 0.05), orders
 
@@ -110,7 +83,7 @@ def test_v3_t1_straight_critical_cable(n: int) -> None:
     """
     case, phi_c = t1_case()
     assert math.degrees(phi_c) == pytest.approx(35.19506, abs=1e-5)
-    ds = tocabs.steady_state(towed(n, **case)).dataset
+    ds = tocabs.steady_state(towed_by_weights(n, **case)).dataset
     assert ds.body_depth.values[0, 0] == pytest.approx(288.18091, rel=2e-8)
     assert ds.tow_tension.values[0] == pytest.approx(7479.3168, rel=2e-8)
     np.testing.assert_allclose(ds.link_theta1.values[0], 35.19506, atol=1e-5)
@@ -123,42 +96,23 @@ def test_v3_t1_straight_critical_cable(n: int) -> None:
 
 def sheared_tow() -> System:
     """A towed point body in a depth-dependent current with a cross-flow component (a 3-D shape)."""
-    return System(
-        cables=[Cable("main", [Section("c", 300.0, 30)], body="fish")],
-        cable_types=[CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
-        bodies=[PointBody("fish", 500.0, volume=0.1, drag_area=0.5, added_mass_coefficient=0.5)],
+    return one_cable_tow(
+        CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01),
+        PointBody("fish", 500.0, volume=0.1, drag_area=0.5, added_mass_coefficient=0.5),
+        300.0,
+        30,
         environment=Environment(current=((0.0, 0.6, 0.4, 0.0), (150.0, -0.2, 0.0, 0.0))),
         ship=Ship(speed=2.5, heading=math.radians(30.0)),
         simulation=SimulationSettings(duration=60.0, output_interval=1.0),
     )
 
 
-def winged_fish() -> RigidBody:
-    """A rigid towed body with a depressor wing, a tailplane and a fin: trimmed by lift and moments."""
-    return RigidBody(
-        "fish",
-        mass=300.0,
-        inertia=(20.0, 80.0, 80.0),
-        length=2.5,
-        volume=0.15,
-        centre_of_buoyancy=(0.0, 0.0, -0.05),
-        attachment=(0.3, 0.0, -0.4),
-        added_mass_coefficients=(("X_udot", -15.0), ("Z_wdot", -150.0), ("M_qdot", -40.0), ("Y_vdot", -150.0)),
-        hydrodynamics=(("X_uu", -25.0), ("Z_ww", -300.0), ("Y_vv", -300.0), ("M_q", -200.0), ("N_r", -200.0)),
-        surfaces=(
-            LiftingSurface("wing", area=0.4, position=(0.1, 0.0, 0.0), span_axis=(0.0, -1.0, 0.0), lift_slope=4.0,
-                           deflection=math.radians(4.0)),
-            LiftingSurface("tail", area=0.2, position=(-1.0, 0.0, 0.0), lift_slope=4.0),
-            LiftingSurface("fin", area=0.15, position=(-1.0, 0.0, -0.2), span_axis=(0.0, 0.0, 1.0), lift_slope=4.0),
-        ),
-    )  # fmt: skip
-
-
 def rigid_tow(body: RigidBody | None = None) -> System:
-    return System(
-        cables=[Cable("main", [Section("c", 150.0, 25)], body="fish")],
-        cable_types=[CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
-        bodies=[body or winged_fish()],
+    return one_cable_tow(
+        CableType("c", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01),
+        body or winged_fish(),
+        150.0,
+        25,
         environment=Environment(current=((0.0, 0.3, 0.0, 0.0), (100.0, 0.0, 0.1, 0.0))),
         ship=Ship(speed=3.0),
         simulation=SimulationSettings(duration=60.0, output_interval=1.0),
@@ -303,26 +257,8 @@ def test_aerostat_in_wind() -> None:
 
 def test_helicopter_tow_in_air() -> None:
     """A body towed in air below a helicopter at 30 m/s matches the exact lumped statics (as test_air_tow)."""
-    system = System(
-        cables=[Cable("tow", [Section("line", 30.0, 10)], body="bird")],
-        cable_types=[CableType("line", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01)],
-        bodies=[PointBody("bird", mass=100.0, volume=0.05, drag_area=1.0)],
-        environment=Environment(fluid="air"),
-        ship=Ship(speed=30.0, tow_point=(0.0, 0.0, -50.0)),
-    )
-    ds = tocabs.steady_state(system).dataset
-    exact = towed_chain_statics(
-        n=10,
-        length=30.0,
-        d=0.01,
-        cn=1.2,
-        ct=0.01,
-        wet_weight=(0.2 - RHO_AIR * np.pi * 0.01**2 / 4) * G,
-        speed=30.0,
-        rho=RHO_AIR,
-        body_weight=(100.0 - RHO_AIR * 0.05) * G,
-        body_drag=0.5 * RHO_AIR * 1.0 * 30.0**2,
-    )
+    ds = tocabs.steady_state(helicopter_tow()).dataset
+    exact = towed_chain_statics(**helicopter_statics_data())
     assert ds.body_depth.values[0, 0] == pytest.approx(-50.0 + exact.depth, rel=1e-11)
     assert ds.tow_tension.values[0] == pytest.approx(exact.tow_force, rel=1e-11)
 

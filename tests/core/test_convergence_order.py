@@ -14,9 +14,10 @@ import pytest
 from scipy.special import ellipj, ellipk
 
 import tocabs
-from tocabs import Cable, CableType, Environment, InitialState, PointBody, Section, Ship, System
+from _support.systems import G, one_cable_tow
+from _support.systems import pendulum as shared_pendulum
+from tocabs import CableType, InitialState, PointBody, Ship, System
 
-G = 9.81
 LENGTH = 1.0
 DURATION = 2.0
 # binary-fraction steps: every step lands exactly on the output time, with no stretched last step
@@ -24,9 +25,7 @@ STEPS = (1 / 32, 1 / 64, 1 / 128)
 
 
 def pendulum() -> System:
-    rod = CableType("rod", diameter=1e-3, mass_per_length=1e-9, normal_drag=0.0, tangential_drag=0.0)
-    cable = Cable("rod", (Section("rod", LENGTH, 1),), body="bob")
-    return System((cable,), (rod,), (PointBody("bob", 1.0),), environment=Environment(fluid="vacuum"))
+    return shared_pendulum(LENGTH, 1.0)
 
 
 HORIZONTAL = InitialState(np.array([[1.0, 0.0, 0.0]]), np.zeros((1, 3)))
@@ -64,9 +63,7 @@ def test_rk4_order_pendulum() -> None:
 
 def towed_cable() -> System:
     wire = CableType("wire", diameter=0.02, mass_per_length=1.0, normal_drag=1.2, tangential_drag=0.01)
-    cable = Cable("main", (Section("wire", 50.0, 10),), body="fish")
-    fish = PointBody("fish", 50.0, volume=0.01, drag_area=0.2)
-    return System((cable,), (wire,), (fish,), ship=Ship(speed=2.0))
+    return one_cable_tow(wire, PointBody("fish", 50.0, volume=0.01, drag_area=0.2), 50.0, 10, ship=Ship(speed=2.0))
 
 
 def test_rk4_order_towed_cable() -> None:

@@ -1,6 +1,6 @@
 """REFERENCES V7: tocabs against MoorDyn v2, the same systems built in both codes.
 
-Three cases (tests/crosscheck/moordyn_cases.py holds them and the conventions matched): a hanging
+Three cases (tests/_support/moordyn_cases.py holds them and the conventions matched): a hanging
 line with an end mass whose top is moved sideways; a towed line with a point body, steady and with
 the tow point heaving (MoorDyn: a uniform current past a fixed, then heaving, fairlead); a tethered
 buoy in a sheared current, steady and in the transient after the current is switched on.
@@ -38,7 +38,7 @@ import pytest
 
 moordyn = pytest.importorskip("moordyn")
 
-from moordyn_cases import (  # noqa: E402
+from _support.moordyn_cases import (  # noqa: E402
     BUOY,
     EA_DEFAULT,
     HANGING,

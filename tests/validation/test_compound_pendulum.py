@@ -26,6 +26,7 @@ import pytest
 from scipy.linalg import eigh
 
 import tocabs
+from _support.signals import zero_crossings
 from tocabs import Cable, CableType, Environment, InitialState, RigidBody, Section, System
 from tocabs.analysis.initial import quaternion_from_euler
 
@@ -49,21 +50,6 @@ def system() -> System:
     body = RigidBody("bob", mass=MASS, inertia=INERTIA, length=1.2, attachment=(0.0, 0.0, -DROP))
     cable = Cable("rod", (Section("rod", LINK_LENGTH, 1),), body="bob")
     return System((cable,), (ROD,), (body,), environment=Environment(fluid="vacuum"))
-
-
-def zero_crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Times where x changes sign, from a degree-5 polynomial through the 6 samples around each."""
-    found = []
-    s = np.sign(x)
-    for i in np.flatnonzero(s[:-1] * s[1:] < 0):
-        if i < 2 or i + 4 > len(t):
-            continue
-        window = slice(i - 2, i + 4)
-        poly = np.polynomial.Polynomial.fit(t[window], x[window], 5)
-        roots = [r.real for r in poly.roots() if abs(r.imag) < 1e-9 and t[i] <= r.real <= t[i + 1]]
-        assert len(roots) == 1
-        found.append(roots[0])
-    return np.asarray(found)
 
 
 def test_derivation_matches_quoted_pendulum():

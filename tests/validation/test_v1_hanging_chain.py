@@ -19,25 +19,12 @@ import math
 import numpy as np
 import pytest
 from scipy.linalg import eigh
-from scipy.optimize import minimize_scalar
 from scipy.special import roots_laguerre
 
 import tocabs
-from tocabs import BranchPoint, Cable, CableType, Environment, InitialState, PointBody, Section, System
-
-G = 9.81
-MASSLESS = 1e-9  # kg/m: the engine needs mass_per_length > 0; 1e-9 kg/m shifts nothing we measure above 1e-9
-
-
-def point_mass_chain(masses: list[float], a: float, ml: float = MASSLESS) -> System:
-    """Point masses ``masses`` (top first) at the lower ends of one-link cables of length ``a``."""
-    wire = CableType("wire", diameter=1e-3, mass_per_length=ml, normal_drag=0.0, tangential_drag=0.0)
-    cables, bodies = [], []
-    for i, m in enumerate(masses):
-        origin = "tow_point" if i == 0 else BranchPoint(f"link{i - 1}", a)
-        cables.append(Cable(f"link{i}", (Section("wire", a, 1),), origin=origin, body=f"mass{i}"))
-        bodies.append(PointBody(f"mass{i}", m))
-    return System(tuple(cables), (wire,), tuple(bodies), environment=Environment(fluid="vacuum"))
+from _support.signals import measure_frequency
+from _support.systems import MASSLESS, G, half_lumped_chain, point_mass_chain
+from tocabs import Cable, CableType, Environment, InitialState, Section, System
 
 
 def alternating_chain(n: int, m: float, a: float) -> System:
@@ -61,15 +48,6 @@ EXACT_CHAIN_BUILDERS = {
 }
 
 
-def half_lumped_chain(n: int, length: float, ml: float, end_mass: float | None = None) -> System:
-    """One cable of ``n`` equal links and ``ml`` kg/m, optionally with a point body at its end."""
-    chain = CableType("chain", diameter=0.01, mass_per_length=ml, normal_drag=0.0, tangential_drag=0.0)
-    body = None if end_mass is None else "weight"
-    bodies = () if end_mass is None else (PointBody("weight", end_mass),)
-    cable = Cable("chain", (Section("chain", length, n),), body=body)
-    return System((cable,), (chain,), bodies, environment=Environment(fluid="vacuum"))
-
-
 def directions_from_offsets(x: np.ndarray, a: float) -> np.ndarray:
     """Link unit vectors (N, 3) of a chain of links of length ``a`` whose nodes 1..N sit at horizontal offsets x."""
     dx = np.diff(np.concatenate([[0.0], x]))
@@ -85,29 +63,6 @@ def chain_stiffness(tension: np.ndarray, a: float) -> np.ndarray:
         if i + 1 < n:
             k[i, i + 1] = k[i + 1, i] = -tension[i + 1]
     return k / a
-
-
-def measure_frequency(t: np.ndarray, q: np.ndarray) -> float:
-    """Angular frequency of a single-frequency signal q(t).
-
-    A first estimate from the mean spacing of the zero crossings (linear interpolation) brackets the
-    frequency within 1%; it is refined by least squares on q = A cos(w t) + B sin(w t) + C, with A, B, C
-    eliminated linearly (variable projection), which uses every sample rather than the crossings only.
-    """
-    s = np.sign(q)
-    i = np.flatnonzero(s[:-1] * s[1:] < 0)
-    crossings = t[i] - q[i] * (t[i + 1] - t[i]) / (q[i + 1] - q[i])
-    if len(crossings) < 10:
-        raise AssertionError(f"only {len(crossings)} zero crossings: the signal does not oscillate")
-    w0 = math.pi / np.mean(np.diff(crossings))
-
-    def cost(w: float) -> float:
-        basis = np.stack([np.cos(w * t), np.sin(w * t), np.ones_like(t)], axis=1)
-        coef, *_ = np.linalg.lstsq(basis, q, rcond=None)
-        return float(np.sum((q - basis @ coef) ** 2))
-
-    best = minimize_scalar(cost, bounds=(0.99 * w0, 1.01 * w0), method="bounded", options={"xatol": 1e-13 * w0})
-    return float(best.x)
 
 
 # ---------------------------------------------------------------------------------------------- static

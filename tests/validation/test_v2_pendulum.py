@@ -17,16 +17,9 @@ from scipy.signal import find_peaks
 from scipy.special import ellipk
 
 import tocabs
+from _support.signals import zero_crossings
+from _support.systems import MASSLESS, ROD, G, pendulum
 from tocabs import BranchPoint, Cable, CableType, Environment, InitialState, PointBody, Section, System
-
-G = 9.81
-MASSLESS = 1e-9  # kg/m: the engine needs mass_per_length > 0; 1e-9 kg/m shifts nothing we measure above 1e-9
-ROD = CableType("rod", diameter=1e-3, mass_per_length=MASSLESS, normal_drag=0.0, tangential_drag=0.0)
-
-
-def pendulum(length: float, mass: float) -> System:
-    cable = Cable("rod", (Section("rod", length, 1),), body="bob")
-    return System((cable,), (ROD,), (PointBody("bob", mass),), environment=Environment(fluid="vacuum"))
 
 
 def double_pendulum(length: float, mass: float) -> tuple[System, np.ndarray]:
@@ -58,24 +51,6 @@ def at_angles(*theta: float) -> InitialState:
     """Links in the x-z plane at angles theta (rad) from the downward vertical, at rest."""
     d = np.array([[math.sin(t), 0.0, math.cos(t)] for t in theta])
     return InitialState(d, np.zeros_like(d))
-
-
-def zero_crossings(t: np.ndarray, x: np.ndarray) -> np.ndarray:
-    """Times where x changes sign, each from a degree-5 polynomial through the 6 samples around it.
-
-    With ~100+ samples per period the interpolation error is ~ (omega dt)^6 / 720 < 1e-13 of a period.
-    """
-    s = np.sign(x)
-    found = []
-    for i in np.flatnonzero(s[:-1] * s[1:] < 0):
-        if i < 2 or i + 4 > len(t):
-            continue
-        window = slice(i - 2, i + 4)
-        poly = np.polynomial.Polynomial.fit(t[window], x[window], 5)
-        roots = [r.real for r in poly.roots() if abs(r.imag) < 1e-9 and t[i] <= r.real <= t[i + 1]]
-        assert len(roots) == 1, f"no unique crossing between t={t[i]} and t={t[i + 1]}"
-        found.append(roots[0])
-    return np.asarray(found)
 
 
 def test_reference_period_ratios() -> None:

@@ -20,11 +20,9 @@ import pytest
 from scipy.integrate import quad, solve_ivp
 
 import tocabs
+from _support.compiled import compiled
 from tocabs import Cable, CableType, RigidBody, Schedule, Section, Ship, System
-from tocabs.core.arrays import build_arrays
 from tocabs.core.bodies import body_forces
-from tocabs.core.rhs import make_work
-from tocabs.core.topology import build_topology
 from tocabs.model.rigid import lamb_spheroid_coefficients
 
 RHO = 1025.0
@@ -92,9 +90,7 @@ class FreeBody:
     def __init__(self, body: RigidBody) -> None:
         assert body.attachment == (0.0, 0.0, 0.0) and body.centre_of_buoyancy == (0.0, 0.0, 0.0)
         system = one_link_system(body)
-        topo = build_topology(system)
-        self.arrays = build_arrays(system, topo)
-        self.work = make_work(topo.n_links, len(topo.row_idx), topo.n_rigid, len(self.arrays.srf))
+        topo, self.arrays, self.work = compiled(system)
         self.n = topo.n_links
         self.node = int(topo.rb_node[0])
         self.y = np.zeros(6 * self.n + 7)

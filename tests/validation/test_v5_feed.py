@@ -4,9 +4,9 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
 
 import tocabs
+from _support.references import pode_towed_cable
 from tocabs import (
     Cable,
     CableType,
@@ -85,19 +85,6 @@ def test_no_jump_at_insertion_or_removal() -> None:
     np.testing.assert_allclose(ds.tow_tension.values[-1], (M + ML * 95.0) * G, rtol=1e-9)
 
 
-def _pode(length: float, *, w: float, d: float, cn: float, ct: float, speed: float, wb: float, db: float):
-    """Depth and top tension of the continuous towed cable (REFERENCES V3 equations), rho = 1025."""
-    r = 0.5 * 1025.0 * cn * d * speed**2
-
-    def rhs(_s: float, y: np.ndarray) -> list[float]:
-        t, phi = y[0], y[1]
-        ft = 0.5 * 1025.0 * ct * np.pi * d * speed**2 * np.cos(phi) ** 2
-        return [w * np.sin(phi) + ft, (w * np.cos(phi) - r * np.sin(phi) ** 2) / t, np.sin(phi)]
-
-    sol = solve_ivp(rhs, (0.0, length), [np.hypot(wb, db), np.arctan2(wb, db), 0.0], rtol=1e-11, atol=1e-9)
-    return sol.y[2, -1], sol.y[0, -1]
-
-
 @pytest.mark.slow
 def test_deploy_200_to_1000_m_ends_at_the_1000_m_steady_tow() -> None:
     """Feed mode, 200 m to 1000 m at 2 m/s with a point body, then settled: depth and tow tension of
@@ -122,7 +109,7 @@ def test_deploy_200_to_1000_m_ends_at_the_1000_m_steady_tow() -> None:
     ds = result.dataset
     n_links = int(np.count_nonzero(~np.isnan(ds.link_length.values[-1])))
     assert ds.cable_length.values[-1, 0] == pytest.approx(1000.0, abs=1e-6)
-    depth, tension = _pode(1000.0, w=w, d=d, cn=cn, ct=ct, speed=speed, wb=wb, db=db)
+    depth, tension = pode_towed_cable(1000.0, w=w, d=d, cn=cn, ct=ct, speed=speed, wb=wb, db=db)
     bound = 1.6 / n_links**2
     assert abs(ds.body_depth.values[-1, 0] / depth - 1) < bound
     assert abs(ds.tow_tension.values[-1] / tension - 1) < 2 * bound

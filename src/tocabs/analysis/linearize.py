@@ -188,20 +188,25 @@ class LinearModel:
         )
 
     def to_control(self):
-        """The model as a python-control ``StateSpace`` (inputs named after the derivative B takes)."""
+        """The model as a python-control ``StateSpace`` (inputs named after the derivative B takes).
+
+        python-control reserves "." in signal names for subsystems, so each "." of an input or output
+        name becomes "_" (``fish.depth`` -> ``fish_depth``, ``fish.wing`` -> ``fish_wing``).
+        """
         try:
             import control
         except ImportError:
             raise ImportError("to_control() needs python-control: pip install control") from None
         suffix = {0: "", 1: "_dot", 2: "_ddot"}
-        inputs = [f"{n}{suffix[k]}" for n, k in zip(self.input_names, self.input_derivative, strict=True)]
+        names = zip(self.input_names, self.input_derivative, strict=True)
+        inputs = [f"{n}{suffix[k]}".replace(".", "_") for n, k in names]
         return control.ss(
             self.A,
             self.B,
             self.C,
             self.D,
             inputs=inputs,
-            outputs=list(self.output_names),
+            outputs=[n.replace(".", "_") for n in self.output_names],
             states=list(self.state_names),
         )
 

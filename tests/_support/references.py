@@ -1,8 +1,7 @@
-"""Exact statics of the half-lumped rigid-link towed chain, computed independently of tocabs.
+"""Reference solutions computed independently of tocabs (scipy only), cited by REFERENCES V3 cases.
 
-2-D in the x-z plane of M (z down), fluid flowing past the cable at -U x. Starting at the body, each
-link's direction is the one that balances the force carried from below plus half of the link's own
-load (a scalar root in the link angle), exactly as the lumped model of DESIGN §2 distributes loads.
+``towed_chain_statics``: the exact statics of the half-lumped rigid-link towed chain.
+``pode_towed_cable``: the continuous towed cable (Pode, 1951), integrated from the body up.
 """
 
 from __future__ import annotations
@@ -10,7 +9,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+from scipy.integrate import solve_ivp
 from scipy.optimize import brentq
+
+from _support.systems import RHO
 
 
 @dataclass(frozen=True)
@@ -35,7 +37,12 @@ def towed_chain_statics(
     body_weight: float,
     body_drag: float,
 ) -> TowStatics:
-    """Equilibrium of ``n`` equal links towed at ``speed`` (all lengths m, forces N, wet weight N/m)."""
+    """Equilibrium of ``n`` equal links towed at ``speed`` (all lengths m, forces N, wet weight N/m).
+
+    2-D in the x-z plane of M (z down), fluid flowing past the cable at -U x. Starting at the body, each
+    link's direction is the one that balances the force carried from below plus half of the link's own
+    load (a scalar root in the link angle): each link's loads lumped half to each end node.
+    """
     link = length / n
 
     def link_load(phi: float) -> np.ndarray:
@@ -66,3 +73,23 @@ def towed_chain_statics(
         layback += link * np.cos(phi)
         force = carried + 0.5 * link_load(phi)
     return TowStatics(depth, layback, float(np.linalg.norm(force)), tension, float(bottom))
+
+
+def pode_towed_cable(
+    length: float, *, w: float, d: float, cn: float, ct: float, speed: float, wb: float, db: float, rho: float = RHO
+) -> tuple[float, float]:
+    """Depth (m) and top tension (N) of the continuous towed cable of REFERENCES V3 (Pode 1951).
+
+    Integrates dT/ds = w sin(phi) + F_t, T dphi/ds = w cos(phi) - F_n, dz/ds = sin(phi) from the body
+    (T0 = hypot(W_B, D_B), tan(phi0) = W_B / D_B) up ``length`` metres; w wet weight N/m, wb, db the
+    body's wet weight and drag, N.
+    """
+    r = 0.5 * rho * cn * d * speed**2
+
+    def rhs(_s: float, y: np.ndarray) -> list[float]:
+        t, phi = y[0], y[1]
+        ft = 0.5 * rho * ct * np.pi * d * speed**2 * np.cos(phi) ** 2
+        return [w * np.sin(phi) + ft, (w * np.cos(phi) - r * np.sin(phi) ** 2) / t, np.sin(phi)]
+
+    sol = solve_ivp(rhs, (0.0, length), [np.hypot(wb, db), np.arctan2(wb, db), 0.0], rtol=1e-11, atol=1e-9)
+    return float(sol.y[2, -1]), float(sol.y[0, -1])
