@@ -96,7 +96,8 @@ def test_compound_pendulum_frequencies(plane, mode):
     crossings = zero_crossings(t, theta)
     assert len(crossings) >= 4
     measured = math.pi * (len(crossings) - 1) / (crossings[-1] - crossings[0])
-    assert measured == pytest.approx(omega[mode], rel=1e-6), (
+    # measured 4.1e-10 to 1.3e-8 (4 cases): held to 3e-8
+    assert measured == pytest.approx(omega[mode], rel=3e-8), (
         f"{plane} mode {mode}: {measured:.8f} rad/s vs compound pendulum {omega[mode]:.8f} rad/s"
     )
     assert crossings[0] == pytest.approx(period / 4, rel=1e-5)

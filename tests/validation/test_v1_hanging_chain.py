@@ -151,10 +151,9 @@ def test_exact_discrete_chain_frequencies(n: int, mode: int, build: str) -> None
     ds = result.dataset
     q = ds.node_position.values[:, 1:, 0] @ phi
     omega = measure_frequency(ds.time.values, q)
-    # observed error <= 6e-8: the amplitude-dependent (nonlinear) shift is O(theta^2) ~ 1e-8 and the
-    # integration (rtol 1e-11) and the fit over 10+ periods contribute less; 1e-6 keeps a margin of 15
-    # and is still 100 times tighter than the 1e-4 that separates real defects (e.g. a missing mass)
-    assert omega / omega_exact - 1 == pytest.approx(0.0, abs=1e-6)
+    # measured errors 3.6e-10 to 1.5e-8 (the amplitude-dependent, nonlinear shift is O(theta^2) ~ 1e-8;
+    # the integration at rtol 1e-11 and the fit over 10+ periods contribute less): held to 4e-8
+    assert omega / omega_exact - 1 == pytest.approx(0.0, abs=4e-8)
 
 
 @pytest.mark.parametrize(("n", "listed"), [(10, 1.19886), (20, 1.20152)])
@@ -186,6 +185,6 @@ def test_half_lumped_chain_fundamental(n: int, listed: float) -> None:
     scaled = omega * math.sqrt(length / G)
     # the listed values are rounded to 5 decimals (+-5e-6); observed |scaled - listed| <= 3.3e-6
     assert abs(scaled - listed) < 5e-6 + 1e-6
-    # against the exact linear eigenvalue of the same discrete chain: observed 3e-9 (nonlinear shift
-    # ~theta^2, integration at rtol 1e-11); 1e-6 is the margin
-    assert omega / omega_linear - 1 == pytest.approx(0.0, abs=1e-6)
+    # against the exact linear eigenvalue of the same discrete chain: measured -1.2e-9 (N=10) and
+    # -2.9e-9 (N=20) (nonlinear shift ~theta^2, integration at rtol 1e-11): held to 8e-9
+    assert omega / omega_linear - 1 == pytest.approx(0.0, abs=8e-9)

@@ -90,17 +90,17 @@ def test_pendulum_period_and_tension(theta0_deg: float) -> None:
     crossings = zero_crossings(t, x)
     assert len(crossings) >= 9
     measured = 2 * np.polyfit(np.arange(len(crossings)), crossings, 1)[0]
-    # observed |error| <= 2e-11 at rtol 1e-12 (170 deg, the slowest and most sensitive); 1e-8 is the margin,
-    # still 100x tighter than the 1e-6 asked by V2
-    assert measured / period - 1 == pytest.approx(0.0, abs=1e-8)
+    # measured |error| 0 (10 deg), 5e-14 (90 deg), 6e-12 (170 deg, the slowest and most sensitive) at
+    # rtol 1e-12: held to 2e-11
+    assert measured / period - 1 == pytest.approx(0.0, abs=2e-11)
 
     # the bob's lumped mass also holds half of the link's own 1e-9 kg/m
     lumped = mass + MASSLESS * length / 2
     cos_theta = z / length
     expected = lumped * G * (3 * cos_theta - 2 * math.cos(theta0))
-    # tension is an algebraic function of the state, so its error is the state error (~1e-11 at rtol 1e-12);
-    # observed <= 1e-11 m g
-    np.testing.assert_allclose(ds.link_tension.sel(link=0).values, expected, rtol=0, atol=1e-9 * mass * G)
+    # tension is an algebraic function of the state, so its error is the state error at rtol 1e-12;
+    # measured 1.1e-15, 8.9e-13 and 3.2e-12 m g (10, 90, 170 deg): held to 1e-11 m g
+    np.testing.assert_allclose(ds.link_tension.sel(link=0).values, expected, rtol=0, atol=1e-11 * mass * G)
     # compression is flagged as slack exactly where the formula says so (away from round-off around zero)
     clear = np.abs(expected) > 1e-9 * mass * G
     np.testing.assert_array_equal(ds.slack.sel(link=0).values[clear], expected[clear] < 0)
@@ -120,7 +120,7 @@ def double_pendulum_energy(state: InitialState, length: float, masses: np.ndarra
 
 @pytest.mark.parametrize("build", sorted(DOUBLE_PENDULUMS))
 def test_double_pendulum_energy_and_link_lengths(build: str) -> None:
-    """REFERENCES V2, double pendulum from 90/90 deg at rest: |dE|/(m g l) < 1e-6 over 20 s; link lengths exact.
+    """REFERENCES V2, double pendulum from 90/90 deg at rest: |dE|/(m g l) < 1e-8 (V2: 1e-6) over 20 s; exact lengths.
 
     How the energy is measured: finite differences of sampled positions are far too inaccurate for 1e-6,
     so the 20 s are run as 40 successive 0.5 s runs, each started from the previous one's
@@ -143,10 +143,10 @@ def test_double_pendulum_energy_and_link_lengths(build: str) -> None:
         p = result.dataset.node_position.values
         link_vectors = p[:, 1:, :] - p[:, [0, 1], :]
         length_error = max(length_error, float(np.max(np.abs(np.linalg.norm(link_vectors, axis=2) - length))))
-    # REFERENCES V2 criterion; observed 1.7e-9 at rtol 1e-10 (1.7e-11 at 1e-12)
-    assert np.max(np.abs(drift)) / (mass * G * length) < 1e-6
-    # positions are l * u with u renormalised every step: round-off only (observed 2.2e-16)
-    assert length_error < 1e-12
+    # REFERENCES V2 asks 1e-6; measured 3.6e-9 at rtol 1e-10 (both constructions): held to 1e-8
+    assert np.max(np.abs(drift)) / (mass * G * length) < 1e-8
+    # positions are l * u with u renormalised every step: round-off only (measured 2.2e-16, one ulp of 1 m)
+    assert length_error < 1e-15
 
 
 @pytest.mark.parametrize("build", sorted(DOUBLE_PENDULUMS))
@@ -186,5 +186,5 @@ def test_double_pendulum_small_oscillation_frequencies(build: str) -> None:
     fit = least_squares(residual, first_guess, xtol=1e-14, ftol=1e-14, gtol=1e-14)
     exact = math.sqrt(G / length) * np.sqrt([2 - math.sqrt(2), 2 + math.sqrt(2)])
     np.testing.assert_allclose(first_guess, exact, rtol=5e-3)  # spectral resolution 2 pi / (16 x 40 s)
-    # observed 5e-9: amplitude-dependent shift O(theta^2) ~ 1e-8 and integration at rtol 1e-11; 1e-6 the margin
-    np.testing.assert_allclose(fit.x, exact, rtol=1e-6)
+    # measured 4.5e-9 (amplitude-dependent shift O(theta^2) ~ 1e-8, integration at rtol 1e-11): held to 1.2e-8
+    np.testing.assert_allclose(fit.x, exact, rtol=1.2e-8)
