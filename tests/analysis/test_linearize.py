@@ -37,15 +37,15 @@ def point_mass_chain(n: int, m: float, a: float) -> System:
 def test_v1_exact_discrete_chain_eigenfrequencies(n: int) -> None:
     """REFERENCES V1 "Exact discrete chain": omega_k^2 = (g/a) x_{N,k}, x = zeros of the Laguerre polynomial L_N.
 
-    Each frequency appears twice (swinging along x and along y of M); all undamped. Observed error
-    1.5e-10 (the 1e-9 kg/m links); asserted 1e-8.
+    Each frequency appears twice (swinging along x and along y of M); all undamped. Measured error
+    6.1e-11 (the 1e-9 kg/m links), held to 2e-10; damping ratios measured 7e-16 (round-off), held to 1e-13.
     """
     a = 0.8
     modes = tocabs.linearize(point_mass_chain(n, 2.0, a)).modes()
     x, _ = roots_laguerre(n)
     exact = np.repeat(np.sqrt(G / a * x), 2)
-    np.testing.assert_allclose(modes.natural_frequency.values, exact, rtol=1e-8)
-    np.testing.assert_allclose(modes.damping_ratio.values, 0.0, atol=1e-8)
+    np.testing.assert_allclose(modes.natural_frequency.values, exact, rtol=2e-10)
+    np.testing.assert_allclose(modes.damping_ratio.values, 0.0, atol=1e-13)
 
 
 def test_v1_mode_shapes_orthogonal_in_the_mass_matrix() -> None:
@@ -204,7 +204,8 @@ def heaved_tow(amplitude: float = 0.0, period: float = 6.0) -> System:
 def test_heave_response_matches_the_nonlinear_simulation() -> None:
     """A small tow-point heave (1% of the amplitude at which the linear tension swing would reach zero,
     i.e. the cable go slack) gives, once transients have decayed, tension and body-depth oscillations
-    whose complex amplitudes (amplitude and phase) match the linear model within 1% (observed ~1e-4).
+    whose complex amplitudes (amplitude and phase) match the linear model: measured 1.4e-4 (tension) and
+    1.3e-4 (depth) relative, the nonlinear terms at this amplitude; held to 3e-4.
 
     The simulation starts from the steady state; the slowest mode decays at 0.04 1/s, so after 240 s
     the transient is below 1e-4 of its start; the last 10 periods are fitted."""
@@ -234,7 +235,7 @@ def test_heave_response_matches_the_nonlinear_simulation() -> None:
         (c, s, _), *_ = np.linalg.lstsq(basis, series[last], rcond=None)
         measured = c - 1j * s  # series = Re(measured exp(i omega t))
         predicted = h[k] * (-1j * amplitude)  # heave = amplitude sin(omega t) = Re(-i amplitude exp(i omega t))
-        assert abs(measured - predicted) < 0.01 * abs(predicted), outputs[k]
+        assert abs(measured - predicted) < 3e-4 * abs(predicted), outputs[k]
 
 
 def test_model_is_invariant_to_the_heading() -> None:

@@ -135,11 +135,12 @@ def branched_tow() -> System:
 
 @pytest.mark.parametrize("build", [sheared_tow, rigid_tow, branched_tow])
 def test_steady_state_is_held_by_simulate(build) -> None:
-    """Started from the steady state, a 60 s run stays put: depth and tension drift below 1e-6 relative.
+    """Started from the steady state, a 60 s run stays put.
 
-    Tolerances 1e-10, so that what is measured is the equilibrium, not the integrator's error (at
-    the default 1e-6 the tension wanders by ~1e-6 with the accelerations it depends on). Observed:
-    depth ~1e-14, tension <= 1.5e-10."""
+    Integration tolerances 1e-10, so that what is measured is the equilibrium, not the integrator's
+    error (at the default 1e-6 the tension wanders by ~1e-6 with the accelerations it depends on).
+    Measured over the three systems: depth 5.1e-14, tow tension 1.5e-10, link tensions 1.6e-10
+    relative; held to 1.5e-13, 4e-10 and 4e-10."""
     system = build()
     steady = tocabs.steady_state(system)
     assert steady.residual < 1e-9
@@ -147,10 +148,10 @@ def test_steady_state_is_held_by_simulate(build) -> None:
     assert result.ok, result.status
     ds = result.dataset
     depth, tension = ds.body_depth.values, ds.tow_tension.values
-    assert np.max(np.abs(depth / depth[0] - 1)) < 1e-6
-    assert np.max(np.abs(tension / tension[0] - 1)) < 1e-6
+    assert np.max(np.abs(depth / depth[0] - 1)) < 1.5e-13
+    assert np.max(np.abs(tension / tension[0] - 1)) < 4e-10
     np.testing.assert_allclose(depth[0], steady.dataset.body_depth.values[0], rtol=1e-12)
-    np.testing.assert_allclose(ds.link_tension.values[-1], steady.dataset.link_tension.values[0], rtol=1e-8)
+    np.testing.assert_allclose(ds.link_tension.values[-1], steady.dataset.link_tension.values[0], rtol=4e-10)
 
 
 def test_dataset_matches_a_one_instant_simulation() -> None:

@@ -134,7 +134,8 @@ class FreeBody:
 @pytest.mark.parametrize("which", ["remus", "general"])
 def test_kirchhoff_invariants_conserved(which):
     """V4: a free body with added mass and no drag conserves kinetic energy, |P|^2 and P.Pi (Kirchhoff's
-    integrals); the impulse and angular impulse in R are conserved too. Drift at rtol 1e-12 ~ 1e-11.
+    integrals); the impulse and angular impulse in R are conserved too. Largest drift measured at rtol 1e-12:
+    5.3e-12 (energy of the general body), held to 1.5e-11.
     """
     body = remus(REMUS_ADDED) if which == "remus" else general_body()
     free = FreeBody(body)
@@ -154,7 +155,7 @@ def test_kirchhoff_invariants_conserved(which):
             scale = scale or max(np.linalg.norm(ref), 1e-300)
             worst[name] = max(worst.get(name, 0.0), np.linalg.norm(inv[name] - ref) / scale)
     for name, err in worst.items():
-        assert err < 1e-10, f"{name}: relative drift {err:.3g}"
+        assert err < 1.5e-11, f"{name}: relative drift {err:.3g}"
 
 
 def test_munk_pitch_heave_instability():
@@ -177,10 +178,11 @@ def test_munk_pitch_heave_instability():
     w = sol.y[9]
     assert np.all(q > 0)
     rate = np.polyfit(times, np.log(q), 1)[0]
-    assert rate == pytest.approx(sigma, rel=1e-8), f"growth rate {rate:.8f} 1/s vs Munk {sigma:.8f} 1/s"
+    # measured 1.6e-12 (rate), 1.6e-15 (ratio), 1.3e-12 (surge): held to 5e-12, 1e-14, 4e-12
+    assert rate == pytest.approx(sigma, rel=5e-12), f"growth rate {rate:.8f} 1/s vs Munk {sigma:.8f} 1/s"
     # the heave-pitch ratio stays that of the eigenvector, and surge stays U (second order)
-    assert np.allclose(w / q, m1 * u / (m3 * sigma), rtol=1e-6)
-    assert np.allclose(sol.y[7], u, rtol=1e-9)
+    assert np.allclose(w / q, m1 * u / (m3 * sigma), rtol=1e-14, atol=0)
+    assert np.allclose(sol.y[7], u, rtol=4e-12, atol=0)
     # and the linearisation of the compiled f0 has eigenvalues +-sigma in the (w, q) plane
     eps = 1e-7
     jac = np.zeros((2, 2))
@@ -192,7 +194,9 @@ def test_munk_pitch_heave_instability():
         d = free.minv @ (free.f0(0.0, level, steady + step) - free.f0(0.0, level, steady - step)) / (2 * eps)
         jac[:, col] = d[[2, 4]]
     eig = np.sort(np.linalg.eigvals(jac).real)
-    assert eig == pytest.approx([-sigma, sigma], rel=1e-6)
+    # f0 is bilinear in (u; w, q), so the central difference is exact but for round-off ~1e-16 / eps
+    # (measured 1.1e-16): held to 1e-8
+    assert eig == pytest.approx([-sigma, sigma], rel=1e-8)
 
 
 def test_constant_thrust_acceleration():
@@ -212,10 +216,11 @@ def test_constant_thrust_acceleration():
     m1 = REMUS_MASS + 0.93
     link_mass = LINK.mass_per_length * 1.0
     thrust = ds.joint_force.sel(body="remus").values
-    assert thrust[:, 0] == pytest.approx(m1 * a, rel=1e-9)
+    # measured 4.1e-12 relative in every force (integration at rtol 1e-10): held to 1.2e-11
+    assert thrust[:, 0] == pytest.approx(m1 * a, rel=1.2e-11)
     assert np.abs(thrust[:, 1:]).max() < 1e-9 * m1 * a
-    assert ds.link_tension.values[:, 0] == pytest.approx((m1 + link_mass / 2) * a, rel=1e-9)
-    assert ds.tow_tension.values == pytest.approx((m1 + link_mass) * a, rel=1e-9)
+    assert ds.link_tension.values[:, 0] == pytest.approx((m1 + link_mass / 2) * a, rel=1.2e-11)
+    assert ds.tow_tension.values == pytest.approx((m1 + link_mass) * a, rel=1.2e-11)
     # the body's speed through the water grows as (F / (m - X_udot)) t
     u = ds.body_velocity.sel(body="remus").values[:, 0]
     assert u == pytest.approx(thrust[:, 0] / m1 * ds.time.values, rel=1e-9)

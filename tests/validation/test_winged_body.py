@@ -178,22 +178,28 @@ CASES = [(-1.0, DEFLECTION), (-1.0, -DEFLECTION), (-1.0, 0.0), (1.0, DEFLECTION)
 
 @pytest.mark.parametrize(("span_y", "deflection"), CASES)
 def test_settles_at_pitch_balancing_moments_about_attachment(span_y, deflection):
-    """From the straight start the body settles at the pitch where moments about its attachment vanish."""
+    """From the straight start the body settles at the pitch where moments about its attachment vanish.
+
+    Measured over the four cases after 60 s: pitch within 4.6e-9 deg of the independent moment
+    balance, still moving by 1.3e-7 deg over the last 10 s, joint force within 2.3e-10 of the other
+    loads (relative), speed through the water within 1.2e-10 m/s: held to 1.5e-8 deg, 4e-7 deg,
+    6e-10 and 4e-10 m/s.
+    """
     ds = settled(span_y, deflection)
     pitch = ds.body_euler.sel(body="fish", angle="pitch").values
     euler = ds.body_euler.sel(body="fish").values
-    assert np.abs(pitch[-21:] - pitch[-1]).max() < 1e-5, "not settled over the last 10 s"
+    assert np.abs(pitch[-21:] - pitch[-1]).max() < 4e-7, "not settled over the last 10 s"
     assert np.abs(euler[:, [0, 2]]).max() < 1e-9  # symmetric: no yaw, no roll
     expected = math.degrees(equilibrium_pitch(span_y, deflection))
-    assert pitch[-1] == pytest.approx(expected, abs=1e-6), f"pitch {pitch[-1]:.7f} deg vs equilibrium {expected:.7f}"
+    assert pitch[-1] == pytest.approx(expected, abs=1.5e-8), f"pitch {pitch[-1]:.7f} deg vs equilibrium {expected:.7f}"
     # the cable force on the body balances all other loads (body axes)
     force, _ = steady_loads(math.radians(expected), span_y, deflection)
     joint = ds.joint_force.sel(body="fish").values[-1]
-    assert joint == pytest.approx(-force, abs=1e-4 * np.linalg.norm(force))
+    assert joint == pytest.approx(-force, abs=6e-10 * np.linalg.norm(force))
     # its speed through the water is the ship's, along the body axes at that pitch
     u = ds.body_velocity.sel(body="fish").values[-1]
     p = math.radians(expected)
-    assert u == pytest.approx([SPEED * math.cos(p), 0.0, SPEED * math.sin(p)], abs=1e-6)
+    assert u == pytest.approx([SPEED * math.cos(p), 0.0, SPEED * math.sin(p)], abs=4e-10)
     assert ds.surface_deflection.sel(surface="fish.wing").values == pytest.approx(math.degrees(deflection))
 
 
