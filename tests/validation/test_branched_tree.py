@@ -53,10 +53,10 @@ def test_vertical_tree_holds_free_body_tensions() -> None:
 def test_tilted_tree_settles_to_free_body_tensions() -> None:
     """Released tilted (23 deg, both branches to opposite sides), drag settles it onto the same tensions.
 
-    Quadratic drag damps the last swing slowly (amplitude ~ 1/t), hence 2e-4 after 600 s.
+    Quadratic drag damps the last swing slowly (amplitude ~ 1/t): measured 5.4e-6 after 600 s, held to 1.5e-5.
     """
     d = np.tile([0.8 * np.sin(0.4), 0.6 * np.sin(0.4), np.cos(0.4)], (15, 1))
     d[10:, 0] *= -1
     result = tocabs.simulate(_tree(600.0), initial=InitialState(d, np.zeros((15, 3))))
     assert result.ok
-    np.testing.assert_allclose(result.dataset.link_tension.values[-1], _free_body_tensions(), rtol=2e-4)
+    np.testing.assert_allclose(result.dataset.link_tension.values[-1], _free_body_tensions(), rtol=1.5e-5)

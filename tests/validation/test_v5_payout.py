@@ -127,8 +127,9 @@ def test_capacity_is_checked_before_the_run() -> None:
 @pytest.mark.slow
 def test_pay_out_then_reel_in_returns_to_the_steady_tow() -> None:
     """Towed 150 m cable with a body: settle, pay out 15 m, hold, reel in 15 m, settle again: depth and
-    tow tension return to the first steady state (to 0.5%, the link lengths end distributed
-    differently: reel-in empties the tow-end link first)."""
+    tow tension return to the first steady state, though the link lengths end distributed differently
+    (reel-in empties the tow-end link first): measured 8.5e-10 in depth and 8.5e-8 in tension, held to
+    3e-9 and 2.5e-7."""
     rate = Schedule((0.0, 1.0, 15.0, 16.0, 60.0, 61.0, 75.0, 76.0), (0, 1.0, 1.0, 0, 0, -1.0, -1.0, 0))
     system = System(
         cables=[Cable("main", [Section("c", 15.0, 5), Section("c", 135.0, 9)], body="fish")],
@@ -143,6 +144,6 @@ def test_pay_out_then_reel_in_returns_to_the_steady_tow() -> None:
     before = settle.dataset.isel(time=-1)
     after = tocabs.simulate(steady, initial=settle.final_state).dataset
     assert after.cable_length.values[-1, 0] == pytest.approx(150.0, abs=1e-9)
-    assert after.body_depth.values[-1, 0] == pytest.approx(before.body_depth.values[0], rel=5e-3)
-    assert after.tow_tension.values[-1] == pytest.approx(before.tow_tension.values, rel=5e-3)
+    assert after.body_depth.values[-1, 0] == pytest.approx(before.body_depth.values[0], rel=3e-9)
+    assert after.tow_tension.values[-1] == pytest.approx(before.tow_tension.values, rel=2.5e-7)
     assert after.cable_length.values.max() == pytest.approx(165.0, abs=1e-6)
