@@ -1,1 +1,1 @@
-"""Analyses on a model: dynamic simulation (steady state and linearisation to follow)."""
+"""Analyses on a model: dynamic simulation, steady state, linearisation (modes, frequency responses)."""

@@ -22,7 +22,8 @@ from tocabs.results.dataset import Layout
 
 
 def remesh(system: System, topo: Topology, y: np.ndarray, t: float) -> tuple[System, np.ndarray]:
-    """The system with its tow-point link split or merged, and the state mapped onto it."""
+    """The system with its tow-point link split or merged, and the state ``y`` (its variable length
+    included) mapped onto it, at time ``t``."""
     po = system.payout
     assert po is not None
     ci = topo.cable_names.index(po.cable)
@@ -70,7 +71,7 @@ class Slots:
     """Output numbering that survives link insertion: the paid cable gets ``capacity`` link slots,
     filled from its far end, so a slot keeps naming the same piece of cable; unused slots are NaN.
 
-    links: (S,) cable index of each slot; base: (C,) first slot of each cable; width: (C,) slots.
+    cable_of_slot: (S,) cable index of each slot; base: (C,) first slot of each cable; width: (C,) slots.
     """
 
     cable_of_slot: np.ndarray

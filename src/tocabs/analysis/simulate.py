@@ -34,7 +34,7 @@ from tocabs.core.stepper import (
 from tocabs.core.topology import Topology, build_topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
-from tocabs.results.writer import IncrementalWriter
+from tocabs.results.writer import IncrementalWriter, write_netcdf
 
 log = logging.getLogger("tocabs")
 
@@ -44,7 +44,8 @@ CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to 
 
 @dataclass
 class Result:
-    """Outcome of a run: the dataset (DESIGN §3 names), status, solver statistics, final state."""
+    """Outcome of a run: the dataset (the output variables listed in the README), status, solver statistics,
+    final state."""
 
     dataset: xr.Dataset
     status: str
@@ -59,9 +60,7 @@ class Result:
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        path = Path(path)
-        self.dataset.to_netcdf(path, engine="h5netcdf")
-        return path
+        return write_netcdf(self.dataset, path)
 
 
 def simulate(

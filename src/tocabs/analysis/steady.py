@@ -36,6 +36,7 @@ from tocabs.core.rhs import Arrays, Work, make_work
 from tocabs.core.topology import Topology, build_topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
+from tocabs.results.writer import write_netcdf
 
 MAX_SWEEPS = 50  # leaf-to-root sweeps at most before Newton takes over
 SWEEP_TOLERANCE = 1e-8  # rad: sweeps stop when no link turns more; Newton finishes
@@ -51,7 +52,7 @@ class SteadyStateError(RuntimeError):
 class SteadyState:
     """The equilibrium of a system in the steady frame.
 
-    dataset: like a one-instant :func:`tocabs.simulate` result (time of length 1, DESIGN §3 names,
+    dataset: like a one-instant :func:`tocabs.simulate` result (time of length 1, the output names,
     attrs ``analysis = "steady_state"``, iteration counts and the largest residual).
     initial_state: the equilibrium as an :class:`InitialState` (directions in M, zero rates), to
     start :func:`tocabs.simulate` from. state: (6N + 7R + K,) the full state vector in R.
@@ -71,9 +72,7 @@ class SteadyState:
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        path = Path(path)
-        self.dataset.to_netcdf(path, engine="h5netcdf")
-        return path
+        return write_netcdf(self.dataset, path)
 
 
 def steady_frame(system: System) -> tuple[Topology, Arrays, float, float]:

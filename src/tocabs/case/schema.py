@@ -1,4 +1,4 @@
-"""The case file as pydantic models: spelling, types, units and ranges of every key (DESIGN §3).
+"""The case file as pydantic models: spelling, types, units and ranges of every key (docs/case-file.md).
 
 Quantities are converted to SI here; cross-references (cable types, bodies, branch points) and
 physical consistency are checked by the model dataclasses the case is converted to. Unknown keys
@@ -72,21 +72,6 @@ def _default(cls: type, name: str) -> Any:
 def _parameter(function: Callable[..., Any], name: str) -> Any:
     """The default of a keyword parameter of ``function`` (a controller factory)."""
     return inspect.signature(function).parameters[name].default
-
-
-def _planned(allowed: tuple[str, ...], features: dict[str, str]) -> BeforeValidator:
-    """Reject values that are planned but not in ``allowed`` yet, saying so (a feature once allowed passes)."""
-    pending = {value: why for value, why in features.items() if value not in allowed}
-    expected = " or ".join(f'"{a}"' for a in allowed)
-
-    def check(value: object) -> object:
-        if isinstance(value, str) and value in pending:
-            raise PydanticCustomError(
-                "not_supported", "{expected} ({feature})", {"expected": expected, "feature": pending[value]}
-            )
-        return value
-
-    return BeforeValidator(check)
 
 
 def _schedule(unit: str, what: str) -> Any:
@@ -191,12 +176,10 @@ class SimulationCase(_Table):
     output_interval: PositiveTime = Field(
         _default(SimulationSettings, "output_interval"), description="time between output samples"
     )
-    start: Annotated[Literal[STARTS], _planned(STARTS, {"steady": "the steady-state start is not supported yet"})] = (
-        Field(
-            _default(SimulationSettings, "start"),
-            description='initial condition: "steady" (the equilibrium in M at the t = 0 speed and heading) or '
-            '"straight" (links along -x of M, at rest)',
-        )
+    start: Literal[STARTS] = Field(
+        _default(SimulationSettings, "start"),
+        description='initial condition: "steady" (the equilibrium in M at the t = 0 speed and heading) or '
+        '"straight" (links along -x of M, at rest)',
     )
     method: Literal[METHODS] = Field(
         _default(SimulationSettings, "method"), description="integrator: dopri5, bs32 (adaptive) or rk4 (fixed step)"

@@ -12,18 +12,16 @@ from collections.abc import Mapping
 from dataclasses import replace
 from importlib.resources import files
 
-import numpy as np
 import xarray as xr
 from matplotlib import rcParams
 from matplotlib.axes import Axes
-from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.case import load_case_text
 from tocabs.model import System
 from tocabs.plot import plot_timeseries
-from tocabs.plot.figures import AXIS_LABELS, upper_nodes
+from tocabs.plot.figures import AXIS_LABELS, draw_shape, upper_nodes
 
 DEMO_CASE = "kamman_huston_fig6.toml"
 RATES = (2.0, 4.0, 6.0)  # ft/s, the paper's three pay-out speeds
@@ -116,9 +114,6 @@ def _side_view(runs: Mapping[float, Result], labels: list[str]) -> Figure:
 
 
 def _shape(ax: Axes, ds: xr.Dataset, k: int, colour: str, label: str, style: str) -> None:
-    """Links (lines) and bodies (circles) of sample ``k`` in the x-z plane."""
-    p = ds["node_position"].values[k]
-    segments = np.stack([p[upper_nodes(ds)][:, [0, 2]], p[1:, [0, 2]]], axis=1)
-    ax.add_collection(LineCollection(segments, colors=[colour], linewidths=1.4, linestyles=style, label=label))
-    b = ds["body_position"].values[k]
-    ax.plot(b[:, 0], b[:, 2], "o", color=colour, markersize=6)
+    """Links and bodies of sample ``k`` of a run in the x-z plane."""
+    nodes, bodies = ds["node_position"].values[k], ds["body_position"].values[k]
+    draw_shape(ax, nodes, bodies, upper_nodes(ds), colour=colour, label=label, style=style, width=1.4)

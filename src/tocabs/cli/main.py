@@ -1,4 +1,5 @@
-"""The ``tocabs`` command line: run a case, plot results, print the case-file schema, run the demo.
+"""The ``tocabs`` command line: run a case, find its steady state or its modes, plot and animate results,
+print the case-file schema, run the demo.
 
 Exit codes: 0 success, 1 simulation failure (partial results are still written), 2 bad input (a
 one-paragraph message naming the key, no traceback).

@@ -1,6 +1,6 @@
 """External loads on links and point bodies (compiled).
 
-Per link, from the link's mean velocity relative to the fluid v and its unit vector u (DESIGN §2):
+Per link, from the link's mean velocity relative to the fluid v and its unit vector u:
 normal drag -0.5 rho Cn d l |v_n| v_n, tangential drag -0.5 rho Ct pi d l |v_t| v_t, lift
 0.5 rho CL d l |v_n|^2 along the part of u normal to v, weight m_l l g and buoyancy -rho g A l along Z.
 A link crossing the free surface takes each medium's loads in proportion to its length in it (the

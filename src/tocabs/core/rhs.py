@@ -146,7 +146,8 @@ def sample(t, y, dydt, m, wk, out_pos, out_ten, out_len, out_tow, out_body, out_
 
     The tow-point force is what the cable exerts on the ship: the tensions of the links leaving the
     tow point plus the half-link loads lumped there, less the inertia of that lumped mass. This is
-    the quantity that converges as 1/N^2 (REFERENCES V3, "report the force on the tow point").
+    the quantity that converges as 1/N^2 to the continuous cable's top tension (Pode, 1951); the top
+    link's own tension converges only as 1/N.
     Body angles: z-y-x yaw, pitch, roll of the body axes relative to M (the paper's Eqs. 7-9 angles).
     """
     evaluate(t, y, dydt, m, wk)

@@ -6,8 +6,8 @@ from dataclasses import dataclass
 
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative
 
-FLUID_DENSITY = {"water": 1025.0, "air": 1.225, "vacuum": 0.0}
-AIR_DENSITY = 1.225
+AIR_DENSITY = 1.225  # kg/m^3
+FLUID_DENSITY = {"water": 1025.0, "air": AIR_DENSITY, "vacuum": 0.0}
 
 
 @dataclass(frozen=True)

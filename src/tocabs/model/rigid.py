@@ -107,7 +107,7 @@ class LiftingSurface:
 
 
 def lamb_spheroid_coefficients(length: float, diameter: float) -> tuple[float, float, float]:
-    """Lamb's added-mass coefficients (k1, k2, k') of a prolate spheroid (REFERENCES V4)."""
+    """Added-mass coefficients (k1, k2, k') of a prolate spheroid (Lamb, *Hydrodynamics*, 6th ed., 1932)."""
     a, b = length / 2, diameter / 2
     if a <= b:
         raise ValueError("a prolate spheroid needs length > diameter")

@@ -52,4 +52,5 @@ class Schedule:
         """Integral of the schedule from ``t0`` to ``t1`` (exact for the piecewise-linear form)."""
         knots = [t for t in self.times if t0 < t < t1]
         ts = np.array([t0, *knots, t1])
-        return float(np.trapezoid(self(ts), ts))
+        ys = self(ts)
+        return float(np.sum(0.5 * (ys[1:] + ys[:-1]) * np.diff(ts)))

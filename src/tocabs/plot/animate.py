@@ -10,7 +10,7 @@ from matplotlib.animation import FuncAnimation, PillowWriter
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-VIEWS = {"side": ("x", "z"), "top": ("x", "y")}
+from tocabs.plot.figures import VIEWS
 
 
 def animate_shapes(

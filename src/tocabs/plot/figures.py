@@ -84,7 +84,6 @@ def plot_shapes(
     if view not in VIEWS:
         raise ValueError(f"view: got {view!r}, expected one of {', '.join(map(repr, VIEWS))}")
     ds, name = open_result(dataset)
-    h, v = ("xyz".index(a) for a in VIEWS[view])
     if times is None:
         times = np.unique(np.linspace(0, ds.sizes["time"] - 1, 6).round().astype(int))
         snaps = ds.isel(time=times)
@@ -93,14 +92,12 @@ def plot_shapes(
     up = upper_nodes(ds)
     colours = _colours(snaps.sizes["time"])
     fig, ax = _figure(ax)
+    bodies = "body_position" in snaps and snaps.sizes.get("body", 0)
     for k in range(snaps.sizes["time"]):
         p = snaps["node_position"].values[k]
-        segments = np.stack([p[up][:, [h, v]], p[1:, [h, v]]], axis=1)
-        label = f"t = {float(snaps['time'][k]):g} s"
-        ax.add_collection(LineCollection(segments, colors=[colours[k]], linewidths=1.5, label=label))
-        if "body_position" in snaps and snaps.sizes.get("body", 0):
-            b = snaps["body_position"].values[k]
-            ax.plot(b[:, h], b[:, v], "o", color=colours[k], markersize=6)
+        b = snaps["body_position"].values[k] if bodies else np.zeros((0, 3))
+        draw_shape(ax, p, b, up, view, colour=colours[k], label=f"t = {float(snaps['time'][k]):g} s")
+    h, v = ("xyz".index(a) for a in VIEWS[view])
     ax.plot([p[0, h]], [p[0, v]], "k^", markersize=8, label="tow point")
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
@@ -111,6 +108,29 @@ def plot_shapes(
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return fig
+
+
+def draw_shape(
+    ax: Axes,
+    nodes: np.ndarray,
+    bodies: np.ndarray,
+    up: np.ndarray,
+    view: str = "side",
+    *,
+    colour: str,
+    label: str,
+    style: str = "-",
+    width: float = 1.5,
+) -> None:
+    """Links (lines) and bodies (circles) of one instant in the plane of ``view`` ("side": x-z, "top": x-y).
+
+    nodes: (n_nodes, 3) and bodies: (n_bodies, 3) positions in M, m; up: (n_links,) upper node of each
+    link (``upper_nodes``).
+    """
+    h, v = ("xyz".index(a) for a in VIEWS[view])
+    segments = np.stack([nodes[up][:, [h, v]], nodes[1:, [h, v]]], axis=1)
+    ax.add_collection(LineCollection(segments, colors=[colour], linewidths=width, linestyles=style, label=label))
+    ax.plot(bodies[:, h], bodies[:, v], "o", color=colour, markersize=6)
 
 
 def upper_nodes(ds: xr.Dataset) -> np.ndarray:

@@ -1,4 +1,4 @@
-"""Sampled arrays -> xarray.Dataset with the output names of DESIGN §3 (SI units, angles in degrees)."""
+"""Sampled arrays -> xarray.Dataset with the output names of the README (SI units, angles in degrees)."""
 
 from __future__ import annotations
 

@@ -1,6 +1,7 @@
-"""Results written while the run goes on: every chunk of outputs is appended to the netCDF file and
-the file is closed again, so a run that is interrupted, killed or crashes leaves a readable file with
-every output step computed so far. Its ``status`` attribute says "incomplete ..." until the run ends."""
+"""netCDF files of results: a whole dataset (``write_netcdf``), or written while the run goes on
+(``IncrementalWriter``): every chunk of outputs is appended to the file and the file is closed again,
+so a run that is interrupted, killed or crashes leaves a readable file with every output step
+computed so far. Its ``status`` attribute says "incomplete ..." until the run ends."""
 
 from __future__ import annotations
 
@@ -9,6 +10,14 @@ from pathlib import Path
 import h5netcdf
 import numpy as np
 import xarray as xr
+
+
+def write_netcdf(ds: xr.Dataset, path: str | Path) -> Path:
+    """Write ``ds`` to a netCDF4 file (h5netcdf engine); returns the path."""
+    path = Path(path)
+    ds.to_netcdf(path, engine="h5netcdf")
+    return path
+
 
 INCOMPLETE = "incomplete: the run stopped without finishing (killed or crashed) after the output at t={t:g} s"
 
