@@ -101,19 +101,32 @@ def helicopter_tow(motion: tuple[Harmonic, ...] = (), **fields: object) -> Syste
 
 
 def helicopter_statics_data() -> dict[str, float]:
-    """The helicopter tow as arguments of ``towed_chain_statics`` (wet weights in air, body drag at 30 m/s)."""
-    d = HELI_LINE.diameter
+    """The helicopter tow as arguments of ``towed_chain_statics``."""
+    return chain_statics_data(HELI_LINE, HELI_BIRD, 30.0, 10, HELI_SPEED, RHO_AIR)
+
+
+def chain_statics_data(
+    cable_type: CableType, body: PointBody, length: float, n: int, speed: float, rho: float, *, mirrored: bool = False
+) -> dict[str, float]:
+    """Arguments of ``towed_chain_statics`` for ``body`` on one cable of ``n`` links and ``length`` m,
+    towed at ``speed`` m/s (or held in a current of that speed) in a fluid of density ``rho``.
+
+    mirrored: a tether (x and z reversed) whose body and cable are lighter than the fluid, so that
+    their net buoyancy plays the part of the weight.
+    """
+    sign = -1.0 if mirrored else 1.0
+    d = cable_type.diameter
     return dict(
-        n=10,
-        length=30.0,
+        n=n,
+        length=length,
         d=d,
-        cn=HELI_LINE.normal_drag,
-        ct=HELI_LINE.tangential_drag,
-        wet_weight=(HELI_LINE.mass_per_length - RHO_AIR * np.pi * d**2 / 4) * G,
-        speed=HELI_SPEED,
-        rho=RHO_AIR,
-        body_weight=(HELI_BIRD.mass - RHO_AIR * HELI_BIRD.volume) * G,
-        body_drag=0.5 * RHO_AIR * HELI_BIRD.drag_area * HELI_SPEED**2,
+        cn=cable_type.normal_drag,
+        ct=cable_type.tangential_drag,
+        wet_weight=sign * (cable_type.mass_per_length - rho * np.pi * d**2 / 4) * G,
+        speed=speed,
+        rho=rho,
+        body_weight=sign * (body.mass - rho * body.volume) * G,
+        body_drag=0.5 * rho * body.drag_area * speed**2,
     )
 
 

@@ -18,6 +18,7 @@ from _support.systems import (
     T2_LAYBACK,
     T2_TENSION,
     G,
+    chain_statics_data,
     helicopter_statics_data,
     helicopter_tow,
     one_cable_tow,
@@ -205,26 +206,11 @@ def test_tethered_buoy_in_current() -> None:
     n, length, d, current = 20, 80.0, 0.015, 0.8
     cable = CableType("tether", d, 0.3, normal_drag=1.2, tangential_drag=0.02)
     buoy = PointBody("buoy", 50.0, volume=0.3, drag_area=0.3)
-    system = System(
-        cables=[Cable("tether", [Section("tether", length, n)], body="buoy")],
-        cable_types=[cable],
-        bodies=[buoy],
-        environment=Environment(current=((0.0, current, 0.0, 0.0),)),
-        ship=Ship(speed=0.0, tow_point=(0.0, 0.0, 100.0)),
-    )
+    water = Environment(current=((0.0, current, 0.0, 0.0),))
+    ship = Ship(speed=0.0, tow_point=(0.0, 0.0, 100.0))
+    system = one_cable_tow(cable, buoy, length, n, cable="tether", ship=ship, environment=water)
     ds = tocabs.steady_state(system).dataset
-    exact = towed_chain_statics(
-        n=n,
-        length=length,
-        d=d,
-        cn=1.2,
-        ct=0.02,
-        wet_weight=-(0.3 - RHO * np.pi * d * d / 4) * G,  # mirrored: the cable's weight points 'up'
-        speed=current,
-        rho=RHO,
-        body_weight=(RHO * 0.3 - 50.0) * G,
-        body_drag=0.5 * RHO * 0.3 * current**2,
-    )
+    exact = towed_chain_statics(**chain_statics_data(cable, buoy, length, n, current, RHO, mirrored=True))
     assert 100.0 - ds.body_depth.values[0, 0] == pytest.approx(exact.depth, rel=1e-11)
     assert ds.body_position.values[0, 0, 0] == pytest.approx(exact.layback, rel=1e-11)
     assert ds.tow_tension.values[0] == pytest.approx(exact.tow_force, rel=1e-11)
@@ -233,25 +219,12 @@ def test_tethered_buoy_in_current() -> None:
 def test_aerostat_in_wind() -> None:
     """A tethered balloon in air (lighter than air) held by the wind: mirrored like the tethered buoy."""
     n, length, d, wind = 15, 60.0, 0.006, 6.0
-    system = System(
-        cables=[Cable("tether", [Section("t", length, n)], body="balloon")],
-        cable_types=[CableType("t", d, 0.05, normal_drag=1.2, tangential_drag=0.01)],
-        bodies=[PointBody("balloon", 20.0, volume=40.0, drag_area=2.0)],
-        environment=Environment(fluid="air", current=((0.0, wind, 0.0, 0.0),)),
-    )
+    tether = CableType("t", d, 0.05, normal_drag=1.2, tangential_drag=0.01)
+    balloon = PointBody("balloon", 20.0, volume=40.0, drag_area=2.0)
+    air = Environment(fluid="air", current=((0.0, wind, 0.0, 0.0),))
+    system = one_cable_tow(tether, balloon, length, n, cable="tether", environment=air)
     ds = tocabs.steady_state(system).dataset
-    exact = towed_chain_statics(
-        n=n,
-        length=length,
-        d=d,
-        cn=1.2,
-        ct=0.01,
-        wet_weight=-(0.05 - RHO_AIR * np.pi * d * d / 4) * G,
-        speed=wind,
-        rho=RHO_AIR,
-        body_weight=(RHO_AIR * 40.0 - 20.0) * G,
-        body_drag=0.5 * RHO_AIR * 2.0 * wind**2,
-    )
+    exact = towed_chain_statics(**chain_statics_data(tether, balloon, length, n, wind, RHO_AIR, mirrored=True))
     assert -ds.body_depth.values[0, 0] == pytest.approx(exact.depth, rel=1e-11)
     assert ds.body_position.values[0, 0, 0] == pytest.approx(exact.layback, rel=1e-11)
 

@@ -203,7 +203,7 @@ def test_bad_input_names_path_and_value(make: Callable[[], object], path: str, v
 
 
 def test_expected_text_states_the_unit() -> None:
-    """The expected part tells the user the unit of the quantity, as DESIGN §3 asks of error messages."""
+    """The expected part of an error message tells the user the unit of the quantity."""
     with pytest.raises(
         ModelError, match=r"cable_types\.armored\.diameter: got -0\.01, expected a positive number in m$"
     ):

@@ -1,4 +1,4 @@
-"""Bad rigid-body data is rejected with a ModelError naming the body and the field (DESIGN §2 end bodies).
+"""Bad rigid-body data is rejected with a ModelError naming the body and the field.
 
 Body data as in REFERENCES V6 (REMUS 100). Every case checks the exception's ``path`` (the key path
 a case file would use, ``bodies.<name>.<field>...``) and that the message starts with it. The mass
@@ -142,7 +142,7 @@ def test_unknown_hydrodynamic_derivative(name):
 
 
 def test_names_without_underscore_mean_the_same():
-    """DESIGN spells derivatives Xuu, Zuw, Muq: accepted and stored as X_uu, Z_uw, M_uq."""
+    """docs/case-file.md lets derivatives be spelled Xuu, Zuw, Muq: accepted and stored as X_uu, Z_uw, M_uq."""
     b = body(hydrodynamics=(("Xuu", -1.0), ("Muq", 2.0)), added_mass_coefficients=(("Zwdot", -3.0),))
     assert dict(b.hydrodynamics) == {"X_uu": -1.0, "M_uq": 2.0}
     assert b.added_mass_matrix(1025.0)[2, 2] == 3.0
