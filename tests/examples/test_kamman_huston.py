@@ -70,9 +70,11 @@ def test_the_steady_start_is_where_a_long_tow_settles() -> None:
     towed = tocabs.simulate(with_rate(system, 0.0), start="straight", duration=300.0, output_interval=10.0)
     steady = tocabs.steady_state(system).dataset
     end = towed.dataset.isel(time=-1)
-    assert float(end["tow_tension"]) == pytest.approx(float(steady["tow_tension"][0]), rel=1e-6)
-    assert end["body_depth"].values == pytest.approx(steady["body_depth"].values[0], abs=1e-4)
-    assert end["body_euler"].values == pytest.approx(steady["body_euler"].values[0], abs=1e-3)
+    # measured after 300 s: tension 2.0e-8 relative, depths 4.8e-8 m, angles 1.5e-8 deg from the steady
+    # state; held to 5e-8, 1.5e-7 m and 5e-8 deg
+    assert float(end["tow_tension"]) == pytest.approx(float(steady["tow_tension"][0]), rel=5e-8)
+    assert end["body_depth"].values == pytest.approx(steady["body_depth"].values[0], abs=1.5e-7)
+    assert end["body_euler"].values == pytest.approx(steady["body_euler"].values[0], abs=5e-8)
 
 
 def test_the_three_runs_pay_out_50_100_and_150_ft(runs: dict[float, xr.Dataset]) -> None:

@@ -33,15 +33,18 @@ def test_t2_weightless_cable_matches_pode_within_discretisation_error(n: int) ->
     """REFERENCES V3 T2: depth 126.29139 m, layback 259.06031 m, tension 2061.5528 N.
 
     The settled simulation must equal the exact statics of the same lumped chain (computed
-    independently by ``towed_chain_statics``) to 1e-6 relative, and Pode's continuous solution to
+    independently by ``towed_chain_statics``): measured 5.6e-9 (N = 20) and 8.8e-10 (N = 50) in depth,
+    1.4e-9 in layback, held to 1.5e-8 and 5e-9; the tow-point tension is constant along a weightless
+    cable, so exact for any N: measured 6.7e-7 (the last of the settling), held to 1e-6. And Pode's
+    continuous solution to
     within the lumped chain's discretisation error (V3): measured -0.26/N^2 in depth and +0.099/N^2 in
     layback (N = 10 to 200), held to 0.5/N^2 and 0.2/N^2 (about 2x).
     """
     depth, layback, tow, _ = _settled(_towed(n, duration=3000.0, **T2))
     exact = towed_chain_statics(n=n, rho=RHO, **T2)
-    assert depth == pytest.approx(exact.depth, rel=1e-6)
-    assert layback == pytest.approx(exact.layback, rel=1e-6)
-    assert tow == pytest.approx(T2_TENSION, rel=1e-6)  # weightless cable: tension constant, exact for any N
+    assert depth == pytest.approx(exact.depth, rel=1.5e-8)
+    assert layback == pytest.approx(exact.layback, rel=5e-9)
+    assert tow == pytest.approx(T2_TENSION, rel=1e-6)
     assert abs(depth / T2_DEPTH - 1) <= 0.5 / n**2
     assert abs(layback / T2_LAYBACK - 1) <= 0.2 / n**2
 
@@ -59,16 +62,17 @@ def test_t1_straight_critical_cable() -> None:
 
     Tangential drag Ct is chosen so that F_t = 0.5 rho Ct pi d (U cos phi_c)^2 = 0.02 R on the
     straight cable. The straight solution is reproduced by the lumped chain for any N, so the
-    settled depth and tow-point force must match to 1e-5 (observed ~1e-6); the top link's own
-    tension, lacking the half-link load at the tow point, is lower by that load (a 1/N effect).
+    settled depth and tow-point force must match: measured 2.0e-7 and 1.4e-6 (the last of the
+    settling), held to 5e-7 and 3e-6. The top link's own tension, lacking the half-link load at the
+    tow point, is lower by that load (a 1/N effect): measured 2.7e-7 relative, held to 8e-7.
     """
     case, phi_c = t1_case()
     assert np.degrees(phi_c) == pytest.approx(35.19506, abs=1e-5)
     system = _towed(20, duration=2500.0, **case)
     depth, _, tow, top_link = _settled(system)
-    assert depth == pytest.approx(288.18091, rel=1e-5)
-    assert tow == pytest.approx(7479.3168, rel=1e-5)
+    assert depth == pytest.approx(288.18091, rel=5e-7)
+    assert tow == pytest.approx(7479.3168, rel=3e-6)
     # half of the top link's load along the cable: weight component plus tangential drag, l = 25 m
     r = 0.5 * RHO * case["cn"] * case["d"] * case["speed"] ** 2
     half_link_load = 0.5 * 25.0 * (case["wet_weight"] * np.sin(phi_c) + 0.02 * r)
-    assert tow - top_link == pytest.approx(half_link_load, rel=1e-2)
+    assert tow - top_link == pytest.approx(half_link_load, rel=8e-7)
