@@ -46,7 +46,7 @@ from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
 from tocabs.results.samples import Samples
-from tocabs.results.writer import IncrementalWriter
+from tocabs.results.writer import IncrementalWriter, write_netcdf
 
 log = logging.getLogger("tocabs")
 
@@ -57,8 +57,8 @@ MAX_CHUNK = 1000  # output times per chunk at most
 
 @dataclass
 class Result:
-    """Outcome of a run: the dataset (DESIGN §3 names), status (str(status) is the dataset's ``status``
-    attribute), solver statistics, final state."""
+    """Outcome of a run: the dataset (the output variables listed in the README), status (str(status) is
+    the dataset's ``status`` attribute), solver statistics, final state."""
 
     dataset: xr.Dataset
     status: Status
@@ -73,9 +73,7 @@ class Result:
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        path = Path(path)
-        self.dataset.to_netcdf(path, engine="h5netcdf")
-        return path
+        return write_netcdf(self.dataset, path)
 
 
 def simulate(

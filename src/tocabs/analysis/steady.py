@@ -41,6 +41,7 @@ from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
 from tocabs.results.samples import Samples
+from tocabs.results.writer import write_netcdf
 
 MAX_SWEEPS = 50  # leaf-to-root sweeps at most before Newton takes over
 SWEEP_TOLERANCE = 1e-8  # rad: sweeps stop when no link turns more; Newton finishes
@@ -56,7 +57,7 @@ class SteadyStateError(SimulationError):
 class SteadyState:
     """The equilibrium of a system in the steady frame.
 
-    dataset: like a one-instant :func:`tocabs.simulate` result (time of length 1, DESIGN §3 names,
+    dataset: like a one-instant :func:`tocabs.simulate` result (time of length 1, the output names,
     attrs ``analysis = "steady_state"``, iteration counts and the largest residual).
     initial_state: the equilibrium as an :class:`InitialState` (directions in M, zero rates), to
     start :func:`tocabs.simulate` from. state: the full state vector in R (tocabs.core.layout).
@@ -76,9 +77,7 @@ class SteadyState:
 
     def to_netcdf(self, path: str | Path) -> Path:
         """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        path = Path(path)
-        self.dataset.to_netcdf(path, engine="h5netcdf")
-        return path
+        return write_netcdf(self.dataset, path)
 
 
 def tangent_basis(y: np.ndarray, lay: StateLayout, psi: float) -> np.ndarray:

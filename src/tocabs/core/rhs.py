@@ -144,9 +144,10 @@ def sample(t, y, dydt, m, dr, wk, out, i):
     """Outputs at time t into row i of out (:data:`Outputs`); dydt receives the derivative.
 
     The tow-point force is what the cable exerts on the ship: the tensions of the links leaving the
-    tow point plus the half-link loads lumped there, less the inertia of that lumped mass; it
-    converges as 1/N^2 with the number of links (the lumped tow-point mass carries half a link).
-    Body angles: z-y-x yaw, pitch, roll of the body axes relative to M (paper Eqs. 7-9).
+    tow point plus the half-link loads lumped there, less the inertia of that lumped mass. This is
+    the quantity that converges as 1/N^2 to the continuous cable's top tension (Pode, 1951); the top
+    link's own tension converges only as 1/N.
+    Body angles: z-y-x yaw, pitch, roll of the body axes relative to M (the paper's Eqs. 7-9 angles).
     """
     evaluate(t, y, dydt, m, dr, wk)
     n = m.lay.n_links
