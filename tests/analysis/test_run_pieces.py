@@ -63,3 +63,8 @@ def test_chunks_end_at_control_times_between_outputs() -> None:
     run.controls.next[:] = 0.1
     times, rows, t_ctrl = run.next_times(chunk=100)
     assert rows == 1 and times.tolist() == [0.0, 0.1]  # output at 0, then the control time
+    # a control time beyond a short chunk is left for a later chunk (it used to be appended, and the
+    # stepper then ran past the chunk's outputs: a loaded machine's small chunks broke the rate limit)
+    run.controls.next[:] = 0.6
+    times, rows, t_ctrl = run.next_times(chunk=2)
+    assert rows == 2 and times.tolist() == [0.0, 0.25]

@@ -192,3 +192,13 @@ def test_pid_anti_windup_and_derivative_on_measurement() -> None:
     d = PID(kp=0.0, kd=2.0)
     d.update(0.0, 1.0, 0.5)
     assert d.update(5.0, 2.0, 0.5) == pytest.approx(-4.0)  # setpoint step gives no derivative kick
+
+
+def test_limits_hold_when_chunks_are_short(settled: tocabs.Result, monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same bang-bang law with the run loop returning to Python at every output (as on a loaded
+    machine): the rate limit holds (before the fix the deflection jumped 28 deg between outputs)."""
+    monkeypatch.setattr(tocabs.analysis.simulate, "CHUNK_WALL_TARGET", 1e-9)
+    flips = Controller("bang", 0.5, lambda s: {"fish.wing": 1.0 if int(s.time / 0.5) % 2 == 0 else -1.0})
+    result = tocabs.simulate(_system(0.0, 2.0, 0.01), initial=settled.final_state, controllers=[flips])
+    deflection = np.radians(result.dataset.surface_deflection.sel(surface="fish.wing").values)
+    assert result.ok and np.abs(np.diff(deflection)).max() / 0.01 <= MAX_RATE * (1 + 1e-9)

@@ -214,9 +214,10 @@ class Run:
         done = self.samples.done
         hi = min(len(self.times), done + chunk)
         t_ctrl = self.controls.next_time() if self.controls is not None else np.inf
-        if t_ctrl <= self.times[hi - 1] + 1e-9:
+        cut = t_ctrl <= self.times[hi - 1] + 1e-9  # a control time within the chunk ends it there
+        if cut:
             hi = done + int(np.searchsorted(self.times[done:hi], t_ctrl + 1e-9))
-        extra = np.isfinite(t_ctrl) and not (hi > done and abs(self.times[hi - 1] - t_ctrl) <= 1e-9)
+        extra = cut and not (hi > done and abs(self.times[hi - 1] - t_ctrl) <= 1e-9)
         t_list = np.append(self.times[done:hi], t_ctrl) if extra else self.times[done:hi]
         return t_list, hi - done, t_ctrl
 
