@@ -24,6 +24,7 @@ import time as wallclock
 import warnings
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
@@ -124,6 +125,28 @@ def default_guess(n_links: int, n_rigid: int) -> InitialState:
     return InitialState(d, np.zeros((n_links, 3)), att, np.zeros((n_rigid, 3)))
 
 
+class Equilibrium(NamedTuple):
+    """The solved equilibrium as arrays (what :func:`steady_state` builds its dataset from).
+
+    topology; state (6N + 7R + K,) the state vector in R; probe: the sampled outputs at it (pos
+    (N+1, 3) node positions in M, m; ten (N,) link tensions, N; tow (3,) force on the tow point in M, N;
+    body (R, 15) rigid-body records; defl (S,) deflections, rad; len (N,) link lengths, m); heading
+    psi, rad; speed, m/s; sweeps and Newton iterations used; residual, 1/s^2; wall_time, s; n_variable:
+    the number of variable-length (pay-out) links.
+    """
+
+    topology: Topology
+    state: np.ndarray
+    probe: Probe
+    heading: float
+    speed: float
+    sweeps: int
+    iterations: int
+    residual: float
+    wall_time: float
+    n_variable: int
+
+
 def steady_state(
     system: System,
     *,
@@ -139,6 +162,32 @@ def steady_state(
     is found within ``max_iterations`` Newton iterations, or when the only one found needs a link in
     compression (a cable cannot push: there is no steady state with the cable taut).
     """
+    eq = solve_equilibrium(system, guess=guess, tolerance=tolerance, max_iterations=max_iterations)
+    topo, y, pb = eq.topology, eq.state, eq.probe
+    stats = {
+        "analysis": "steady_state",
+        "sweeps": eq.sweeps,
+        "newton_iterations": eq.iterations,
+        "max_residual": eq.residual,
+        "wall_time": eq.wall_time,
+    }
+    ds = make_dataset(
+        system, Layout.of(topo), np.zeros(1), pb.pos[None], pb.ten[None], pb.tow[None], pb.body[None], pb.defl[None],
+        pb.len[None], "completed", stats,
+    )  # fmt: skip
+    initial = InitialState.from_state_vector(y, topo.n_links, topo.n_rigid, eq.heading, 0.0, eq.n_variable)
+    return SteadyState(ds, initial, y.copy(), eq.heading, eq.speed, eq.sweeps, eq.iterations, eq.residual, topo)
+
+
+def solve_equilibrium(
+    system: System,
+    *,
+    guess: InitialState | None = None,
+    tolerance: float = 1e-10,
+    max_iterations: int = 30,
+) -> Equilibrium:
+    """The arrays of :func:`steady_state` without its dataset (for sweeps of many steady states);
+    same arguments and errors."""
     wall0 = wallclock.perf_counter()
     topo, arrays, psi, speed = steady_frame(system)
     n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
@@ -156,19 +205,8 @@ def steady_state(
             f"no steady state with a taut cable: the only balance found pushes {_link(topo, j)} with "
             f"{-pb.ten[j]:.4g} N of compression, which a cable cannot carry. " + _causes(system)
         )
-    stats = {
-        "analysis": "steady_state",
-        "sweeps": sweeps,
-        "newton_iterations": iterations,
-        "max_residual": residual,
-        "wall_time": wallclock.perf_counter() - wall0,
-    }
-    ds = make_dataset(
-        system, Layout.of(topo), np.zeros(1), pb.pos[None], pb.ten[None], pb.tow[None], pb.body[None], pb.defl[None],
-        pb.len[None], "completed", stats,
-    )  # fmt: skip
-    initial = InitialState.from_state_vector(y, n, nr, psi, 0.0, len(arrays.pay_idx))
-    return SteadyState(ds, initial, y.copy(), psi, speed, sweeps, iterations, residual, topo)
+    wall = wallclock.perf_counter() - wall0
+    return Equilibrium(topo, y, pb, psi, speed, sweeps, iterations, residual, wall, len(arrays.pay_idx))
 
 
 def _newton(

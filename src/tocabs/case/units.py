@@ -122,10 +122,18 @@ def json_schema(unit: str, *, gt: float | None = None, ge: float | None = None) 
     return {"anyOf": [number, text]}
 
 
+class Unit(str):
+    """Marks a quantity field type with its SI unit (a key of :data:`DIMENSIONS`), for tools that need
+    the unit of a key path (sweeps); pydantic ignores it."""
+
+
 def quantity(unit: str, *, gt: float | None = None, ge: float | None = None) -> Any:
     """A pydantic field type: a quantity of ``unit``'s dimension, validated and converted to SI."""
     return Annotated[
-        float, PlainValidator(validator(unit, gt=gt, ge=ge)), WithJsonSchema(json_schema(unit, gt=gt, ge=ge))
+        float,
+        PlainValidator(validator(unit, gt=gt, ge=ge)),
+        WithJsonSchema(json_schema(unit, gt=gt, ge=ge)),
+        Unit(unit),
     ]
 
 
