@@ -24,8 +24,10 @@ from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
 from tocabs.case.errors import show
 from tocabs.case.units import describe
+from tocabs.cli import sweep as sweep_command
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
+from tocabs.sweep.summary import describe_last
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
@@ -158,7 +160,7 @@ def _summary(result: Result, output: Path) -> str:
     wall = result.stats["wall_time"]
     parts = [f"{result.status}: {t:g} s simulated in {wall:.3g} s ({t / max(wall, 1e-9):.3g}x real time)"]
     parts.append(f"final tow tension {float(ds['tow_tension'][-1]):.4g} N")
-    parts += [f"{b} at depth {float(ds['body_depth'][-1, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+    parts += [describe_last(ds)] if ds.sizes["body"] else []
     return "; ".join(parts) + f"; results in {output}"
 
 
@@ -354,7 +356,7 @@ def steady(
     if not quiet:
         ds = state.dataset
         parts = [f"steady state: tow tension {float(ds['tow_tension'][0]):.4g} N"]
-        parts += [f"{b} at depth {float(ds['body_depth'][0, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+        parts += [describe_last(ds)] if ds.sizes["body"] else []
         typer.echo("; ".join(parts) + f"; written to {output}")
 
 
@@ -426,3 +428,8 @@ def animate(
     output.parent.mkdir(parents=True, exist_ok=True)
     path = animate_shapes(ds, output, view=view, fps=fps, max_frames=frames)
     typer.echo(f"wrote {path}")
+
+
+# sweeps and their charts (tocabs.cli.sweep)
+app.command()(sweep_command.sweep)
+app.command()(sweep_command.chart)

@@ -1,0 +1,268 @@
+"""`tocabs sweep` (a case over a grid of key values, one netCDF file) and `tocabs chart` (its figures).
+
+Registered on the main app by tocabs.cli.main. Exit codes as there: 0 every point completed, 1 some
+point failed or the sweep was interrupted (the file holds what finished), 2 bad input (before anything
+runs, naming the key path).
+"""
+
+from __future__ import annotations
+
+import re
+import time
+from pathlib import Path
+from typing import Annotated
+
+import typer
+from rich.console import Console
+from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
+
+from tocabs.case import CaseError, to_si
+from tocabs.case.errors import show
+from tocabs.sweep.evaluate import COMPLETED, COMPUTES
+from tocabs.sweep.execute import SCHEDULER_ENV
+
+EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
+MAX_REASONS = 3  # failed points listed in the summary
+
+
+def _bad_input(message: str) -> typer.Exit:
+    typer.echo(f"error: {message}", err=True)
+    return typer.Exit(EXIT_BAD_INPUT)
+
+
+def _pairs(items: list[str], option: str, example: str) -> dict[str, str]:
+    out: dict[str, str] = {}
+    for item in items:
+        key, eq, values = (s.strip() for s in item.partition("="))
+        if not eq or not key or not values:
+            raise _bad_input(f"{option}: got {show(item)}, expected KEY=VALUES, e.g. {example}")
+        if key in out:
+            raise _bad_input(f"{option}: {key} given twice")
+        out[key] = values
+    return out
+
+
+def _seconds(value: str | None, option: str) -> float | None:
+    if value is None:
+        return None
+    try:
+        return to_si(value, "s")
+    except ValueError as e:
+        raise _bad_input(f'{option}: got {show(value)}, expected a time such as "60 s": {e}') from None
+
+
+class _PointProgress:
+    """A progress bar over points on a terminal."""
+
+    def __init__(self, enabled: bool) -> None:
+        console = Console(stderr=True)
+        columns = (TextColumn("sweep"), BarColumn(), MofNCompleteColumn(), TimeRemainingColumn())
+        self.bar = Progress(*columns, console=console, transient=True) if enabled and console.is_terminal else None
+        self.task = None
+
+    def __call__(self, finished: int, total: int) -> None:
+        if self.bar is None:
+            return
+        if self.task is None:
+            self.bar.start()
+            self.task = self.bar.add_task("points", total=total)
+        self.bar.update(self.task, completed=finished)
+
+    def close(self) -> None:
+        if self.bar is not None and self.task is not None:
+            self.bar.stop()
+
+
+def sweep(
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
+    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file for the sweep")],
+    set_: Annotated[
+        list[str] | None,
+        typer.Option(
+            "--set",
+            help='KEY=VALUES, repeatable: a list "2,5,8kn" or a range START:STOP:COUNT[UNIT] "500:2000:4 m"',
+        ),
+    ] = None,
+    zip_: Annotated[
+        list[str] | None, typer.Option("--zip", help="KEY,KEY,...: swept keys that share one dimension")
+    ] = None,
+    draw: Annotated[
+        list[str] | None,
+        typer.Option(
+            help='KEY=DIST, repeatable: "uniform(LOW,HIGH)UNIT", "normal(MEAN,SD)UNIT", "integers(A,B)", "seeds"'
+        ),
+    ] = None,
+    draws: Annotated[int, typer.Option(help="number of Monte Carlo draws")] = 0,
+    seed: Annotated[int, typer.Option(help="seed of the generator of the draws")] = 0,
+    compute: Annotated[str, typer.Option(help='"steady", "run" (statistics of a dynamic run) or "modes"')] = "steady",
+    quantity: Annotated[
+        list[str] | None,
+        typer.Option(
+            help="run: summary to take statistics of, repeatable (tow_tension, max_tension, body_depth, body_layback)"
+        ),
+    ] = None,
+    modes: Annotated[int, typer.Option(min=1, help="modes: how many of the lowest")] = 4,
+    duration: Annotated[str | None, typer.Option(help='run: override simulation.duration, e.g. "300 s"')] = None,
+    output_interval: Annotated[str | None, typer.Option(help="run: override simulation.output_interval")] = None,
+    transient: Annotated[str | None, typer.Option(help='run: time left out of the statistics, e.g. "30 s"')] = None,
+    jobs: Annotated[int | None, typer.Option(min=1, help="local worker processes (default: the usable cores)")] = None,
+    scheduler: Annotated[
+        str | None,
+        typer.Option(envvar=SCHEDULER_ENV, help="address of a dask.distributed scheduler to run the points on"),
+    ] = None,
+    resume: Annotated[
+        bool, typer.Option(help="keep the points finished by an interrupted sweep, compute the rest")
+    ] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
+) -> None:
+    """Evaluate a case over a grid of key values (a tow chart, a sensitivity study, Monte Carlo draws).
+
+    Keys are the case's key paths (as error messages spell them): ship.speed,
+    cables[0].sections[0].length, bodies.fish.mass; cables.NAME.length sets a cable's length (its
+    scope) at a fixed link length. Each point is loaded and checked exactly as a case file; every key
+    and value is checked before anything runs. Finished points are recorded beside the output as they
+    finish (OUTPUT.points), so an interrupted sweep keeps them and --resume computes the rest.
+
+    Examples:
+
+      tocabs sweep examples/towed_body.toml --set ship.speed=2:8:5kn
+      --set cables.main.length=100,200,300,400m -o chart.nc
+
+      tocabs sweep tow.toml --set bodies.fish.mass=200,400kg --compute run --duration "120 s" -o runs.nc
+
+      tocabs sweep tow.toml --draw "bodies.fish.drag_area=normal(0.5,0.05) m^2" --draws 20 -o mc.nc
+    """
+    from tocabs.cli.main import _setup_logging
+    from tocabs.sweep import SweepError, SweepInterrupted, make_plan, make_sweep
+    from tocabs.sweep import execute as run_plan
+    from tocabs.sweep.evaluate import Task
+
+    _setup_logging(quiet)
+    sets = _pairs(set_ or [], "--set", '"ship.speed=2,5,8kn"')
+    drawn = _pairs(draw or [], "--draw", '"bodies.fish.mass=normal(400,20) kg"')
+    if not sets and not drawn:
+        raise _bad_input('sweep: nothing to sweep: give --set KEY=VALUES (e.g. --set "ship.speed=2,5,8kn") or --draw')
+    if compute not in COMPUTES:
+        raise _bad_input(f"--compute: got {show(compute)}, expected one of {', '.join(COMPUTES)}")
+    zips = [[k.strip() for k in group.split(",")] for group in zip_ or []]
+    try:
+        task = Task(
+            compute,
+            tuple(quantity) if quantity else Task.outputs,
+            modes,
+            _seconds(duration, "--duration"),
+            _seconds(output_interval, "--output-interval"),
+            _seconds(transient, "--transient") or 0.0,
+        )
+    except ValueError as e:
+        raise _bad_input(f"--quantity: {e}") from None
+    try:
+        plan = make_plan(case, make_sweep(sets, zips=zips, draws=drawn, count=draws, seed=seed), task)
+    except SweepError as e:
+        raise _bad_input(f"sweep: {e}") from None
+    except CaseError as e:
+        raise _bad_input(str(e)) from None
+    started = time.perf_counter()
+    progress = _PointProgress(enabled=not quiet)
+    try:
+        ds = run_plan(plan, jobs=jobs, scheduler=scheduler, output=output, resume=resume, progress=progress)
+    except SweepError as e:
+        raise _bad_input(f"sweep: {e}") from None
+    except SweepInterrupted as e:
+        typer.echo(f"error: the sweep stopped: {e}; results so far in {output}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
+    except OSError as e:
+        raise _bad_input(f"cannot write {output}: {e}") from None
+    finally:
+        progress.close()
+    failed = [(i, s) for i, s in enumerate(ds["status"].values.ravel()) if s != COMPLETED]
+    if not quiet:
+        wall = time.perf_counter() - started
+        shape = " x ".join(map(str, plan.sweep.shape))
+        typer.echo(
+            f"{ds.attrs['points']} points ({shape}): {ds.attrs['completed']} completed, {ds.attrs['failed']} failed, "
+            f"in {wall:.3g} s; results in {output}"
+        )
+    if failed:
+        for i, status in failed[:MAX_REASONS]:
+            typer.echo(f"error: point {_where(plan, i)}: {status}", err=True)
+        if len(failed) > MAX_REASONS:
+            typer.echo(f"error: and {len(failed) - MAX_REASONS} more failed points (see the status variable)", err=True)
+        raise typer.Exit(EXIT_FAILED)
+
+
+def _where(plan, index: int) -> str:
+    return ", ".join(f"{k}={v}" for k, v in plan.sweep.assignment(index))
+
+
+def chart(
+    sweep_file: Annotated[
+        Path, typer.Argument(help="sweep file (netCDF from tocabs sweep)", exists=True, dir_okay=False)
+    ],
+    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for the PNG figures")],
+    var: Annotated[
+        list[str] | None,
+        typer.Option(help="summary to plot against one sweep dimension (lines) or two (contours), repeatable"),
+    ] = None,
+    x: Annotated[str | None, typer.Option(help="horizontal-axis dimension (default ship.speed or the first)")] = None,
+    lines: Annotated[str | None, typer.Option(help="dimension drawn as separate lines (default: the other)")] = None,
+    select: Annotated[
+        list[str] | None, typer.Option(help="DIM=VALUE picking one entry of another dimension, e.g. body=fish")
+    ] = None,
+    contour: Annotated[bool, typer.Option(help="draw two-dimensional summaries as contours, not lines")] = False,
+) -> None:
+    """Draw a sweep: the tow chart (depth, tension and layback against ship speed, one line per scope)
+    when the sweep has ship.speed, and line or contour plots of each --var.
+
+    Examples:
+
+      tocabs chart chart.nc -o figures
+
+      tocabs chart chart.nc -o figures --var cable_tension --var body_depth --contour
+    """
+    import xarray as xr
+
+    from tocabs.plot.chart import SPEED, plot_contour, plot_lines, tow_chart
+
+    try:
+        with xr.open_dataset(sweep_file, engine="h5netcdf") as opened:
+            ds = opened.load()
+    except (OSError, ValueError) as e:
+        raise _bad_input(f"cannot read {sweep_file}: {e}") from None
+    if "status" not in ds:
+        raise _bad_input(f"{sweep_file} is not a sweep (no status variable): make it with tocabs sweep")
+    picks = _pairs(select or [], "--select", "body=fish")
+    try:
+        ds = ds.sel({d: _label_value(ds, d, v) for d, v in picks.items()})
+    except (KeyError, ValueError) as e:
+        raise _bad_input(f"--select: {e}") from None
+    dims = list(ds["status"].dims)
+    out = {}
+    try:
+        if SPEED in dims and len(dims) <= 2 and not var:
+            out["tow_chart"] = tow_chart(ds, scope=lines)
+        first = x or (SPEED if SPEED in dims else dims[0])
+        if first not in dims:
+            raise ValueError(f"--x: got {show(first)}, expected one of the sweep's dimensions {', '.join(dims)}")
+        other = lines or next((d for d in dims if d != first), None)
+        for name in var or ([] if out else [v for v in ds.data_vars if v != "status"]):
+            if contour and other is not None:
+                out[name] = plot_contour(ds, name, first, other)
+            else:
+                out[name] = plot_lines(ds, name, first, lines=other)
+    except ValueError as e:
+        raise _bad_input(str(e)) from None
+    output_dir.mkdir(parents=True, exist_ok=True)
+    for name, fig in out.items():
+        path = output_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", name) + ".png")
+        fig.savefig(path, dpi=120)
+        typer.echo(f"wrote {path}")
+
+
+def _label_value(ds, dim: str, value: str) -> object:
+    if dim not in ds.dims:
+        raise ValueError(f"no dimension {dim!r} (the dimensions are {', '.join(ds.dims)})")
+    labels = ds[dim].values
+    if labels.dtype.kind in "US":
+        return value
+    return labels[int(value)] if re.fullmatch(r"[+-]?\d+", value) else float(value)
