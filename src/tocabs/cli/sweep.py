@@ -181,7 +181,7 @@ def sweep(
         shape = " x ".join(map(str, plan.sweep.shape))
         typer.echo(
             f"{ds.attrs['points']} points ({shape}): {ds.attrs['completed']} completed, {ds.attrs['failed']} failed, "
-            f"in {wall:.3g} s; results in {output}"
+            f"in {wall:.3g} s ({ds.attrs['kept']} kept from before); results in {output}"
         )
     if failed:
         for i, status in failed[:MAX_REASONS]:

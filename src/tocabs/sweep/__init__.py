@@ -86,6 +86,7 @@ def execute(
     header = {"case": plan.base, "sweep": plan.sweep.describe(), "task": plan.task.describe()}
     journal = Journal(journal_path(Path(output)), header, resume) if output is not None else None
     done: dict[int, dict[str, Any]] = dict(journal.done) if journal is not None else {}
+    kept = len(done)
     todo = [i for i in range(plan.sweep.size) if i not in done]
     total = plan.sweep.size
     stopped: str | None = None
@@ -103,13 +104,14 @@ def execute(
     except KeyboardInterrupt:
         stopped = "interrupted"
     ds = make_sweep_dataset(plan, done)
+    ds.attrs["kept"] = kept  # points recorded by an earlier run (resume)
     if output is not None:
         _write(ds, Path(output))
     if stopped is not None:
-        kept = f"; they are kept in {journal.path}, and --resume computes the rest" if journal is not None else ""
+        where = f"; they are kept in {journal.path}, and --resume computes the rest" if journal is not None else ""
         if journal is not None:
             journal.close()
-        raise SweepInterrupted(f"{stopped}: {len(done)} of {total} points finished{kept}")
+        raise SweepInterrupted(f"{stopped}: {len(done)} of {total} points finished{where}")
     if journal is not None:
         journal.remove()
     return ds
