@@ -23,16 +23,22 @@ drag_area = "0.4 m^2"
 """
 
 # the same tow heaved at the tow point (dynamic points), and with a pay-out table (cross-key checks)
-HEAVED = TOW + """
+HEAVED = (
+    TOW
+    + """
 [[ship.tow_point_motion]]
 axis = "z"
 amplitude = "1 m"
 period = "6 s"
 """
-PAYOUT = TOW + """
+)
+PAYOUT = (
+    TOW
+    + """
 [payout]
 cable = "main"
 rate = "0 m/s"
 min_length = "1 m"
 max_length = "25 m"
 """
+)

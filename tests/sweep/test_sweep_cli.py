@@ -100,7 +100,7 @@ def test_a_point_invalid_with_the_others_fails_alone(tmp_path: Path) -> None:
     ("args", "named"),
     [
         (["--set", "ship.sped=2,5kn"], 'ship.sped: the value "2 kn" makes the case invalid: ship.sped: unknown key'),
-        (["--set", "ship.speed=2,5parsec"], "ship.speed: the value \"2 parsec\" makes the case invalid: ship.speed"),
+        (["--set", "ship.speed=2,5parsec"], 'ship.speed: the value "2 parsec" makes the case invalid: ship.speed'),
         (["--set", "ship.speed=2,5kg"], "ship.speed"),
         (["--set", "ship.speed=1:5"], "ship.speed: got '1:5', expected a range START:STOP:COUNT"),
         (["--set", "ship.speed=2,,5 kn"], "ship.speed: got '2,,5 kn': an empty item"),
@@ -109,15 +109,17 @@ def test_a_point_invalid_with_the_others_fails_alone(tmp_path: Path) -> None:
         (["--set", "cables.main.length=-5m"], "cables.main.length: got '-5 m', expected a length > 0"),
         (["--set", "cables[0].sections[0].links=2.5"], "cables[0].sections[0].links"),
         (["--set", "bodies.fish=3"], "bodies.fish: a table, not a single value"),
-        (["--set", "ship.speed"], "--set: got \"ship.speed\", expected KEY=VALUES"),
+        (["--set", "ship.speed"], '--set: got "ship.speed", expected KEY=VALUES'),
         (["--set", "ship.speed=2,5kn", "--zip", "ship.speed,bodies.fish.mass"], "bodies.fish.mass: zipped, but not"),
-        (["--set", "ship.speed=2,5kn", "--set", "bodies.fish.mass=1,2,3kg", "--zip", "ship.speed,bodies.fish.mass"],
-         "ship.speed: zipped keys need as many values each (ship.speed has 2, bodies.fish.mass has 3)"),
+        (
+            ["--set", "ship.speed=2,5kn", "--set", "bodies.fish.mass=1,2,3kg", "--zip", "ship.speed,bodies.fish.mass"],
+            "ship.speed: zipped keys need as many values each (ship.speed has 2, bodies.fish.mass has 3)",
+        ),
         (["--draw", "bodies.fish.mass=normal(400,20) kg"], "draws: got 0, expected the number of Monte Carlo draws"),
         (["--draw", "bodies.fish.mass=gauss(400,20)", "--draws", "3"], "bodies.fish.mass: got 'gauss(400,20)'"),
         (["--draw", "bodies.fish.mass=normal(400,-1) kg", "--draws", "3"], "normal(MEAN,SD) needs SD > 0"),
         (["--draw", "bodies.fish.mass=normal(1,1) kg", "--draws", "50"], "bodies.fish.mass: the value"),
-        (["--set", "ship.speed=2kn", "--compute", "walk"], "--compute: got \"walk\""),
+        (["--set", "ship.speed=2kn", "--compute", "walk"], '--compute: got "walk"'),
         (["--set", "ship.speed=2kn", "--compute", "run", "--quantity", "speed"], "--quantity: outputs: got 'speed'"),
         (["--set", "ship.speed=2kn", "--duration", "ten"], "--duration"),
         ([], "nothing to sweep"),
@@ -138,7 +140,7 @@ def test_chart_bad_input(tow: Path, tmp_path: Path) -> None:
     result = _run("chart", out, "-o", tmp_path / "f", "--var", "tension")
     assert result.exit_code == 2 and "no summary 'tension' in the sweep" in result.output
     result = _run("chart", out, "-o", tmp_path / "f", "--x", "ship.speed", "--var", "tow_tension")
-    assert result.exit_code == 2 and "--x: got \"ship.speed\", expected one of the sweep's dimensions" in result.output
+    assert result.exit_code == 2 and '--x: got "ship.speed", expected one of the sweep\'s dimensions' in result.output
     steady = tmp_path / "one.nc"
     assert _run("steady", tow, "-o", steady, "-q").exit_code == 0
     result = _run("chart", steady, "-o", tmp_path / "f")

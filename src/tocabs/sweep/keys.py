@@ -136,7 +136,7 @@ def set_scope(cable: dict[str, Any], path: str, value: object) -> None:
         ) from None
     whole = sum(old)
     for s, length, count in zip(sections, old, links, strict=True):
-        new = total if len(sections) == 1 else length * (total / whole)
+        new = total if len(sections) == 1 else length * total / whole
         s["length"] = new
         s["links"] = max(1, round(new / (length / count)))
 
