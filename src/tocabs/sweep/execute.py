@@ -110,7 +110,7 @@ def _dask(plan: Plan, todo: Sequence[int], address: str) -> Results:
             pure=False,
         )
         index_of = {f.key: i for f, i in zip(futures, todo, strict=True)}
-        for future, result in as_completed(futures, with_results=True, raise_errors=False):
+        for future, result in as_completed(futures, loop=client.loop, with_results=True, raise_errors=False):
             if isinstance(result, BaseException):  # the task's worker died too often (evaluate_point catches the rest)
                 result = {"status": f"failed: {type(result).__name__}: {result}", "values": {}}
             yield index_of[future.key], result
