@@ -67,11 +67,10 @@ def test_killed_worker_keeps_finished_points_and_resume_computes_the_rest(tmp_pa
     (exit 1) with the finished points in the record and in the file (the rest "not computed");
     --resume computes only the missing points, and the whole equals an uninterrupted sweep."""
     psutil = pytest.importorskip("psutil")
-    case = tmp_path / "heaved.toml"
-    case.write_text(HEAVED)
+    case = tmp_path / "tow.toml"
+    case.write_text(TOW.replace("links = 10", "links = 60"))  # ~10 ms a point: the sweep lasts a while
     out = tmp_path / "mc.nc"
-    args = ["sweep", str(case), "--draw", "bodies.fish.mass=uniform(300,500) kg", "--draws", "20", "--compute", "run",
-            "--duration", "30 s", "--jobs", "2"]  # fmt: skip
+    args = ["sweep", str(case), "--draw", "bodies.fish.mass=uniform(300,500) kg", "--draws", "150", "--jobs", "2"]
     command = [sys.executable, "-m", "tocabs", *args, "-q", "-o", str(out)]
     proc = subprocess.Popen(command, stderr=subprocess.PIPE, text=True)
     record = journal_path(out)
@@ -90,14 +89,14 @@ def test_killed_worker_keeps_finished_points_and_resume_computes_the_rest(tmp_pa
     assert proc.returncode == 1, err
     assert "a worker process died" in err and "--resume computes the rest" in err
     kept = _points(record)
-    assert 4 <= kept < 20
+    assert 4 <= kept < 150
     partial = _open(out)
-    assert partial.attrs["completed"] == kept and partial.attrs["not_computed"] == 20 - kept
+    assert partial.attrs["completed"] == kept and partial.attrs["not_computed"] == 150 - kept
     result = runner.invoke(app, [*args, "-o", str(out), "--resume"])
     assert result.exit_code == 0, result.output
     assert f"({kept} kept from before)" in result.output
     whole = _open(out)
-    assert whole.attrs["completed"] == 20 and not record.exists()
+    assert whole.attrs["completed"] == 150 and not record.exists()
     fresh = tmp_path / "fresh.nc"
     assert runner.invoke(app, [*args, "-q", "-o", str(fresh)]).exit_code == 0
     for name in whole.data_vars:

@@ -7,7 +7,6 @@ of plain data, returning plain data (JSON-ready), so results do not depend on wh
 
 from __future__ import annotations
 
-import copy
 import logging
 import math
 from collections.abc import Iterator, Mapping, Sequence
@@ -79,10 +78,19 @@ class Task:
 
 def point_case(base: Mapping[str, Any], assignment: Sequence[tuple[str, object]]) -> dict[str, Any]:
     """A copy of the parsed case ``base`` with the point's (key path, case value) pairs set in order."""
-    doc = copy.deepcopy(dict(base))
+    doc = _copy(base)
     for key, value in assignment:
         set_value(doc, key, value)
     return doc
+
+
+def _copy(tables: Any) -> Any:
+    """A copy of parsed TOML (tables, arrays, values), faster than copy.deepcopy on it."""
+    if isinstance(tables, Mapping):
+        return {k: _copy(v) for k, v in tables.items()}
+    if isinstance(tables, list):
+        return [_copy(v) for v in tables]
+    return tables
 
 
 @contextmanager
@@ -116,6 +124,13 @@ def evaluate_point(
     if isinstance(values, str):
         return {"status": f"failed: {values}", "values": {}}
     return {"status": COMPLETED, "values": {k: np.asarray(v).tolist() for k, v in values.items()}}
+
+
+def evaluate_points(
+    base: Mapping[str, Any], assignments: Sequence[Sequence[tuple[str, object]]], task: Task, source: str = "case"
+) -> list[dict[str, Any]]:
+    """:func:`evaluate_point` of each assignment in turn (a batch sent to a worker at once)."""
+    return [evaluate_point(base, a, task, source) for a in assignments]
 
 
 def _compute(system: System, doc: Mapping[str, Any], task: Task, source: str) -> dict[str, np.ndarray] | str:

@@ -15,16 +15,18 @@ import multiprocessing
 import os
 import uuid
 from collections.abc import Iterator, Sequence
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
+from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from tocabs.sweep.evaluate import evaluate_point
+from tocabs.sweep.evaluate import evaluate_point, evaluate_points
 from tocabs.sweep.plan import Plan
 from tocabs.sweep.spec import SweepError
 
 SCHEDULER_ENV = "TOCABS_SCHEDULER"
 CONNECT_TIMEOUT = 20.0  # s to reach a Dask scheduler
+BATCHES_PER_WORKER = 8  # points go to workers in about this many batches each (fewer round trips)
+MAX_BATCH = 16  # points in one batch at most (each batch's results are recorded as it returns)
 
 
 class SweepInterrupted(RuntimeError):
@@ -59,6 +61,16 @@ def _call(plan: Plan, index: int) -> tuple[Any, ...]:
     return plan.base, plan.sweep.assignment(index), plan.task, plan.source
 
 
+def _batches(plan: Plan, todo: Sequence[int], workers: int) -> list[tuple[list[int], tuple[Any, ...]]]:
+    """The points in batches: (indices, arguments of evaluate_points)."""
+    size = max(1, min(MAX_BATCH, len(todo) // (workers * BATCHES_PER_WORKER)))
+    out = []
+    for k in range(0, len(todo), size):
+        chunk = list(todo[k : k + size])
+        out.append((chunk, (plan.base, [plan.sweep.assignment(i) for i in chunk], plan.task, plan.source)))
+    return out
+
+
 def _here(plan: Plan, todo: Sequence[int]) -> Results:
     for index in todo:
         yield index, evaluate_point(*_call(plan, index))
@@ -71,20 +83,18 @@ def _local(plan: Plan, todo: Sequence[int], jobs: int) -> Results:
         first = rest.pop(0)
         yield first, evaluate_point(*_call(plan, first))
     context = multiprocessing.get_context("fork" if fork else None)
-    pool = ProcessPoolExecutor(max_workers=min(jobs, len(rest)), mp_context=context)
+    workers = min(jobs, len(rest))
+    pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
     try:
-        pending = {pool.submit(evaluate_point, *_call(plan, i)): i for i in rest}
-        while pending:
-            finished, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for future in finished:
-                index = pending.pop(future)
-                try:
-                    result = future.result()
-                except BrokenProcessPool:
-                    raise SweepInterrupted(
-                        "a worker process died (killed, or out of memory) with points still running"
-                    ) from None
-                yield index, result
+        pending = {pool.submit(evaluate_points, *args): chunk for chunk, args in _batches(plan, rest, workers)}
+        for future in as_completed(pending):
+            try:
+                results = future.result()
+            except BrokenProcessPool:
+                raise SweepInterrupted(
+                    "a worker process died (killed, or out of memory) with points still running"
+                ) from None
+            yield from zip(pending[future], results, strict=True)
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
@@ -102,15 +112,14 @@ def _dask(plan: Plan, todo: Sequence[int], address: str) -> Results:
         raise SweepError("--scheduler", f"cannot connect to the Dask scheduler at {address!r}: {e}") from None
     tag = uuid.uuid4().hex[:8]
     with client:
-        calls = [_call(plan, i) for i in todo]
-        futures = client.map(
-            evaluate_point,
-            *zip(*calls, strict=True),
-            key=[f"tocabs-point-{i}-{tag}" for i in todo],
-            pure=False,
-        )
-        index_of = {f.key: i for f, i in zip(futures, todo, strict=True)}
-        for future, result in as_completed(futures, loop=client.loop, with_results=True, raise_errors=False):
-            if isinstance(result, BaseException):  # the task's worker died too often (evaluate_point catches the rest)
-                result = {"status": f"failed: {type(result).__name__}: {result}", "values": {}}
-            yield index_of[future.key], result
+        batches = _batches(plan, todo, max(1, len(client.nthreads())))
+        futures = [
+            client.submit(evaluate_points, *args, key=f"tocabs-points-{chunk[0]}-{tag}", pure=False)
+            for chunk, args in batches
+        ]
+        chunk_of = {f.key: chunk for f, (chunk, _) in zip(futures, batches, strict=True)}
+        for future, results in as_completed(futures, loop=client.loop, with_results=True, raise_errors=False):
+            chunk = chunk_of[future.key]
+            if isinstance(results, BaseException):  # its worker died too often (evaluate_point catches the rest)
+                results = [{"status": f"failed: {type(results).__name__}: {results}", "values": {}}] * len(chunk)
+            yield from zip(chunk, results, strict=True)

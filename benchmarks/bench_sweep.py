@@ -1,0 +1,80 @@
+"""Sweep benchmarks (DESIGN §6: 1000 steady states of a sweep in < 10 s on 2 cores; dynamic sweeps scale
+with workers, issue 18: a speed-up >= 1.6 on 2 workers against 1).
+
+Run: python benchmarks/bench_sweep.py [--points 1000] [--dynamic 8]   (prints figures; not a unit test)
+
+Steady: a 500 m, 50-link tow with a 400 kg point body, 40 speeds (1-8 kn) x 25 body masses (200-680 kg),
+through tocabs.sweep exactly as `tocabs sweep` runs it (every point validated and converted from the
+case tables, solved, summarised; the pool's start and the dataset included), on 2 local workers, after
+the kernels are in numba's cache. Dynamic: 60 s runs of the same tow heaved 1 m at 8 s at the tow
+point, 1 worker (in this process) against 2 worker processes, the same points.
+"""
+
+from __future__ import annotations
+
+import os
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+import argparse
+import time
+
+import tocabs.sweep as sweeps
+
+CASE = """title = "bench: 50-link tow"
+[ship]
+speed = "5 kn"
+[cable_types.armored]
+diameter = "0.68 in"
+mass_per_length = "1.2 lb/ft"
+normal_drag = 1.5
+tangential_drag = 0.01
+[[cables]]
+name = "main"
+sections = [{ type = "armored", length = "500 m", links = 50 }]
+to = "fish"
+[bodies.fish]
+kind = "point"
+mass = "400 kg"
+volume = "0.1 m^3"
+drag_area = "0.4 m^2"
+"""
+HEAVED = CASE + """
+[[ship.tow_point_motion]]
+axis = "z"
+amplitude = "1 m"
+period = "8 s"
+"""
+
+
+def timed(**kwargs) -> tuple[float, object]:
+    t0 = time.perf_counter()
+    ds = sweeps.sweep(**kwargs)
+    return time.perf_counter() - t0, ds
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--points", type=int, default=1000, help="steady points (40 speeds x points/40 masses)")
+    parser.add_argument("--dynamic", type=int, default=8, help="dynamic points")
+    args = parser.parse_args()
+    masses = max(1, args.points // 40)
+    values = {"ship.speed": "1:8:40 kn", "bodies.fish.mass": f"200:680:{masses} kg"}
+    timed(case=CASE, values={"ship.speed": "3,5 kn"}, jobs=1)  # kernels into this process (cache or compile)
+    print(f"load average at the start: {', '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} cores)")
+    for jobs in (2, 1):
+        wall, ds = timed(case=CASE, values=values, jobs=jobs)
+        n = ds.attrs["points"]
+        print(f"steady: {n} points of a 50-link tow, {jobs} worker(s): {wall:.2f} s ({1e3 * wall / n:.2f} ms a point), "
+              f"{ds.attrs['completed']} completed")  # fmt: skip
+    dyn = {"bodies.fish.mass": f"300:500:{args.dynamic} kg"}
+    one, a = timed(case=HEAVED, values=dyn, compute="run", duration=60.0, jobs=1)
+    two, b = timed(case=HEAVED, values=dyn, compute="run", duration=60.0, jobs=2)
+    same = all((a[v].values == b[v].values).all() for v in a.data_vars if v != "status")
+    print(f"dynamic: {args.dynamic} runs of 60 s: 1 worker {one:.2f} s, 2 workers {two:.2f} s, "
+          f"speed-up {one / two:.2f} (results identical: {same})")  # fmt: skip
+    print(f"load average at the end: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
+
+
+if __name__ == "__main__":
+    main()
