@@ -27,6 +27,7 @@ from tocabs.case.schema import (
     ShipCase,
     SimulationCase,
     SurfaceCase,
+    SweepCase,
 )
 
 DOC = (Path(__file__).parents[2] / "docs" / "case-file.md").read_text()
@@ -47,6 +48,7 @@ HEADINGS = {
     PitchControllerCase: "## `[[controllers]]`",
     DepthPitchControllerCase: "## `[[controllers]]`",
     NoiseCase: "### `noise`",
+    SweepCase: "## `[sweep]`",
 }
 
 

@@ -148,3 +148,31 @@ def test_chart_bad_input(tow: Path, tmp_path: Path) -> None:
     result = _run("chart", out, "-o", tmp_path / "f", "--var", "cable_tension")  # no ship.speed: lines
     assert result.exit_code == 0, result.output
     assert (tmp_path / "f" / "cable_tension.png").exists()
+
+
+def test_sweep_table_of_the_case(tmp_path: Path) -> None:
+    """[sweep] in the case file: used without --set; --set replaces the table's entry for its key; its
+    draws and seed; a bad value in it is bad input naming the key."""
+    case = tmp_path / "table.toml"
+    case.write_text(
+        TOW + '\n[sweep]\ndraws = 3\nseed = 5\nzip = [["ship.speed", "bodies.fish.mass"]]\n'
+        '[sweep.set]\n"ship.speed" = "3,4 kn"\n"bodies.fish.mass" = ["300 kg", "350 kg"]\n'
+        '[sweep.draw.bodies.fish]\ndrag_area = "uniform(0.3,0.5) m^2"\n'
+    )
+    out = tmp_path / "t.nc"
+    result = _run("sweep", case, "-o", out)
+    assert result.exit_code == 0, result.output
+    ds = _open(out)
+    assert ds["status"].dims == ("ship.speed", "draw") and ds.sizes["draw"] == 3
+    assert ds["bodies.fish.drag_area"].values.tolist() == np.random.default_rng(5).uniform(0.3, 0.5, 3).tolist()
+    assert ds["bodies.fish.mass"].values.tolist() == [300.0, 350.0]
+    result = _run("sweep", case, "-o", out, "--set", "ship.speed=5,6kn", "--draws", "2")
+    assert result.exit_code == 0, result.output
+    ds = _open(out)
+    assert json.loads(ds["ship.speed"].attrs["given"]) == ["5 kn", "6 kn"] and ds.sizes["draw"] == 2
+    case.write_text(TOW + '\n[sweep.set]\n"ship.speed" = "3,4 furlongs"\n')
+    result = _run("sweep", case, "-o", out)
+    assert result.exit_code == 2 and 'ship.speed: the value "3 furlongs" makes the case invalid' in result.output
+    case.write_text(TOW + '\n[sweep]\ndraws = -1\n[sweep.set]\n"ship.speed" = "3 kn"\n')
+    result = _run("sweep", case, "-o", out)
+    assert result.exit_code == 2 and "sweep.draws: got -1, expected at least 0" in result.output

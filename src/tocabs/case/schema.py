@@ -437,6 +437,21 @@ ControllerCase = Annotated[
 ]
 
 
+class SweepCase(_Table):
+    """[sweep]: the grid of key values `tocabs sweep` evaluates the case over (docs/sweeps.md); the
+    values are checked by the sweep, the other commands ignore the table."""
+
+    set: dict[str, Any] = Field(
+        {}, description='key path -> values: "2,5,8 kn", a range "500:2000:4 m", or a list of case values'
+    )
+    zip: list[list[str]] = Field([], description="groups of swept keys that share one dimension")
+    draw: dict[str, Any] = Field(
+        {}, description='key path -> distribution: "uniform(A,B)UNIT", "normal(MEAN,SD)UNIT", "integers(A,B)", "seeds"'
+    )
+    draws: Annotated[int, Field(strict=True, ge=0)] = Field(0, description="number of Monte Carlo draws")
+    seed: Annotated[int, Field(strict=True, ge=0)] = Field(0, description="seed of the generator of the draws")
+
+
 class CaseModel(_Table):
     """A tocabs case file."""
 
@@ -449,3 +464,4 @@ class CaseModel(_Table):
     bodies: dict[Name, BodyCase] = Field({}, description="bodies by name")
     payout: PayoutCase | None = Field(None, description="pay-out and reel-in at the tow point")
     controllers: list[ControllerCase] = Field([], description="autopilots commanding controlled surfaces")
+    sweep: SweepCase | None = Field(None, description="grid of key values for tocabs sweep")

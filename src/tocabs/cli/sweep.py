@@ -92,8 +92,8 @@ def sweep(
             help='KEY=DIST, repeatable: "uniform(LOW,HIGH)UNIT", "normal(MEAN,SD)UNIT", "integers(A,B)", "seeds"'
         ),
     ] = None,
-    draws: Annotated[int, typer.Option(help="number of Monte Carlo draws")] = 0,
-    seed: Annotated[int, typer.Option(help="seed of the generator of the draws")] = 0,
+    draws: Annotated[int | None, typer.Option(min=0, help="number of Monte Carlo draws")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="seed of the generator of the draws")] = None,
     compute: Annotated[str, typer.Option(help='"steady", "run" (statistics of a dynamic run) or "modes"')] = "steady",
     quantity: Annotated[
         list[str] | None,
@@ -136,15 +136,27 @@ def sweep(
     from tocabs.sweep import SweepError, SweepInterrupted, make_plan, make_sweep
     from tocabs.sweep import execute as run_plan
     from tocabs.sweep.evaluate import Task
+    from tocabs.sweep.plan import read_case
+    from tocabs.sweep.spec import read_table
 
     _setup_logging(quiet)
-    sets = _pairs(set_ or [], "--set", '"ship.speed=2,5,8kn"')
+    sets: dict[str, object] = dict(_pairs(set_ or [], "--set", '"ship.speed=2,5,8kn"'))
     drawn = _pairs(draw or [], "--draw", '"bodies.fish.mass=normal(400,20) kg"')
+    try:
+        table = read_table(read_case(case)[0])
+    except CaseError as e:
+        raise _bad_input(str(e)) from None
+    sets, drawn = {**table.sets, **sets}, {**table.draws, **drawn}
     if not sets and not drawn:
-        raise _bad_input('sweep: nothing to sweep: give --set KEY=VALUES (e.g. --set "ship.speed=2,5,8kn") or --draw')
+        raise _bad_input(
+            'sweep: nothing to sweep: give --set KEY=VALUES (e.g. --set "ship.speed=2,5,8kn"), --draw, or a [sweep] '
+            "table in the case"
+        )
     if compute not in COMPUTES:
         raise _bad_input(f"--compute: got {show(compute)}, expected one of {', '.join(COMPUTES)}")
-    zips = [[k.strip() for k in group.split(",")] for group in zip_ or []]
+    zips = table.zips + [[k.strip() for k in group.split(",")] for group in zip_ or []]
+    draws = table.count if draws is None else draws
+    seed = table.seed if seed is None else seed
     try:
         task = Task(
             compute,

@@ -19,15 +19,15 @@ from tocabs.sweep.dataset import make_sweep_dataset
 from tocabs.sweep.evaluate import COMPUTES, Task, evaluate_point
 from tocabs.sweep.execute import SCHEDULER_ENV, SweepInterrupted, run_points
 from tocabs.sweep.journal import Journal, journal_path
-from tocabs.sweep.plan import Plan, make_plan
-from tocabs.sweep.spec import DRAW, Sweep, SweepError, make_sweep
+from tocabs.sweep.plan import Plan, make_plan, read_case
+from tocabs.sweep.spec import DRAW, Sweep, SweepError, make_sweep, read_table
 
 Progress = Callable[[int, int], None]
 
 
 def sweep(
     case: str | Path | Mapping[str, Any],
-    values: Mapping[str, object],
+    values: Mapping[str, object] | None = None,
     *,
     zip: Sequence[Sequence[str]] = (),
     draws: Mapping[str, str] | None = None,
@@ -47,7 +47,8 @@ def sweep(
 ) -> xr.Dataset:
     """Evaluate ``case`` (a case file's path, its TOML text or its parsed tables) at every point of a grid.
 
-    values: key path -> values ("2,5,8 kn", "500:2000:4 m", or a list of case values); zip: groups of
+    values: key path -> values ("2,5,8 kn", "500:2000:4 m", or a list of case values; default: the
+    case's [sweep] table, with its zip, draws, count and seed unless given here); zip: groups of
     keys that share one dimension; draws: key path -> distribution ("normal(400,20) kg", "seeds", ...),
     drawn ``count`` times from a generator seeded with ``seed``. compute: "steady", "run" (statistics of
     ``outputs`` over a dynamic run, after ``transient`` s; ``duration`` and ``output_interval`` override
@@ -61,7 +62,11 @@ def sweep(
     for a bad sweep or case (before anything runs), :class:`SweepInterrupted` when points are left
     undone (the file then holds the finished ones, with status "not computed" for the rest).
     """
-    description = make_sweep(values, zips=zip, draws=draws, count=count, seed=seed)
+    if values is None and not draws:
+        table = read_table(read_case(case)[0])
+        values, draws = table.sets, table.draws
+        zip, count, seed = zip or table.zips, count or table.count, seed or table.seed
+    description = make_sweep(values or {}, zips=zip, draws=draws, count=count, seed=seed)
     if compute not in COMPUTES:
         raise SweepError("compute", f"got {compute!r}, expected one of {', '.join(COMPUTES)}")
     try:

@@ -142,6 +142,43 @@ def make_sweep(
     return Sweep(tuple(dims), count if draws else 0, seed)
 
 
+@dataclass(frozen=True)
+class Table:
+    """The ``[sweep]`` table of a case: what :func:`make_sweep` takes (key paths flattened)."""
+
+    sets: dict[str, object]
+    zips: list[list[str]]
+    draws: dict[str, str]
+    count: int
+    seed: int
+
+
+def read_table(case: Mapping[str, object]) -> Table:
+    """The ``[sweep]`` table of parsed case tables (validated by the case schema); empty if there is none.
+    Nested tables stand for dotted key paths: ``[sweep.set.ship] speed = ...`` is ``"ship.speed"``."""
+    table = case.get("sweep") or {}
+    if not isinstance(table, Mapping):
+        return Table({}, [], {}, 0, 0)
+    return Table(
+        _flatten(table.get("set", {})),
+        [list(g) for g in table.get("zip", [])],
+        {k: str(v) for k, v in _flatten(table.get("draw", {})).items()},
+        int(table.get("draws", 0)),
+        int(table.get("seed", 0)),
+    )
+
+
+def _flatten(tables: object, prefix: str = "") -> dict[str, object]:
+    out: dict[str, object] = {}
+    for key, value in tables.items() if isinstance(tables, Mapping) else []:
+        path = f"{prefix}.{key}" if prefix else str(key)
+        if isinstance(value, Mapping):
+            out.update(_flatten(value, path))
+        else:
+            out[path] = value
+    return out
+
+
 def _values(key: str, given: object) -> tuple[object, ...]:
     if isinstance(given, str):
         out = parse_values(key, given)
