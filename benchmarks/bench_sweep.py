@@ -19,7 +19,7 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse
 import time
 
-import tocabs.sweep as sweeps
+import tocabs
 
 CASE = """title = "bench: 50-link tow"
 [ship]
@@ -49,7 +49,7 @@ period = "8 s"
 
 def timed(**kwargs) -> tuple[float, object]:
     t0 = time.perf_counter()
-    ds = sweeps.sweep(**kwargs)
+    ds = tocabs.sweep(**kwargs)
     return time.perf_counter() - t0, ds
 
 

@@ -23,6 +23,7 @@ from tocabs.model import (
     SimulationSettings,
     System,
 )
+from tocabs.sweeps import sweep
 
 __all__ = [
     "BranchPoint",
@@ -50,4 +51,5 @@ __all__ = [
     "load_case",
     "simulate",
     "steady_state",
+    "sweep",
 ]

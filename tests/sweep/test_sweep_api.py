@@ -1,4 +1,4 @@
-"""tocabs.sweep: value syntax, the scope key, zipped keys, Monte Carlo draws, dynamic and modal points
+"""tocabs.sweeps: value syntax, the scope key, zipped keys, Monte Carlo draws, dynamic and modal points
 against the single-case paths (bit-identical), and the record of points that --resume reads."""
 
 from __future__ import annotations
@@ -11,10 +11,10 @@ from sweep_cases import HEAVED, TOW
 
 import tocabs
 from tocabs.case import load_case_text
-from tocabs.sweep import SweepError, sweep
-from tocabs.sweep.journal import Journal, journal_path
-from tocabs.sweep.keys import set_value
-from tocabs.sweep.spec import make_sweep, parse_values
+from tocabs.sweeps import SweepError, sweep
+from tocabs.sweeps.journal import Journal, journal_path
+from tocabs.sweeps.keys import set_value
+from tocabs.sweeps.spec import make_sweep, parse_values
 
 KN = 1852 / 3600
 
@@ -126,8 +126,8 @@ def test_resume_keeps_recorded_points_and_computes_the_rest(tmp_path: Path) -> N
 
 def _record(case: str, values: dict, tmp_path: Path) -> list[str]:
     """The lines of the record of points of a whole sweep (caught before it is removed)."""
-    from tocabs.sweep import make_plan
-    from tocabs.sweep.evaluate import Task, evaluate_point
+    from tocabs.sweeps import make_plan
+    from tocabs.sweeps.evaluate import Task, evaluate_point
 
     plan = make_plan(case, make_sweep(values), Task())
     header = {"case": plan.base, "sweep": plan.sweep.describe(), "task": plan.task.describe()}
@@ -136,3 +136,9 @@ def _record(case: str, values: dict, tmp_path: Path) -> list[str]:
         journal.add(i, evaluate_point(plan.base, plan.sweep.assignment(i), plan.task))
     journal.close()
     return (tmp_path / "record").read_text().splitlines()
+
+
+def test_tocabs_sweep_takes_the_case_not_a_system() -> None:
+    assert tocabs.sweep is sweep
+    with pytest.raises(TypeError, match=r"a sweep takes the case file .* not a System"):
+        tocabs.sweep(load_case_text(TOW), {"ship.speed": "3kn"})

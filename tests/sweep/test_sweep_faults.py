@@ -14,7 +14,7 @@ from sweep_cases import HEAVED, TOW
 from typer.testing import CliRunner
 
 from tocabs.cli.main import app
-from tocabs.sweep.journal import journal_path
+from tocabs.sweeps.journal import journal_path
 
 runner = CliRunner()
 

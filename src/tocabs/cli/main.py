@@ -27,7 +27,7 @@ from tocabs.case.units import describe
 from tocabs.cli import sweep as sweep_command
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
-from tocabs.sweep.summary import describe_last
+from tocabs.sweeps.summary import describe_last
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears

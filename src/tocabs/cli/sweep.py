@@ -18,8 +18,8 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from tocabs.case import CaseError, to_si
 from tocabs.case.errors import show
-from tocabs.sweep.evaluate import COMPLETED, COMPUTES
-from tocabs.sweep.execute import SCHEDULER_ENV
+from tocabs.sweeps.evaluate import COMPLETED, COMPUTES
+from tocabs.sweeps.execute import SCHEDULER_ENV
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 MAX_REASONS = 3  # failed points listed in the summary
@@ -133,11 +133,11 @@ def sweep(
       tocabs sweep tow.toml --draw "bodies.fish.drag_area=normal(0.5,0.05) m^2" --draws 20 -o mc.nc
     """
     from tocabs.cli.main import _setup_logging
-    from tocabs.sweep import SweepError, SweepInterrupted, make_plan, make_sweep
-    from tocabs.sweep import execute as run_plan
-    from tocabs.sweep.evaluate import Task
-    from tocabs.sweep.plan import read_case
-    from tocabs.sweep.spec import read_table
+    from tocabs.sweeps import SweepError, SweepInterrupted, make_plan, make_sweep
+    from tocabs.sweeps import execute as run_plan
+    from tocabs.sweeps.evaluate import Task
+    from tocabs.sweeps.plan import read_case
+    from tocabs.sweeps.spec import read_table
 
     _setup_logging(quiet)
     sets: dict[str, object] = dict(_pairs(set_ or [], "--set", '"ship.speed=2,5,8kn"'))

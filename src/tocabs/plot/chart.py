@@ -1,4 +1,4 @@
-"""Charts of sweeps (tocabs.sweep datasets): the tow chart, and line or contour plots of any summary.
+"""Charts of sweeps (tocabs.sweeps datasets): the tow chart, and line or contour plots of any summary.
 
 Sweep coordinates are stored in SI; axes show them in the unit the values were given in (e.g. kn),
 read from the coordinate's ``given`` attribute. Depths are drawn increasing downward.

@@ -5,7 +5,7 @@ library; where the platform can fork, the first point is computed here first, so
 start with tocabs imported and its compiled kernels loaded (numba's on-disk cache serves them
 otherwise). With a scheduler address (``--scheduler``, ``TOCABS_SCHEDULER``): an existing
 dask.distributed cluster (optional extra ``tocabs[sweep]``); its workers need tocabs installed. Every
-backend calls the same function (tocabs.sweep.evaluate.evaluate_point) on the same plain data, so
+backend calls the same function (tocabs.sweeps.evaluate.evaluate_point) on the same plain data, so
 results do not depend on where points run.
 """
 
@@ -19,9 +19,9 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from tocabs.sweep.evaluate import evaluate_point, evaluate_points
-from tocabs.sweep.plan import Plan
-from tocabs.sweep.spec import SweepError
+from tocabs.sweeps.evaluate import evaluate_point, evaluate_points
+from tocabs.sweeps.plan import Plan
+from tocabs.sweeps.spec import SweepError
 
 SCHEDULER_ENV = "TOCABS_SCHEDULER"
 CONNECT_TIMEOUT = 20.0  # s to reach a Dask scheduler

@@ -17,9 +17,9 @@ import numpy as np
 import xarray as xr
 
 from tocabs._version import __version__
-from tocabs.sweep.evaluate import COMPLETED, NOT_COMPUTED
-from tocabs.sweep.plan import Plan
-from tocabs.sweep.spec import DRAW
+from tocabs.sweeps.evaluate import COMPLETED, NOT_COMPUTED
+from tocabs.sweeps.plan import Plan
+from tocabs.sweeps.spec import DRAW
 
 
 def make_sweep_dataset(plan: Plan, done: dict[int, dict[str, Any]]) -> xr.Dataset:

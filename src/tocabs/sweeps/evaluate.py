@@ -19,8 +19,8 @@ import numpy as np
 from tocabs.case import CaseError, CaseModel, load_case_data
 from tocabs.case.convert import to_controllers
 from tocabs.model import ModelError, System
-from tocabs.sweep.keys import KeyError_, set_value
-from tocabs.sweep.summary import DYNAMIC, QUANTITIES, body_positions, dataset_quantities, quantities, topology_ends
+from tocabs.sweeps.keys import KeyError_, set_value
+from tocabs.sweeps.summary import DYNAMIC, QUANTITIES, body_positions, dataset_quantities, quantities, topology_ends
 
 COMPUTES = ("steady", "run", "modes")
 STATISTICS = ("mean", "std", "min", "max", "mpm")

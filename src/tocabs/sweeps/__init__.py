@@ -1,6 +1,6 @@
 """Sweeps: one case evaluated over a grid of key values (tow charts, sensitivity studies, Monte Carlo).
 
-    ds = tocabs.sweep("tow.toml", {"ship.speed": "2:8:5 kn", "cables.main.length": "250,500,750,1000 m"})
+    ds = tocabs.sweeps("tow.toml", {"ship.speed": "2:8:5 kn", "cables.main.length": "250,500,750,1000 m"})
 
 Each point is the case with its values set, loaded exactly as a single case file (so its values equal
 those of ``tocabs steady`` on that case); see docs/sweeps.md.
@@ -15,12 +15,12 @@ from typing import Any
 
 import xarray as xr
 
-from tocabs.sweep.dataset import make_sweep_dataset
-from tocabs.sweep.evaluate import COMPUTES, Task, evaluate_point
-from tocabs.sweep.execute import SCHEDULER_ENV, SweepInterrupted, run_points
-from tocabs.sweep.journal import Journal, journal_path
-from tocabs.sweep.plan import Plan, make_plan, read_case
-from tocabs.sweep.spec import DRAW, Sweep, SweepError, make_sweep, read_table
+from tocabs.sweeps.dataset import make_sweep_dataset
+from tocabs.sweeps.evaluate import COMPUTES, Task, evaluate_point
+from tocabs.sweeps.execute import SCHEDULER_ENV, SweepInterrupted, run_points
+from tocabs.sweeps.journal import Journal, journal_path
+from tocabs.sweeps.plan import Plan, make_plan, read_case
+from tocabs.sweeps.spec import DRAW, Sweep, SweepError, make_sweep, read_table
 
 Progress = Callable[[int, int], None]
 
@@ -58,7 +58,7 @@ def sweep(
     finish (``OUTPUT.points``); resume: keep the points recorded there and compute the rest.
     progress(finished, total) is called as points finish.
 
-    Returns the Dataset of tocabs.sweep.dataset. Raises :class:`SweepError` or tocabs.case.CaseError
+    Returns the Dataset of tocabs.sweeps.dataset. Raises :class:`SweepError` or tocabs.case.CaseError
     for a bad sweep or case (before anything runs), :class:`SweepInterrupted` when points are left
     undone (the file then holds the finished ones, with status "not computed" for the rest).
     """

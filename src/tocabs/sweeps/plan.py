@@ -17,9 +17,9 @@ from typing import Any
 from tocabs.case import CaseError, CaseModel, load_case_data, read_tables
 from tocabs.case.errors import show
 from tocabs.case.units import to_si
-from tocabs.sweep.evaluate import Task, point_case, quiet_warnings
-from tocabs.sweep.keys import KeyError_, unit_of
-from tocabs.sweep.spec import DRAW, Sweep, SweepError
+from tocabs.sweeps.evaluate import Task, point_case, quiet_warnings
+from tocabs.sweeps.keys import KeyError_, unit_of
+from tocabs.sweeps.spec import DRAW, Sweep, SweepError
 
 
 @dataclass(frozen=True)
@@ -40,6 +40,11 @@ class Plan:
 
 def read_case(case: str | Path | Mapping[str, Any]) -> tuple[dict[str, Any], str, str]:
     """(parsed tables, source name, text) of a case given as a path, TOML text or parsed tables."""
+    if not isinstance(case, (str, Path, Mapping)):
+        raise TypeError(
+            f"a sweep takes the case file (a path, its TOML text or its parsed tables), not a {type(case).__name__}: "
+            "its key paths are those of the case file, and every point is loaded as one"
+        )
     if isinstance(case, Mapping):
         return copy.deepcopy(dict(case)), "case", ""
     if isinstance(case, Path) or "\n" not in case:

@@ -13,7 +13,7 @@ import json
 from pathlib import Path
 from typing import IO, Any
 
-from tocabs.sweep.spec import SweepError
+from tocabs.sweeps.spec import SweepError
 
 SUFFIX = ".points"
 FORMAT = "tocabs-sweep-points/1"
