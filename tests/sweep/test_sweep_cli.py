@@ -176,3 +176,12 @@ def test_sweep_table_of_the_case(tmp_path: Path) -> None:
     case.write_text(TOW + '\n[sweep]\ndraws = -1\n[sweep.set]\n"ship.speed" = "3 kn"\n')
     result = _run("sweep", case, "-o", out)
     assert result.exit_code == 2 and "sweep.draws: got -1, expected at least 0" in result.output
+
+
+def test_steady_summary_prints_depth_and_layback(tow: Path, tmp_path: Path) -> None:
+    out = tmp_path / "one.nc"
+    result = _run("steady", tow, "-o", out)
+    assert result.exit_code == 0, result.output
+    one = _open(out)
+    layback = one["node_position"][0, 0, 0].item() - one["body_position"][0, 0, 0].item()
+    assert f"fish at depth {one['body_depth'][0, 0].item():.4g} m, layback {layback:.4g} m" in result.output
