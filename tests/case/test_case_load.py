@@ -128,6 +128,7 @@ def test_schema_lists_every_table() -> None:
     schema = case_schema()
     assert set(schema["properties"]) == {
         "title", "simulation", "environment", "ship", "cable_types", "cables", "bodies", "payout", "controllers",
+        "sweep",
     }  # fmt: skip
     assert schema["required"] == ["cable_types", "cables"]
 
