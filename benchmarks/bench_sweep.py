@@ -17,6 +17,7 @@ import os
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
 import argparse
+import resource
 import time
 
 import tocabs
@@ -47,10 +48,17 @@ period = "8 s"
 """
 
 
-def timed(**kwargs) -> tuple[float, object]:
-    t0 = time.perf_counter()
+def cpu() -> float:
+    """CPU seconds of this process and of its finished worker processes."""
+    own, workers = resource.getrusage(resource.RUSAGE_SELF), resource.getrusage(resource.RUSAGE_CHILDREN)
+    return own.ru_utime + own.ru_stime + workers.ru_utime + workers.ru_stime
+
+
+def timed(**kwargs) -> tuple[float, float, object]:
+    """(wall s, CPU s, dataset) of one sweep."""
+    t0, c0 = time.perf_counter(), cpu()
     ds = tocabs.sweep(**kwargs)
-    return time.perf_counter() - t0, ds
+    return time.perf_counter() - t0, cpu() - c0, ds
 
 
 def main() -> None:
@@ -63,16 +71,17 @@ def main() -> None:
     timed(case=CASE, values={"ship.speed": "3,5 kn"}, jobs=1)  # kernels into this process (cache or compile)
     print(f"load average at the start: {', '.join(f'{x:.2f}' for x in os.getloadavg())} ({os.cpu_count()} cores)")
     for jobs in (2, 1):
-        wall, ds = timed(case=CASE, values=values, jobs=jobs)
+        wall, used, ds = timed(case=CASE, values=values, jobs=jobs)
         n = ds.attrs["points"]
-        print(f"steady: {n} points of a 50-link tow, {jobs} worker(s): {wall:.2f} s ({1e3 * wall / n:.2f} ms a point), "
-              f"{ds.attrs['completed']} completed")  # fmt: skip
+        each, cpu_each = 1e3 * wall / n, 1e3 * used / n
+        print(f"steady: {n} points of a 50-link tow, {jobs} worker(s): {wall:.2f} s wall ({each:.2f} ms a point), "
+              f"{used:.2f} s CPU ({cpu_each:.2f} ms a point), {ds.attrs['completed']} completed")  # fmt: skip
     dyn = {"bodies.fish.mass": f"300:500:{args.dynamic} kg"}
-    one, a = timed(case=HEAVED, values=dyn, compute="run", duration=60.0, jobs=1)
-    two, b = timed(case=HEAVED, values=dyn, compute="run", duration=60.0, jobs=2)
+    one, cpu_one, a = timed(case=HEAVED, values=dyn, compute="run", duration=60.0, jobs=1)
+    two, cpu_two, b = timed(case=HEAVED, values=dyn, compute="run", duration=60.0, jobs=2)
     same = all((a[v].values == b[v].values).all() for v in a.data_vars if v != "status")
-    print(f"dynamic: {args.dynamic} runs of 60 s: 1 worker {one:.2f} s, 2 workers {two:.2f} s, "
-          f"speed-up {one / two:.2f} (results identical: {same})")  # fmt: skip
+    print(f"dynamic: {args.dynamic} runs of 60 s: 1 worker {one:.2f} s wall ({cpu_one:.2f} s CPU), 2 workers "
+          f"{two:.2f} s wall ({cpu_two:.2f} s CPU), speed-up {one / two:.2f} (results identical: {same})")  # fmt: skip
     print(f"load average at the end: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
 
 

@@ -83,3 +83,19 @@ def test_units_reach_the_model_in_si() -> None:
     assert system.ship.heading.values == pytest.approx((0.0, math.pi / 2))
     assert system.ship.tow_point == pytest.approx((0.0, 0.0, 0.9144))
     assert system.simulation.duration == 120.0
+
+
+def test_cached_factors_equal_pints_conversion_bit_for_bit() -> None:
+    """to_si multiplies by a factor cached per unit spelling; pint converts multiplicative units by the
+    same product, so every value comes out identical (checked on 400 values of each unit)."""
+    import numpy as np
+
+    from tocabs.case.units import _registry
+
+    reg = _registry()
+    values = np.random.default_rng(1).uniform(-1e4, 1e4, 400).tolist() + list(range(-50, 50))
+    pairs = [("kn", "m/s"), ("ft", "m"), ("in", "m"), ("lb/ft", "kg/m"), ("lb", "kg"), ("deg", "rad")]
+    pairs += [("deg/s", "rad/s"), ("lbf", "N"), ("L", "m^3"), ("lb ft^2", "kg m^2"), ("min", "s")]
+    for given, unit in pairs:
+        for v in values:
+            assert to_si(f"{v!r} {given}", unit) == float(reg.Quantity(float(v), given).to(unit).magnitude)

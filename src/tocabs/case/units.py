@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Callable
-from functools import cache
+from functools import cache, lru_cache
 from typing import Annotated, Any
 
 import pint
@@ -69,15 +69,22 @@ def _parse(text: str, unit: str) -> float:
         raise ValueError(f"cannot read {text!r} as a number followed by a unit")
     if not m["unit"]:
         raise ValueError(f"no unit: write a plain number (in {unit}) without quotes, or add a unit")
+    return float(m["number"]) * _factor(m["unit"], unit)
+
+
+@lru_cache(maxsize=1024)
+def _factor(given: str, unit: str) -> float:
+    """The factor from unit ``given`` to ``unit``: pint converts multiplicative units by this one product
+    (so value * factor is bit-identical to pint's conversion), once per spelling instead of per value."""
     reg = _registry()
     try:
-        return float(reg.Quantity(float(m["number"]), m["unit"]).to(unit).magnitude)
+        return float(reg.Quantity(1.0, given).to(unit).magnitude)
     except pint.UndefinedUnitError as e:
         raise ValueError(f"unknown unit {', '.join(map(repr, e.unit_names))}") from None
     except pint.DimensionalityError:
-        raise ValueError(f"{m['unit']!r} is not a unit of {DIMENSIONS[unit][0]}") from None
+        raise ValueError(f"{given!r} is not a unit of {DIMENSIONS[unit][0]}") from None
     except Exception:  # pint's unit parser raises assorted exception types on odd input
-        raise ValueError(f"cannot read the unit {m['unit']!r}") from None
+        raise ValueError(f"cannot read the unit {given!r}") from None
 
 
 def describe(unit: str, gt: float | None = None, ge: float | None = None) -> str:

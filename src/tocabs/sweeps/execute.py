@@ -95,6 +95,7 @@ def _local(plan: Plan, todo: Sequence[int], jobs: int) -> Results:
                     "a worker process died (killed, or out of memory) with points still running"
                 ) from None
             yield from zip(pending[future], results, strict=True)
+        pool.shutdown(wait=True)  # every point is done: the workers exit at once
     finally:
         pool.shutdown(wait=False, cancel_futures=True)
 
