@@ -64,8 +64,8 @@ class Task:
             return dict(QUANTITIES)
         if self.compute == "modes":
             return {
-                "natural_frequency": (("mode",), "rad/s", "natural frequency |lambda| of the linearised system"),
-                "damping_ratio": (("mode",), "1", "damping ratio -Re(lambda)/|lambda|"),
+                "natural_frequency": (("mode",), "rad/s", "natural frequency (|lambda| of the linearised system)"),
+                "damping_ratio": (("mode",), "1", "damping ratio (-Re(lambda)/|lambda|)"),
             }
         out = {}
         for name in self.outputs:
