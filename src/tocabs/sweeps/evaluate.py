@@ -19,7 +19,7 @@ import numpy as np
 from tocabs.case import CaseError, CaseModel, load_case_data
 from tocabs.case.convert import to_controllers
 from tocabs.model import ModelError, System
-from tocabs.sweeps.keys import KeyError_, set_value
+from tocabs.sweeps.keys import KeyPathError, set_value
 from tocabs.sweeps.summary import DYNAMIC, QUANTITIES, body_positions, dataset_quantities, quantities, topology_ends
 
 COMPUTES = ("steady", "run", "modes")
@@ -117,7 +117,7 @@ def evaluate_point(
             doc = point_case(base, assignment)
             system = load_case_data(doc, source)
             values = _compute(system, doc, task, source)
-    except (CaseError, KeyError_, ModelError) as e:
+    except (CaseError, KeyPathError, ModelError) as e:
         return {"status": f"failed: invalid case: {e}", "values": {}}
     except Exception as e:  # a point's failure must not stop the others; its reason is kept
         return {"status": f"failed: {type(e).__name__}: {e}", "values": {}}

@@ -24,7 +24,7 @@ _TOKEN = re.compile(r"\.?([A-Za-z_][A-Za-z0-9_-]*)|\[(\d+)\]")
 SCOPE = "length"  # the derived key of a cable: its total length
 
 
-class KeyError_(ValueError):
+class KeyPathError(ValueError):
     """A key path that does not name a single value of the case; ``path`` is the key as given."""
 
     def __init__(self, path: str, message: str) -> None:
@@ -39,24 +39,24 @@ def parse_path(path: str) -> tuple[str | int, ...]:
     while pos < len(path):
         m = _TOKEN.match(path, pos)
         if m is None or (pos == 0 and path.startswith(".")):
-            raise KeyError_(
+            raise KeyPathError(
                 path, "not a key path (names joined by '.', list items as [i], e.g. cables[0].sections[0].length)"
             )
         tokens.append(m[1] if m[1] is not None else int(m[2]))
         pos = m.end()
     if not tokens or not isinstance(tokens[0], str):
-        raise KeyError_(path, "not a key path (it must start with a table name, e.g. ship.speed)")
+        raise KeyPathError(path, "not a key path (it must start with a table name, e.g. ship.speed)")
     return tuple(tokens)
 
 
 def resolve(doc: Mapping[str, Any], path: str) -> tuple[tuple[str | int, ...], bool]:
     """The tokens of ``path`` with named cables replaced by their index, and whether it is the scope
-    key ``cables[i].length``; raises :class:`KeyError_` for a cable name the case lacks."""
+    key ``cables[i].length``; raises :class:`KeyPathError` for a cable name the case lacks."""
     tokens = list(parse_path(path))
     if tokens[0] == "cables" and len(tokens) > 1 and isinstance(tokens[1], str):
         names = [c.get("name") for c in doc.get("cables", []) if isinstance(c, dict)]
         if tokens[1] not in names:
-            raise KeyError_(
+            raise KeyPathError(
                 path, f"no cable named {tokens[1]!r} (the cables are {', '.join(map(str, names)) or 'none'})"
             )
         tokens[1] = names.index(tokens[1])
@@ -67,7 +67,7 @@ def resolve(doc: Mapping[str, Any], path: str) -> tuple[tuple[str | int, ...], b
 def set_value(doc: dict[str, Any], path: str, value: object) -> None:
     """Set the value at ``path`` in the parsed tables ``doc`` (in place); missing tables are created.
 
-    Raises :class:`KeyError_` where the path runs through a value that is not a table or list, past the
+    Raises :class:`KeyPathError` where the path runs through a value that is not a table or list, past the
     end of a list, or ends at a table."""
     tokens, scope = resolve(doc, path)
     if scope:
@@ -77,11 +77,11 @@ def set_value(doc: dict[str, Any], path: str, value: object) -> None:
     last = tokens[-1]
     if isinstance(parent, list):
         if not isinstance(last, int) or last >= len(parent):
-            raise KeyError_(path, f"the list has {len(parent)} item(s)")
+            raise KeyPathError(path, f"the list has {len(parent)} item(s)")
     elif isinstance(last, int):
-        raise KeyError_(path, "not a list")
+        raise KeyPathError(path, "not a list")
     elif isinstance(parent.get(last), dict):
-        raise KeyError_(path, "a table, not a single value: name one of its keys")
+        raise KeyPathError(path, "a table, not a single value: name one of its keys")
     parent[last] = value
 
 
@@ -91,16 +91,16 @@ def _container(doc: dict[str, Any], path: str, tokens: tuple[str | int, ...]) ->
         where = _spell(tokens[: k + 1])
         if isinstance(t, int):
             if not isinstance(here, list):
-                raise KeyError_(path, f"{where}: not a list")
+                raise KeyPathError(path, f"{where}: not a list")
             if t >= len(here):
-                raise KeyError_(path, f"{_spell(tokens[:k])} has {len(here)} item(s)")
+                raise KeyPathError(path, f"{_spell(tokens[:k])} has {len(here)} item(s)")
             here = here[t]
         else:
             if not isinstance(here, dict):
-                raise KeyError_(path, f"{_spell(tokens[:k])} is a single value, not a table")
+                raise KeyPathError(path, f"{_spell(tokens[:k])} is a single value, not a table")
             here = here.setdefault(t, {})
     if not isinstance(here, (dict, list)):
-        raise KeyError_(path, f"{_spell(tokens)} is a single value, not a table")
+        raise KeyPathError(path, f"{_spell(tokens)} is a single value, not a table")
     return here
 
 
@@ -119,19 +119,19 @@ def set_scope(cable: dict[str, Any], path: str, value: object) -> None:
     try:
         total = to_si(value, "m")
     except ValueError as e:
-        raise KeyError_(
+        raise KeyPathError(
             path, f'got {value!r}, expected a length (a number in m or a string such as "500 m"): {e}'
         ) from None
     if not total > 0:
-        raise KeyError_(path, f"got {value!r}, expected a length > 0")
+        raise KeyPathError(path, f"got {value!r}, expected a length > 0")
     sections = cable.get("sections")
     if not isinstance(sections, list) or not sections:
-        raise KeyError_(path, "the cable has no sections to scale")
+        raise KeyPathError(path, "the cable has no sections to scale")
     try:
         old = [to_si(s["length"], "m") for s in sections]
         links = [s["links"] for s in sections]
     except (KeyError, TypeError, ValueError) as e:
-        raise KeyError_(
+        raise KeyPathError(
             path, f"the cable's sections must have valid lengths and link counts to be scaled ({e})"
         ) from None
     whole = sum(old)

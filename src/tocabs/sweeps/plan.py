@@ -18,7 +18,7 @@ from tocabs.case import CaseError, CaseModel, load_case_data, read_tables
 from tocabs.case.errors import show
 from tocabs.case.units import to_si
 from tocabs.sweeps.evaluate import Task, point_case, quiet_warnings
-from tocabs.sweeps.keys import KeyError_, unit_of
+from tocabs.sweeps.keys import KeyPathError, unit_of
 from tocabs.sweeps.spec import DRAW, Sweep, SweepError
 
 
@@ -82,7 +82,7 @@ def _check(base: Mapping[str, Any], key: str, value: object, source: str) -> Non
     try:
         with quiet_warnings():
             load_case_data(point_case(base, [(key, value)]), source)
-    except KeyError_ as e:
+    except KeyPathError as e:
         raise SweepError(key, str(e).removeprefix(f"{key}: ")) from None
     except CaseError as e:
         problems = "; ".join(f"{p.path}: {p.message}" if p.path else p.message for p in e.problems)

@@ -17,7 +17,7 @@ the number written by Python's repr, so it converts to the same float as in a si
 from __future__ import annotations
 
 import re
-from collections.abc import Iterator, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -70,20 +70,12 @@ class Sweep:
     def size(self) -> int:
         return int(np.prod(self.shape, dtype=np.int64))
 
-    @property
-    def keys(self) -> tuple[str, ...]:
-        return tuple(k for d in self.dimensions for k in d.keys)
-
     def assignment(self, index: int) -> list[tuple[str, object]]:
         """The (key, case value) pairs of point ``index`` (flat, C order), in the order given."""
         where = np.unravel_index(index, self.shape) if self.dimensions else ()
         return [
             (k, d.values[j][int(i)]) for d, i in zip(self.dimensions, where, strict=True) for j, k in enumerate(d.keys)
         ]
-
-    def points(self) -> Iterator[list[tuple[str, object]]]:
-        for index in range(self.size):
-            yield self.assignment(index)
 
     def describe(self) -> dict[str, object]:
         """The description as plain data (JSON): dimensions with their keys and values."""
