@@ -125,8 +125,7 @@ def sweep(
 
     Examples:
 
-      tocabs sweep examples/towed_body.toml --set ship.speed=2:8:5kn
-      --set cables.main.length=100,200,300,400m -o chart.nc
+      tocabs sweep examples/tow_chart.toml --set ship.speed=2:10:9kn --set cables.main.length=250,500m -o c.nc
 
       tocabs sweep tow.toml --set bodies.fish.mass=200,400kg --compute run --duration "120 s" -o runs.nc
 
