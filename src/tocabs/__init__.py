@@ -24,6 +24,7 @@ from tocabs.model import (
     SimulationSettings,
     System,
 )
+from tocabs.sweeps import sweep
 
 __all__ = [
     "BranchPoint",
@@ -55,4 +56,5 @@ __all__ = [
     "load_case",
     "simulate",
     "steady_state",
+    "sweep",
 ]

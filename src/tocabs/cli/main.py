@@ -27,8 +27,10 @@ from tocabs.case import CaseError, case_schema, load_case_text, load_controllers
 from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
+from tocabs.cli import sweep as sweep_command
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
+from tocabs.sweeps.summary import describe_last
 
 EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
@@ -161,7 +163,7 @@ def _summary(result: Result, output: Path) -> str:
     wall = result.stats["wall_time"]
     parts = [f"{result.status}: {t:g} s simulated in {wall:.3g} s ({t / max(wall, 1e-9):.3g}x real time)"]
     parts.append(f"final tow tension {float(ds['tow_tension'][-1]):.4g} N")
-    parts += [f"{b} at depth {float(ds['body_depth'][-1, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+    parts += [describe_last(ds)] if ds.sizes["body"] else []
     return "; ".join(parts) + f"; results in {output}"
 
 
@@ -357,7 +359,7 @@ def steady(
     if not quiet:
         ds = state.dataset
         parts = [f"steady state: tow tension {float(ds['tow_tension'][0]):.4g} N"]
-        parts += [f"{b} at depth {float(ds['body_depth'][0, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+        parts += [describe_last(ds)] if ds.sizes["body"] else []
         typer.echo("; ".join(parts) + f"; written to {output}")
 
 
@@ -433,3 +435,6 @@ def animate(
 
 # statistics of result time series (tocabs.cli.stats)
 app.command()(stats_command.stats)
+# sweeps and their charts (tocabs.cli.sweep)
+app.command()(sweep_command.sweep)
+app.command()(sweep_command.chart)
