@@ -15,10 +15,12 @@ from pathlib import Path
 from typing import Annotated
 
 import typer
+import typer.core
 import xarray as xr
 from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+from tocabs._version import __version__
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
@@ -38,9 +40,30 @@ app = typer.Typer(
     "  tocabs run examples/towed_body.toml -o towed.nc\n\n"
     "  tocabs plot towed.nc -o figures",
     no_args_is_help=True,
-    add_completion=False,
+    add_completion=True,
+    rich_markup_mode=None,
     pretty_exceptions_show_locals=False,
 )
+# help lists an argument by its metavar (RESULT.nc), as it does options, not by its Python type
+typer.core.TyperArgument.display_type_rich = lambda self, ctx: None  # type: ignore[method-assign]
+
+Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="print errors only")]
+Verbose = Annotated[bool, typer.Option("--verbose", "-v", help="also print informational messages")]
+
+
+def _print_version(value: bool) -> None:
+    if value:
+        typer.echo(f"tocabs {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def _main(
+    version: Annotated[
+        bool, typer.Option("--version", callback=_print_version, is_eager=True, help="print the version and exit")
+    ] = False,
+) -> None:
+    """Towed and tethered cable systems (finite-segment method of Kamman & Huston)."""
 
 
 class _EchoHandler(logging.Handler):
@@ -53,11 +76,13 @@ class _EchoHandler(logging.Handler):
 _HANDLER = _EchoHandler()
 
 
-def _setup_logging(quiet: bool) -> None:
+def _setup_logging(quiet: bool, verbose: bool = False) -> None:
     log = logging.getLogger("tocabs")
     if _HANDLER not in log.handlers:
         log.addHandler(_HANDLER)
-    _HANDLER.setLevel(logging.ERROR if quiet else logging.WARNING)
+    level = logging.ERROR if quiet else logging.INFO if verbose else logging.WARNING
+    _HANDLER.setLevel(level)
+    log.setLevel(min(level, logging.WARNING))
 
 
 def _bad_input(message: str) -> typer.Exit:
@@ -197,13 +222,16 @@ def _save_figures(sources: list[xr.Dataset], labels: list[str], specs: list[str]
 
 @app.command()
 def run(
-    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
-    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file to write")],
-    duration: Annotated[str | None, typer.Option(help='override simulation.duration, e.g. "30 s"')] = None,
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False, metavar="CASE.toml")],
+    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file to write", metavar="RESULT.nc")],
+    duration: Annotated[
+        str | None, typer.Option(help='override simulation.duration, e.g. "30 s"', metavar="TIME")
+    ] = None,
     output_interval: Annotated[
-        str | None, typer.Option(help='override simulation.output_interval, e.g. "0.1 s"')
+        str | None, typer.Option(help='override simulation.output_interval, e.g. "0.1 s"', metavar="TIME")
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
+    verbose: Verbose = False,
 ) -> None:
     """Simulate a case (with the autopilots of its [[controllers]]) and write the results to a netCDF file.
 
@@ -216,7 +244,7 @@ def run(
 
       tocabs run examples/ship_turn.toml -o turn.nc --duration "60 s" --output-interval "0.5 s"
     """
-    _setup_logging(quiet)
+    _setup_logging(quiet, verbose)
     text = _read_text(case)
     system = _load(text, str(case))
     controllers = load_controllers(text, str(case))  # the case is valid: _load checked it
@@ -234,19 +262,39 @@ def _read_text(path: Path) -> str:
         raise _bad_input(f"cannot read {path}: {e}") from None
 
 
+def _open_results(paths: list[Path]) -> list[tuple[xr.Dataset, str]]:
+    """Result datasets and labels of ``paths``; a file that is not a readable result is bad input (exit 2)."""
+    from tocabs.plot import open_result
+
+    opened = []
+    for path in paths:
+        try:
+            opened.append(open_result(path))
+        except (OSError, ValueError) as e:
+            raise _bad_input(f"cannot read {path} as a netCDF result file: {e}") from None
+    for (ds, _), path in zip(opened, paths, strict=True):
+        if "node_position" not in ds or "time" not in ds.dims:
+            raise _bad_input(f"{path} is not a tocabs result file (it has no node_position over time)")
+    return opened
+
+
 @app.command()
 def plot(
     results: Annotated[
-        list[Path], typer.Argument(help="result files (netCDF) to overlay", exists=True, dir_okay=False)
+        list[Path],
+        typer.Argument(help="result files (netCDF) to overlay", exists=True, dir_okay=False, metavar="RESULT.nc..."),
     ],
-    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for the PNG figures")],
+    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for the PNG figures", metavar="DIR")],
     var: Annotated[
         list[str] | None,
         typer.Option(
             help="variable to plot against time, repeatable; select entries as NAME:DIM=VALUE,... "
-            "(default: tow_tension and body_depth)"
+            "(default: tow_tension and body_depth)",
+            metavar="SPEC",
         ),
     ] = None,
+    quiet: Quiet = False,
+    verbose: Verbose = False,
 ) -> None:
     """Plot time series of result variables (files overlaid) and side and top views of the cable shape.
 
@@ -258,38 +306,37 @@ def plot(
 
       tocabs plot towed.nc -o figures --var "node_position:node=-1,axis=z"
     """
-    from tocabs.plot import open_result
-
-    _setup_logging(quiet=False)
-    try:
-        opened = [open_result(p) for p in results]
-    except (OSError, ValueError) as e:
-        raise _bad_input(f"cannot read the results: {e}") from None
+    _setup_logging(quiet, verbose)
+    opened = _open_results(results)
     datasets = [ds for ds, _ in opened]
     labels = [name for _, name in opened]
     if len(set(labels)) < len(labels):
         labels = [str(p.with_suffix("")) for p in results]
     specs = var or ["tow_tension", *(["body_depth"] if datasets[0].sizes.get("body", 0) else [])]
     for path in _save_figures(datasets, labels, specs, output_dir):
-        typer.echo(f"wrote {path}")
+        if not quiet:
+            typer.echo(f"wrote {path}")
 
 
 @app.command()
-def schema() -> None:
+def schema(quiet: Quiet = False, verbose: Verbose = False) -> None:
     """Print the JSON schema of the case file.
 
     Examples:
 
       tocabs schema > tocabs-case.schema.json
     """
+    _setup_logging(quiet, verbose)
     typer.echo(json.dumps(case_schema(), indent=2))
 
 
 @app.command()
 def demo(
-    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for results and figures")] = Path(
-        "tocabs-demo"
-    ),
+    output_dir: Annotated[
+        Path, typer.Option("--output-dir", "-o", help="folder for results and figures", metavar="DIR")
+    ] = Path("tocabs-demo"),
+    quiet: Quiet = False,
+    verbose: Verbose = False,
 ) -> None:
     """Run the paper's example (Kamman & Huston, Figs. 6-9) and write its results and figures.
 
@@ -306,7 +353,7 @@ def demo(
     """
     from tocabs.cli.demo import figures, paper_case, run_rates
 
-    _setup_logging(quiet=False)
+    _setup_logging(quiet, verbose)
     system, text = paper_case()
     started = time.perf_counter()
     try:
@@ -320,19 +367,25 @@ def demo(
         if not result.ok:
             typer.echo(f"error: the {rate:g} ft/s run {result.status}; its results are in {output}", err=True)
             raise typer.Exit(EXIT_FAILED)
-        typer.echo(_summary(result, output))
+        if not quiet:
+            typer.echo(_summary(result, output))
     stop = max(system.payout.rate.times)
     for name, fig in figures(runs, stop).items():
         fig.savefig(output_dir / f"{name}.png", dpi=150)
-        typer.echo(f"wrote {output_dir / f'{name}.png'}")
-    typer.echo(f"the paper's example in {time.perf_counter() - started:.2g} s: results and figures in {output_dir}")
+        if not quiet:
+            typer.echo(f"wrote {output_dir / f'{name}.png'}")
+    if not quiet:
+        typer.echo(f"the paper's example in {time.perf_counter() - started:.2g} s: results and figures in {output_dir}")
 
 
 @app.command()
 def steady(
-    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
-    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file for the steady state")],
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False, metavar="CASE.toml")],
+    output: Annotated[
+        Path, typer.Option("--output", "-o", help="netCDF file for the steady state", metavar="RESULT.nc")
+    ],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary line")] = False,
+    verbose: Verbose = False,
 ) -> None:
     """Solve the steady tow (equilibrium in the mean ship frame at the t = 0 speed and heading).
 
@@ -342,8 +395,8 @@ def steady(
 
       tocabs steady examples/towed_body.toml -o steady.nc
     """
-    _setup_logging(quiet)
-    system = _load(case.read_text(encoding="utf-8"), str(case))
+    _setup_logging(quiet, verbose)
+    system = _load(_read_text(case), str(case))
     try:
         state = steady_state(system)
     except SteadyStateError as e:
@@ -360,9 +413,11 @@ def steady(
 
 @app.command()
 def modes(
-    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
-    count: Annotated[int, typer.Option("--count", "-n", min=1, help="how many of the lowest modes")] = 10,
-    plot: Annotated[Path | None, typer.Option("--plot", help="folder for mode-shape figures")] = None,
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False, metavar="CASE.toml")],
+    count: Annotated[int, typer.Option("--count", "-n", min=1, help="how many of the lowest modes", metavar="N")] = 10,
+    plot: Annotated[Path | None, typer.Option("--plot", help="folder for mode-shape figures", metavar="DIR")] = None,
+    quiet: Quiet = False,
+    verbose: Verbose = False,
 ) -> None:
     """Natural frequencies, damping ratios and shapes of the linearised system about its steady tow.
 
@@ -375,8 +430,8 @@ def modes(
     from tocabs.analysis.linearize import linearize
     from tocabs.plot import plot_mode_shape
 
-    _setup_logging(quiet=True)
-    system = _load(case.read_text(encoding="utf-8"), str(case))
+    _setup_logging(True, verbose)
+    system = _load(_read_text(case), str(case))
     try:
         lin = linearize(system)
     except SteadyStateError as e:
@@ -399,16 +454,21 @@ def modes(
             shape = m["node_shape"].isel(mode=k).real.values
             fig = plot_mode_shape(steady_ds, shape, scale, f"mode {k}: {float(m['natural_frequency'][k]):.4g} rad/s")
             fig.savefig(plot / f"mode_{k}.png", dpi=120)
-        typer.echo(f"mode shapes written to {plot}")
+        if not quiet:
+            typer.echo(f"mode shapes written to {plot}")
 
 
 @app.command()
 def animate(
-    result_file: Annotated[Path, typer.Argument(help="result file (netCDF)", exists=True, dir_okay=False)],
-    output: Annotated[Path, typer.Option("--output", "-o", help="GIF file to write")],
-    view: Annotated[str, typer.Option("--view", help='"side" (x-z of M) or "top" (x-y)')] = "side",
-    fps: Annotated[int, typer.Option("--fps", min=1, help="frames per second")] = 10,
-    frames: Annotated[int, typer.Option("--frames", min=2, help="at most this many frames")] = 200,
+    result_file: Annotated[
+        Path, typer.Argument(help="result file (netCDF)", exists=True, dir_okay=False, metavar="RESULT.nc")
+    ],
+    output: Annotated[Path, typer.Option("--output", "-o", help="GIF file to write", metavar="FILE.gif")],
+    view: Annotated[str, typer.Option("--view", help='"side" (x-z of M) or "top" (x-y)', metavar="VIEW")] = "side",
+    fps: Annotated[int, typer.Option("--fps", min=1, help="frames per second", metavar="N")] = 10,
+    frames: Annotated[int, typer.Option("--frames", min=2, help="at most this many frames", metavar="N")] = 200,
+    quiet: Quiet = False,
+    verbose: Verbose = False,
 ) -> None:
     """Animate the cable shape over time as a GIF.
 
@@ -418,11 +478,18 @@ def animate(
 
       tocabs animate turn.nc -o turn.gif --view top --frames 100
     """
-    from tocabs.plot import animate_shapes, open_result
+    from tocabs.plot import animate_shapes
 
     if view not in ("side", "top"):
         raise _bad_input(f'--view: got {show(view)}, expected "side" or "top"')
-    ds, _ = open_result(result_file)
+    _setup_logging(quiet, verbose)
+    ds = _open_results([result_file])[0][0]
     output.parent.mkdir(parents=True, exist_ok=True)
     path = animate_shapes(ds, output, view=view, fps=fps, max_frames=frames)
-    typer.echo(f"wrote {path}")
+    if not quiet:
+        typer.echo(f"wrote {path}")
+
+
+from tocabs.cli import exchange  # noqa: E402  (its commands use the helpers above)
+
+exchange.register(app)

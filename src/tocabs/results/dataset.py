@@ -171,4 +171,54 @@ def make_dataset(
         step=cfg.step,
         **stats,
     )
+    add_scene(ds, system, case_text)
     return ds
+
+
+CF_VERSION = "CF-1.10"
+
+
+def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
+    """Add in place what views and exports need besides the sampled motion (kept apart from make_dataset).
+
+    Attributes: ``Conventions`` (CF), ``fluid``, ``free_surface`` (depth z of the free surface, m; only
+    when the case has one), ``water_depth`` (m; only when the model has one), and for a run built in
+    Python (no case text) ``case`` = the System's repr. Variables on ``body``: ``body_length`` and
+    ``body_diameter`` (m; a rigid body's spheroid, its diameter from ``spheroid_diameter`` or else from
+    its volume; a point body's sphere of its volume, 0 without one) and ``body_attachment`` (body,
+    axis; the cable joint from the mass centre in body axes, m). Coordinates get no fill value, and
+    ``time`` the CF attributes of a time axis.
+    """
+    env = system.environment
+    extra: dict[str, object] = {"Conventions": CF_VERSION, "fluid": env.fluid}
+    if env.free_surface is not None:
+        extra["free_surface"] = float(env.free_surface)
+    water_depth = getattr(env, "water_depth", None)
+    if water_depth is not None:
+        extra["water_depth"] = float(water_depth)
+    if not case_text:
+        extra["case"] = f"# built in Python (no case file); the tocabs.System of this run:\n# {system!r}"
+    ds.attrs.update(extra)
+    bodies = {b.name: b for b in system.bodies}
+    names = [str(n) for n in ds["body"].values]
+    length, diameter, attach = np.zeros(len(names)), np.zeros(len(names)), np.zeros((len(names), 3))
+    for k, name in enumerate(names):
+        b = bodies[name]
+        sphere = (6.0 * b.volume / np.pi) ** (1.0 / 3.0)
+        if hasattr(b, "length"):  # rigid: a spheroid of its length
+            length[k] = b.length
+            diameter[k] = b.spheroid_diameter or np.sqrt(6.0 * b.volume / (np.pi * b.length))
+            attach[k] = b.attachment
+        else:
+            length[k] = diameter[k] = sphere
+    ds["body_length"] = ("body", length, {"units": "m", "long_name": "body length (drawn as a spheroid)"})
+    ds["body_diameter"] = ("body", diameter, {"units": "m", "long_name": "body diameter (drawn as a spheroid)"})
+    ds["body_attachment"] = (
+        ("body", "axis"),
+        attach,
+        {"units": "m", "long_name": "cable joint from the mass centre, body axes"},
+    )
+    ds["time"].attrs.update(standard_name="time", axis="T")
+    for name in ds.coords:
+        if ds[name].dtype.kind == "f":
+            ds[name].encoding["_FillValue"] = None
