@@ -6,6 +6,7 @@ option) is one ``error:`` line and exit code 2, never a traceback.
 
 from __future__ import annotations
 
+import logging
 from pathlib import Path
 from typing import Annotated
 
@@ -14,6 +15,8 @@ import typer
 from tocabs.case import CaseError, load_case_text, to_si
 from tocabs.case.errors import show
 from tocabs.cli.main import Quiet, Verbose, _bad_input, _open_results, _read_text, _setup_logging
+
+log = logging.getLogger("tocabs.cli")
 
 
 def view(
@@ -39,7 +42,7 @@ def view(
 
       tocabs view payout_2ftps.nc -o replay.html --at "30 s" --frames 600
     """
-    from tocabs.plot.view import write_view
+    from tocabs.plot.view import frame_indices, write_view
 
     _setup_logging(quiet, verbose)
     start = None
@@ -52,6 +55,8 @@ def view(
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
         path = write_view(ds, output, max_frames=frames, start_time=start)
+        shown = len(frame_indices(ds.sizes["time"], frames))
+        log.info(f"{shown} frames of {ds.sizes['time']} output samples, {ds.sizes['link']} links")
     except ValueError as e:
         raise _bad_input(f"{result}: {e}") from None
     except OSError as e:
@@ -97,6 +102,7 @@ def export(
             written.append(write_csv(ds, csv))
     except OSError as e:
         raise _bad_input(f"cannot write the export: {e}") from None
+    log.info(f"{ds.sizes['time']} samples exported")
     if not quiet:
         for path in written:
             typer.echo(f"wrote {path}")
@@ -135,6 +141,8 @@ def import_moordyn(
         output.write_text(case, encoding="utf-8")
     except OSError as e:
         raise _bad_input(f"cannot write {output}: {e}") from None
+    bodies = case.count('kind = "point"')
+    log.info(f"{case.count('[[cables]]')} cables and {bodies} point bodies")
     if notes and not quiet:
         typer.echo("note: not carried over from " + str(lines) + ": " + "; ".join(notes), err=True)
     if not quiet:

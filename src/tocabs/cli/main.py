@@ -271,7 +271,7 @@ def _open_results(paths: list[Path]) -> list[tuple[xr.Dataset, str]]:
         try:
             opened.append(open_result(path))
         except (OSError, ValueError) as e:
-            raise _bad_input(f"cannot read {path} as a netCDF result file: {e}") from None
+            raise _bad_input(f"cannot read the results: {path} is not a readable netCDF file ({e})") from None
     for (ds, _), path in zip(opened, paths, strict=True):
         if "node_position" not in ds or "time" not in ds.dims:
             raise _bad_input(f"{path} is not a tocabs result file (it has no node_position over time)")

@@ -1,0 +1,103 @@
+"""What a user expects of every command: --version, shell completion, -q and -v, help that reads
+naturally, one error line and exit code 2 for bad input; CF conventions in the result files."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import h5py
+import pytest
+import xarray as xr
+from typer.testing import CliRunner
+
+from tocabs._version import __version__
+from tocabs.cli.main import app
+
+ROOT = Path(__file__).parents[2]
+TOWED = ROOT / "examples" / "towed_body.toml"
+COMMANDS = ["run", "plot", "schema", "demo", "steady", "modes", "animate", "view", "export", "import-moordyn"]
+runner = CliRunner()
+
+
+def _run(*args: object):
+    return runner.invoke(app, [str(a) for a in args])
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("habits") / "towed.nc"
+    done = _run("run", TOWED, "-o", out, "--duration", "4 s", "-q")
+    assert done.exit_code == 0, done.output
+    return out
+
+
+def test_version() -> None:
+    done = _run("--version")
+    assert done.exit_code == 0 and done.output.strip() == f"tocabs {__version__}"
+
+
+def test_shell_completion_script() -> None:
+    done = _run("--show-completion", "bash")
+    assert done.exit_code == 0 and "_TOCABS_COMPLETE" in done.output
+
+
+def test_every_command_is_listed_and_takes_quiet_and_verbose() -> None:
+    listed = _run("--help").output
+    for command in COMMANDS:
+        assert re.search(rf"^\s+{command}\s", listed, re.M), command
+        text = _run(command, "--help").output
+        assert "-q, --quiet" in text and "-v, --verbose" in text, command
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_names_values_not_python_types(command: str) -> None:
+    text = _run(command, "--help").output
+    assert not re.search(r"<(bool|str|int|float|path|file|list\[[A-Za-z]+\]|int range)>", text), text
+    assert "Examples:" in text
+
+
+def test_quiet_new_commands_print_nothing(result: Path, tmp_path: Path) -> None:
+    for args in (("view", result, "-o", tmp_path / "r.html"), ("export", result, "--csv", tmp_path / "r.csv")):
+        done = _run(*args, "-q")
+        assert done.exit_code == 0 and done.output == "", done.output
+
+
+def test_verbose_prints_information(result: Path, tmp_path: Path) -> None:
+    done = _run("view", result, "-o", tmp_path / "r.html", "-v")
+    assert done.exit_code == 0
+    assert "info: 9 frames of 9 output samples" in done.output
+
+
+@pytest.mark.parametrize(
+    ("args", "says"),
+    [
+        (("view", "{result}", "-o", "{tmp}/r.html", "--at", "soon"), '--at: got "soon"'),
+        (("view", "{toml}", "-o", "{tmp}/r.html"), "is not a readable netCDF file"),
+        (("view", "{tmp}/none.nc", "-o", "{tmp}/r.html"), "does not exist"),
+        (("export", "{result}"), "give --vtk DIR, --csv FILE or both"),
+        (("export", "{toml}", "--csv", "{tmp}/a.csv"), "is not a readable netCDF file"),
+        (("import-moordyn", "{toml}", "-o", "{tmp}/c.toml"), "cannot translate: no LINES section"),
+        (("animate", "{toml}", "-o", "{tmp}/a.gif"), "is not a readable netCDF file"),
+    ],
+)
+def test_bad_input_is_one_message_and_exit_2(args: tuple[str, ...], says: str, result: Path, tmp_path: Path) -> None:
+    filled = [a.format(result=result, tmp=tmp_path, toml=TOWED) for a in args]
+    done = _run(*filled)
+    assert done.exit_code == 2, done.output
+    assert says in done.output, done.output
+    assert "Traceback" not in done.output and done.exception is None or isinstance(done.exception, SystemExit)
+
+
+def test_result_files_follow_cf_conventions(result: Path) -> None:
+    """CF-1.x: a Conventions attribute, a units attribute on every variable, a time coordinate with
+    units, standard_name and axis and no fill value (coordinates never carry one)."""
+    with h5py.File(result) as f:
+        assert f.attrs["Conventions"].startswith("CF-1.")
+        time = f["time"].attrs
+        assert time["units"] == "s" and time["standard_name"] == "time" and time["axis"] == "T"
+        for name in ("time", "link", "node", "node_arc", "link_arc"):
+            assert "_FillValue" not in f[name].attrs, name
+    with xr.open_dataset(result, engine="h5netcdf") as ds:
+        missing = [name for name, var in ds.data_vars.items() if "units" not in var.attrs]
+    assert missing == []
