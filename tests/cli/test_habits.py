@@ -86,7 +86,8 @@ def test_bad_input_is_one_message_and_exit_2(args: tuple[str, ...], says: str, r
     done = _run(*filled)
     assert done.exit_code == 2, done.output
     assert says in done.output, done.output
-    assert "Traceback" not in done.output and done.exception is None or isinstance(done.exception, SystemExit)
+    assert "Traceback" not in done.output
+    assert done.exception is None or isinstance(done.exception, SystemExit), done.exception
 
 
 def test_result_files_follow_cf_conventions(result: Path) -> None:
