@@ -113,10 +113,16 @@ def test_a_branched_tree_with_a_free_end() -> None:
         ("2 Free 0 0 -5 0 1 0 0", "1 chain 1 2 30 6 -", "Volume 1.0 m^3 with no mass"),
         ("2 Free 0 0 -5 0 0 0 0", "1 rope 1 2 30 6 -", "unknown line type 'rope'"),
         ("2 Free 0 0 -5 0 0 0 0", "1 chain 1 2 30 2.5 -", "NumSegs '2.5'"),
-        ("2 Free 0 0 -5 0 0 0 0\n3 Free 0 0 -5 0 0 0 0", "1 chain 1 2 30 6 -\n2 chain 2 3 5 2 -\n3 chain 3 2 5 2 -",
-         "closes a loop"),
-        ("2 Free 0 0 -5 10 0 0 0\n3 Free 0 0 -5 0 0 0 0", "1 chain 1 2 30 6 -\n2 chain 2 3 5 2 -",
-         "point 2 has mass or volume and joins lines"),
+        (
+            "2 Free 0 0 -5 0 0 0 0\n3 Free 0 0 -5 0 0 0 0",
+            "1 chain 1 2 30 6 -\n2 chain 2 3 5 2 -\n3 chain 3 2 5 2 -",
+            "closes a loop",
+        ),
+        (
+            "2 Free 0 0 -5 10 0 0 0\n3 Free 0 0 -5 0 0 0 0",
+            "1 chain 1 2 30 6 -\n2 chain 2 3 5 2 -",
+            "point 2 has mass or volume and joins lines",
+        ),
     ],
 )
 def test_what_cannot_be_translated_is_listed(points: str, lines: str, says: str) -> None:

@@ -200,13 +200,15 @@ def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:
 
 
 def _save_figures(sources: list[xr.Dataset], labels: list[str], specs: list[str], out_dir: Path) -> list[Path]:
-    """Time series of each variable spec (results overlaid) and side and top shape views of each result."""
+    """Time series of each variable spec (results overlaid) and side and top shape views of each result
+    (only the shapes when every result is a single instant, such as a steady state)."""
     from tocabs.plot import plot_shapes, plot_timeseries  # matplotlib only when drawing
 
     out_dir.mkdir(parents=True, exist_ok=True)
     written = []
+    timed = any(ds.sizes["time"] > 1 for ds in sources)  # a steady state (one instant) is drawn as its shape
     try:
-        for spec in specs:
+        for spec in specs if timed else []:
             var, select = _parse_var(spec)
             fig = plot_timeseries(sources, var, select=select, labels=labels)
             written.append(out_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", spec) + ".png"))

@@ -1,4 +1,9 @@
-"""Animated cable shape (GIF): side or top view of M, one frame per output step (or a subset)."""
+"""Animated cable shape (GIF): side or top view of M, one frame per output step (or a subset).
+
+Matplotlib draws the axes, labels and legend once; each frame is that picture with the cable, the
+bodies and the clock drawn on it by Pillow (data mapped to pixels by the axes' own transform), so a
+frame costs a few milliseconds instead of a full matplotlib redraw.
+"""
 
 from __future__ import annotations
 
@@ -6,11 +11,14 @@ from pathlib import Path
 
 import numpy as np
 import xarray as xr
-from matplotlib.animation import FuncAnimation, PillowWriter
+from matplotlib import colors, font_manager
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
+from matplotlib.lines import Line2D
+from PIL import Image, ImageDraw, ImageFont
 
 VIEWS = {"side": ("x", "z"), "top": ("x", "y")}
+CABLE, BODY = "C0", "C3"
 
 
 def animate_shapes(
@@ -28,8 +36,8 @@ def animate_shapes(
     up = ds["link_up"].values
     times = ds["time"].values
     frames = np.unique(np.linspace(0, len(times) - 1, min(max_frames, len(times))).round().astype(int))
-    fig = Figure(figsize=(8, 4.5), layout="constrained")
-    FigureCanvasAgg(fig)
+    fig = Figure(figsize=(8, 4.5), dpi=100, layout="constrained")
+    canvas = FigureCanvasAgg(fig)
     ax = fig.add_subplot()
     pts = np.concatenate([pos.reshape(-1, 3), bodies.reshape(-1, 3)])
     pts = pts[np.isfinite(pts).all(axis=1)]
@@ -40,21 +48,38 @@ def animate_shapes(
     ax.set_xlabel(f"{h} in M (m)")
     ax.set_ylabel("depth z (m)" if v == "z" else f"{v} in M (m)")
     ax.grid(alpha=0.3)
-    (cable,) = ax.plot([], [], color="C0", lw=1.5, label="cable")
-    (marks,) = ax.plot([], [], "o", color="C3", ms=7, label="bodies")
-    label = ax.set_title("")
-    ax.legend(loc="upper right")
-
-    def draw(k: int):
-        p = pos[k]
-        xs = np.column_stack([p[up, i], p[1:, i], np.full(len(up), np.nan)]).ravel()
-        ys = np.column_stack([p[up, j], p[1:, j], np.full(len(up), np.nan)]).ravel()
-        cable.set_data(xs, ys)
-        marks.set_data(bodies[k, :, i], bodies[k, :, j])
-        label.set_text(f"{ds.attrs.get('title', '') or 'tocabs'}: t = {times[k]:.1f} s ({view} view)")
-        return cable, marks, label
-
-    anim = FuncAnimation(fig, draw, frames=frames, blit=False)
+    ax.set_title(f"{ds.attrs.get('title', '') or 'tocabs'} ({view} view)", fontsize="medium", wrap=True)
+    handles = [Line2D([], [], color=CABLE, lw=1.5, label="cable"),
+               Line2D([], [], color=BODY, marker="o", ls="", label="bodies")]  # fmt: skip
+    ax.legend(handles=handles, loc="lower right")
+    canvas.draw()
+    background = Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3].copy())
+    height = background.height
+    to_px = ax.transData.transform
+    box = ax.get_window_extent()
+    font = ImageFont.truetype(font_manager.findfont("DejaVu Sans"), 13)
+    cable = tuple(int(255 * c) for c in colors.to_rgb(CABLE))
+    body = tuple(int(255 * c) for c in colors.to_rgb(BODY))
+    swatches = background.copy()  # the palette: the background's colours and the drawing colours
+    for n, colour in enumerate((cable, body, (0, 0, 0))):
+        swatches.paste(colour, (20 * n, 0, 20 * n + 20, 40))
+    palette = swatches.quantize(colors=250, dither=Image.Dither.NONE)
+    images = []
+    for k in frames:
+        img = background.copy()
+        draw = ImageDraw.Draw(img)
+        p = to_px(pos[k][:, [i, j]])
+        p[:, 1] = height - p[:, 1]
+        ok = np.isfinite(p).all(axis=1)
+        for link, top in enumerate(up):
+            if ok[top] and ok[link + 1]:
+                draw.line([tuple(p[top]), tuple(p[link + 1])], fill=cable, width=2)
+        b = to_px(bodies[k][:, [i, j]])
+        for x, y in b[np.isfinite(b).all(axis=1)]:
+            y = height - y
+            draw.ellipse([x - 4, y - 4, x + 4, y + 4], fill=body)
+        draw.text((box.x0 + 8, height - box.y1 + 6), f"t = {times[k]:.1f} s", fill=(0, 0, 0), font=font)
+        images.append(img.quantize(palette=palette, dither=Image.Dither.NONE))
     path = Path(path)
-    anim.save(path, writer=PillowWriter(fps=fps))
+    images[0].save(path, save_all=True, append_images=images[1:], duration=round(1000 / fps), loop=0)
     return path

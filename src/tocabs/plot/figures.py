@@ -6,6 +6,7 @@ state is involved; save them with ``fig.savefig(path)`` (rendered by Agg).
 
 from __future__ import annotations
 
+import textwrap
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 
@@ -15,6 +16,8 @@ from matplotlib import colormaps
 from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
+
+from tocabs.plot.style import force_scale, payout_periods, short_label
 
 Source = xr.Dataset | str | Path
 MAX_LINES = 12  # lines one variable may draw per result; select entries of larger dimensions
@@ -50,23 +53,36 @@ def plot_timeseries(
     opened = [open_result(s) for s in items]
     names = list(labels) if labels is not None else [name for _, name in opened]
     fig, ax = _figure(ax)
-    for (ds, _), name in zip(opened, names, strict=True):
-        da = _select(ds, var, select or {}, name)
+    selected = [_select(ds, var, select or {}, name) for (ds, _), name in zip(opened, names, strict=True)]
+    factor, unit = force_scale(np.concatenate([d.values.ravel() for d in selected]))
+    if selected[0].attrs.get("units") != "N":
+        factor, unit = 1.0, selected[0].attrs.get("units", "")
+    single = all(d.sizes["time"] == 1 for d in selected)
+    style = {"marker": "o"} if single else {}
+    for da, name in zip(selected, names, strict=True):
         if da.ndim == 1:
-            ax.plot(da["time"], da, label=name)
+            ax.plot(da["time"], da * factor, label=name, **style)
         else:
             other = next(d for d in da.dims if d != "time")
             for value in da[other].values:
                 entry = value if isinstance(value, str) else f"{other} {value}"
-                ax.plot(da["time"], da.sel({other: value}), label=f"{name}: {entry}")
+                ax.plot(da["time"], da.sel({other: value}) * factor, label=f"{name}: {entry}", **style)
+    shade_payout(ax, opened[0][0])
     ax.set_xlabel("time (s)")
-    ax.set_ylabel(_label(da))
-    if _is_depth(da):
+    ax.set_ylabel(short_label(selected[0], unit))
+    if _is_depth(selected[0]):
         ax.invert_yaxis()
-    ax.set_title(da.attrs.get("long_name", var) + _selection_text(select))
+    title = da.attrs.get("long_name", var) + _selection_text(opened[0][0], select)
+    ax.set_title("\n".join(textwrap.wrap(title, 70)), fontsize="medium")
     ax.grid(True, alpha=0.3)
-    ax.legend()
+    ax.legend(fontsize="small")
     return fig
+
+
+def shade_payout(ax: Axes, ds: xr.Dataset) -> None:
+    """Shade the pay-out (and reel-in) periods of ``ds`` on a time axis, labelled once."""
+    for k, (t0, t1) in enumerate(payout_periods(ds)):
+        ax.axvspan(t0, t1, color="0.92", zorder=0, label="pay-out" if k == 0 else None)
 
 
 def plot_shapes(
@@ -96,18 +112,33 @@ def plot_shapes(
     for k in range(snaps.sizes["time"]):
         p = snaps["node_position"].values[k]
         segments = np.stack([p[up][:, [h, v]], p[1:, [h, v]]], axis=1)
-        label = f"t = {float(snaps['time'][k]):g} s"
+        label = (
+            "steady state" if ds.sizes["time"] == 1 and "analysis" in ds.attrs else f"t = {float(snaps['time'][k]):g} s"
+        )
         ax.add_collection(LineCollection(segments, colors=[colours[k]], linewidths=1.5, label=label))
         if "body_position" in snaps and snaps.sizes.get("body", 0):
             b = snaps["body_position"].values[k]
             ax.plot(b[:, h], b[:, v], "o", color=colours[k], markersize=6)
     ax.plot([p[0, h]], [p[0, v]], "k^", markersize=8, label="tow point")
+    if "body_position" in snaps and snaps.sizes.get("body", 0):
+        for body_name, b in zip(snaps["body"].values, snaps["body_position"].values[-1], strict=True):
+            ax.annotate(str(body_name), (b[h], b[v]), textcoords="offset points", xytext=(6, -12), fontsize="small")
+    if view == "side":
+        for key, label, colour in (("free_surface", "free surface", "C0"), ("water_depth", "seabed", "saddlebrown")):
+            if key in ds.attrs:
+                ax.axhline(
+                    float(ds.attrs[key]),
+                    color=colour,
+                    lw=1.2,
+                    ls="--",
+                    label=f"{label} (z = {float(ds.attrs[key]):g} m)",
+                )
     ax.set_aspect("equal", adjustable="datalim")
     ax.autoscale_view()
     ax.invert_yaxis()
     ax.set_xlabel(AXIS_LABELS[VIEWS[view][0]])
     ax.set_ylabel(AXIS_LABELS[VIEWS[view][1]])
-    ax.set_title(f"{name}: cable shape, {view} view")
+    ax.set_title("\n".join(textwrap.wrap(f"{name}: cable shape, {view} view", 70)), fontsize="medium")
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     return fig
@@ -154,20 +185,28 @@ def _select(ds: xr.Dataset, var: str, select: Mapping[str, int | str], name: str
     return da
 
 
-def _label(da: xr.DataArray) -> str:
-    units = da.attrs.get("units", "")
-    text = da.attrs.get("long_name", str(da.name))
-    return f"{text} ({units})" if units not in ("", "1") else text
-
-
 def _is_depth(da: xr.DataArray) -> bool:
     return "depth" in da.attrs.get("long_name", "") or (
         "axis" in da.coords and da["axis"].size == 1 and da["axis"].item() == "z"
     )
 
 
-def _selection_text(select: Mapping[str, int | str] | None) -> str:
-    return "" if not select else " [" + ", ".join(f"{k}={v}" for k, v in select.items()) + "]"
+def _selection_text(ds: xr.Dataset, select: Mapping[str, int | str] | None) -> str:
+    """The selection in words: a link at a body is named by the body ("link at fish"), others by cable and index."""
+    if not select:
+        return ""
+    parts = []
+    for dim, value in select.items():
+        if dim == "link" and isinstance(value, int) and "link_cable" in ds.coords:
+            k = range(ds.sizes["link"])[value]
+            body = str(ds["link_body"].values[k]) if "link_body" in ds.coords else ""
+            parts.append(f"link at {body}" if body else f"link {k} of {ds['link_cable'].values[k]}")
+        elif dim == "node" and isinstance(value, int):
+            k = range(ds.sizes["node"])[value]
+            parts.append("tow point" if k == 0 else f"node {k}")
+        else:
+            parts.append(f"{dim} {value}")
+    return ", " + ", ".join(parts)
 
 
 def _colours(n: int) -> np.ndarray:

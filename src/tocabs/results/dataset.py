@@ -186,7 +186,8 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
     Python (no case text) ``case`` = the System's repr. Variables on ``body``: ``body_length`` and
     ``body_diameter`` (m; a rigid body's spheroid, its diameter from ``spheroid_diameter`` or else from
     its volume; a point body's sphere of its volume, 0 without one) and ``body_attachment`` (body,
-    axis; the cable joint from the mass centre in body axes, m). Coordinates get no fill value, and
+    axis; the cable joint from the mass centre in body axes, m); the coordinate ``link_body`` (link;
+    the body at the link's lower end, or ""). Coordinates get no fill value, and
     ``time`` the CF attributes of a time axis.
     """
     env = system.environment
@@ -218,6 +219,14 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
         attach,
         {"units": "m", "long_name": "cable joint from the mass centre, body axes"},
     )
+    link_body = np.full(ds.sizes["link"], "", dtype=object)
+    arc = np.nan_to_num(ds["link_arc"].values, nan=-1.0)
+    link_cable = ds["link_cable"].values
+    for cable in system.cables:
+        mine = np.flatnonzero(link_cable == cable.name)
+        if cable.body is not None and mine.size:
+            link_body[mine[np.argmax(arc[mine])]] = cable.body
+    ds.coords["link_body"] = ("link", link_body.astype(str), {"long_name": "body at the link's lower end, or empty"})
     ds["time"].attrs.update(standard_name="time", axis="T")
     for name in ds.coords:
         if ds[name].dtype.kind == "f":
