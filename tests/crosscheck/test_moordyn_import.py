@@ -56,7 +56,10 @@ def test_import_notes_what_it_leaves_out(tmp_path: Path) -> None:
 @pytest.mark.parametrize(("key", "tow", "body"), [("towed", 1.5e-3, 1e-5), ("buoy", 1e-4, 1e-4)])
 def test_imported_steady_tensions_match_moordyn(key: str, tow: float, body: float, tmp_path: Path) -> None:
     """MoorDyn's tensions after 30 s from the steady state (test_moordyn._pair, the runs its steady
-    tests compare) against the steady state of the case imported from MoorDyn's input file."""
+    tests compare) against the steady state of the case imported from MoorDyn's input file.
+
+    Measured: towed line 5.7e-4 (tow point; the lumping difference) and 8.2e-7 (body end); buoy
+    8.1e-7 and 2.0e-8, the same as test_moordyn.py's hand-built comparisons."""
     pytest.importorskip("moordyn")
     from test_moordyn import _pair
 
