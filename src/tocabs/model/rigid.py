@@ -2,7 +2,9 @@
 
 Body axes (paper Fig. 5): origin at the mass centre, x forward, y starboard, z down. Every position
 on the body (attachment point, centre of buoyancy, surfaces) is given in body axes relative to the
-mass centre, and the added mass and hydrodynamic derivatives are referred to the mass centre.
+mass centre, and the added mass and hydrodynamic derivatives are referred to the mass centre. Lamb's
+spheroid added mass is the exception: the spheroid is centred at the centre of buoyancy, and its
+matrix is transferred from there to the mass centre (:func:`transfer_added_mass`).
 
 Hydrodynamic derivatives (SNAME notation) give the fluid force and moment in body axes from the
 velocity of the mass centre relative to the fluid (u, v, w) and the angular velocity (p, q, r):
@@ -130,17 +132,33 @@ def spheroid_added_mass(length: float, diameter: float, rho: float) -> np.ndarra
     return np.diag([k1 * mf, k2 * mf, k2 * mf, 0.0, kp * inertia, kp * inertia])
 
 
+def transfer_added_mass(matrix: np.ndarray, offset: tuple[float, float, float]) -> np.ndarray:
+    """A 6x6 added-mass matrix about a point C moved to the body-axes origin G: A_G = H^T A_C H.
+
+    offset: C from G in body axes, m. The velocity of C is v_C = v_G + omega x r_C, so
+    nu_C = H nu_G with H = [[I, -[r_C]x], [0, I]] and the fluid's kinetic energy
+    1/2 nu_C^T A_C nu_C = 1/2 nu_G^T (H^T A_C H) nu_G (the system transformation matrix H(r) of
+    Fossen, Handbook of Marine Craft Hydrodynamics and Motion Control, 2011).
+    """
+    rx, ry, rz = offset
+    h = np.eye(6)
+    h[:3, 3:] = -np.array([[0.0, -rz, ry], [rz, 0.0, -rx], [-ry, rx, 0.0]])
+    return h.T @ np.asarray(matrix, dtype=float) @ h
+
+
 @dataclass(frozen=True)
 class RigidBody:
     """A 6-DOF towed body hanging by a spherical joint at ``attachment`` (paper Eqs. 7-9, 17-19, 22-23, 27-29).
 
     mass kg; inertia: central inertia dyadic in body axes, kg m^2 (3x3, or 3 principal moments);
     length: overall length, m (sanity checks, spheroid added mass); volume m^3 and
-    centre_of_buoyancy (m); attachment: cable joint (m). Added mass: ``added_mass`` as a full 6x6
-    matrix A (kg...; A = -[F_adot]) or as SNAME coefficients ``added_mass_coefficients``
-    {"X_udot": -0.93, ...}, or ``spheroid_diameter`` for Lamb's prolate spheroid of this length
-    (coefficients given as well are added to it). hydrodynamics: {"X_uu": ..., "Z_ww": ...} (see the
-    module docstring for the force law each name means). surfaces: lifting surfaces.
+    centre_of_buoyancy (m); attachment: cable joint (m). Added mass about the mass centre:
+    ``added_mass`` as a full 6x6 matrix A (kg...; A = -[F_adot]) or as SNAME coefficients
+    ``added_mass_coefficients`` {"X_udot": -0.93, ...}, and/or ``spheroid_diameter`` for Lamb's
+    prolate spheroid of this length along body x, centred at centre_of_buoyancy (its matrix is
+    transferred to the mass centre; the terms given are summed). hydrodynamics: {"X_uu": ...,
+    "Z_ww": ...} (see the module docstring for the force law each name means). surfaces: lifting
+    surfaces.
     """
 
     name: str
@@ -250,7 +268,8 @@ class RigidBody:
         if self.added_mass is not None:
             a = a + np.asarray(self.added_mass)
         if self.spheroid_diameter is not None:
-            a = a + spheroid_added_mass(self.length, self.spheroid_diameter, rho)
+            spheroid = spheroid_added_mass(self.length, self.spheroid_diameter, rho)
+            a = a + transfer_added_mass(spheroid, self.centre_of_buoyancy)
         return a
 
     def rigid_mass_matrix(self) -> np.ndarray:
