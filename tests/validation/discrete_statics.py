@@ -3,6 +3,8 @@
 2-D in the x-z plane of M (z down), fluid flowing past the cable at -U x. Starting at the body, each
 link's direction is the one that balances the force carried from below plus half of the link's own
 load (a scalar root in the link angle), exactly as the lumped model of DESIGN §2 distributes loads.
+A faired cable's lift 0.5 rho CL d l |v_n|^2 acts along the part of the link direction normal to the
+flow (docs/case-file.md, ``lift_coefficient``).
 """
 
 from __future__ import annotations
@@ -34,8 +36,12 @@ def towed_chain_statics(
     rho: float,
     body_weight: float,
     body_drag: float,
+    cl: float = 0.0,
 ) -> TowStatics:
-    """Equilibrium of ``n`` equal links towed at ``speed`` (all lengths m, forces N, wet weight N/m)."""
+    """Equilibrium of ``n`` equal links towed at ``speed`` (all lengths m, forces N, wet weight N/m).
+
+    cl: lift coefficient of a faired cable (on d*l).
+    """
     link = length / n
 
     def link_load(phi: float) -> np.ndarray:
@@ -46,7 +52,9 @@ def towed_chain_statics(
         drag = (
             -0.5 * rho * cn * d * link * np.linalg.norm(vn) * vn - 0.5 * rho * ct * np.pi * d * link * abs(vt) * vt * u
         )
-        return drag + np.array([0.0, wet_weight * link])
+        normal = u - (u @ v) * v / (v @ v)  # the link direction's part normal to the flow
+        lift = 0.5 * rho * cl * d * link * (vn @ vn) * normal / np.linalg.norm(normal)
+        return drag + lift + np.array([0.0, wet_weight * link])
 
     force = np.array([-body_drag, body_weight])  # what the body applies to the bottom node
     depth = layback = 0.0
