@@ -215,7 +215,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     topo, arrays, psi, _ = steady_frame(system)
     # six zero-amplitude probes of tow-point motion (omega 1 rad/s): per axis, a sine (velocity at
     # t = 0) and a cosine (displacement and acceleration at t = 0)
-    probes = np.array([[i, 0.0, 1.0, ph, 0.0] for i in range(3) for ph in (0.0, 0.5 * math.pi)])
+    probes = np.array([[i, 0.0, 1.0, ph, 0.0, 0.0] for i in range(3) for ph in (0.0, 0.5 * math.pi)])  # no ramp
     arrays = arrays._replace(harm=probes)
     n, nr, ns = topo.n_links, topo.n_rigid, len(arrays.srf)
     y0 = np.asarray(st.state, dtype=np.float64)

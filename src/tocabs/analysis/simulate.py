@@ -17,6 +17,7 @@ from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
 from tocabs.core.arrays import build_arrays
+from tocabs.core.impulse import apply_jumps
 from tocabs.core.motion import TP_PSI, TP_PSIDOT, TP_SIZE, tow_point
 from tocabs.core.rhs import RB_OUT, make_work
 from tocabs.core.stepper import (
@@ -116,7 +117,7 @@ def simulate(
     n, nr, ns, nv = topo.n_links, topo.n_rigid, len(arrays.srf), len(arrays.pay_idx)
     work = make_work(n, len(topo.row_idx), nr, ns, nv)
     tp = np.zeros(TP_SIZE)
-    tow_point(0.0, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
+    tow_point(0.0, *_drive(arrays), tp)
     if initial is not None:
         start = initial
     elif cfg.start == "steady":
@@ -124,6 +125,7 @@ def simulate(
     else:
         start = InitialState.straight(n, nr)
     y = start.state_vector(n, nr, tp[TP_PSI], tp[TP_PSIDOT], topo.length[arrays.pay_idx])
+    apply_jumps(0.0, y, arrays, work)  # ramp-0 harmonics starting at t = 0: the initial state is just before them
     n_out = round(cfg.duration / cfg.output_interval)
     times = np.arange(n_out + 1) * cfg.output_interval
     kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
@@ -248,6 +250,12 @@ def simulate(
     return Result(ds, status, stats_d, _final_state(y, t, arrays, n, nr, nv), topo, system)
 
 
+def _drive(arrays) -> tuple:
+    """The tow_point kernel's schedule and harmonic arrays."""
+    a = arrays
+    return a.speed_t, a.speed_v, a.speed_h, a.head_t, a.head_v, a.head_h, a.tp0, a.harm
+
+
 def _surface_names(system: System) -> list[str]:
     return [f"{b.name}.{sf.name}" for b in system.bodies if isinstance(b, RigidBody) for sf in b.surfaces]
 
@@ -271,7 +279,7 @@ def _control_record(topo: Topology, pos, ten, tow, body, defl) -> dict[str, np.n
 
 def _final_state(y: np.ndarray, t: float, arrays, n: int, nr: int, nv: int) -> InitialState:
     tp = np.zeros(TP_SIZE)
-    tow_point(t, arrays.speed_t, arrays.speed_v, arrays.head_t, arrays.head_v, arrays.tp0, arrays.harm, tp)
+    tow_point(t, *_drive(arrays), tp)
     return InitialState.from_state_vector(y, n, nr, tp[TP_PSI], tp[TP_PSIDOT], nv)
 
 

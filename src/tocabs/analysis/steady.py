@@ -32,6 +32,7 @@ import xarray as xr
 from tocabs.analysis.initial import InitialState
 from tocabs.core.arrays import build_arrays
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, n_outputs, respond, sweep
+from tocabs.core.motion import HARM_SIZE
 from tocabs.core.rhs import Arrays, Work, make_work
 from tocabs.core.topology import Topology, build_topology
 from tocabs.model import RigidBody, System
@@ -90,9 +91,11 @@ def steady_frame(system: System) -> tuple[Topology, Arrays, float, float]:
     arrays = build_arrays(system, topo)._replace(
         speed_t=np.array([-1.0, 1.0]),
         speed_v=np.full(2, speed),
+        speed_h=np.zeros(2),
         head_t=np.zeros(1),
         head_v=np.full(1, psi),
-        harm=np.zeros((0, 5)),
+        head_h=np.zeros(1),
+        harm=np.zeros((0, HARM_SIZE)),
         pay_t=np.zeros(1),
         pay_v=np.zeros(1),
     )

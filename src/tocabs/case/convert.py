@@ -125,6 +125,7 @@ def _ship(case: CaseModel) -> Ship:
         speed=_schedule(s.speed, "ship.speed"),
         heading=_schedule(s.heading, "ship.heading"),
         tow_point=s.tow_point,
+        blend=s.blend,
         tow_point_motion=tuple(
             Harmonic(**h.model_dump(), path=f"ship.tow_point_motion[{i}]") for i, h in enumerate(s.tow_point_motion)
         ),

@@ -52,6 +52,7 @@ from tocabs.model import (
     Payout,
     PointBody,
     RigidBody,
+    Ship,
     SimulationSettings,
 )
 from tocabs.model.environment import FLUID_DENSITY
@@ -223,13 +224,18 @@ class EnvironmentCase(_Table):
 
 
 class HarmonicCase(_Table):
-    """[[ship.tow_point_motion]]: amplitude * sin(2 pi (t - start) / period + phase) along one axis of M."""
+    """[[ship.tow_point_motion]]: ramp * amplitude * sin(2 pi (t - start) / period + phase) along one axis of M."""
 
     axis: Literal[AXES] = Field(description="axis of M: x, y or z")
     amplitude: Length = Field(description="displacement amplitude")
     period: PositiveTime = Field(description="period")
     phase: Angle = Field(0.0, description="phase angle")
     start: NonNegativeTime = Field(0.0, description="time the motion starts (no motion before)")
+    ramp: NonNegativeTime | None = Field(
+        None,
+        description="build-up time from start to full amplitude (default: one period); 0: full amplitude at once, "
+        "a velocity jump taken by impulse",
+    )
 
 
 class ShipCase(_Table):
@@ -239,6 +245,10 @@ class ShipCase(_Table):
     heading: _schedule("rad", "heading psi_M (0 along X of R, positive to starboard)") = [(0.0, 0.0)]
     tow_point: tuple[Length, Length, Length] = Field((0.0, 0.0, 0.0), description="tow point [x, y, z] in M")
     tow_point_motion: list[HarmonicCase] = Field([], description="harmonics of tow-point displacement")
+    blend: PositiveTime = Field(
+        _default(Ship, "blend"),
+        description="width of the window around each speed and heading breakpoint over which the slope changes",
+    )
 
 
 class CableTypeCase(_Table):

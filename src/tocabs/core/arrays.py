@@ -5,6 +5,7 @@ from __future__ import annotations
 import numpy as np
 
 from tocabs.core.loads import ENV_SIZE
+from tocabs.core.motion import HARM_SIZE
 from tocabs.core.rhs import Arrays
 from tocabs.core.topology import Topology
 from tocabs.model import System
@@ -27,9 +28,12 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
     speed_t, speed_v = ship.speed.arrays()
     head_t, head_v = ship.heading.arrays()
     harm = np.array(
-        [[AXES.index(h.axis), h.amplitude, 2 * np.pi / h.period, h.phase, h.start] for h in ship.tow_point_motion],
+        [
+            [AXES.index(h.axis), h.amplitude, 2 * np.pi / h.period, h.phase, h.start, h.ramp]
+            for h in ship.tow_point_motion
+        ],
         dtype=np.float64,
-    ).reshape(len(ship.tow_point_motion), 5)
+    ).reshape(len(ship.tow_point_motion), HARM_SIZE)
     n = topo.n_links
     rigid = rigid_arrays(system, topo)
     pay = payout_arrays(system, topo)
@@ -47,8 +51,10 @@ def build_arrays(system: System, topo: Topology) -> Arrays:
         current=current,
         speed_t=speed_t,
         speed_v=speed_v,
+        speed_h=np.asarray(ship.speed.blend_half_widths(ship.blend), dtype=np.float64),
         head_t=head_t,
         head_v=head_v,
+        head_h=np.asarray(ship.heading.blend_half_widths(ship.blend), dtype=np.float64),
         tp0=np.asarray(ship.tow_point, dtype=np.float64),
         harm=harm,
         row_ptr=topo.row_ptr,

@@ -192,34 +192,44 @@ def body_forces(t, m, wk, y, n_links):
 
 
 @njit(cache=True)
+def joint_matrix_rows(m, wk, r, n_links, u, diag, val):
+    """Matrix part of rigid body r's three joint-force rows: K_FF = mu_b I + R W R^T, coupling -mu_b u_j t_j."""
+    b = m.rb_node[r]
+    j = b - 1
+    c = n_links + 3 * r
+    mub = 1.0 / wk.mass[b]
+    rot = wk.rb_rot[r]
+    w3 = m.rb_w[r, wk.rb_medium[r]]
+    kk = wk.rb_k[r]
+    for i in range(3):
+        for k in range(3):
+            acc = 0.0
+            for p in range(3):
+                for q in range(3):
+                    acc += rot[i, p] * w3[p, q] * rot[k, q]
+            kk[i, k] = acc + (mub if i == k else 0.0)
+    diag[c] = kk[0, 0]
+    diag[c + 1] = kk[1, 1]
+    diag[c + 2] = kk[2, 2]
+    pos = m.rb_pos[r]
+    val[pos[3]] = kk[1, 0]
+    val[pos[4]] = kk[2, 0]
+    val[pos[5]] = kk[2, 1]
+    for i in range(3):
+        val[pos[i]] = -mub * u[j, i]
+
+
+@njit(cache=True)
 def body_joint_rows(m, wk, y, n_links, u, diag, val, rhs):
     """Add the three joint-force equations of each rigid body to the tension system (after assemble)."""
     base_w = 6 * n_links + 4 * m.rb_node.shape[0]
     for r in range(m.rb_node.shape[0]):
         b = m.rb_node[r]
-        j = b - 1
         c = n_links + 3 * r
         mub = 1.0 / wk.mass[b]
         rot = wk.rb_rot[r]
         medium = wk.rb_medium[r]
-        w3 = m.rb_w[r, medium]
-        kk = wk.rb_k[r]
-        for i in range(3):  # K_FF = mu_b I + R W R^T
-            for k in range(3):
-                acc = 0.0
-                for p in range(3):
-                    for q in range(3):
-                        acc += rot[i, p] * w3[p, q] * rot[k, q]
-                kk[i, k] = acc + (mub if i == k else 0.0)
-        diag[c] = kk[0, 0]
-        diag[c + 1] = kk[1, 1]
-        diag[c + 2] = kk[2, 2]
-        pos = m.rb_pos[r]
-        val[pos[3]] = kk[1, 0]
-        val[pos[4]] = kk[2, 0]
-        val[pos[5]] = kk[2, 1]
-        for i in range(3):
-            val[pos[i]] = -mub * u[j, i]
+        joint_matrix_rows(m, wk, r, n_links, u, diag, val)
         # right side: R (C M^-1 f0 + omega x v + omega x (omega x r)) - mu_b Q_b, in body axes first
         om = y[base_w + 3 * r : base_w + 3 * r + 3]
         minv = m.rb_minv[r, medium]

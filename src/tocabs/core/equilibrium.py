@@ -347,7 +347,7 @@ def sweep(t, y, m, wk, max_sweeps, tol):
         nn = math.sqrt(y[3 * j] ** 2 + y[3 * j + 1] ** 2 + y[3 * j + 2] ** 2)
         for i in range(3):
             u[j, i] = y[3 * j + i] / nn
-    tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, wk.tp)
+    tow_point(t, m.speed_t, m.speed_v, m.speed_h, m.head_t, m.head_v, m.head_h, m.tp0, m.harm, wk.tp)
     vel_tow = wk.tp[TP_VEL : TP_VEL + 3]
     zoff = wk.tp[TP_POS + 2]
     lb = (np.zeros(1, dtype=np.int64), np.full(2, -1, dtype=np.int64), np.zeros((2, 3)), np.zeros((2, 3)),

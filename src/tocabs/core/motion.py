@@ -25,17 +25,58 @@ def piecewise_linear(t, ts, vs):
     return vs[k] + slope * (t - ts[k]), slope
 
 
+# Columns of the harmonics array (one row per [[ship.tow_point_motion]]): axis (0, 1, 2), amplitude m, omega rad/s,
+# phase rad, start s, ramp s (build-up time; 0: the motion starts at full amplitude, a velocity jump)
+HARM_SIZE = 6
+
+
 @njit(cache=True, inline="always")
-def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
+def smootherstep(s):
+    """Ramp r(s) = 10 s^3 - 15 s^4 + 6 s^5 on [0, 1] and its first two derivatives (zero at both ends: C2)."""
+    if s >= 1.0:
+        return 1.0, 0.0, 0.0
+    return s**3 * (10.0 - 15.0 * s + 6.0 * s * s), 30.0 * s * s * (1.0 - s) ** 2, 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s)
+
+
+@njit(cache=True)
+def blended(t, ts, vs, hw):
+    """Value, slope and curvature at ``t`` of a piecewise-linear schedule blended at its breakpoints.
+
+    Around breakpoint k (slopes s0 before, s1 after) a parabola over [t_k - h_k, t_k + h_k] (hw[k] = h_k, 0 for
+    none) joins the two lines with a continuous slope: f = v_k + s0 (t - t_k) + (s1 - s0) (t - t_k + h_k)^2 / (4 h_k),
+    curvature (s1 - s0) / (2 h_k). Outside the windows the schedule is the piecewise-linear one.
+    """
+    n = ts.shape[0]
+    if n == 1:
+        return vs[0], 0.0, 0.0
+    k = np.searchsorted(ts, t)  # the breakpoints nearest t are k - 1 and k
+    for b in (k - 1, k):
+        if 0 <= b < n and hw[b] > 0.0 and abs(t - ts[b]) < hw[b]:
+            s0 = 0.0 if b == 0 else (vs[b] - vs[b - 1]) / (ts[b] - ts[b - 1])
+            s1 = 0.0 if b == n - 1 else (vs[b + 1] - vs[b]) / (ts[b + 1] - ts[b])
+            tau = t - ts[b] + hw[b]
+            return (
+                vs[b] + s0 * (t - ts[b]) + (s1 - s0) * tau * tau / (4.0 * hw[b]),
+                s0 + (s1 - s0) * tau / (2.0 * hw[b]),
+                (s1 - s0) / (2.0 * hw[b]),
+            )
+    v, slope = piecewise_linear(t, ts, vs)
+    return v, slope, 0.0
+
+
+@njit(cache=True, inline="always")
+def tow_point(t, speed_t, speed_v, speed_h, head_t, head_v, head_h, tp0, harm, out):
     """Tow-point kinematics at time ``t`` into ``out`` (layout TP_*).
 
-    M translates with speed U(t) along heading psi(t) and turns at psi'(t) about Z (down); the tow
-    point sits at tp0 + sum of harmonics in M (harm rows: axis, amplitude, omega, phase, start).
-    R-frame velocity and acceleration follow from the moving-frame formulas (paper Eqs. 3-5):
-    v = v_O + R(psi) (p' + w x p), a = a_O + R(psi) (p'' + 2 w x p' + w x (w x p)).
+    M translates with speed U(t) along heading psi(t) and turns at psi'(t) about Z (down); speed and heading are
+    piecewise-linear schedules blended at their breakpoints (:func:`blended`, half-widths speed_h, head_h). The tow
+    point sits at tp0 + sum of harmonics in M (harm rows: HARM_SIZE columns), each ramped in over its ramp time by
+    :func:`smootherstep`. R-frame velocity and acceleration follow from the moving-frame formulas (paper Eqs. 3-5),
+    omega = psi' Z: v = v_O + R(psi) (p' + omega x p), a = a_O + R(psi) (p'' + 2 omega x p' + omega x (omega x p)
+    + omega' x p).
     """
-    psi, psid = piecewise_linear(t, head_t, head_v)
-    u, ud = piecewise_linear(t, speed_t, speed_v)
+    psi, psid, psidd = blended(t, head_t, head_v, head_h)
+    u, ud, _ = blended(t, speed_t, speed_v, speed_h)
     p0, p1, p2 = tp0[0], tp0[1], tp0[2]
     pd0 = pd1 = pd2 = 0.0
     pdd0 = pdd1 = pdd2 = 0.0
@@ -43,9 +84,15 @@ def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
         t0 = harm[k, 4]
         if t >= t0:
             ax = int(harm[k, 0])
-            a, om, ph = harm[k, 1], harm[k, 2], harm[k, 3]
+            a, om, ph, ramp = harm[k, 1], harm[k, 2], harm[k, 3], harm[k, 5]
             arg = om * (t - t0) + ph
-            d, dd, ddd = a * math.sin(arg), a * om * math.cos(arg), -a * om * om * math.sin(arg)
+            b, bd, bdd = a * math.sin(arg), a * om * math.cos(arg), -a * om * om * math.sin(arg)
+            r, rd, rdd = 1.0, 0.0, 0.0
+            if ramp > 0.0:
+                r, rd, rdd = smootherstep((t - t0) / ramp)
+                rd /= ramp
+                rdd /= ramp * ramp
+            d, dd, ddd = r * b, rd * b + r * bd, rdd * b + 2.0 * rd * bd + r * bdd
             if ax == 0:
                 p0, pd0, pdd0 = p0 + d, pd0 + dd, pdd0 + ddd
             elif ax == 1:
@@ -54,8 +101,8 @@ def tow_point(t, speed_t, speed_v, head_t, head_v, tp0, harm, out):
                 p2, pd2, pdd2 = p2 + d, pd2 + dd, pdd2 + ddd
     vm0 = pd0 - psid * p1
     vm1 = pd1 + psid * p0
-    am0 = pdd0 - 2.0 * psid * pd1 - psid * psid * p0
-    am1 = pdd1 + 2.0 * psid * pd0 - psid * psid * p1
+    am0 = pdd0 - 2.0 * psid * pd1 - psid * psid * p0 - psidd * p1
+    am1 = pdd1 + 2.0 * psid * pd0 - psid * psid * p1 + psidd * p0
     c, s = math.cos(psi), math.sin(psi)
     out[TP_PSI] = psi
     out[TP_PSIDOT] = psid

@@ -24,9 +24,10 @@ from tocabs.core.payout import payout_rates
 from tocabs.core.tension import assemble, factor_solve
 
 ARRAY_FIELDS = (
-    "up length lrate lacc link_props child_ptr child_idx node_body body_props env current speed_t speed_v head_t "
-    "head_v tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia rb_ma "
-    "rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v srf_cmd pay_idx pay_t pay_v pay_lim"
+    "up length lrate lacc link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h "
+    "head_t head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec "
+    "rb_inertia rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v srf_cmd pay_idx pay_t "
+    "pay_v pay_lim"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = "Model arrays for the kernels (built by tocabs.core.arrays.build_arrays)."
@@ -100,7 +101,7 @@ def evaluate(t, y, dydt, m, wk):
             m.lrate[j] = wk.pay_rate[i]
             m.lacc[j] = wk.pay_acc[i]
             dydt[base + i] = wk.pay_rate[i]
-    tow_point(t, m.speed_t, m.speed_v, m.head_t, m.head_v, m.tp0, m.harm, wk.tp)
+    tow_point(t, m.speed_t, m.speed_v, m.speed_h, m.head_t, m.head_v, m.head_h, m.tp0, m.harm, wk.tp)
     kinematics(m.up, m.length, m.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
     node_loads(m.up, m.length, m.link_props, m.node_body, m.body_props, m.env, m.current, wk.tp[TP_POS + 2],
                wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip

@@ -4,7 +4,8 @@ One generic stepper runs any explicit tableau: fixed step (classical RK4) or ada
 embedded error estimate (Dormand-Prince 5(4), Bogacki-Shampine 3(2)) and the usual step-size
 controller. After every accepted step each link direction is renormalised and its rate made
 orthogonal to it, so link lengths stay exact to round-off. Steps never cross an output time or a
-breakpoint of the prescribed motion. The whole loop runs compiled; it returns to Python after a chunk
+breakpoint of the prescribed motion; at the start of a harmonic with ramp = 0 the state takes the
+velocity jump by impulse (:mod:`tocabs.core.impulse`). The whole loop runs compiled; it returns to Python after a chunk
 of output times.
 """
 
@@ -16,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from tocabs.core.impulse import apply_jumps
 from tocabs.core.payout import LIM_FEED, LIM_MAX, LIM_MIN
 from tocabs.core.rhs import evaluate, sample
 
@@ -223,6 +225,8 @@ def advance(
             y[:] = ynew
             stats[0] += 1
             t = t_end if last else t + hs
+            if last:  # a ramp-0 harmonic starting here: its velocity jump by impulse (k[0] is re-evaluated)
+                apply_jumps(t, y, m, wk)
             # first-same-as-last: the last stage was evaluated at (t, ynew) before the projection, which
             # moved ynew by at most `drift` (~1e-9): within the tolerance, so it is reused
             have_k0 = fsal and not last

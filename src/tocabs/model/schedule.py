@@ -48,6 +48,22 @@ class Schedule:
         """(times, values) as float64 arrays, shape (k,), for the compiled kernels."""
         return np.asarray(self.times, dtype=np.float64), np.asarray(self.values, dtype=np.float64)
 
+    def blend_half_widths(self, blend: float) -> tuple[float, ...]:
+        """Half-widths h_k (s) of the blend windows [t_k - h_k, t_k + h_k] at the breakpoints, for a window ``blend``
+        s wide: blend / 2, shortened to half the interval to each neighbouring breakpoint and so as to start no
+        earlier than t = 0 (a breakpoint at or before t = 0 stays unblended: the run starts on its later segment).
+        """
+        ts = self.times
+        out = []
+        for k, t in enumerate(ts):
+            h = min(0.5 * blend, max(t, 0.0))
+            if k > 0:
+                h = min(h, 0.5 * (t - ts[k - 1]))
+            if k < len(ts) - 1:
+                h = min(h, 0.5 * (ts[k + 1] - t))
+            out.append(h if len(ts) > 1 else 0.0)
+        return tuple(out)
+
     def integral(self, t0: float, t1: float) -> float:
         """Integral of the schedule from ``t0`` to ``t1`` (exact for the piecewise-linear form)."""
         knots = [t for t in self.times if t0 < t < t1]

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
@@ -14,8 +15,12 @@ AXES = ("x", "y", "z")
 class Harmonic:
     """One harmonic of tow-point displacement along an axis of M (wave-induced ship motion).
 
-    displacement = amplitude * sin(2 pi (t - start) / period + phase) for t >= start, 0 before.
-    amplitude m, period s, phase rad, start s.
+    displacement = r((t - start) / ramp) * amplitude * sin(2 pi (t - start) / period + phase) for t >= start, 0
+    before, with the ramp r(s) = 10 s^3 - 15 s^4 + 6 s^5 for s < 1, 1 after (zero slope and curvature at both
+    ends, so the motion is C2 in time). amplitude m, period s, phase rad, start s, ramp s (default one period).
+    ramp = 0 starts at full amplitude: the tow point's velocity jumps by amplitude * 2 pi / period * cos(phase),
+    which the cable takes by impulse-momentum; its displacement may not jump, so a start after t = 0 then needs a
+    phase of 0 or 180 deg.
     """
 
     axis: str
@@ -23,6 +28,7 @@ class Harmonic:
     period: float
     phase: float = 0.0
     start: float = 0.0
+    ramp: float | None = None
     path: str = "ship.tow_point_motion[0]"
 
     def __post_init__(self) -> None:
@@ -32,6 +38,15 @@ class Harmonic:
         object.__setattr__(self, "period", check_positive(f"{self.path}.period", self.period, "s"))
         object.__setattr__(self, "phase", check_finite(f"{self.path}.phase", self.phase, "an angle in rad"))
         object.__setattr__(self, "start", check_nonnegative(f"{self.path}.start", self.start, "s"))
+        ramp = self.period if self.ramp is None else check_nonnegative(f"{self.path}.ramp", self.ramp, "s")
+        object.__setattr__(self, "ramp", ramp)
+        if ramp == 0.0 and self.start > 0.0 and abs(math.sin(self.phase)) > 1e-9:
+            raise ModelError(
+                f"{self.path}.phase",
+                self.phase,
+                "0 or 180 deg with ramp = 0 and a start after t = 0 (the displacement would jump by "
+                f"{self.amplitude * math.sin(self.phase):.4g} m at the start), or a ramp > 0",
+            )
 
 
 @dataclass(frozen=True)
@@ -40,13 +55,16 @@ class Ship:
 
     speed: schedule of U_M in m/s; heading: schedule of psi_M in rad (0 = along X_R, positive turning
     from X_R towards Y_R, i.e. clockwise seen from above since Z is down). tow_point: position in M, m.
-    A speed of zero with a fixed tow point is a tether anchored at that point.
+    A speed of zero with a fixed tow point is a tether anchored at that point. blend: s, the width of the window
+    centred on each breakpoint of the speed and heading schedules over which the slope turns from one segment's to
+    the next's (a parabola; see :meth:`Schedule.blend_half_widths`), so that U' and psi' are continuous.
     """
 
     speed: Schedule = field(default_factory=lambda: Schedule.constant(0.0, "ship.speed"))
     heading: Schedule = field(default_factory=lambda: Schedule.constant(0.0, "ship.heading"))
     tow_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
     tow_point_motion: tuple[Harmonic, ...] = ()
+    blend: float = 2.0
 
     def __post_init__(self) -> None:
         if not isinstance(self.speed, Schedule):
@@ -69,8 +87,13 @@ class Ship:
         for h in self.tow_point_motion:
             if not isinstance(h, Harmonic):
                 raise ModelError("ship.tow_point_motion", h, "a list of Harmonic")
+        object.__setattr__(self, "blend", check_positive("ship.blend", self.blend, "s"))
 
     def breakpoints(self) -> tuple[float, ...]:
-        """Times where the prescribed motion has a kink (schedule breakpoints, harmonic starts)."""
-        ts = set(self.speed.times) | set(self.heading.times) | {h.start for h in self.tow_point_motion}
+        """Times where the prescribed motion changes form: ends of the schedules' blend windows (unblended
+        breakpoints themselves), harmonic starts and ramp ends."""
+        ts = {h.start for h in self.tow_point_motion} | {h.start + h.ramp for h in self.tow_point_motion}
+        for schedule in (self.speed, self.heading):
+            for t, hw in zip(schedule.times, schedule.blend_half_widths(self.blend), strict=True):
+                ts |= {t - hw, t + hw}
         return tuple(sorted(ts))

@@ -1,0 +1,103 @@
+"""Impulse-momentum response of the cable tree to a jump in the tow point's velocity (compiled).
+
+A harmonic of tow-point motion with ramp = 0 starts at full amplitude: at its start time t0 the tow point's
+velocity jumps by dv_0. Over the instant of the jump only the impulsive link tensions J_j and joint impulses act
+(finite forces give no impulse), and the links stay inextensible, u_j . (dv_b - dv_a) = 0. With the node momentum
+balances m_b dv_b = -J_j u_j + sum_c J_c u_c (+ F at a rigid body's joint; the body then takes -F), these are the
+tension equations of :mod:`tocabs.core.tension` with no loads, no centripetal or length terms and dv_0 in place
+of the tow point's acceleration: the same tree matrix K = G M^-1 G^T, factored in O(N). Rigid bodies add their
+joint rows (mu_b I + R W R^T) F - mu_b u_j J_j = 0, and their velocities change by dnu = -M^-1 C^T R^T F.
+The link rates then change by dw_j = (dv_b - dv_a) / l_j; positions, lengths and attitudes are unchanged.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from tocabs.core.bodies import _cross, joint_matrix_rows
+from tocabs.core.motion import TP_SIZE, TP_VEL, tow_point
+from tocabs.core.rhs import evaluate
+from tocabs.core.tension import assemble, factor_solve
+
+
+@njit(cache=True)
+def tow_velocity_jump(t, m, dv):
+    """dv (3,): the tow point's velocity in R just after t less just before, from the harmonics with ramp 0 starting
+    at t (their amplitudes set to zero give the velocity before). Returns whether any starts at t."""
+    harm = m.harm
+    found = False
+    for k in range(harm.shape[0]):
+        found = found or (harm[k, 5] == 0.0 and harm[k, 4] == t and harm[k, 1] != 0.0)
+    if not found:
+        return False
+    masked = harm.copy()
+    for k in range(harm.shape[0]):
+        if harm[k, 5] == 0.0 and harm[k, 4] == t:
+            masked[k, 1] = 0.0
+    after, before = np.zeros(TP_SIZE), np.zeros(TP_SIZE)
+    tow_point(t, m.speed_t, m.speed_v, m.speed_h, m.head_t, m.head_v, m.head_h, m.tp0, m.harm, after)
+    tow_point(t, m.speed_t, m.speed_v, m.speed_h, m.head_t, m.head_v, m.head_h, m.tp0, masked, before)
+    for i in range(3):
+        dv[i] = after[TP_VEL + i] - before[TP_VEL + i]
+    return True
+
+
+@njit(cache=True)
+def apply_jumps(t, y, m, wk):
+    """Apply the impulse of every ramp-0 harmonic starting at t to the state y (in place).
+
+    Leaves the impulsive tensions (N s) and joint impulses (R frame, N s) in wk.t. Returns whether y changed.
+    """
+    dv0 = np.zeros(3)
+    if not tow_velocity_jump(t, m, dv0):
+        return False
+    n = m.up.shape[0]
+    nr = m.rb_node.shape[0]
+    dydt = np.empty_like(y)
+    evaluate(t, y, dydt, m, wk)  # directions, inertial masses, body attitudes and media at t
+    u = wk.un
+    zero_q = np.zeros((n + 1, 3))
+    assemble(m.up, m.length, np.zeros(n), u, np.zeros((n, 3)), zero_q, wk.mass, dv0, m.pos_parent, m.sib,
+             wk.diag, wk.val, wk.rhs)  # fmt: skip
+    for r in range(nr):
+        joint_matrix_rows(m, wk, r, n, u, wk.diag, wk.val)
+        wk.rhs[n + 3 * r : n + 3 * r + 3] = 0.0
+    factor_solve(m.row_ptr, m.row_idx, m.upd_ptr, m.upd, wk.diag, wk.val, wk.rhs, wk.t)
+    imp = wk.t
+    dv = np.zeros((n + 1, 3))
+    for j in range(n):  # node momentum balances
+        a = m.up[j]
+        for i in range(3):
+            dv[j + 1, i] -= imp[j] * u[j, i]
+            if a > 0:
+                dv[a, i] += imp[j] * u[j, i]
+    base_w = 6 * n + 4 * nr
+    for r in range(nr):
+        b = m.rb_node[r]
+        c = n + 3 * r
+        rot = wk.rb_rot[r]
+        fx, fy, fz = imp[c], imp[c + 1], imp[c + 2]
+        dv[b, 0] += fx
+        dv[b, 1] += fy
+        dv[b, 2] += fz
+        f0 = rot[0, 0] * fx + rot[1, 0] * fy + rot[2, 0] * fz
+        f1 = rot[0, 1] * fx + rot[1, 1] * fy + rot[2, 1] * fz
+        f2 = rot[0, 2] * fx + rot[1, 2] * fy + rot[2, 2] * fz
+        t0, t1, t2 = _cross(m.rb_vec[r, 0, 0], m.rb_vec[r, 0, 1], m.rb_vec[r, 0, 2], f0, f1, f2)
+        minv = m.rb_minv[r, wk.rb_medium[r]]
+        for i in range(3):  # angular part of dnu = -M^-1 C^T (F_b, r x F_b)
+            k = 3 + i
+            y[base_w + 3 * r + i] -= minv[k, 0] * f0 + minv[k, 1] * f1 + minv[k, 2] * f2
+            y[base_w + 3 * r + i] -= minv[k, 3] * t0 + minv[k, 4] * t1 + minv[k, 5] * t2
+    for b in range(1, n + 1):
+        mu = 1.0 / wk.mass[b]
+        for i in range(3):
+            dv[b, i] *= mu
+    dv[0, :] = dv0
+    for j in range(n):
+        a = m.up[j]
+        inv = 1.0 / m.length[j]
+        for i in range(3):
+            y[3 * n + 3 * j + i] += (dv[j + 1, i] - dv[a, i]) * inv
+    return True
