@@ -254,3 +254,42 @@ def test_ramped_heave_has_no_velocity_jump_and_a_smooth_tension() -> None:
     assert abs(tension[1] - tension[0]) < 0.5
     jumped = tocabs.simulate(towed((Harmonic("z", 1.0, 6.0, ramp=0.0),), duration=1.0))
     assert abs(jumped.dataset.tow_tension.values[1] - tension[0]) > 500.0
+
+
+def test_impulse_on_a_rigid_body_pendulum() -> None:
+    """A link (lumped mass mu at its lower node) with a rigid body hanging from it by a joint d above its mass
+    centre (the compound pendulum of test_compound_pendulum.py), at rest at link angle theta = 0.4 rad and body
+    pitch phi = -0.3 rad (both from the downward vertical), no gravity; the support's velocity steps by dv_0 = 0.3 m/s
+    down at t = 1 s (ramp 0). With the support's velocity prescribed, the momenta conjugate to the free coordinates
+    are continuous across the impulse (the support's impulse does no work on them); from rest, with
+    T = 1/2 mu v_N^2 + 1/2 m v_G^2 + 1/2 J phi'^2, e_theta = (cos theta, -sin theta), e_phi likewise (x, z):
+        mu l (dv_0.e_theta + l theta') + m l (dv_0.e_theta + l theta' + d cos(theta - phi) phi') = 0,
+        m d (dv_0.e_phi + l cos(theta - phi) theta' + d phi') + J phi' = 0.
+    The link rate and the body's pitch rate after the jump match to 1e-13 (measured 1e-16)."""
+    from tocabs import RigidBody
+    from tocabs.analysis.initial import quaternion_from_euler
+
+    mu, m, j, ll, d, dv0 = 2.0, 10.0, 2.0, 1.0, 0.5, 0.3
+    theta, phi = 0.4, -0.3
+    rod = CableType("rod", diameter=1e-3, mass_per_length=2 * mu / ll, normal_drag=0.0, tangential_drag=0.0)
+    body = RigidBody("bob", mass=m, inertia=(1.5, j, 2.5), length=1.2, attachment=(0.0, 0.0, -d))
+    motion = (Harmonic("z", dv0 * 5.0 / (2 * math.pi), 5.0, start=1.0, ramp=0.0),)
+    system = System(
+        (Cable("rod", (Section("rod", ll, 1),), body="bob"),), (rod,), (body,),
+        environment=Environment(fluid="vacuum", gravity=0.0), ship=Ship(tow_point_motion=motion),
+    )  # fmt: skip
+    direction = np.array([[math.sin(theta), 0.0, math.cos(theta)]])
+    attitude = quaternion_from_euler(0.0, phi, 0.0)[None, :]
+    initial = InitialState(direction, np.zeros((1, 3)), attitude, np.zeros((1, 3)))
+    result = tocabs.simulate(system, duration=1.0, output_interval=1.0, initial=initial)
+    assert result.ok, result.status
+    e_theta, e_phi = np.array([math.cos(theta), -math.sin(theta)]), np.array([math.cos(phi), -math.sin(phi)])
+    v0 = np.array([0.0, dv0])
+    c = math.cos(theta - phi)
+    a = np.array([[(mu + m) * ll * ll, m * ll * d * c], [m * d * ll * c, m * d * d + j]])
+    rates = np.linalg.solve(a, -np.array([(mu + m) * ll * (v0 @ e_theta), m * d * (v0 @ e_phi)]))
+    state = result.final_state
+    link_rate = rates[0] * np.array([math.cos(theta), 0.0, -math.sin(theta)])
+    assert abs(rates[1]) > 0.05  # the body is set turning
+    assert state.rates[0] == pytest.approx(link_rate, abs=1e-13)
+    assert state.body_rates[0] == pytest.approx([0.0, rates[1], 0.0], abs=1e-13)
