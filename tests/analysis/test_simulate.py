@@ -26,13 +26,14 @@ def _towed(**settings: object) -> System:
 
 
 def _heaved_pendulum(amplitude: float, period: float) -> System:
-    """One link in vacuum hanging from a tow point that oscillates vertically."""
+    """One link in vacuum hanging from a tow point that oscillates vertically, at full amplitude from t = 0 (ramp 0:
+    the velocity jump at t = 0 is along the link, so its impulse moves the mass with the support)."""
     return System(
         cables=[Cable("p", [Section("c", 2.0, 1)], body="m")],
         cable_types=[CableType("c", 0.01, 1e-9, normal_drag=0.0, tangential_drag=0.0)],
         bodies=[PointBody("m", 10.0)],
         environment=Environment(fluid="vacuum"),
-        ship=Ship(tow_point_motion=(Harmonic("z", amplitude, period),)),
+        ship=Ship(tow_point_motion=(Harmonic("z", amplitude, period, ramp=0.0),)),
         simulation=Settings(duration=3.0, output_interval=0.01, rtol=1e-10, atol=1e-10),
     )
 

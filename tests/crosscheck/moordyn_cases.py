@@ -130,10 +130,12 @@ class CrossCase:
 def smooth_harmonics(axis: str, amplitude: float, period: float) -> tuple[Harmonic, Harmonic]:
     """x(t) = A (sin wt - sin 2wt / 2): a periodic tow-point motion starting with zero velocity and
     acceleration (a plain sine starts with a velocity jump, which an inextensible chain turns into an
-    impulsive rigid translation and an elastic line into a wave: not a fair comparison)."""
+    impulsive rigid translation and an elastic line into a wave: not a fair comparison). Each harmonic starts at
+    full amplitude (ramp 0): their velocity jumps cancel, so tocabs' impulse at t = 0 is zero and both codes move
+    the tow point exactly as :meth:`CrossCase.tow_point` says."""
     return (
-        Harmonic(axis, amplitude, period, path="ship.tow_point_motion[0]"),
-        Harmonic(axis, -0.5 * amplitude, 0.5 * period, path="ship.tow_point_motion[1]"),
+        Harmonic(axis, amplitude, period, ramp=0.0, path="ship.tow_point_motion[0]"),
+        Harmonic(axis, -0.5 * amplitude, 0.5 * period, ramp=0.0, path="ship.tow_point_motion[1]"),
     )
 
 

@@ -1,6 +1,5 @@
-"""Currents in transient runs (issue 13, item 4).
-
-References:
+"""Currents in transient runs (issue 13, item 4). Self-consistency checks (tocabs against tocabs), not an
+independent reference:
 - Galilean invariance: every load depends on velocities relative to the water, so a uniform, constant current c
   along the ship's heading gives results identical (to round-off) to the ship's speed reduced by c in still water,
   in M: node positions, tensions, forces, body attitudes, velocities relative to the water. The rigid body's

@@ -94,7 +94,7 @@ def test_cable_lowered_through_the_surface_keeps_the_balance() -> None:
     tow-point force and each link tension equal the balance with the tow point's v and a. Measured within 7e-14 of
     the largest tension; tolerance 3e-13. The tension is continuous as each link crosses: between outputs it changes
     by no more than the balance's own rate allows."""
-    motion = (Harmonic("z", AMPLITUDE, PERIOD, phase=-math.pi / 2),)
+    motion = (Harmonic("z", AMPLITUDE, PERIOD, phase=-math.pi / 2, ramp=0.0),)  # starts at rest: no ramp needed
     system = hanging(motion)
     initial = InitialState(np.tile([0.0, 0.0, 1.0], (N, 1)), np.zeros((N, 3)))
     result = tocabs.simulate(system, initial=initial, duration=PERIOD / 2, output_interval=0.5, rtol=1e-10, atol=1e-10)
