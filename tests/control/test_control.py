@@ -63,7 +63,8 @@ def settled() -> tocabs.Result:
 def test_depth_autopilot_narrows_the_depth_band(settled: tocabs.Result) -> None:
     """Issue 7: under the same 1 m, 8 s tow-point heave, a depth autopilot on the wing keeps the body's
     depth standard deviation at least 5 times below the open-loop one (measured 9.5x), with commands
-    well inside the actuator limits (measured at most 6 deg), i.e. as a linear design, not bang-bang."""
+    well inside the actuator limits (measured at most 1.7 deg with the heave ramped in over its period; 6 deg
+    when it started at full amplitude), i.e. as a linear design, not bang-bang."""
     depth0 = float(settled.dataset.body_depth.values[-1, 0])
     open_loop = tocabs.simulate(_system(1.0, 120.0), initial=settled.final_state)
     pilot = DepthAutopilot("depth", "fish", "fish.wing", depth0, period=0.05, limit=0.3, **GAINS)
