@@ -5,8 +5,8 @@ embedded error estimate (Dormand-Prince 5(4), Bogacki-Shampine 3(2)) and the usu
 controller. After every accepted step each link direction is renormalised and its rate made
 orthogonal to it, so link lengths stay exact to round-off. Steps never cross an output time or a
 breakpoint of the prescribed motion; at the start of a harmonic with ramp = 0 the state takes the
-velocity jump by impulse (:mod:`tocabs.core.impulse`). The whole loop runs compiled; it returns to Python after a chunk
-of output times.
+velocity jump by impulse (:mod:`tocabs.core.impulse`). The whole loop runs compiled; it returns to
+Python after a chunk of output times.
 """
 
 from __future__ import annotations
