@@ -22,8 +22,9 @@ def _towed(**settings: object) -> System:
 
 
 def _heaved_pendulum(amplitude: float, period: float) -> System:
-    """One link in vacuum hanging from a tow point that oscillates vertically."""
-    ship = Ship(tow_point_motion=(Harmonic("z", amplitude, period),))
+    """One link in vacuum hanging from a tow point that oscillates vertically, at full amplitude from t = 0 (ramp 0:
+    the velocity jump at t = 0 is along the link, so its impulse moves the mass with the support)."""
+    ship = Ship(tow_point_motion=(Harmonic("z", amplitude, period, ramp=0.0),))
     return pendulum(
         2.0, 10.0, ship=ship, simulation=Settings(duration=3.0, output_interval=0.01, rtol=1e-10, atol=1e-10)
     )

@@ -24,6 +24,7 @@ from tocabs.analysis.status import Failure, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
+from tocabs.core.impulse import apply_jumps
 from tocabs.core.layout import (
     RB_OUT_EULER,
     RB_OUT_OMEGA,
@@ -156,7 +157,9 @@ class Run:
             n, nr = pr.layout.n_links, pr.layout.n_rigid
             initial = steady_state(self.system).initial_state if cfg.start == "steady" else InitialState.straight(n, nr)
         tp = self.frame(0.0)
-        return initial.state_vector(pr.layout, tp[TP_PSI], tp[TP_PSIDOT], pr.topology.length[pr.arrays.pay_idx])
+        y = initial.state_vector(pr.layout, tp[TP_PSI], tp[TP_PSIDOT], pr.topology.length[pr.arrays.pay_idx])
+        apply_jumps(0.0, y, pr.arrays, pr.drive, pr.work)  # ramp-0 harmonics at t = 0: y is the state just before
+        return y
 
     def frame(self, t: float) -> np.ndarray:
         """The tow-point record (layout TP_*) at t."""
@@ -278,6 +281,12 @@ class Run:
             writer.append(self.dataset(written, done, "running", {}))
             writer.finish(ds)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system)
+
+
+def _drive(arrays) -> tuple:
+    """The tow_point kernel's schedule and harmonic arrays."""
+    a = arrays
+    return a.speed_t, a.speed_v, a.speed_h, a.head_t, a.head_v, a.head_h, a.tp0, a.harm
 
 
 def _surface_names(system: System) -> list[str]:

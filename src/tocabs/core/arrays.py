@@ -33,14 +33,15 @@ from tocabs.model.rigid import FORCES, MOTIONS
 from tocabs.model.ship import AXES
 
 ARRAY_FIELDS = (
-    "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v head_t head_v "
-    "tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia rb_ma rb_minv "
-    "rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim"
+    "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
+    "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
+    "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
     "The model as kernel arrays (built by build_arrays; read-only: numpy refuses writes). lay: the "
-    "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length)."
+    "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length); "
+    "speed_h, head_h: blend half-widths at the schedules' breakpoints, s (tocabs.core.motion.blended)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -106,14 +107,19 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
     speed_t, speed_v = ship.speed.arrays()
     head_t, head_v = ship.heading.arrays()
     harm = np.array(
-        [[AXES.index(h.axis), h.amplitude, 2 * np.pi / h.period, h.phase, h.start] for h in ship.tow_point_motion],
+        [
+            [AXES.index(h.axis), h.amplitude, 2 * np.pi / h.period, h.phase, h.start, h.ramp]
+            for h in ship.tow_point_motion
+        ],
         dtype=np.float64,
     ).reshape(len(ship.tow_point_motion), HARM_SIZE)
     rigid = rigid_arrays(system, topo)
     pay = payout_arrays(system, topo)
+    speed_h = np.asarray(ship.speed.blend_half_widths(ship.blend), dtype=np.float64)
+    head_h = np.asarray(ship.heading.blend_half_widths(ship.blend), dtype=np.float64)
     if steady:
-        speed_t, speed_v = np.zeros(1), np.full(1, float(ship.speed(0.0)))
-        head_t, head_v = np.zeros(1), np.full(1, float(ship.heading(0.0)))
+        speed_t, speed_v, speed_h = np.zeros(1), np.full(1, float(ship.speed(0.0))), np.zeros(1)
+        head_t, head_v, head_h = np.zeros(1), np.full(1, float(ship.heading(0.0))), np.zeros(1)
         harm = np.zeros((0, HARM_SIZE))
         pay.update(pay_t=np.zeros(1), pay_v=np.zeros(1))
     arrays = Arrays(
@@ -129,8 +135,10 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         current=current,
         speed_t=speed_t,
         speed_v=speed_v,
+        speed_h=speed_h,
         head_t=head_t,
         head_v=head_v,
+        head_h=head_h,
         tp0=np.asarray(ship.tow_point, dtype=np.float64),
         harm=harm,
         row_ptr=topo.row_ptr,

@@ -88,8 +88,9 @@ ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2,
 LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_SIZE = 0, 1, 2, 3, 4, 5, 6
 # body_props (P, BP_SIZE) of point bodies: mass kg, volume m^3, drag area m^2, added-mass coefficient
 BP_MASS, BP_VOLUME, BP_CDA, BP_CA, BP_SIZE = 0, 1, 2, 3, 4
-# tow-point harmonics harm (H, HARM_SIZE): axis of M (0, 1, 2), amplitude m, omega rad/s, phase rad, start s
-HARM_AXIS, HARM_AMP, HARM_OMEGA, HARM_PHASE, HARM_START, HARM_SIZE = 0, 1, 2, 3, 4, 5
+# tow-point harmonics harm (H, HARM_SIZE): axis of M (0, 1, 2), amplitude m, omega rad/s, phase rad, start s,
+# ramp s (build-up time; 0: the motion starts at full amplitude, a velocity jump taken by impulse)
+HARM_AXIS, HARM_AMP, HARM_OMEGA, HARM_PHASE, HARM_START, HARM_RAMP, HARM_SIZE = 0, 1, 2, 3, 4, 5, 6
 # rigid bodies: rb_scal (R, 2) mass kg, volume m^3; rb_vec (R, 2, 3) attachment point and centre of
 # buoyancy from the mass centre, body axes, m
 RB_MASS, RB_VOLUME = 0, 1

@@ -4,8 +4,9 @@ One generic stepper runs any explicit tableau: fixed step (classical RK4) or ada
 embedded error estimate (Dormand-Prince 5(4), Bogacki-Shampine 3(2)) and the usual step-size
 controller. After every accepted step each link direction is renormalised and its rate made
 orthogonal to it, so link lengths stay exact to round-off. Steps never cross an output time or a
-breakpoint of the prescribed motion. The whole loop runs compiled; it returns to Python after a chunk
-of output times.
+breakpoint of the prescribed motion; at the start of a harmonic with ramp = 0 the state takes the
+velocity jump by impulse (:mod:`tocabs.core.impulse`). The whole loop runs compiled; it returns to
+Python after a chunk of output times.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from tocabs.core.impulse import apply_jumps
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
 from tocabs.core.rhs import evaluate, sample
 
@@ -202,6 +204,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
             y[:] = ynew
             stats[STAT_STEPS] += 1
             t = t_end if last else t + hs
+            if last:  # a ramp-0 harmonic starting here: its velocity jump by impulse (k[0] is re-evaluated)
+                apply_jumps(t, y, m, dr, wk)
             # first-same-as-last: the last stage was evaluated at (t, ynew) before the projection, which
             # moved ynew by at most `drift` (~1e-9): within the tolerance, so it is reused
             have_k0 = fsal and not last
