@@ -7,7 +7,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from tocabs.core.layout import StateLayout, body_rates, directions, quaternions, rates, variable_lengths
+from tocabs.core.layout import (
+    SL_SIZE,
+    StateLayout,
+    body_rates,
+    directions,
+    quaternions,
+    rates,
+    slack_states,
+    variable_lengths,
+)
 from tocabs.model import ModelError
 
 
@@ -65,6 +74,8 @@ class InitialState:
     rigid bodies are numbered as in the result (links: the ``link`` coordinate; bodies: the rigid
     ones in the order of ``system.bodies``). Omitted body arrays mean aligned with M, at rest in M.
     variable_lengths: (K,) lengths of the pay-out links, m (None: as the cable's sections give them).
+    slack: (T, 3) per tension-only link (tocabs.core.slack): mode (0 taut, 1 free), stretch m and its
+    rate m/s (None: every tension-only link taut).
     """
 
     directions: np.ndarray
@@ -72,6 +83,7 @@ class InitialState:
     body_attitudes: np.ndarray = field(default_factory=lambda: np.zeros((0, 4)))
     body_rates: np.ndarray = field(default_factory=lambda: np.zeros((0, 3)))
     variable_lengths: np.ndarray | None = None
+    slack: np.ndarray | None = None
 
     @classmethod
     def straight(cls, n_links: int, n_rigid: int = 0) -> InitialState:
@@ -124,7 +136,13 @@ class InitialState:
             if given.shape != lv.shape or not np.all(given > 0):
                 raise ModelError(("initial", "variable_lengths"), given.tolist(), f"{lv.size} positive lengths in m")
             lv = given
-        y = np.empty(lay.size)
+        y = np.zeros(lay.size)
+        if self.slack is not None:
+            sl = np.asarray(self.slack, dtype=np.float64)
+            if sl.shape != (lay.n_slack, SL_SIZE) or not np.all(np.isfinite(sl)):
+                raise ModelError(("initial", "slack"), f"array of shape {sl.shape}", f"a finite array of shape "
+                                 f"{(lay.n_slack, SL_SIZE)}")  # fmt: skip
+            slack_states(y, lay)[:] = sl
         directions(y, lay)[:] = d @ rot.T
         rates(y, lay)[:] = r @ rot.T
         quaternions(y, lay)[:] = q_r
@@ -144,4 +162,5 @@ class InitialState:
         att = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)]), quaternions(y, lay))
         w_b = body_rates(y, lay) - psi_rate * quaternion_matrix(att)[:, 2, :]
         lv = variable_lengths(y, lay).copy() if lay.n_variable else None
-        return cls(d, w, att, w_b, lv)
+        sl = slack_states(y, lay).copy() if lay.n_slack else None
+        return cls(d, w, att, w_b, lv, sl)

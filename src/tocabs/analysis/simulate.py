@@ -16,6 +16,7 @@ from pathlib import Path
 import numpy as np
 import xarray as xr
 
+from tocabs.analysis import slack
 from tocabs.analysis.actuators import Actuators
 from tocabs.analysis.arguments import check_simulate
 from tocabs.analysis.feed import Slots, remesh
@@ -137,6 +138,8 @@ class Run:
         self.pr = prepare(system)
         lay = self.pr.layout
         self.y = self._initial_state(initial)
+        slack.start(self.pr, self.y, 0.0)
+        slack.check_resolution(self.pr, self.y)
         n_out = round(cfg.duration / cfg.output_interval)
         self.times = np.arange(n_out + 1) * cfg.output_interval
         kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
@@ -193,6 +196,7 @@ class Run:
     def dataset(self, i0: int, i1: int, status: str, stats: dict) -> xr.Dataset:
         """The dataset of sample rows i0:i1."""
         layout = self.slots.layout(self.pr.topology)
+        self.samples.slack = slack.link_record(self.pr, self.slots.link_slots(self.pr.topology), layout.n_links)
         return make_dataset(self.pr.system, layout, self.samples.rows(i0, i1), status, stats, self.case_text)
 
     def statistics(self, wall: float) -> dict[str, float]:

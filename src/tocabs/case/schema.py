@@ -22,6 +22,7 @@ from tocabs.case.units import (
     Length,
     NonNegativeAngle,
     NonNegativeArea,
+    NonNegativeDamping,
     NonNegativeForce,
     NonNegativeLength,
     NonNegativeNumber,
@@ -31,6 +32,7 @@ from tocabs.case.units import (
     PositiveAngle,
     PositiveAngularRate,
     PositiveArea,
+    PositiveForce,
     PositiveLength,
     PositiveMass,
     PositiveMassPerLength,
@@ -254,6 +256,12 @@ class CableTypeCase(_Table):
     )
     lift_coefficient: Number = Field(
         _default(CableType, "lift_coefficient"), description="lift coefficient CL of faired cable, on d*l"
+    )
+    axial_stiffness: PositiveForce | None = Field(
+        None, description="axial stiffness EA: makes the links tension-only (slack and snap); omit for rigid links"
+    )
+    axial_damping: NonNegativeDamping = Field(
+        _default(CableType, "axial_damping"), description="axial damping BA of the stretch rate (needs EA)"
     )
 
 

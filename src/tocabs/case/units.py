@@ -31,6 +31,7 @@ DIMENSIONS = {
     "rad": ("angle", "30 deg"),
     "rad/s": ("angular rate", "30 deg/s"),
     "N": ("force", "500 lbf"),
+    "N s": ("damping (force times time)", "2000 N s"),
     "1": ("number", "1.5"),
 }
 
@@ -148,6 +149,8 @@ PositiveAngle = quantity("rad", gt=0)
 NonNegativeAngle = quantity("rad", ge=0)
 PositiveAngularRate = quantity("rad/s", gt=0)
 NonNegativeForce = quantity("N", ge=0)
+PositiveForce = quantity("N", gt=0)
+NonNegativeDamping = quantity("N s", ge=0)
 Number = quantity("1")
 NonNegativeNumber = quantity("1", ge=0)
 PositiveNumber = quantity("1", gt=0)

@@ -14,6 +14,7 @@ import time
 from pathlib import Path
 from typing import Annotated
 
+import numpy as np
 import typer
 import xarray as xr
 from rich.console import Console
@@ -160,7 +161,21 @@ def _summary(result: Result, output: Path) -> str:
     parts = [f"{result.status}: {t:g} s simulated in {wall:.3g} s ({t / max(wall, 1e-9):.3g}x real time)"]
     parts.append(f"final tow tension {float(ds['tow_tension'][-1]):.4g} N")
     parts += [f"{b} at depth {float(ds['body_depth'][-1, k]):.4g} m" for k, b in enumerate(ds["body"].values)]
+    parts += _slack_summary(ds)
     return "; ".join(parts) + f"; results in {output}"
+
+
+def _slack_summary(ds: xr.Dataset) -> list[str]:
+    """The summary's slack part: how many links went slack and the largest snap load."""
+    n = int(ds.attrs.get("slack_links", 0))
+    if n == 0:
+        return []
+    text = f"{n} link(s) went slack"
+    if "snap_tension" in ds and np.isfinite(ds["snap_tension"].values).any():
+        j = int(np.nanargmax(ds["snap_tension"].values))
+        peak, when = float(ds["snap_tension"][j]), float(ds["snap_time"][j])
+        text += f", peak snap tension {peak:.4g} N in link {j} at t={when:.4g} s"
+    return [text]
 
 
 def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:

@@ -21,7 +21,9 @@ from tocabs.core.layout import (
     ENV_SIZE,
     ENV_Z_SURFACE,
     HARM_SIZE,
+    LP_EA,
     SPEED_SIZE,
+    SREC_SIZE,
     SRF_SIZE,
     TOW_SIZE,
     TP_SIZE,
@@ -35,12 +37,13 @@ from tocabs.model.ship import AXES
 ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v head_t head_v "
     "tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia rb_ma rb_minv "
-    "rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim"
+    "rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
     "The model as kernel arrays (built by build_arrays; read-only: numpy refuses writes). lay: the "
-    "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length)."
+    "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length); "
+    "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -52,12 +55,15 @@ Drive.__doc__ = (
 
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
-    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc"
+    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
     "Scratch of one right-hand-side evaluation; ``t`` holds tensions (N) then joint forces (3R); length, lrate, "
-    "lacc (N,) the link lengths and their first and second derivatives at the evaluated state."
+    "lacc (N,) the link lengths and their first and second derivatives at the evaluated state; stretch (N,) the "
+    "elastic part of each length (free tension-only links); known (N + 3R,) 1 "
+    "where the tension is known (a free tension-only link, tocabs.core.slack); slack_rec (T, SREC_SIZE) the "
+    "tension-only links' slack record, accumulated over a run by the stepper."
 )
 
 
@@ -76,7 +82,8 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_vg=np.zeros((nr, 3)), rb_vr=np.zeros((nr, 3)), rb_f0=np.zeros((nr, 6)),
         rb_pa=np.zeros((nr, 6)), rb_nudot=np.zeros((nr, 6)), rb_k=np.zeros((nr, 3, 3)),
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
-        pay_rate=np.zeros(nv), pay_acc=np.zeros(nv),
+        pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
+        slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
     )  # fmt: skip
 
 
@@ -116,8 +123,9 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         head_t, head_v = np.zeros(1), np.full(1, float(ship.heading(0.0)))
         harm = np.zeros((0, HARM_SIZE))
         pay.update(pay_t=np.zeros(1), pay_v=np.zeros(1))
+    slack_idx = np.setdiff1d(np.flatnonzero(topo.link_props[:, LP_EA] > 0.0), pay["pay_idx"]).astype(np.int64)
     arrays = Arrays(
-        lay=state_layout(topo.n_links, topo.n_rigid, len(pay["pay_idx"])),
+        lay=state_layout(topo.n_links, topo.n_rigid, len(pay["pay_idx"]), len(slack_idx)),
         up=topo.up,
         length=topo.length.copy(),
         link_props=topo.link_props,
@@ -143,6 +151,7 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         rb_pos=topo.rb_pos,
         **rigid,
         **pay,
+        slack_idx=slack_idx,
     )
     for value in arrays[1:]:
         value.flags.writeable = False

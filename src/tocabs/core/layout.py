@@ -14,9 +14,11 @@ w          3N        their rates u', 1/s
 q          4R        rigid-body attitude quaternions (body -> R, scalar first)
 omega      3R        rigid-body angular velocities, body axes, rad/s
 length     K         lengths of the variable (pay-out) links, m
+slack      3 T       per tension-only link (tocabs.core.slack): mode (0 taut and rigid, 1 free:
+                     slack or stretched), stretch e = chord - length (m), its rate (m/s)
 =========  ========  ==========================================================
 
-New state (slack links, contact) is added as further blocks at the end: a field in
+New state (contact, ...) is added as further blocks at the end: a field in
 :class:`StateLayout`, its size in :func:`state_layout`, and nothing else changes.
 
 Minimal coordinates (steady state, linearisation; :mod:`tocabs.core.equilibrium`): per link two
@@ -30,26 +32,32 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-StateLayout = namedtuple("StateLayout", "n_links n_rigid n_variable u w q omega length size nq")
+StateLayout = namedtuple("StateLayout", "n_links n_rigid n_variable u w q omega length size nq n_slack slack")
 StateLayout.__doc__ = (
     "Offsets (int) of the blocks of the state vector (module docstring) and the count nq of minimal "
-    "coordinates. Kernels take it as ``m.lay``: link j's direction is y[lay.u + 3 j : lay.u + 3 j + 3]."
+    "coordinates. Kernels take it as ``m.lay``: link j's direction is y[lay.u + 3 j : lay.u + 3 j + 3]. "
+    "n_slack: tension-only links; the slack block starts at lay.slack (= lay.size without any)."
 )
 
 LINK_COORDS = 2  # minimal coordinates per link (two angles)
+# slack block, per tension-only link: mode (SL_TAUT or SL_FREE), stretch m, stretch rate m/s
+SL_MODE, SL_STRETCH, SL_RATE, SL_SIZE = 0, 1, 2, 3
+SL_TAUT, SL_FREE = 0.0, 1.0
 BODY_COORDS = 3  # minimal coordinates per rigid body (a rotation vector)
 
 
-def state_layout(n_links: int, n_rigid: int = 0, n_variable: int = 0) -> StateLayout:
-    """The layout of a system with ``n_links`` links, ``n_rigid`` rigid bodies, ``n_variable`` pay-out links."""
+def state_layout(n_links: int, n_rigid: int = 0, n_variable: int = 0, n_slack: int = 0) -> StateLayout:
+    """The layout of a system with ``n_links`` links, ``n_rigid`` rigid bodies, ``n_variable`` pay-out links
+    and ``n_slack`` tension-only links."""
     u = 0
     w = u + 3 * n_links
     q = w + 3 * n_links
     omega = q + 4 * n_rigid
     length = omega + 3 * n_rigid
-    size = length + n_variable
+    slack = length + n_variable
+    size = slack + SL_SIZE * n_slack
     nq = LINK_COORDS * n_links + BODY_COORDS * n_rigid
-    return StateLayout(n_links, n_rigid, n_variable, u, w, q, omega, length, size, nq)
+    return StateLayout(n_links, n_rigid, n_variable, u, w, q, omega, length, size, nq, n_slack, slack)
 
 
 def directions(y: np.ndarray, lay: StateLayout) -> np.ndarray:
@@ -74,7 +82,12 @@ def body_rates(y: np.ndarray, lay: StateLayout) -> np.ndarray:
 
 def variable_lengths(y: np.ndarray, lay: StateLayout) -> np.ndarray:
     """View (K,) of the variable link lengths in y."""
-    return y[lay.length : lay.size]
+    return y[lay.length : lay.slack]
+
+
+def slack_states(y: np.ndarray, lay: StateLayout) -> np.ndarray:
+    """View (T, SL_SIZE) of the tension-only links' mode, stretch and stretch rate in y."""
+    return y[lay.slack : lay.size].reshape(lay.n_slack, SL_SIZE)
 
 
 # Unknowns of the tension solve (tocabs.core.tension): N tensions, then 3 joint-force components per
@@ -84,8 +97,9 @@ JOINT = 3
 # ------------------------------------------------------------------------- model records (arrays)
 # environment record env (ENV_SIZE,)
 ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2, 3, 4, 5
-# link_props (N, LP_SIZE): diameter m, mass per length kg/m, Cn, Ct, CL, cross-section area m^2
-LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_SIZE = 0, 1, 2, 3, 4, 5, 6
+# link_props (N, LP_SIZE): diameter m, mass per length kg/m, Cn, Ct, CL, cross-section area m^2, axial
+# stiffness EA N (0: rigid link), axial damping BA N s
+LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_EA, LP_BA, LP_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
 # body_props (P, BP_SIZE) of point bodies: mass kg, volume m^3, drag area m^2, added-mass coefficient
 BP_MASS, BP_VOLUME, BP_CDA, BP_CA, BP_SIZE = 0, 1, 2, 3, 4
 # tow-point harmonics harm (H, HARM_SIZE): axis of M (0, 1, 2), amplitude m, omega rad/s, phase rad, start s
@@ -116,6 +130,9 @@ SPEED_VALUE, SPEED_RATE, SPEED_SIZE = 0, 1, 2
 TP_PSI, TP_PSIDOT, TP_POS, TP_VEL, TP_ACC, TP_SPEED, TP_SIZE = 0, 1, 2, 5, 8, 11, 12
 # solver statistics (STAT_SIZE,): accepted steps, rejected steps, right-hand sides, largest drift
 STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
+# per tension-only link, wk.slack_rec (T, SREC_SIZE), accumulated by the stepper over a run: time
+# slack s, slack episodes, peak tension after going slack N and its time s, 1 while slack now
+SREC_TIME, SREC_EPISODES, SREC_PEAK, SREC_PEAK_TIME, SREC_NOW, SREC_SIZE = 0, 1, 2, 3, 4, 5
 
 # ---------------------------------------------------------------------------- output records
 # per rigid body (RB_OUT,): mass centre in M (3) m, yaw pitch roll relative to M (3) rad, velocity

@@ -68,10 +68,12 @@ def submerged_fraction(za, zb, z_surface):
 
 @njit(cache=True, inline="always")
 def node_loads(
-    up, length, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch
+    up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch
 ):
     """External force q (N+1, 3), inertial mass and gravitational mass (N+1,) of every node.
 
+    length (N,): link (chord) lengths, m; stretch (N,): the elastic part of each (tocabs.core.slack; 0
+    for rigid links): mass, weight and buoyancy go with the unstretched length, drag with the chord.
     pos: node positions relative to the tow point (R axes), zoff: tow-point depth, so depth = zoff +
     pos[:, 2]. vel: node velocities in R. u: link unit vectors (N, 3). scratch: (9,) work array.
     Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V.
@@ -107,9 +109,10 @@ def node_loads(
         if has_surface and frac < 1.0 and rho_air > 0.0:
             gx, gy, gz = _link_fluid_force((1.0 - frac) * rho_air, vx, vy, vz, ux, uy, uz, lj, d, cn, ct, cl)
             fx, fy, fz = fx + gx, fy + gy, fz + gz
-        m = link_props[j, LP_MASS] * lj
+        l0 = lj - stretch[j]
+        m = link_props[j, LP_MASS] * l0
         rho_mean = frac * rho + (1.0 - frac) * (rho_air if has_surface else rho)
-        fz += (m - rho_mean * link_props[j, LP_AREA] * lj) * g
+        fz += (m - rho_mean * link_props[j, LP_AREA] * l0) * g
         q[a, 0] += 0.5 * fx
         q[a, 1] += 0.5 * fy
         q[a, 2] += 0.5 * fz

@@ -37,6 +37,7 @@ from tocabs.core.layout import (
 from tocabs.core.loads import node_loads
 from tocabs.core.motion import frame_motion
 from tocabs.core.payout import payout_rates
+from tocabs.core.slack import free_lengths, release, stretch_rates
 from tocabs.core.tension import assemble, factor_solve
 
 Outputs = namedtuple("Outputs", "pos vel ten len tow body defl ship")
@@ -100,15 +101,18 @@ def evaluate(t, y, dydt, m, dr, wk):
             wk.lrate[j] = wk.pay_rate[i]
             wk.lacc[j] = wk.pay_acc[i]
             dydt[lay.length + i] = wk.pay_rate[i]
+    any_free = lay.n_slack > 0 and free_lengths(y, m, wk)
     frame_motion(t, m, dr, wk.tp)
     kinematics(m.up, wk.length, wk.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
-    node_loads(m.up, wk.length, m.link_props, m.node_body, m.body_props, m.env, m.current, wk.tp[TP_POS + 2],
-               wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
+    node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
+               wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
     assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     if m.rb_node.shape[0] > 0:
         body_forces(t, m, dr, wk, y)
         body_joint_rows(m, wk, y, u, wk.diag, wk.val, wk.rhs)
+    if any_free:
+        release(y, m, wk)
     factor_solve(m.row_ptr, m.row_idx, m.upd_ptr, m.upd, wk.diag, wk.val, wk.rhs, wk.t)
     acc = wk.acc
     ten = wk.t
@@ -128,6 +132,8 @@ def evaluate(t, y, dydt, m, dr, wk):
         mu = 1.0 / wk.mass[b]
         for i in range(3):
             acc[b, i] *= mu
+    if lay.n_slack > 0:
+        stretch_rates(m, wk, w, dydt)
     du = dydt[lay.u : lay.w].reshape((n, 3))
     dw = dydt[lay.w : lay.q].reshape((n, 3))
     for j in range(n):

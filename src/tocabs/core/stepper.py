@@ -19,6 +19,7 @@ from numba import njit
 
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
 from tocabs.core.rhs import evaluate, sample
+from tocabs.core.slack import after_step
 
 OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH = 0, 1, 2, 3, 4  # messages: tocabs.analysis.status
 DRIFT_LIMIT = 0.05
@@ -128,6 +129,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
     """
     ny = y.shape[0]
     lay = m.lay
+    n_norm = lay.slack  # the error norm's count: the slack block's errors add to it, uncounted, so that a
+    # run in which no tension-only link goes slack takes the rigid run's steps
     feed = lay.n_variable > 0 and m.pay_lim[LIM_FEED] > 0.0
     ta, tb, tc, te = meth.a, meth.b, meth.c, meth.e
     adaptive, fsal, rtol, atol = meth.adaptive, meth.fsal, meth.rtol, meth.atol
@@ -179,7 +182,7 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
                         e += te[q] * k[q, i]
                     sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
                     err += (hs * e / sc) ** 2
-                err = math.sqrt(err / ny)
+                err = math.sqrt(err / n_norm)
                 if not (err <= 1.0):  # rejected, or NaN
                     stats[STAT_REJECTED] += 1
                     have_k0 = True
@@ -205,6 +208,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
             # first-same-as-last: the last stage was evaluated at (t, ynew) before the projection, which
             # moved ynew by at most `drift` (~1e-9): within the tolerance, so it is reused
             have_k0 = fsal and not last
+            if lay.n_slack > 0 and after_step(t, hs, y, m, wk):
+                have_k0 = False
             if have_k0:
                 k[0, :] = k[s - 1]
             if feed:  # the tow-point link left its range: Python splits or merges it, then resumes

@@ -17,6 +17,10 @@ class CableType:
     lift_coefficient: CL for faired cable, referenced to d*l and the normal velocity: a force
     0.5 rho CL d l |v_n|^2 perpendicular to the relative flow, in the plane of link and flow, towards the
     link's lower end (positive CL deepens a towed cable). 0 for bare cable.
+    axial_stiffness: EA, N, or None (default): None keeps every link rigid (it may carry compression);
+    a value makes the links tension-only: a link goes slack when its tension would turn negative and
+    snaps tight elastically through EA (docs/slack.md). axial_damping: BA, N s, the internal damping
+    of the stretch rate (tension EA e/l + BA e'/l, e the stretch of a link of length l); needs EA.
     """
 
     name: str
@@ -25,6 +29,8 @@ class CableType:
     normal_drag: float = 1.2
     tangential_drag: float = 0.01
     lift_coefficient: float = 0.0
+    axial_stiffness: float | None = None
+    axial_damping: float = 0.0
 
     def __post_init__(self) -> None:
         p = ("cable_types", self.name)
@@ -41,6 +47,18 @@ class CableType:
         object.__setattr__(
             self, "lift_coefficient", check_finite((*p, "lift_coefficient"), self.lift_coefficient, "a number")
         )
+        if self.axial_stiffness is not None:
+            ea = check_positive((*p, "axial_stiffness"), self.axial_stiffness, "N")
+            object.__setattr__(self, "axial_stiffness", ea)
+        damping = check_nonnegative((*p, "axial_damping"), self.axial_damping, "N s")
+        if damping > 0.0 and self.axial_stiffness is None:
+            raise ModelError((*p, "axial_damping"), self.axial_damping, "0 unless axial_stiffness (EA) is given")
+        object.__setattr__(self, "axial_damping", damping)
+
+    @property
+    def tension_only(self) -> bool:
+        """Whether the links of this type can go slack (an axial stiffness is given)."""
+        return self.axial_stiffness is not None
 
 
 @dataclass(frozen=True)

@@ -95,12 +95,14 @@ def make_dataset(
         a[:, rigid, :] = body[:, rb, column : column + 3]
         return a
 
+    tension_only = np.zeros(n, bool) if samples.slack is None else np.isfinite(samples.slack[:, 0])
+    slack = (ten < 0.0) | (tension_only & (ten <= 0.0))
     surfaces = [f"{system.bodies[b].name}.{sf.name}" for b in np.flatnonzero(rigid) for sf in system.bodies[b].surfaces]
     data = {
         "tow_tension": (("time",), np.linalg.norm(tow, axis=1), "N", "tension at the tow point"),
         "tow_force": (("time", "axis"), tow, "N", "force of the cable on the tow point, components in M"),
         "link_tension": (("time", "link"), ten, "N", "link tension"),
-        "slack": (("time", "link"), ten < 0.0, "1", "link tension negative (slack cable)"),
+        "slack": (("time", "link"), slack, "1", "slack: tension < 0 (rigid link) or 0 (tension-only)"),
         "node_position": (("time", "node", "axis"), pos, "m", "node position in the mean ship frame M"),
         "node_velocity": (("time", "node", "axis"), out.vel, "m/s", "node velocity in R, components on the axes of M"),
         "ship_heading": (("time",), np.degrees(out.ship[:, SHIP_HEADING]), "deg", "heading of M (x of M from X of R)"),
@@ -143,6 +145,10 @@ def make_dataset(
         "link_theta1": (("time", "link"), theta1, "deg", "link angle theta1 (rotation about y of M, Eq. 2)"),
         "link_theta2": (("time", "link"), theta2, "deg", "link angle theta2 (rotation about z of M, Eq. 2)"),
     }
+    went_slack = slack.any(axis=0)
+    if samples.slack is not None:
+        data.update(slack_record(samples.slack, times))
+        went_slack |= np.nan_to_num(samples.slack[:, 1]) > 0
     ds = xr.Dataset(
         {
             name: xr.Variable(dims, values, {"units": unit, "long_name": long})
@@ -176,6 +182,21 @@ def make_dataset(
         rtol=cfg.rtol,
         atol=cfg.atol,
         step=cfg.step,
+        slack_links=int(went_slack.sum()),
         **stats,
     )
     return ds
+
+
+def slack_record(record: np.ndarray, times: np.ndarray) -> dict[str, tuple]:
+    """Per-link variables of the slack record (L, 4) of tension-only links (tocabs.analysis.slack.link_record);
+    NaN for rigid links and, for the snap, links that never re-tightened."""
+    span = times[-1] - times[0] if len(times) > 1 else np.nan
+    with np.errstate(invalid="ignore", divide="ignore"):
+        fraction = record[:, 0] / span
+    return {
+        "slack_fraction": (("link",), fraction, "1", "fraction of the run's time the link was slack (every step)"),
+        "slack_episodes": (("link",), record[:, 1], "1", "number of slack episodes (every step)"),
+        "snap_tension": (("link",), record[:, 2], "N", "peak tension after the link first went slack (snap load)"),
+        "snap_time": (("link",), record[:, 3], "s", "time of the peak snap tension"),
+    }

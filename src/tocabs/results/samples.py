@@ -14,13 +14,16 @@ class Samples:
     """Outputs at ``times`` (K,) s in the result's link and node numbering (tocabs.results.dataset.Layout).
 
     out: tocabs.core.rhs.Outputs with K rows (NaN where not yet sampled); commands (K, S): the latest
-    controller command of each surface, rad (NaN: none). ``done`` rows are filled.
+    controller command of each surface, rad (NaN: none). ``done`` rows are filled. slack: (L, 4) the
+    per-link slack record of the run so far (tocabs.analysis.slack.link_record), None without
+    tension-only links.
     """
 
     times: np.ndarray
     out: Outputs
     commands: np.ndarray
     done: int = 0
+    slack: np.ndarray | None = None
 
     @classmethod
     def empty(cls, times: np.ndarray, n_links: int, n_rigid: int, n_surfaces: int) -> Samples:
@@ -55,4 +58,6 @@ class Samples:
     def rows(self, i0: int, i1: int) -> Samples:
         """Rows i0:i1 (views)."""
         filled = max(0, min(i1, self.done) - i0)
-        return Samples(self.times[i0:i1], Outputs(*(a[i0:i1] for a in self.out)), self.commands[i0:i1], filled)
+        return Samples(
+            self.times[i0:i1], Outputs(*(a[i0:i1] for a in self.out)), self.commands[i0:i1], filled, self.slack
+        )

@@ -51,7 +51,7 @@ class IncrementalWriter:
             final.to_netcdf(self.path, engine="h5netcdf", unlimited_dims=["time"])
             return
         with h5netcdf.File(self.path, "a") as f:
-            for name, coord in final.coords.items():
+            for name, coord in final.variables.items():  # coordinates and per-link summaries
                 if "time" not in coord.dims and name in f.variables and coord.dtype.kind == "f":
                     f.variables[name][...] = coord.values
             for key, value in final.attrs.items():

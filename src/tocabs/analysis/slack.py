@@ -1,0 +1,81 @@
+"""Tension-only links in a run (docs/slack.md): the start, the step-size check and the per-link record.
+
+The physics is in tocabs.core.slack; this module frees the links that are slack at the start, warns
+when the fixed step cannot follow a snap, and turns the stepper's slack record into the result's
+per-link numbers.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+
+import numpy as np
+
+from tocabs.core.layout import LP_EA, SREC_EPISODES, SREC_PEAK, SREC_PEAK_TIME, SREC_TIME
+from tocabs.core.prepared import Prepared
+from tocabs.core.rhs import evaluate
+from tocabs.core.slack import after_step
+
+log = logging.getLogger("tocabs")
+
+STEPS_PER_AXIAL_PERIOD = 10  # below this a fixed step does not follow a snap (peak error > ~1 %)
+
+# columns of the per-link slack record of a result (SlackRecord.values)
+SLACK_COLUMNS = ("slack_time", "slack_episodes", "snap_tension", "snap_time")
+
+
+def start(pr: Prepared, y: np.ndarray, t: float) -> None:
+    """Free, in y, the tension-only links whose tension is negative in the state y at time t (repeated
+    while freeing one makes another negative), so that the first output is already tension-only."""
+    if pr.layout.n_slack == 0:
+        return
+    dydt = np.zeros_like(y)
+    for _ in range(pr.layout.n_slack):
+        evaluate(t, y, dydt, pr.arrays, pr.drive, pr.work)
+        if not after_step(t, 0.0, y, pr.arrays, pr.work):
+            break
+
+
+def axial_period(pr: Prepared, y: np.ndarray) -> float:
+    """Shortest axial period (s) of a tension-only link: 2 pi / sqrt(EA/l (1/m_a + 1/m_b)) with the lumped
+    node masses (the tow point fixed); inf without tension-only links."""
+    m, wk = pr.arrays, pr.work
+    if pr.layout.n_slack == 0:
+        return math.inf
+    evaluate(0.0, y, np.zeros_like(y), m, pr.drive, wk)
+    j = m.slack_idx
+    a = m.up[j]
+    inv = 1.0 / wk.mass[j + 1] + np.where(a > 0, 1.0 / wk.mass[a], 0.0)
+    omega = np.sqrt(m.link_props[j, LP_EA] / m.length[j] * inv)
+    return float(2.0 * np.pi / omega.max())
+
+
+def check_resolution(pr: Prepared, y: np.ndarray) -> None:
+    """Warn when the fixed step of rk4 cannot follow the snap of the stiffest tension-only link."""
+    cfg = pr.system.simulation
+    period = axial_period(pr, y)
+    if math.isfinite(period) and cfg.method == "rk4" and cfg.step > period / STEPS_PER_AXIAL_PERIOD:
+        log.warning(
+            "simulation.step: %.4g s is longer than 1/%d of the axial period %.4g s of the stiffest tension-only "
+            "link (cable_types.*.axial_stiffness): a snap would not be resolved; use a step <= %.3g s, an "
+            "adaptive method, or a lower EA or more links.",
+            cfg.step, STEPS_PER_AXIAL_PERIOD, period, period / STEPS_PER_AXIAL_PERIOD,
+        )  # fmt: skip
+
+
+def link_record(pr: Prepared, link_slot: np.ndarray, n_slots: int) -> np.ndarray | None:
+    """The stepper's slack record in the result's numbering: (L, 4) columns SLACK_COLUMNS (slack time s,
+    episodes, peak tension after going slack N and its time s; NaN: not a tension-only link, or no
+    snap yet); None without tension-only links."""
+    m, rec = pr.arrays, pr.work.slack_rec
+    if pr.layout.n_slack == 0:
+        return None
+    out = np.full((n_slots, len(SLACK_COLUMNS)), np.nan)
+    slots = link_slot[m.slack_idx]
+    out[slots, 0] = rec[:, SREC_TIME]
+    out[slots, 1] = rec[:, SREC_EPISODES]
+    snapped = rec[:, SREC_PEAK] > 0.0
+    out[slots[snapped], 2] = rec[snapped, SREC_PEAK]
+    out[slots[snapped], 3] = rec[snapped, SREC_PEAK_TIME]
+    return out

@@ -1,0 +1,181 @@
+"""REFERENCES V11: slack cable and snap loads (tension-only links, docs/slack.md).
+
+A point mass M on one (nearly massless) tension-only link of length L and stiffness k = EA/L below a
+fixed tow point, in vacuum. Started slack, it falls freely; the link becomes taut at speed v and the
+tension peaks at M g + sqrt((M g)^2 + k M v^2) (energy balance, undamped). Without damping the mass
+bounces back to its starting height, so the free flights and the elastic contacts repeat with
+closed-form durations: free flight 2 v / g, contact (pi + 2 asin(s / A)) / omega with omega =
+sqrt(k / M), s = M g / k the static stretch and A = sqrt(s^2 + M v^2 / k) the amplitude.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import tocabs
+from tocabs import Cable, CableType, Environment, InitialState, PointBody, Section, System
+from tocabs.model import ModelError, SimulationSettings
+
+G = 9.81
+MASSLESS = 1e-9  # kg/m: the link's mass shifts the peak by ~1e-10 relative
+M, L, EA = 10.0, 2.0, 1e5  # kg, m, N: k = 5e4 N/m, axial period 2 pi / sqrt(k / M) = 0.089 s
+K = EA / L
+
+
+def line(ea: float = EA, ba: float = 0.0, links: int = 1, duration: float = 1.0, rtol: float = 1e-9) -> System:
+    rod = CableType("rod", diameter=1e-3, mass_per_length=MASSLESS, normal_drag=0.0, tangential_drag=0.0,
+                    axial_stiffness=ea, axial_damping=ba)  # fmt: skip
+    cable = Cable("rod", (Section("rod", L, links),), body="m")
+    settings = SimulationSettings(duration=duration, output_interval=0.001, start="straight", rtol=rtol, atol=1e-9)
+    return System((cable,), (rod,), (PointBody("m", M),), environment=Environment(fluid="vacuum"), simulation=settings)
+
+
+def dropped(drop: float, links: int = 1) -> InitialState:
+    """Links hanging straight down, the first one free and shortened by ``drop`` m, at rest."""
+    d = np.tile([0.0, 0.0, 1.0], (links, 1))
+    slack = np.zeros((links, 3))
+    slack[0] = (1.0, -drop, 0.0)
+    return InitialState(d, np.zeros_like(d), slack=slack)
+
+
+def peak_tension(v: float) -> float:
+    return M * G + math.sqrt((M * G) ** 2 + K * M * v**2)
+
+
+@pytest.mark.parametrize("drop", [0.05, 0.5])
+def test_snap_peak_matches_energy_balance(drop: float) -> None:
+    """Peak of the sampled tension and the stepper's snap record within 1 % (issue 14). Measured -4.7e-5
+    and -3.2e-5 for both at rtol 1e-9: the 1 ms output times bound the steps, and the record takes the
+    peak at step ends; the sampled maximum is held to 1e-3."""
+    v = math.sqrt(2 * G * drop)
+    result = tocabs.simulate(line(duration=0.5), initial=dropped(drop))
+    assert result.ok, result.status
+    ds = result.dataset
+    expected = peak_tension(v)
+    assert float(ds.link_tension.max()) == pytest.approx(expected, rel=1e-3)
+    assert float(ds.snap_tension[0]) == pytest.approx(expected, rel=1e-2)
+    assert float(ds.link_tension.min()) >= 0.0
+    t_taut = math.sqrt(2 * drop / G)
+    s, amp = M * G / K, math.sqrt((M * G / K) ** 2 + M * v**2 / K)
+    omega = math.sqrt(K / M)
+    t_peak = t_taut + (math.pi / 2 + math.asin(s / amp)) / omega
+    assert float(ds.snap_time[0]) == pytest.approx(t_peak, abs=2e-3)
+    stretch = ds.link_length.values[:, 0] - L
+    assert stretch.max() == pytest.approx(s + amp, rel=1e-3)
+
+
+def test_bounces_follow_closed_form_durations() -> None:
+    """Undamped: slack episodes and slack time fraction over 3 s agree with the free-flight and contact
+    durations; energy (kinetic + potential + elastic) is conserved through every snap."""
+    drop, duration = 0.2, 3.0
+    v = math.sqrt(2 * G * drop)
+    result = tocabs.simulate(line(duration=duration), initial=dropped(drop))
+    ds = result.dataset
+    s, amp = M * G / K, math.sqrt((M * G / K) ** 2 + M * v**2 / K)
+    t_contact = (math.pi + 2 * math.asin(s / amp)) / math.sqrt(K / M)
+    t_free = 2 * v / G
+    t_first = math.sqrt(2 * drop / G)  # the first fall is half a flight
+    starts = [0.0]
+    t = t_first + t_contact
+    while t < duration:
+        starts.append(t)
+        t += t_free + t_contact
+    slack_time = t_first + sum(min(t_free, duration - t0) for t0 in starts[1:])
+    assert int(ds.slack_episodes[0]) == len(starts)
+    assert float(ds.slack_fraction[0]) == pytest.approx(slack_time / duration, abs=2e-3)
+    z = ds.node_position.values[:, 1, 2]
+    vel = ds.node_velocity.values[:, 1, :]
+    stretch = np.maximum(ds.link_length.values[:, 0] - L, 0.0)
+    energy = 0.5 * M * np.sum(vel**2, axis=1) - M * G * z + 0.5 * K * stretch**2
+    assert np.ptp(energy) / (M * G * drop) < 4e-6  # measured 1.2e-6 at rtol 1e-9
+
+
+def test_damped_snap_dissipates_the_damping_work() -> None:
+    """With axial damping BA the energy lost equals the work of the tension law's dissipative part,
+    int (T - k e+) e' dt: BA e'^2 / L while the tension is positive, and the whole spring force while the
+    law clamps the tension to 0 (rebound faster than the damper allows). Trapezoid on 0.1 ms outputs
+    through a ~45 ms contact: the damper's tension jumps at touch-down, so the quadrature error is first
+    order (measured 0.45 %; 9 % at 1 ms)."""
+    drop, ba = 0.2, 2000.0
+    result = tocabs.simulate(line(ba=ba, duration=0.4).with_settings(output_interval=1e-4), initial=dropped(drop))
+    ds = result.dataset
+    z = ds.node_position.values[:, 1, 2]
+    vel = ds.node_velocity.values[:, 1, :]
+    stretch = np.maximum(ds.link_length.values[:, 0] - L, 0.0)
+    energy = 0.5 * M * np.sum(vel**2, axis=1) - M * G * z + 0.5 * K * stretch**2
+    rate = vel[:, 2]  # the link is vertical: the stretch rate is the mass's vertical speed
+    power = (ds.link_tension.values[:, 0] - K * stretch) * rate
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (power[1:] + power[:-1]) * np.diff(ds.time.values))])
+    assert energy[0] - energy[-1] > 0.05 * M * G * drop
+    assert energy[0] - energy[-1] == pytest.approx(work[-1], rel=1.5e-2)
+
+
+def test_pendulum_above_horizontal_goes_slack_on_its_own() -> None:
+    """A chain of 3 tension-only links released at rest pointing 120 deg from the downward vertical:
+    the rigid tension is negative, so the links go free at once; the chain falls, snaps and never
+    carries compression; energy is conserved (vacuum, no damping)."""
+    th = math.radians(120)
+    d = np.tile([math.sin(th), 0.0, math.cos(th)], (3, 1))
+    rod = CableType("rod", diameter=1e-3, mass_per_length=1.0, normal_drag=0.0, tangential_drag=0.0,
+                    axial_stiffness=2e4)  # fmt: skip
+    settings = SimulationSettings(duration=1.5, output_interval=0.002, start="straight", rtol=1e-9, atol=1e-9)
+    system = System((Cable("c", (Section("rod", 3.0, 3),), body="m"),), (rod,), (PointBody("m", 1.0),),
+                    environment=Environment(fluid="vacuum"), simulation=settings)  # fmt: skip
+    result = tocabs.simulate(system, initial=InitialState(d, np.zeros_like(d)))
+    assert result.ok, result.status
+    ds = result.dataset
+    assert float(ds.link_tension.min()) >= 0.0
+    assert ds.attrs["slack_links"] == 3
+    assert np.all(ds.slack_episodes.values >= 1)
+    assert np.all(ds.snap_tension.values > 0.0)
+    masses = np.array([0.5, 1.0, 1.0, 1.5])  # lumped: half links, the body on the last node
+    pos = ds.node_position.values
+    vel = ds.node_velocity.values
+    stretch = np.maximum(ds.link_length.values - 1.0, 0.0)
+    energy = (0.5 * np.sum(masses * np.sum(vel**2, axis=2), axis=1) - G * np.sum(masses * pos[:, :, 2], axis=1)
+              + 0.5 * 2e4 * np.sum(stretch**2, axis=1))  # fmt: skip
+    assert np.ptp(energy) / (G * masses.sum()) < 1e-6  # measured 2.9e-7 at rtol 1e-9
+
+
+def test_taut_run_is_the_rigid_run() -> None:
+    """Self-consistency: a tension-only line that never goes slack gives the rigid line's results bit for
+    bit (the slack block adds no error-norm weight and no arithmetic to taut links)."""
+    d = np.array([[0.3, 0.0, 0.95]])
+    rigid = line(ea=EA)
+    rod = CableType("rod", diameter=1e-3, mass_per_length=MASSLESS, normal_drag=0.0, tangential_drag=0.0)
+    rigid = System(rigid.cables, (rod,), rigid.bodies, environment=rigid.environment, simulation=rigid.simulation)
+    a = tocabs.simulate(line(duration=0.5), initial=InitialState(d, np.zeros_like(d)))
+    b = tocabs.simulate(rigid, duration=0.5, initial=InitialState(d, np.zeros_like(d)))
+    assert a.stats["n_steps"] == b.stats["n_steps"]
+    np.testing.assert_array_equal(a.dataset.link_tension.values, b.dataset.link_tension.values)
+    np.testing.assert_array_equal(a.dataset.node_position.values, b.dataset.node_position.values)
+    assert a.dataset.attrs["slack_links"] == 0
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "key", "expected"),
+    [
+        ({"axial_stiffness": 0.0}, "cable_types.rod.axial_stiffness", "a positive number in N"),
+        ({"axial_stiffness": -1e5}, "cable_types.rod.axial_stiffness", "a positive number in N"),
+        ({"axial_stiffness": 1e5, "axial_damping": -1.0}, "cable_types.rod.axial_damping", "a number >= 0 in N s"),
+        ({"axial_damping": 10.0}, "cable_types.rod.axial_damping", "0 unless axial_stiffness"),
+    ],
+)
+def test_bad_axial_properties_name_the_key(kwargs: dict, key: str, expected: str) -> None:
+    with pytest.raises(ModelError) as err:
+        CableType("rod", diameter=0.01, mass_per_length=1.0, **kwargs)
+    assert str(err.value).startswith(key)
+    assert expected in str(err.value)
+
+
+def test_stiff_line_at_a_long_fixed_step_warns_with_the_axial_period(caplog: pytest.LogCaptureFixture) -> None:
+    system = line(ea=1e9).with_settings(method="rk4", step=0.01, duration=0.01)
+    d = np.array([[0.0, 0.0, 1.0]])
+    with caplog.at_level("WARNING", logger="tocabs"):
+        tocabs.simulate(system, initial=InitialState(d, np.zeros_like(d)))
+    period = 2 * math.pi / math.sqrt(1e9 / L / (M + MASSLESS * L / 2))
+    text = " ".join(r.getMessage() for r in caplog.records)
+    assert "simulation.step" in text and f"{period:.4g} s" in text
