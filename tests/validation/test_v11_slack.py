@@ -179,3 +179,29 @@ def test_stiff_line_at_a_long_fixed_step_warns_with_the_axial_period(caplog: pyt
     period = 2 * math.pi / math.sqrt(1e9 / L / (M + MASSLESS * L / 2))
     text = " ".join(r.getMessage() for r in caplog.records)
     assert "simulation.step" in text and f"{period:.4g} s" in text
+
+
+def towed(ea: float | None) -> System:
+    """A 200 m cable with a 300 kg body towed at 2 m/s (taut in its steady state)."""
+    ct = CableType("c", diameter=0.02, mass_per_length=1.0, axial_stiffness=ea)
+    cable = Cable("main", (Section("c", 200.0, 10),), body="fish")
+    body = PointBody("fish", 300.0, volume=0.05, drag_area=0.3)
+    return System((cable,), (ct,), (body,), ship=tocabs.Ship(speed=2.0))
+
+
+def test_steady_state_and_linearisation_of_tension_only_links_are_the_rigid_ones() -> None:
+    """Self-consistency: a steady state has no slack link (steady_state refuses compression), so with
+    tension-only links it and the linear model about it are those of the rigid links."""
+    st_rigid, st_elastic = tocabs.steady_state(towed(None)), tocabs.steady_state(towed(2e7))
+    np.testing.assert_array_equal(st_rigid.dataset.link_tension.values, st_elastic.dataset.link_tension.values)
+    f_rigid = tocabs.linearize(towed(None)).modes().natural_frequency.values
+    f_elastic = tocabs.linearize(towed(2e7)).modes().natural_frequency.values
+    np.testing.assert_allclose(f_elastic, f_rigid, rtol=1e-12)
+
+
+def test_feed_mode_with_tension_only_links_is_refused_naming_the_key() -> None:
+    s = towed(2e7)
+    with pytest.raises(ModelError) as err:
+        System(s.cables, s.cable_types, s.bodies, ship=s.ship,
+               payout=tocabs.Payout("main", tocabs.Schedule.constant(0.0), 5.0, 25.0, mode="feed"))  # fmt: skip
+    assert str(err.value).startswith("payout.mode")
