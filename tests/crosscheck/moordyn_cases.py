@@ -17,6 +17,9 @@ Conventions matched between the two codes (each is a place where a naive transla
   tocabs added_mass_coefficient * rho * volume is MoorDyn's point Ca * rho * V; point volume gives the
   buoyancy rho g V in both.
 - **Cable added mass.** tocabs cables have none (the paper's model), so MoorDyn's Ca and CaAx are 0.
+- **Slack.** A case with ``axial_stiffness`` gives tocabs tension-only links (docs/slack.md) and
+  MoorDyn the same EA and BA; MoorDyn's line carries no EA part in compression, like tocabs, but its
+  damping BA e'/l acts whether the segment is taut or slack, while tocabs damps only a stretched link.
 - **Mass and buoyancy.** Mass per length is in air in both; the buoyancy of the cable comes from its
   diameter (rho g pi d^2 / 4 per length) in both.
 - **Lumping.** Both codes lump half of each link (segment) at each end node, so the end body carries
@@ -101,6 +104,8 @@ class CrossCase:
     speed: float = 0.0
     current: tuple[tuple[float, float, float, float], ...] = ()
     motion: tuple[Harmonic, ...] = ()
+    axial_stiffness: float | None = None  # N: tension-only links in tocabs, this EA in MoorDyn
+    axial_damping: float = 0.0  # N s: BA in both codes (with axial_stiffness)
 
     @property
     def link_length(self) -> float:
@@ -214,6 +219,29 @@ def bench_tow(links: int) -> CrossCase:
     )
 
 
+def slack_heave(links: int) -> CrossCase:
+    """A 500 kg body on 40 m of 1 kg/m cable (EA 2 MN, BA 200 N s) below a tow point 10 m deep heaving
+    1.2 m (sin wt - sin 2wt / 2) at 2.5 s: peak tow-point accelerations ~2 g, so the cable goes slack
+    every cycle and snaps tight again (issue 14, REFERENCES V11)."""
+    return CrossCase(
+        name=f"slack heave, {links} links",
+        length=40.0,
+        links=links,
+        diameter=0.02,
+        mass_per_length=1.0,
+        normal_drag=1.2,
+        tangential_drag=0.01,
+        body_mass=500.0,
+        body_volume=0.05,
+        body_drag_area=0.4,
+        body_added_mass=0.5,
+        tow_depth=10.0,
+        motion=smooth_harmonics("z", 1.2, 2.5),
+        axial_stiffness=2.0e6,
+        axial_damping=200.0,
+    )
+
+
 # -- tocabs side ------------------------------------------------------------------------------------------
 
 
@@ -230,6 +258,8 @@ def tocabs_system(
                 case.mass_per_length,
                 normal_drag=case.normal_drag,
                 tangential_drag=case.tangential_drag,
+                axial_stiffness=case.axial_stiffness,
+                axial_damping=case.axial_damping,
             )
         ],
         bodies=[
@@ -365,7 +395,9 @@ def moordyn_steps(
 
 def moordyn_damping(case: CrossCase, ea: float, zeta: float = 0.8) -> float:
     """Internal damping BA (N s) giving each segment the damping ratio ``zeta`` of critical, the value
-    MoorDyn itself derives from a negative BA/-zeta entry (zeta l sqrt(EA m_l))."""
+    MoorDyn itself derives from a negative BA/-zeta entry (zeta l sqrt(EA m_l)); a slack case's own BA."""
+    if case.axial_stiffness is not None:
+        return case.axial_damping
     return zeta * case.link_length * math.sqrt(ea * case.mass_per_length)
 
 
@@ -570,7 +602,8 @@ def run_moordyn(
                     ls = np.linalg.norm(d)
                     ld = float(np.dot(d / ls, v[b] - v[a]))
                     out.append(ea * (ls - l0) / l0 * (ls > l0) + ba * ld / l0)
-                return out[0], out[1], FLIP * np.array(moordyn.GetPointPos(point))
+                    out.append(ls - l0)
+                return out[0], out[2], FLIP * np.array(moordyn.GetPointPos(point)), out[1], out[3]
 
             t = 0.0
             hold = [0.0, 0.0, 0.0]
@@ -588,6 +621,7 @@ def run_moordyn(
             top_t = np.full(n_out + 1, np.nan)
             body_t = np.full(n_out + 1, np.nan)
             body_p = np.full((n_out + 1, 3), np.nan)
+            stretch = np.full((n_out + 1, 2), np.nan)  # of the top and the body segment, m
             body_t[0], body_p[0] = tensions[-1], FLIP * start[n]
             top_t[0] = tensions[0]
             status = "completed"
@@ -609,7 +643,7 @@ def run_moordyn(
                             j += 1
                         # force of the cable on the tow point in M: MoorDyn's force less the lumped inertia
                         tow[k] = np.linalg.norm(FLIP * np.asarray(f) - mend * a_c[j])
-                        top_t[k], body_t[k], body_p[k] = sample()
+                        top_t[k], body_t[k], body_p[k], stretch[k, 0], stretch[k, 1] = sample()
                 except RuntimeError as exc:  # MoorDyn raises on NaN (e.g. an unstable time step)
                     status = f"failed at t={times[k]:.6g} s: {exc}"
             wall = time.perf_counter() - wall0
@@ -621,7 +655,7 @@ def run_moordyn(
         finally:
             os.chdir(cwd)
     steps = round((settle + duration) / dtm)
-    return Series(times, tow, top_t, body_t, body_p, last, wall, steps, status)
+    return Series(times, tow, top_t, body_t, body_p, last, wall, steps, status, extra={"stretch": stretch})
 
 
 # -- comparisons ------------------------------------------------------------------------------------------

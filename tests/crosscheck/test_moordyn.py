@@ -51,6 +51,7 @@ from moordyn_cases import (  # noqa: E402
     run_moordyn,
     run_tocabs,
     settled_state,
+    slack_heave,
     state_nodes,
     state_tensions,
     vertical_state,
@@ -300,3 +301,68 @@ def test_cases_match_their_descriptions() -> None:
     heave = 1.5 * (math.sin(math.pi / 2) - 0.5 * math.sin(math.pi))  # at t = 2 s = T/4
     assert math.isclose(TOWED_HEAVE.tow_point(2.0)[0][2] - 20.0, heave)
     assert HANGING.tow_point(0.0)[1].tolist() == [0.0, 0.0, 0.0]  # smooth start: no velocity jump
+
+
+# -- slack: a heavy body below a heaving tow point (issue 14, REFERENCES V11) ----------------------------
+
+SLACK_RUN = dict(duration=25.0, output_interval=0.005)
+SLACK_FROM = 5.0  # s: statistics after the start-up transient (2 heave periods)
+
+
+@functools.cache
+def _slack_pair(links: int) -> tuple[Series, Series, float]:
+    """(tocabs, MoorDyn, static top tension) of the slack heave case at ``links`` links, from rest hanging."""
+    case = slack_heave(links)
+    state = vertical_state(case)
+    ten = state_tensions(case, state, current=False)
+    a = run_tocabs(case, state, **SLACK_RUN, rtol=1e-7, atol=1e-7)
+    dtm, coupling = moordyn_steps(case, ea=case.axial_stiffness, factor=0.3)
+    b = run_moordyn(case, state_nodes(case, state), ten, **SLACK_RUN, ea=case.axial_stiffness, dtm=dtm,
+                    coupling=coupling)  # fmt: skip
+    assert a.status == "completed", a.status
+    assert b.status == "completed", b.status
+    return a, b, float(ten[0])
+
+
+def _slack_stats(s: Series, static: float) -> dict[str, float]:
+    """Peak tensions and slack fractions (tension below 2 % of the static top tension, the same test in
+    both codes) of the top and the body-end link after SLACK_FROM."""
+    sel = s.time >= SLACK_FROM
+    top, body = s.top_tension[sel], s.body_tension[sel]
+    return {
+        "top_peak": float(np.max(top)), "body_peak": float(np.max(body)), "top_min": float(np.min(top)),
+        "top_slack": float(np.mean(top <= 0.02 * static)), "body_slack": float(np.mean(body <= 0.02 * static)),
+    }  # fmt: skip
+
+
+@pytest.mark.parametrize("links", [10, 20])
+def test_slack_heave_snap_loads_and_slack_time(links: int) -> None:
+    """A 500 kg body (0.05 m^3, CdA 0.4 m^2, Ca 0.5) on 40 m of 1 kg/m, 20 mm cable with EA 2 MN and BA
+    200 N s, below a tow point 10 m deep heaving 1.2 m (sin wt - sin 2wt / 2) at 2.5 s (peak
+    acceleration ~2 g): the cable goes slack and snaps every cycle. tocabs frees its tension-only links
+    at the first slack; MoorDyn's segments are elastic throughout.
+
+    Measured (10 / 20 links), tocabs against MoorDyn: peak tension +4.0 / +4.4 % at the top and +3.8 /
+    +4.5 % at the body; slack fractions of the top link 0.564 / 0.570 against 0.561 / 0.551, of the
+    body-end link 0.514 / 0.529 against 0.543 / 0.558 (-5 %). tocabs never carries compression; MoorDyn's
+    damping BA e'/l also acts on a slack segment whose chord shortens (its minimum -77 N, 0.3 % of the
+    peak: the remaining difference in slack time; at BA 1 kN s it grows to 40 % at the top link while the
+    peaks stay within 3 %). Tolerance: the issue's 10 %.
+    """
+    a, b, static = _slack_pair(links)
+    sa, sb = _slack_stats(a, static), _slack_stats(b, static)
+    assert sa["top_min"] >= 0.0
+    assert sb["top_min"] >= -0.005 * sb["top_peak"]
+    for name in ("top_peak", "body_peak", "top_slack", "body_slack"):
+        assert sa[name] == pytest.approx(sb[name], rel=0.1), (name, sa, sb)
+
+
+def test_slack_heave_converges_with_links() -> None:
+    """Each code's peak tensions and slack fractions change by less than 5 % from 10 to 20 links
+    (measured: tocabs 0.1 to 0.3 % on the peaks and 1.1 and 2.9 % on the slack fractions; MoorDyn 0.4 to
+    0.5 % and 1.8 and 2.8 %)."""
+    for code in (0, 1):
+        coarse = _slack_stats(_slack_pair(10)[code], _slack_pair(10)[2])
+        fine = _slack_stats(_slack_pair(20)[code], _slack_pair(20)[2])
+        for name in ("top_peak", "body_peak", "top_slack", "body_slack"):
+            assert fine[name] == pytest.approx(coarse[name], rel=0.05), (code, name, coarse, fine)

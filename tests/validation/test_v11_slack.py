@@ -36,8 +36,8 @@ def line(ea: float = EA, ba: float = 0.0, links: int = 1, duration: float = 1.0,
 def dropped(drop: float, links: int = 1) -> InitialState:
     """Links hanging straight down, the first one free and shortened by ``drop`` m, at rest."""
     d = np.tile([0.0, 0.0, 1.0], (links, 1))
-    slack = np.zeros((links, 3))
-    slack[0] = (1.0, -drop, 0.0)
+    slack = np.zeros((links, 4))
+    slack[0] = (1.0, -drop, 0.0, 0.0)
     return InitialState(d, np.zeros_like(d), slack=slack)
 
 

@@ -14,8 +14,8 @@ w          3N        their rates u', 1/s
 q          4R        rigid-body attitude quaternions (body -> R, scalar first)
 omega      3R        rigid-body angular velocities, body axes, rad/s
 length     K         lengths of the variable (pay-out) links, m
-slack      3 T       per tension-only link (tocabs.core.slack): mode (0 taut and rigid, 1 free:
-                     slack or stretched), stretch e = chord - length (m), its rate (m/s)
+slack      4 T       per tension-only link (tocabs.core.slack): mode (0 taut and rigid, 1 free:
+                     elastic), chord - length (m), its rate (m/s), the stretch it had when freed (m)
 =========  ========  ==========================================================
 
 New state (contact, ...) is added as further blocks at the end: a field in
@@ -40,8 +40,9 @@ StateLayout.__doc__ = (
 )
 
 LINK_COORDS = 2  # minimal coordinates per link (two angles)
-# slack block, per tension-only link: mode (SL_TAUT or SL_FREE), stretch m, stretch rate m/s
-SL_MODE, SL_STRETCH, SL_RATE, SL_SIZE = 0, 1, 2, 3
+# slack block, per tension-only link: mode (SL_TAUT or SL_FREE), chord - length m, its rate m/s, and
+# the stretch the link had when it was freed m (its rigid tension l / EA; constant)
+SL_MODE, SL_STRETCH, SL_RATE, SL_PRESTRETCH, SL_SIZE = 0, 1, 2, 3, 4
 SL_TAUT, SL_FREE = 0.0, 1.0
 BODY_COORDS = 3  # minimal coordinates per rigid body (a rotation vector)
 
@@ -131,7 +132,7 @@ TP_PSI, TP_PSIDOT, TP_POS, TP_VEL, TP_ACC, TP_SPEED, TP_SIZE = 0, 1, 2, 5, 8, 11
 # solver statistics (STAT_SIZE,): accepted steps, rejected steps, right-hand sides, largest drift
 STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
 # per tension-only link, wk.slack_rec (T, SREC_SIZE), accumulated by the stepper over a run: time
-# slack s, slack episodes, peak tension after going slack N and its time s, 1 while slack now
+# slack s, slack episodes, peak tension while free N and its time s, 1 while slack now
 SREC_TIME, SREC_EPISODES, SREC_PEAK, SREC_PEAK_TIME, SREC_NOW, SREC_SIZE = 0, 1, 2, 3, 4, 5
 
 # ---------------------------------------------------------------------------- output records

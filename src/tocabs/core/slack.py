@@ -2,20 +2,23 @@
 
 A link of a cable type with an axial stiffness EA is *tension-only*. It starts taut: a rigid link
 whose tension is an unknown of the tension solve (tocabs.core.tension), like every other link. When
-that tension turns negative at the end of an accepted step the link goes *free*: its chord length
-c = l + e (l the link's length, e its stretch) and the rate e' become state (the slack block of
-tocabs.core.layout) and its tension is known,
+the tension of one turns negative at the end of an accepted step, every tension-only link goes
+*free* (elastic: a snap loads the whole line in series, so its compliance is EA / L of the line, not
+of one link): its chord length c = l + x (l the link's length) and the rate x' become state (the
+slack block of tocabs.core.layout), with x = 0 at that instant and a constant pre-stretch p = t l /
+EA from its rigid tension t (0 for the link that went slack), so that nothing jumps. Its stretch is
+e = x + p and its tension is known,
 
     t = max(0, (EA e + BA e') / l)  for e > 0,   t = 0  for e <= 0,
 
 so the link carries nothing while slack and snaps tight through EA (and the damping BA) when its
 chord reaches l again. A known tension replaces its row of the symmetric tension system by
 ``t_j = T`` and moves its column to the right-hand side: the other rows keep their pattern and the
-leaf-to-root factorisation stays O(N). The free link's stretch acceleration follows from the node
-accelerations, e'' = u . (a_b - a_a) + c |u'|^2 (the radial part of r'' for r = c u), which the
-direction equation u'' = (a_b - a_a - c'' u - 2 c' u') / c then uses. A free link stays free for
-the rest of the run (an elastic cable); links that never go slack stay rigid, at the cost of a rigid
-link, so a run in which no link goes slack is the rigid run, bit for bit.
+leaf-to-root factorisation stays O(N). The free link's chord acceleration follows from the node
+accelerations, c'' = u . (a_b - a_a) + c |u'|^2 (the radial part of r'' for r = c u), which the
+direction equation u'' = (a_b - a_a - c'' u - 2 c' u') / c then uses. Free links stay free for the
+rest of the run (an elastic cable); until a link first goes slack they are rigid, at the cost of a
+rigid link, so a run in which no link goes slack is the rigid run, bit for bit.
 
 The same row replacement holds a known impulse: an impulse-momentum step through the tension
 matrix (a genuine jump of the tow point's velocity, or an inelastic re-tightening) solves the same
@@ -30,6 +33,7 @@ from tocabs.core.layout import (
     LP_BA,
     LP_EA,
     SL_MODE,
+    SL_PRESTRETCH,
     SL_RATE,
     SL_SIZE,
     SL_STRETCH,
@@ -103,7 +107,7 @@ def release(y, m, wk):
         if wk.known[j] > 0.0:
             k = lay.slack + SL_SIZE * i
             ea, ba = m.link_props[j, LP_EA], m.link_props[j, LP_BA]
-            wk.t[j] = free_tension(y[k + SL_STRETCH], y[k + SL_RATE], ea, ba, m.length[j])
+            wk.t[j] = free_tension(y[k + SL_STRETCH] + y[k + SL_PRESTRETCH], y[k + SL_RATE], ea, ba, m.length[j])
     known_rows(m.row_ptr, m.row_idx, wk.known, wk.diag, wk.val, wk.rhs, wk.t)
 
 
@@ -117,6 +121,7 @@ def stretch_rates(m, wk, w, dydt):
         j = m.slack_idx[i]
         k = lay.slack + SL_SIZE * i
         dydt[k + SL_MODE] = 0.0
+        dydt[k + SL_PRESTRETCH] = 0.0
         if wk.known[j] > 0.0:
             a, b = m.up[j], j + 1
             r = wk.length[j] * (w[j, 0] ** 2 + w[j, 1] ** 2 + w[j, 2] ** 2)
@@ -132,26 +137,34 @@ def stretch_rates(m, wk, w, dydt):
 
 @njit(cache=True)
 def after_step(t, h, y, m, wk):
-    """After an accepted step to time t of length h: free the taut tension-only links whose tension
-    (wk.t, from the step's last stage, evaluated at t) turned negative, and update wk.slack_rec
-    (layout SREC_*): slack time (a step that starts or ends slack counts half), episodes, peak
-    tension after going slack and its time. Returns whether a link was freed (the derivative jumps)."""
+    """After an accepted step to time t of length h: when a taut tension-only link's tension (wk.t, from
+    the step's last stage, evaluated at t) turned negative, free every taut one (module docstring); then
+    update wk.slack_rec (layout SREC_*): slack time (a step that starts or ends slack counts half),
+    episodes, peak tension while free (after the first slack) and its time. Returns whether links were freed (the
+    derivative jumps)."""
     lay = m.lay
     freed = False
+    for i in range(lay.n_slack):
+        k = lay.slack + SL_SIZE * i
+        if y[k + SL_MODE] < 0.5 and wk.t[m.slack_idx[i]] < 0.0:
+            freed = True
+    if freed:
+        for i in range(lay.n_slack):
+            j = m.slack_idx[i]
+            k = lay.slack + SL_SIZE * i
+            if y[k + SL_MODE] < 0.5:
+                y[k + SL_MODE] = 1.0
+                y[k + SL_STRETCH] = 0.0
+                y[k + SL_RATE] = 0.0
+                y[k + SL_PRESTRETCH] = max(wk.t[j], 0.0) * m.length[j] / m.link_props[j, LP_EA]
     for i in range(lay.n_slack):
         j = m.slack_idx[i]
         k = lay.slack + SL_SIZE * i
         rec = wk.slack_rec[i]
-        if y[k + SL_MODE] < 0.5:
-            slack = wk.t[j] < 0.0
-            if slack:
-                y[k + SL_MODE] = 1.0
-                y[k + SL_STRETCH] = 0.0
-                y[k + SL_RATE] = 0.0
-                freed = True
-        else:
-            ten = free_tension(y[k + SL_STRETCH], y[k + SL_RATE], m.link_props[j, LP_EA], m.link_props[j, LP_BA],
-                               m.length[j])  # fmt: skip
+        slack = False
+        if y[k + SL_MODE] > 0.5:
+            ten = free_tension(y[k + SL_STRETCH] + y[k + SL_PRESTRETCH], y[k + SL_RATE], m.link_props[j, LP_EA],
+                               m.link_props[j, LP_BA], m.length[j])  # fmt: skip
             slack = ten <= 0.0
             if ten > rec[SREC_PEAK]:
                 rec[SREC_PEAK] = ten
