@@ -19,6 +19,11 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
    (the lumping difference of tests/crosscheck, ~1/N^2) is reported beside them. Wall times are the
    time loops only, after compilation: tocabs ``stats["wall_time"]``, best of 3; MoorDyn's
    ``moordyn.Step`` loop from Python, once (the Python cost per call is measured and reported).
+2b. A slack case (tests/crosscheck/moordyn_cases.py ``slack_heave``: a 500 kg body below a tow point
+   heaving at ~2 g, the cable slack and snapping every cycle), 25 s with 10 and 20 links: each code at
+   the cheapest setting whose peak tensions (top and body link) are within 1% and slack fractions
+   within 0.01 of its own converged answer (tocabs: dopri5 rtol 1e-9; MoorDyn: RK2 at 0.1 of the
+   axial crossing time, coupled every step); real-time factor and MoorDyn ratio.
 3. The paper's example (examples/kamman_huston_fig6.toml), after compilation.
 4. Steady state and linearisation with eigen-analysis of a 100-link tow (if tocabs has them).
 5. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
@@ -231,6 +236,86 @@ def versus_moordyn(cable: str, make, links: int, log) -> dict:
     )
 
 
+SLACK_DURATION = 25.0
+SLACK_OUTPUT = 0.01
+SLACK_LINKS = (10, 20)
+SLACK_TOCABS = (("dopri5", 1e-4), ("dopri5", 1e-5), ("dopri5", 1e-6), ("bs32", 1e-4), ("bs32", 1e-5))
+SLACK_MOORDYN = ((0.6, 1e-3), (0.4, 1e-3), (0.3, 1e-3), (0.3, 5e-4), (0.2, 5e-4))  # (dtM / crossing, coupling)
+
+
+def slack_figures(s: mc.Series, static: float) -> np.ndarray:
+    """Peak tensions of the top and body link (N) and their slack fractions (tension <= 2% of the static
+    top tension) after the first 5 s."""
+    sel = s.time >= 5.0
+    top, body = s.top_tension[sel], s.body_tension[sel]
+    return np.array([top.max(), body.max(), np.mean(top <= 0.02 * static), np.mean(body <= 0.02 * static)])
+
+
+def slack_error(f: np.ndarray, ref: np.ndarray) -> float:
+    """Matched accuracy of the slack case: max of the peaks' relative errors / 1% and the slack
+    fractions' absolute errors / 0.01 (<= 1: within)."""
+    return float(max(np.max(np.abs(f[:2] / ref[:2] - 1)) / 0.01, np.max(np.abs(f[2:] - ref[2:])) / 0.01))
+
+
+def slack_duel(links: int, log) -> dict:
+    """Cheapest tocabs and MoorDyn settings on slack_heave(links) within the matched accuracy."""
+    case = mc.slack_heave(links)
+    state = mc.vertical_state(case)
+    ten = mc.state_tensions(case, state, current=False)
+    static = float(ten[0])
+    ref = slack_figures(mc.run_tocabs(case, state, SLACK_DURATION, SLACK_OUTPUT, rtol=1e-9, atol=1e-9), static)
+    best_t = None
+    for method, tol in SLACK_TOCABS:
+        runs = [mc.run_tocabs(case, state, SLACK_DURATION, SLACK_OUTPUT, method=method, rtol=tol, atol=tol)
+                for _ in range(3)]  # fmt: skip
+        wall = min(r.wall for r in runs)
+        err = slack_error(slack_figures(runs[0], static), ref)
+        log(f"  slack tocabs {links} links {method} rtol {tol:g}: error {err:.2f}, {wall:.3f} s")
+        if err <= 1.0 and (best_t is None or wall < best_t["wall"]):
+            best_t = dict(setting=f"{method} rtol {tol:g}", wall=wall)
+    nodes = mc.state_nodes(case, state)
+
+    def moordyn(factor: float, coupling: float) -> tuple[mc.Series, float]:
+        dtm, dtc = mc.moordyn_steps(case, ea=case.axial_stiffness, factor=factor, coupling=coupling)
+        run = mc.run_moordyn(case, nodes, ten, SLACK_DURATION, SLACK_OUTPUT, ea=case.axial_stiffness, dtm=dtm,
+                             coupling=dtc)  # fmt: skip
+        return run, dtm
+
+    conv_run, _ = moordyn(0.1, 0.0)
+    conv = slack_figures(conv_run, static)
+    best_m = None
+    for factor, coupling in SLACK_MOORDYN:
+        run, dtm = moordyn(factor, coupling)
+        err = slack_error(slack_figures(run, static), conv) if run.status == "completed" else np.inf
+        log(f"  slack MoorDyn {links} links dtM {dtm * 1e3:.3g} ms coupling {coupling * 1e3:g} ms: error {err:.2f}, "
+            f"{run.wall:.3f} s")  # fmt: skip
+        if err <= 1.0 and (best_m is None or run.wall < best_m["wall"]):
+            best_m = dict(setting=f"RK2, dtM {dtm * 1e3:.3g} ms, coupling {coupling * 1e3:g} ms", wall=run.wall)
+    gap = float(np.max(np.abs(ref[:2] / conv[:2] - 1)))
+    return dict(links=links, tocabs=best_t, moordyn=best_m, gap=gap, ref=ref, conv=conv)
+
+
+def slack_report(rows: list[dict]) -> list[str]:
+    lines = [
+        "",
+        f"Slack case, {SLACK_DURATION:g} s (`slack_heave`: 500 kg body on 40 m of cable, EA 2 MN, BA 200 N s, tow "
+        "point heaving 1.2 m at 2.5 s, peak acceleration ~2 g; the cable goes slack and snaps every cycle). "
+        "Each code at its cheapest setting whose peak tensions are within 1% and slack fractions within 0.01 "
+        "of its own converged answer (tocabs dopri5 rtol 1e-9; MoorDyn RK2 at 0.1 of the axial crossing "
+        "time, coupled every step). 'gap': the converged peaks' largest difference between the codes.",
+        "",
+        "| links | tocabs setting | wall s | x real time | MoorDyn setting | wall s | ratio | gap |",
+        "| ---: | --- | ---: | ---: | --- | ---: | ---: | ---: |",
+    ]
+    for d in rows:
+        t, m = d["tocabs"], d["moordyn"]
+        ts = f"{t['setting']} | {t['wall']:.3f} | {SLACK_DURATION / t['wall']:.0f}" if t else "none | - | -"
+        ms = f"{m['setting']} | {m['wall']:.3f}" if m else "none | -"
+        ratio = fmt_ratio(m["wall"] / t["wall"]) if t and m else "-"
+        lines.append(f"| {d['links']} | {ts} | {ms} | {ratio} | {d['gap'] * 100:.1f}% |")
+    return lines
+
+
 def paper_example(log) -> tuple[float, float] | None:
     """(wall of the whole simulate call, of its time loop) for the paper's example, s, best of 5."""
     path = ROOT / "examples" / "kamman_huston_fig6.toml"
@@ -337,7 +422,7 @@ def crossover(duel: list[dict], target: float) -> tuple[float, bool] | None:
     return None
 
 
-def report(core, rtf, duel, paper, ana, start, host) -> str:
+def report(core, rtf, duel, paper, ana, start, host, slack=()) -> str:
     sizes, costs, p = core
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = [
@@ -500,6 +585,8 @@ def report(core, rtf, duel, paper, ana, start, host) -> str:
             lines.append(f"| {d['cable']} | {d['links']} | {ts} | {ms} | {ratio} | {d['gap'] * 100:.2f}% | {m0s} |")
     else:
         lines += ["", "(moordyn is not installed: `pip install moordyn` for the comparison)"]
+    if slack:
+        lines += slack_report(list(slack))
     for note in notes:
         lines += ["", note]
     return "\n".join(lines)
@@ -518,11 +605,20 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--readme", action="store_true", help="write the tables into README.md")
     parser.add_argument("--quiet", action="store_true", help="only the final tables")
+    parser.add_argument("--slack-only", action="store_true", help="only the slack case (no README update)")
     args = parser.parse_args()
 
     def log(msg: str) -> None:
         if not args.quiet:
             print(msg, flush=True)
+
+    slack = []
+    if moordyn_version() != "not installed":
+        log("slack case: tocabs versus MoorDyn")
+        slack = [slack_duel(n, log) for n in SLACK_LINKS]
+    if args.slack_only:
+        print("\n".join(slack_report(slack)))
+        return
 
     log("right-hand side cost (bench_core)")
     sizes = [10, 20, 50, 100, 200, 500, 1000]
@@ -540,7 +636,7 @@ def main() -> None:
     ana = analyses(log)
     log("second start of tocabs run")
     start = second_start(log)
-    table = report((sizes, costs, p), rtf, duel, paper, ana, start, machine())
+    table = report((sizes, costs, p), rtf, duel, paper, ana, start, machine(), slack)
     print(table)
     if args.readme:
         write_readme(table)
