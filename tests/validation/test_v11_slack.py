@@ -205,3 +205,24 @@ def test_feed_mode_with_tension_only_links_is_refused_naming_the_key() -> None:
         System(s.cables, s.cable_types, s.bodies, ship=s.ship,
                payout=tocabs.Payout("main", tocabs.Schedule.constant(0.0), 5.0, 25.0, mode="feed"))  # fmt: skip
     assert str(err.value).startswith("payout.mode")
+
+
+def test_cli_summary_says_links_went_slack(tmp_path) -> None:
+    """examples/slack_heave.toml (the MoorDyn slack case as a case file): the run's summary line says
+    how many links went slack and where the largest snap load was; the file has the per-link record."""
+    from pathlib import Path
+
+    import xarray as xr
+    from typer.testing import CliRunner
+
+    from tocabs.cli.main import app
+
+    case = Path(__file__).parents[2] / "examples" / "slack_heave.toml"
+    out = tmp_path / "slack.nc"
+    result = CliRunner().invoke(app, ["run", str(case), "-o", str(out), "--duration", "4 s"])
+    assert result.exit_code == 0, result.output
+    assert "10 link(s) went slack, peak snap tension" in result.output
+    with xr.open_dataset(out, engine="h5netcdf") as ds:
+        assert ds.attrs["slack_links"] == 10
+        assert float(ds.slack_fraction.max()) > 0.2
+        assert float(ds.link_tension.min()) >= 0.0
