@@ -8,6 +8,7 @@ from tocabs.analysis.status import Failure, Outcome, SimulationError, Status
 from tocabs.analysis.steady import SteadyState, SteadyStateError, steady_state
 from tocabs.case import load_case
 from tocabs.model import (
+    Anchor,
     BranchPoint,
     Cable,
     CableType,
@@ -19,6 +20,7 @@ from tocabs.model import (
     PointBody,
     RigidBody,
     Schedule,
+    Seabed,
     Section,
     Ship,
     SimulationSettings,
@@ -26,6 +28,7 @@ from tocabs.model import (
 )
 
 __all__ = [
+    "Anchor",
     "BranchPoint",
     "Cable",
     "CableType",
@@ -42,6 +45,7 @@ __all__ = [
     "Result",
     "RigidBody",
     "Schedule",
+    "Seabed",
     "Section",
     "Ship",
     "SimulationError",

@@ -10,6 +10,7 @@ from pydantic import BaseModel, TypeAdapter
 
 from tocabs.case import load_case_text, read_tables
 from tocabs.case.schema import (
+    AnchorCase,
     CableCase,
     CableTypeCase,
     CaseModel,
@@ -23,6 +24,7 @@ from tocabs.case.schema import (
     PitchControllerCase,
     PointBodyCase,
     RigidBodyCase,
+    SeabedCase,
     SectionCase,
     ShipCase,
     SimulationCase,
@@ -34,6 +36,8 @@ HEADINGS = {
     CaseModel: "## Top level",
     SimulationCase: "## `[simulation]`",
     EnvironmentCase: "## `[environment]`",
+    SeabedCase: "### `[environment.seabed]`",
+    AnchorCase: "## `[anchors.NAME]`",
     ShipCase: "## `[ship]`",
     HarmonicCase: "### `[[ship.tow_point_motion]]`",
     CableTypeCase: "## `[cable_types.NAME]`",

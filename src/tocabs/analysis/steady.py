@@ -22,19 +22,20 @@ from __future__ import annotations
 import math
 import time as wallclock
 import warnings
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
+import scipy.optimize
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
-from tocabs.core.layout import StateLayout, directions, response_layout
+from tocabs.core.layout import ANC_K, LP_AREA, LP_MASS, SB_ON, SBL_K, StateLayout, directions, response_layout
 from tocabs.core.prepared import Prepared, prepare
 from tocabs.core.rhs import Outputs
 from tocabs.core.topology import Topology
@@ -47,6 +48,7 @@ MAX_SWEEPS = 50  # leaf-to-root sweeps at most before Newton takes over
 SWEEP_TOLERANCE = 1e-8  # rad: sweeps stop when no link turns more; Newton finishes
 FD_STEP = 1e-7  # rad: forward-difference step of the Newton Jacobian
 MAX_STEP = 0.5  # rad: largest Newton step in any coordinate
+STIFFENING = (1e-3, 1e-2, 1e-1, 1.0)  # seabed and anchor stiffness scales of the Newton stages
 
 
 class SteadyStateError(SimulationError):
@@ -103,6 +105,60 @@ def default_guess(n_links: int, n_rigid: int) -> InitialState:
     d = np.tile([-math.sqrt(0.5), 0.0, math.sqrt(0.5)], (n_links, 1))
     att = np.tile([1.0, 0.0, 0.0, 0.0], (n_rigid, 1))
     return InitialState(d, np.zeros((n_links, 3)), att, np.zeros((n_rigid, 3)))
+
+
+def anchored_guess(system: System, topo: Topology, start: InitialState) -> InitialState:
+    """start with every cable from the tow point to an anchor laid out as the inextensible catenary
+    of its mean wet weight touching down tangentially and lying straight to the anchor (REFERENCES
+    V12: the shape of a grounded mooring line; a straight slope then a straight grounded part where
+    that catenary does not fit). Other links keep their start directions (M axes).
+    """
+    anchors = {a.name: a for a in system.anchors}
+    directions = start.directions.copy()
+    env = system.environment
+    psi = float(system.ship.heading(0.0))
+    c, s = math.cos(psi), math.sin(psi)
+    tow = system.ship.tow_point
+    tow_r = np.array([c * tow[0] - s * tow[1], s * tow[0] + c * tow[1], tow[2]])
+    props = topo.link_props
+    for ci, cable in enumerate(system.cables):
+        if cable.body not in anchors or cable.origin != "tow_point":
+            continue
+        links = topo.cable_links[ci]
+        length = float(cable.length)
+        wet = float(np.mean(props[links, LP_MASS] - env.density * props[links, LP_AREA]) * env.gravity)
+        delta = np.asarray(anchors[cable.body].position) - tow_r
+        h, x = float(delta[2]), math.hypot(delta[0], delta[1])
+        along = delta[:2] / x if x > 0 else np.array([1.0, 0.0])
+        mids = topo.link_arc[links] - 0.5 * topo.length[links]  # link mid-points from the tow point
+        slopes = _grounded_catenary(length, h, x, wet, mids)
+        for j, sl in zip(links, slopes, strict=True):
+            d = np.array([*(along * math.cos(sl)), math.sin(sl)])
+            directions[j] = [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]]  # R -> M
+    return replace(start, directions=directions)
+
+
+def _grounded_catenary(length: float, h: float, x: float, wet: float, mids: np.ndarray) -> np.ndarray:
+    """Angles below the horizontal (rad) at arc lengths ``mids`` from the top of a line of ``length``
+    m whose top is h m above and x m across from its anchor: the grounded catenary of wet weight
+    ``wet`` N/m where one fits, else a straight slope and a straight grounded part (or one straight
+    line where the line is too short to touch down)."""
+    if wet > 0 and h > 0 and length - h < x:
+        a_max = 0.5 * (length**2 / h - h)  # a = H / w where the suspended length is the whole line
+
+        def reach(a: float) -> float:
+            ls = math.sqrt(h * (h + 2 * a))
+            return length - ls + a * math.asinh(ls / a) - x
+
+        if reach(a_max) > 0:
+            a = scipy.optimize.brentq(reach, 1e-9 * a_max, a_max, xtol=1e-12 * a_max)
+            suspended = math.sqrt(h * (h + 2 * a)) - mids
+            return np.where(suspended > 0, np.arctan(np.maximum(suspended, 0.0) / a), 0.0)
+    slack = length - math.hypot(h, x)
+    if slack <= 0 or length <= x:
+        return np.full(mids.shape, math.atan2(h, x))
+    foot = min(x, max(0.0, (h * h - (length - x) ** 2) / (2 * (length - x))))  # hypot(h, foot) + x - foot = length
+    return np.where(mids < math.hypot(h, foot), math.atan2(h, foot), 0.0)
 
 
 class Equilibrium(NamedTuple):
@@ -186,11 +242,17 @@ def equilibrium(
     topo, arrays, lay = pr.topology, pr.arrays, pr.layout
     psi, speed = float(system.ship.heading(0.0)), float(system.ship.speed(0.0))
     n, nr = lay.n_links, lay.n_rigid
-    start = guess if guess is not None else default_guess(n, nr)
+    start = guess if guess is not None else anchored_guess(system, topo, default_guess(n, nr))
     y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
-    sweeps, _ = sweep(0.0, y, arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
+    stages = _stiffening(pr)
+    sweeps = 0
+    if arrays.anchor.shape[0] == 0:  # a sweep's fixed point diverges on a stiff anchor pin: Newton alone
+        sweeps, _ = sweep(0.0, y, stages[0].arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
     pb = make_probe(arrays)
-    iterations, residual = _newton(y, psi, pr, pb, tolerance, max_iterations)
+    iterations = 0
+    for stage in stages:
+        done, residual = _newton(y, psi, stage, pb, tolerance, max_iterations)
+        iterations += done
     f = np.empty(lay.nq + response_layout(n, nr).size)
     respond(0.0, y, tangent_basis(y, lay, psi), np.zeros(2 * lay.nq), arrays, pr.drive, pr.work, pb, f)
     ten = pb.out.ten[0]
@@ -202,6 +264,29 @@ def equilibrium(
         )
     wall = wallclock.perf_counter() - wall0
     return Equilibrium(topo, lay, y, pb.out, psi, speed, sweeps, iterations, residual, wall)
+
+
+def _stiffening(pr: Prepared) -> list[Prepared]:
+    """The problem with its seabed and anchor stiffnesses scaled by STIFFENING, softest first (the
+    problem itself last); just the problem when it has neither.
+
+    Newton on the link angles converges from a rough start only while contact and pins are soft:
+    with the stiff ones the first steps lift the grounded part off or drive it in, and the contact
+    set changes every step. Each stage starts from the one before, where the contact set has settled.
+    """
+    a = pr.arrays
+    if a.seabed[SB_ON] == 0.0 and a.anchor.shape[0] == 0:
+        return [pr]
+    stages = []
+    for scale in STIFFENING[:-1]:
+        sb_link = a.sb_link.copy()
+        sb_link[:, SBL_K] *= scale
+        anchor = a.anchor.copy()
+        anchor[:, ANC_K] *= scale
+        for value in (sb_link, anchor):
+            value.flags.writeable = False  # read-only like the model's own arrays (the same compiled types)
+        stages.append(replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor)))
+    return [*stages, pr]
 
 
 def _newton(

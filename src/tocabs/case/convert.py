@@ -20,6 +20,7 @@ from tocabs.case.schema import (
 )
 from tocabs.control import Controller, DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
 from tocabs.model import (
+    Anchor,
     Cable,
     CableType,
     Environment,
@@ -30,6 +31,7 @@ from tocabs.model import (
     PointBody,
     RigidBody,
     Schedule,
+    Seabed,
     Section,
     Ship,
     SimulationSettings,
@@ -48,7 +50,8 @@ def to_system(case: CaseModel, source: str = "case") -> System:
             cables=tuple(_cable(i, c) for i, c in enumerate(case.cables)),
             cable_types=tuple(CableType(name, **t.model_dump()) for name, t in case.cable_types.items()),
             bodies=tuple(_body(name, b) for name, b in case.bodies.items()),
-            environment=Environment(**case.environment.model_dump()),
+            environment=_environment(case),
+            anchors=tuple(Anchor(name, **a.model_dump()) for name, a in case.anchors.items()),
             ship=_ship(case),
             simulation=SimulationSettings(**case.simulation.model_dump(exclude_none=True)),
             payout=_payout(case.payout) if case.payout is not None else None,
@@ -82,6 +85,12 @@ def case_location(
     if head == ("bodies",) and len(rest) >= 3 and rest[1] == "surfaces" and (rest[0], rest[2]) in (surface_index or {}):
         return ("bodies", rest[0], "surfaces", surface_index[rest[0], rest[2]], *rest[3:])  # type: ignore[index]
     return location
+
+
+def _environment(case: CaseModel) -> Environment:
+    env = case.environment
+    seabed = Seabed(**env.seabed.model_dump()) if env.seabed is not None else None
+    return Environment(**env.model_dump(exclude={"seabed"}), seabed=seabed)
 
 
 def _cable(i: int, c: CableCase) -> Cable:

@@ -22,6 +22,8 @@ from tocabs.case.units import (
     Length,
     NonNegativeAngle,
     NonNegativeArea,
+    NonNegativeDamping,
+    NonNegativeDampingPerLength,
     NonNegativeForce,
     NonNegativeLength,
     NonNegativeNumber,
@@ -35,6 +37,9 @@ from tocabs.case.units import (
     PositiveMass,
     PositiveMassPerLength,
     PositiveNumber,
+    PositiveSpeed,
+    PositiveStiffness,
+    PositiveStiffnessPerLength,
     PositiveTime,
     Speed,
     Time,
@@ -56,6 +61,7 @@ from tocabs.model import (
 )
 from tocabs.model.environment import FLUID_DENSITY
 from tocabs.model.payout import MODES
+from tocabs.model.seabed import Anchor, Seabed
 from tocabs.model.settings import METHODS, STARTS
 from tocabs.model.ship import AXES
 
@@ -192,6 +198,37 @@ class SimulationCase(_Table):
     max_step: PositiveTime | None = Field(None, description="largest adaptive step (default: no limit)")
 
 
+class SeabedCase(_Table):
+    """[environment.seabed]: the contact law of the flat seabed at water_depth (docs/seabed.md)."""
+
+    stiffness: PositiveStiffnessPerLength | None = Field(
+        None, description="vertical stiffness per unit length of cable in contact (default 3e6 Pa/m times d)"
+    )
+    damping: NonNegativeDampingPerLength | None = Field(
+        None, description="vertical damping per unit length of cable in contact (default 3e5 Pa s/m times d)"
+    )
+    friction_axial: NonNegativeNumber = Field(
+        _default(Seabed, "friction_axial"), description="Coulomb coefficient along the cable"
+    )
+    friction_lateral: NonNegativeNumber = Field(
+        _default(Seabed, "friction_lateral"), description="Coulomb coefficient across the cable"
+    )
+    regularisation_speed: PositiveSpeed = Field(
+        _default(Seabed, "regularisation_speed"), description="sliding speed below which friction grows linearly"
+    )
+    contact: bool = Field(True, description="false: the seabed is only a depth (warnings), no contact force")
+
+
+class AnchorCase(_Table):
+    """[anchors.NAME]: a fixed point in R a cable may end at (``to = "NAME"``)."""
+
+    position: Vector = Field(description="[x, y, z] in R (z down), on the seabed where water_depth is given")
+    stiffness: PositiveStiffness = Field(_default(Anchor, "stiffness"), description="stiffness of the elastic pin")
+    damping: NonNegativeDamping | None = Field(
+        None, description="damping of the pin (default: critical for the end node's mass)"
+    )
+
+
 class EnvironmentCase(_Table):
     """[environment]: the fluid, gravity and current."""
 
@@ -203,6 +240,10 @@ class EnvironmentCase(_Table):
     )
     free_surface: Length | None = Field(None, description="depth z of a free surface (water below, air above)")
     air_density: Density = Field(_default(Environment, "air_density"), description="air density above the free surface")
+    water_depth: PositiveLength | None = Field(
+        None, description="depth of a flat seabed below the mean surface (z = 0, or free_surface)"
+    )
+    seabed: SeabedCase | None = Field(None, description="the seabed's contact law (needs water_depth)")
 
 
 class HarmonicCase(_Table):
@@ -254,7 +295,7 @@ class CableCase(_Table):
     name: Name = Field(description="name of the cable")
     from_: Origin = Field("tow_point", alias="from", description='"tow_point" or "<cable>@<arc length>"')
     sections: list[SectionCase] = Field(min_length=1, description="sections from the origin down")
-    to: Name | None = Field(None, description="name of the body at the lower end (omit for a free end)")
+    to: Name | None = Field(None, description="name of the body or anchor at the lower end (omit for a free end)")
 
 
 class PointBodyCase(_Table):
@@ -430,5 +471,6 @@ class CaseModel(_Table):
     cable_types: dict[Name, CableTypeCase] = Field(min_length=1, description="cable types by name")
     cables: list[CableCase] = Field(min_length=1, description="the cables of the tree")
     bodies: dict[Name, BodyCase] = Field({}, description="bodies by name")
+    anchors: dict[Name, AnchorCase] = Field({}, description="anchors (fixed cable ends) by name")
     payout: PayoutCase | None = Field(None, description="pay-out and reel-in at the tow point")
     controllers: list[ControllerCase] = Field([], description="autopilots commanding controlled surfaces")

@@ -31,6 +31,10 @@ DIMENSIONS = {
     "rad": ("angle", "30 deg"),
     "rad/s": ("angular rate", "30 deg/s"),
     "N": ("force", "500 lbf"),
+    "N/m": ("stiffness", "1e7 N/m"),
+    "N*s/m": ("damping", "2e5 N*s/m"),
+    "N/m^2": ("stiffness per length", "3e5 N/m^2"),
+    "N*s/m^2": ("damping per length", "3e4 N*s/m^2"),
     "1": ("number", "1.5"),
 }
 
@@ -148,6 +152,11 @@ PositiveAngle = quantity("rad", gt=0)
 NonNegativeAngle = quantity("rad", ge=0)
 PositiveAngularRate = quantity("rad/s", gt=0)
 NonNegativeForce = quantity("N", ge=0)
+PositiveStiffness = quantity("N/m", gt=0)
+NonNegativeDamping = quantity("N*s/m", ge=0)
+PositiveStiffnessPerLength = quantity("N/m^2", gt=0)
+NonNegativeDampingPerLength = quantity("N*s/m^2", ge=0)
+PositiveSpeed = quantity("m/s", gt=0)
 Number = quantity("1")
 NonNegativeNumber = quantity("1", ge=0)
 PositiveNumber = quantity("1", gt=0)

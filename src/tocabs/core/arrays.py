@@ -12,6 +12,7 @@ from collections import namedtuple
 import numpy as np
 
 from tocabs.core.layout import (
+    ANC_SIZE,
     CMD_SIZE,
     CMD_T_TO,
     ENV_G,
@@ -21,6 +22,17 @@ from tocabs.core.layout import (
     ENV_SIZE,
     ENV_Z_SURFACE,
     HARM_SIZE,
+    LP_D,
+    LP_MASS,
+    SB_DEPTH,
+    SB_MU_AXIAL,
+    SB_MU_LATERAL,
+    SB_ON,
+    SB_SIZE,
+    SB_VREG,
+    SBL_C,
+    SBL_K,
+    SBL_SIZE,
     SPEED_SIZE,
     SRF_SIZE,
     TOW_SIZE,
@@ -30,12 +42,14 @@ from tocabs.core.layout import (
 from tocabs.core.topology import Topology
 from tocabs.model import System
 from tocabs.model.rigid import FORCES, MOTIONS
+from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA
 from tocabs.model.ship import AXES
 
 ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v head_t head_v "
     "tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia rb_ma rb_minv "
     "rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim"
+    " seabed sb_link anchor"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -52,7 +66,7 @@ Drive.__doc__ = (
 
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
-    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc"
+    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc bed bed_lump"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -76,7 +90,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_vg=np.zeros((nr, 3)), rb_vr=np.zeros((nr, 3)), rb_f0=np.zeros((nr, 6)),
         rb_pa=np.zeros((nr, 6)), rb_nudot=np.zeros((nr, 6)), rb_k=np.zeros((nr, 3, 3)),
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
-        pay_rate=np.zeros(nv), pay_acc=np.zeros(nv),
+        pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 5)),
     )  # fmt: skip
 
 
@@ -143,10 +157,48 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         rb_pos=topo.rb_pos,
         **rigid,
         **pay,
+        **contact_arrays(system, topo),
     )
     for value in arrays[1:]:
         value.flags.writeable = False
     return arrays
+
+
+def contact_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
+    """Seabed record (SB_*), per-link contact stiffness and damping per length (SBL_*), anchors (ANC_*).
+
+    Defaults (tocabs.model.seabed): stiffness STIFFNESS_PER_AREA d and damping DAMPING_PER_AREA d per
+    unit length of a link of diameter d; an anchor's pin critically damped for the end node's mass
+    (half the last link's mass).
+    """
+    env = system.environment
+    n = topo.n_links
+    seabed = np.zeros(SB_SIZE)
+    sb_link = np.zeros((n, SBL_SIZE))
+    law = env.seabed
+    if law is not None and law.contact:
+        seabed[SB_ON] = 1.0
+        seabed[SB_DEPTH] = env.seabed_depth
+        seabed[SB_MU_AXIAL] = law.friction_axial
+        seabed[SB_MU_LATERAL] = law.friction_lateral
+        seabed[SB_VREG] = law.regularisation_speed
+        d = topo.link_props[:, LP_D]
+        sb_link[:, SBL_K] = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
+        sb_link[:, SBL_C] = law.damping if law.damping is not None else DAMPING_PER_AREA * d
+    anchors = {a.name: a for a in system.anchors}
+    rows = []
+    for ci, cable in enumerate(system.cables):
+        if cable.body in anchors:
+            a = anchors[cable.body]
+            last = int(topo.cable_links[ci][-1])
+            m_end = 0.5 * topo.link_props[last, LP_MASS] * topo.length[last]
+            c = a.damping if a.damping is not None else 2.0 * np.sqrt(a.stiffness * m_end)
+            rows.append([last + 1, *a.position, a.stiffness, c])
+    return {
+        "seabed": seabed,
+        "sb_link": sb_link,
+        "anchor": np.asarray(rows, dtype=np.float64).reshape(len(rows), ANC_SIZE),
+    }
 
 
 def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:

@@ -143,3 +143,12 @@ def response_layout(n_links: int, n_rigid: int) -> ResponseLayout:
     body = position + 3 * (n_links + 1)
     size = body + RB_OUT * n_rigid
     return ResponseLayout(tow_force, tow_tension, tension, position, body, size)
+
+# --------------------------------------------------- seabed and anchors (tocabs.core.contact)
+# seabed record seabed (SB_SIZE,): 1 where contact is on, z of the flat seabed in R m, axial and
+# lateral friction coefficients, regularisation speed m/s
+SB_ON, SB_DEPTH, SB_MU_AXIAL, SB_MU_LATERAL, SB_VREG, SB_SIZE = 0, 1, 2, 3, 4, 5
+# per link sb_link (N, SBL_SIZE): contact stiffness N/m per m and damping N s/m per m of cable
+SBL_K, SBL_C, SBL_SIZE = 0, 1, 2
+# anchors anchor (A, ANC_SIZE): end node (as float), position in R (3) m, pin stiffness N/m, damping N s/m
+ANC_NODE, ANC_POS, ANC_K, ANC_C, ANC_SIZE = 0, 1, 4, 5, 6

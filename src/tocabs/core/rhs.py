@@ -18,6 +18,7 @@ import numpy as np
 from numba import njit
 
 from tocabs.core.bodies import body_accelerations, body_forces, body_joint_rows
+from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     RB_OUT,
     RB_OUT_EULER,
@@ -104,6 +105,7 @@ def evaluate(t, y, dydt, m, dr, wk):
     kinematics(m.up, wk.length, wk.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
     node_loads(m.up, wk.length, m.link_props, m.node_body, m.body_props, m.env, m.current, wk.tp[TP_POS + 2],
                wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
+    contact_loads(m, wk, u)  # seabed and anchors (tocabs.core.contact)
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
     assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     if m.rb_node.shape[0] > 0:

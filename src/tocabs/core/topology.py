@@ -109,7 +109,7 @@ def build_topology(system: System) -> Topology:
                 nodes.append((arc, node))
         cable_nodes[cable.name] = nodes
         cable_links.append(np.arange(first, len(up), dtype=np.int64))
-        if cable.body is not None:
+        if cable.body in body_index:  # (an anchor is no body: tocabs.core.arrays.anchor_arrays)
             body_node[body_index[cable.body]] = node
     n = len(up)
     up_a = np.asarray(up, dtype=np.int64)

@@ -7,11 +7,13 @@ from tocabs.model.errors import Location, ModelError
 from tocabs.model.payout import Payout
 from tocabs.model.rigid import LiftingSurface, RigidBody
 from tocabs.model.schedule import Schedule
+from tocabs.model.seabed import Anchor, Seabed
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Harmonic, Ship
 from tocabs.model.system import System
 
 __all__ = [
+    "Anchor",
     "BranchPoint",
     "Cable",
     "CableType",
@@ -24,6 +26,7 @@ __all__ = [
     "PointBody",
     "RigidBody",
     "Schedule",
+    "Seabed",
     "Section",
     "Ship",
     "SimulationSettings",

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from tocabs.model.errors import ModelError, check_finite, check_nonnegative
+from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+from tocabs.model.seabed import Seabed
 
 AIR_DENSITY = 1.225  # kg/m^3
 FLUID_DENSITY = {"water": 1025.0, "air": AIR_DENSITY, "vacuum": 0.0}
@@ -18,6 +19,9 @@ class Environment:
     gravity: m/s^2. current: rows (depth z in m, vx, vy, vz in m/s, components in the inertial frame R),
     depth increasing; linear in between, constant beyond the ends. Depth z is positive down.
     free_surface: z of a free surface in m (fluid below, air of ``air_density`` above), or None.
+    water_depth: depth of a flat seabed below the mean surface (z = 0, or free_surface), m, or None
+    (no seabed); seabed: its contact law (:class:`tocabs.model.seabed.Seabed`, default contact,
+    no friction) where water_depth is given.
     """
 
     fluid: str = "water"
@@ -26,6 +30,8 @@ class Environment:
     current: tuple[tuple[float, float, float, float], ...] = ()
     free_surface: float | None = None
     air_density: float = AIR_DENSITY
+    water_depth: float | None = None
+    seabed: Seabed | None = None
 
     def __post_init__(self) -> None:
         if self.fluid not in FLUID_DENSITY:
@@ -59,3 +65,20 @@ class Environment:
             object.__setattr__(
                 self, "free_surface", check_finite(("environment", "free_surface"), self.free_surface, "a depth in m")
             )
+        if self.water_depth is not None:
+            if self.fluid != "water":
+                raise ModelError(("environment", "water_depth"), self.water_depth, 'no seabed unless fluid = "water"')
+            object.__setattr__(
+                self, "water_depth", check_positive(("environment", "water_depth"), self.water_depth, "m")
+            )
+            if self.seabed is None:
+                object.__setattr__(self, "seabed", Seabed())
+        elif self.seabed is not None:
+            raise ModelError(("environment", "seabed"), "a table", "water_depth given with [environment.seabed]")
+
+    @property
+    def seabed_depth(self) -> float | None:
+        """z of the seabed in R, m (water_depth below the mean surface), or None."""
+        if self.water_depth is None:
+            return None
+        return self.water_depth + (self.free_surface or 0.0)

@@ -12,9 +12,11 @@ from tocabs.model.environment import Environment
 from tocabs.model.errors import Location, ModelError
 from tocabs.model.payout import Payout
 from tocabs.model.rigid import RigidBody
+from tocabs.model.seabed import Anchor
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Ship
 
+ANCHOR_TOLERANCE = 1e-3  # m: an anchor is on the seabed when this close to it
 NODE_TOLERANCE = 1e-6  # m: a branch point's arc length must be this close to a node of its cable
 
 
@@ -23,7 +25,8 @@ class System:
     """A cable tree rooted at the tow point, with its environment, ship, bodies and run settings.
 
     cables are listed so that every branch comes after the cable it starts on (they are reordered
-    if not). Each body may hang at the end of one cable.
+    if not). Each body may hang at the end of one cable. A cable may instead end at an anchor:
+    its ``body`` names one of ``anchors`` (fixed points in R; the ship must then hold still).
     """
 
     cables: tuple[Cable, ...]
@@ -34,6 +37,7 @@ class System:
     simulation: SimulationSettings = field(default_factory=SimulationSettings)
     payout: Payout | None = None
     title: str = ""
+    anchors: tuple[Anchor, ...] = ()
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "cables", tuple(self.cables))
@@ -45,6 +49,11 @@ class System:
         _unique(("cables",), [c.name for c in self.cables])
         _unique(("bodies",), [b.name for b in self.bodies])
         types = {t.name for t in self.cable_types}
+        object.__setattr__(self, "anchors", tuple(self.anchors))
+        _unique(("anchors",), [a.name for a in self.anchors])
+        anchors = {a.name for a in self.anchors}
+        for name in sorted(anchors & {b.name for b in self.bodies}):
+            raise ModelError(("anchors", name), name, "a name not also used by a body")
         bodies = {b.name for b in self.bodies}
         used: dict[str, str] = {}
         for c in self.cables:
@@ -56,11 +65,11 @@ class System:
                         "one of the cable types: " + ", ".join(sorted(types)),
                     )
             if c.body is not None:
-                if c.body not in bodies:
+                if c.body not in bodies | anchors:
                     raise ModelError(
                         ("cables", c.name, "body"),
                         c.body,
-                        "a defined body: " + (", ".join(sorted(bodies)) or "(none defined)"),
+                        "a defined body or anchor: " + (", ".join(sorted(bodies | anchors)) or "(none defined)"),
                     )
                 if c.body in used:
                     raise ModelError(
@@ -68,6 +77,9 @@ class System:
                     )
                 used[c.body] = c.name
         object.__setattr__(self, "cables", _tree_order(self.cables))
+        for a in sorted(anchors - set(used)):
+            raise ModelError(("anchors", a), a, "an anchor at the end of a cable (no cable ends at it)")
+        _check_boundaries(self, anchors & set(used))
         for b in sorted(bodies - set(used)):
             raise ModelError(("bodies", b), b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
@@ -155,6 +167,31 @@ def _check_payout(system: System) -> None:
         raise ModelError(
             ("payout", "rate"), f"{-low:g} m reeled in", f"at most {room_in:g} m (the cable's length above its minimum)"
         )
+
+
+def _check_boundaries(system: System, anchored: set[str]) -> None:
+    """The tow point above the seabed, anchors in the water and on the seabed, a still ship when anchored."""
+    env = system.environment
+    bed = env.seabed_depth
+    z_tow = system.ship.tow_point[2]
+    if bed is not None and z_tow > bed:
+        raise ModelError(("ship", "tow_point"), list(system.ship.tow_point), f"a point above the seabed z = {bed:g} m")
+    top = env.free_surface if env.free_surface is not None else -np.inf
+    for a in system.anchors:
+        z = a.position[2]
+        if z < top:
+            where = ("anchors", a.name, "position")
+            raise ModelError(where, list(a.position), f"a point in the water (z >= {top:g} m)")
+        if bed is not None and abs(z - bed) > ANCHOR_TOLERANCE:
+            raise ModelError(
+                ("anchors", a.name, "position"), list(a.position), f"a point on the seabed (z = {bed:g} m)"
+            )
+    if anchored:
+        speed = system.ship.speed
+        if np.any(np.asarray(speed.values) != 0.0):
+            raise ModelError(
+                ("ship", "speed"), list(speed.values), f"0 m/s: cables end at anchors {', '.join(sorted(anchored))}"
+            )
 
 
 def _check_body_mass(body: RigidBody, rho: float) -> None:

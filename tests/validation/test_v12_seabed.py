@@ -1,0 +1,112 @@
+"""REFERENCES V12: a catenary with a grounded part (inextensible, frictionless seabed) between a
+fairlead (the tow point) and an anchor on the seabed, from the steady solver and from a run.
+
+The model's own compliances are part of its solution and are measured, not neglected: the anchor's
+elastic pin stretches by H / k and the grounded part sinks w / k_seabed (docs/seabed.md). The
+reference is V12 for the geometry they leave (the end node's horizontal distance from the fairlead,
+the fairlead's height above the grounded part); what remains is the discretisation error.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.optimize
+
+import tocabs
+from _support.systems import RHO, G
+from tocabs import Anchor, Cable, CableType, Environment, Section, Ship, System
+
+W, H_V12, HEIGHT, LENGTH = 200.0, 40e3, 100.0, 600.0  # N/m, N, m, m (REFERENCES V12)
+SPAN_V12, SUSPENDED_V12, GROUNDED_V12, REACH_V12 = 192.4847, 223.6068, 376.3932, 568.8779  # m
+D, DEPTH = 0.1, 150.0  # chain diameter, water depth, m
+
+
+def mooring(n: int) -> System:
+    """V12: 600 m of chain of wet weight 200 N/m, fairlead 100 m above the seabed, anchor 568.8779 m aft."""
+    mass = (W + RHO * G * math.pi * D**2 / 4) / G
+    chain = CableType("chain", D, mass, normal_drag=1.2, tangential_drag=0.0)
+    return System(
+        cables=(Cable("line", (Section("chain", LENGTH, n),), body="anchor"),),
+        cable_types=(chain,),
+        anchors=(Anchor("anchor", (-REACH_V12, 0.0, DEPTH)),),
+        environment=Environment(water_depth=DEPTH),
+        ship=Ship(tow_point=(0.0, 0.0, DEPTH - HEIGHT)),
+    )
+
+
+def grounded_catenary(reach: float, height: float) -> tuple[float, float, float]:
+    """V12 closed forms: (H, suspended length, horizontal span) of the line whose fairlead is
+    ``height`` above and ``reach`` across from its anchor (a = H / w, Ls = sqrt(h (h + 2 a)),
+    span a asinh(Ls / a), reach = L - Ls + span)."""
+
+    def miss(a: float) -> float:
+        ls = math.sqrt(height * (height + 2 * a))
+        return LENGTH - ls + a * math.asinh(ls / a) - reach
+
+    a = scipy.optimize.brentq(miss, 1.0, 1e4, xtol=1e-13)
+    ls = math.sqrt(height * (height + 2 * a))
+    return a * W, ls, a * math.asinh(ls / a)
+
+
+def test_the_closed_forms_are_v12() -> None:
+    """REFERENCES V12's figures from its own relations (at H = 40 kN: Ls, span, grounded, reach)."""
+    a = H_V12 / W
+    ls = math.sqrt(HEIGHT * (HEIGHT + 2 * a))
+    span = a * math.asinh(ls / a)
+    assert (ls, span, LENGTH - ls, LENGTH - ls + span) == pytest.approx(
+        (SUSPENDED_V12, SPAN_V12, GROUNDED_V12, REACH_V12), abs=1e-4
+    )
+    h, ls2, _ = grounded_catenary(REACH_V12, HEIGHT)
+    assert h == pytest.approx(H_V12, rel=3e-6)  # the reach is given to 0.1 mm
+    assert math.degrees(math.atan2(W * ls2, h)) == pytest.approx(48.1897, abs=1e-4)
+
+
+def _solution(ds) -> dict[str, float]:
+    """Fairlead force, grounded geometry and the model's compliances from a one-instant dataset."""
+    tow = ds["tow_force"].values[-1]
+    pos = ds["node_position"].values[-1]
+    n = pos.shape[0] - 1
+    link = LENGTH / n
+    grounded = pos[:, 2] > DEPTH  # nodes pressed into the seabed
+    first = int(np.argmax(grounded))  # the touchdown node
+    return {
+        "H": -tow[0],
+        "T": float(np.linalg.norm(tow)),
+        "reach": -pos[-1, 0],
+        "sink": float(np.median(pos[grounded, 2]) - DEPTH),
+        "touchdown_arc": first * link,
+        "touchdown_x": -pos[first, 0],
+        "link": link,
+    }
+
+
+def test_steady_grounded_catenary_converges_to_v12() -> None:
+    """Steady state for N = 25, 50, 100, 200 links against V12.
+
+    Compliances (docs/seabed.md): the pin stretches by H / k (4.0 mm, to 1e-3 of it) and the
+    grounded part sinks w / (kBot d) = 0.667 mm (measured within 0.2 %: the last nodes share the
+    pin's pull). Discretisation: the link across the touchdown cannot bend, so the error depends on
+    where the touchdown falls within a link and converges at first order, not monotonically:
+    measured H - H_V12(reach, h + sink) = -31, +4.8, -6.7, +2.9 N and fairlead tension errors
+    -19, +10, -6.6, +3.6 N, N |error| <= 780 N; held to 2000 N / N (0.2 % at N = 25). The touchdown
+    node lies within one link of V12's touchdown (arc length and horizontal distance), and the
+    errors' fitted order over N = 25..200 is at least 0.7 (measured 1.1).
+    """
+    errors = []
+    ns = (25, 50, 100, 200)
+    for n in ns:
+        s = _solution(tocabs.steady_state(mooring(n)).dataset)
+        assert REACH_V12 - s["reach"] == pytest.approx(s["H"] / 1e7, rel=1e-3)
+        assert s["sink"] == pytest.approx(W / (3e6 * D), rel=2e-3)
+        h_ref, ls_ref, span_ref = grounded_catenary(s["reach"], HEIGHT + s["sink"])
+        dh = s["H"] - h_ref
+        dt = s["T"] - (h_ref + W * (HEIGHT + s["sink"]))
+        assert abs(dh) <= 2000.0 / n and abs(dt) <= 2000.0 / n, (n, dh, dt)
+        assert abs(s["touchdown_arc"] - ls_ref) <= s["link"]
+        assert abs(s["touchdown_x"] - span_ref) <= s["link"]
+        errors.append(abs(dh))
+    order = -np.polyfit(np.log(ns), np.log(errors), 1)[0]
+    assert order >= 0.7, (errors, order)
