@@ -17,7 +17,7 @@ import scipy.optimize
 
 import tocabs
 from _support.systems import RHO, G
-from tocabs import Anchor, Cable, CableType, Environment, Section, Ship, System
+from tocabs import Anchor, Cable, CableType, Environment, InitialState, Section, Ship, System
 
 W, H_V12, HEIGHT, LENGTH = 200.0, 40e3, 100.0, 600.0  # N/m, N, m, m (REFERENCES V12)
 SPAN_V12, SUSPENDED_V12, GROUNDED_V12, REACH_V12 = 192.4847, 223.6068, 376.3932, 568.8779  # m
@@ -110,3 +110,31 @@ def test_steady_grounded_catenary_converges_to_v12() -> None:
         errors.append(abs(dh))
     order = -np.polyfit(np.log(ns), np.log(errors), 1)[0]
     assert order >= 0.7, (errors, order)
+
+
+@pytest.mark.slow
+def test_run_settles_on_the_steady_grounded_catenary() -> None:
+    """A run of N = 50 links from a perturbed start (the continuum V12 shape with its grounded part
+    5 mm deep, the pin stretched off the anchor) for 150 s settles on the steady solution: what is
+    left is the still-water drag's slowly decaying swing, measured |H - H_steady| <= 23 N and node
+    positions within 3.1 mm over the last 50 s; held to 60 N (0.15 %, within the N = 50 bound of
+    the steady test's 2000 N / N against V12) and 8 mm.
+    """
+    n = 50
+    system = mooring(n)
+    steady = tocabs.steady_state(system).dataset
+    s = (np.arange(n) + 0.5) * LENGTH / n
+    a = H_V12 / W
+    slope = np.arctan(np.maximum(SUSPENDED_V12 - s, 0.0) / a)
+    dirs = np.stack([-np.cos(slope), 0 * slope, np.sin(slope)], axis=1)
+    k = int(np.argmax(SUSPENDED_V12 - s <= 0))  # tilt the first grounded link: 5 mm into the seabed
+    dz = (HEIGHT - (LENGTH / n) * dirs[:, 2].sum() + 0.005) / (LENGTH / n)
+    dirs[k] = [-math.sqrt(1 - dz**2), 0.0, dz]
+    start = InitialState(dirs, np.zeros((n, 3)))
+    result = tocabs.simulate(system, duration=150.0, output_interval=7.5, initial=start, rtol=1e-7, atol=1e-7)
+    assert result.ok, result.status
+    ds = result.dataset
+    late = ds.time.values >= 100.0
+    h = -ds["tow_force"].values[late, 0]
+    assert np.abs(h + steady["tow_force"].values[0, 0]).max() <= 60.0
+    assert np.abs(ds["node_position"].values[late] - steady["node_position"].values[0]).max() <= 8e-3

@@ -246,7 +246,7 @@ def equilibrium(
     y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
     stages = _stiffening(pr)
     sweeps = 0
-    if arrays.anchor.shape[0] == 0:  # a sweep's fixed point diverges on a stiff anchor pin: Newton alone
+    if len(stages) == 1:  # a sweep's fixed point diverges on a stiff pin or seabed: Newton alone
         sweeps, _ = sweep(0.0, y, stages[0].arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
     pb = make_probe(arrays)
     iterations = 0
