@@ -111,7 +111,8 @@ def anchored_guess(system: System, topo: Topology, start: InitialState) -> Initi
     """start with every cable from the tow point to an anchor laid out as the inextensible catenary
     of its mean wet weight touching down tangentially and lying straight to the anchor (REFERENCES
     V12: the shape of a grounded mooring line; a straight slope then a straight grounded part where
-    that catenary does not fit). Other links keep their start directions (M axes).
+    that catenary does not fit); other cables from the tow point keep their start directions down to
+    the seabed and trail aft along it from there. Other links keep their start directions (M axes).
     """
     anchors = {a.name: a for a in system.anchors}
     directions = start.directions.copy()
@@ -122,9 +123,15 @@ def anchored_guess(system: System, topo: Topology, start: InitialState) -> Initi
     tow_r = np.array([c * tow[0] - s * tow[1], s * tow[0] + c * tow[1], tow[2]])
     props = topo.link_props
     for ci, cable in enumerate(system.cables):
-        if cable.body not in anchors or cable.origin != "tow_point":
+        if cable.origin != "tow_point":
             continue
         links = topo.cable_links[ci]
+        if cable.body not in anchors:
+            if env.seabed_depth is not None:  # the start stops at the seabed and trails along it, aft in M
+                drop = np.cumsum(directions[links, 2] * topo.length[links])
+                below = tow[2] + drop - 0.5 * directions[links, 2] * topo.length[links] >= env.seabed_depth
+                directions[links[below]] = [-1.0, 0.0, 0.0]
+            continue
         length = float(cable.length)
         wet = float(np.mean(props[links, LP_MASS] - env.density * props[links, LP_AREA]) * env.gravity)
         delta = np.asarray(anchors[cable.body].position) - tow_r
