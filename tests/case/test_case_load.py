@@ -131,6 +131,7 @@ def test_schema_lists_every_table() -> None:
     schema = case_schema()
     assert set(schema["properties"]) == {
         "title", "simulation", "environment", "ship", "cable_types", "cables", "bodies", "payout", "controllers",
+        "anchors",
     }  # fmt: skip
     assert schema["required"] == ["cable_types", "cables"]
 
@@ -165,6 +166,22 @@ def test_warns_of_an_unused_cable_type(caplog: pytest.LogCaptureFixture) -> None
 def test_graded_links_do_not_warn(caplog: pytest.LogCaptureFixture) -> None:
     sections = '{ type = "c", length = 100, links = 10 }, { type = "c", length = 10, links = 5 }'
     assert _warnings(_case(sections=sections), caplog) == []
+
+
+def test_warns_of_a_cable_deeper_than_any_ocean_without_water_depth(caplog: pytest.LogCaptureFixture) -> None:
+    (msg,) = _warnings(_case(sections='{ type = "c", length = "12 km", links = 10 }'), caplog)
+    assert msg.startswith("environment.water_depth: not given, and the cable can hang to z = 1.2e+04 m")
+
+
+def test_warns_of_a_cable_through_a_seabed_without_contact(caplog: pytest.LogCaptureFixture) -> None:
+    env = '[environment]\nwater_depth = "50 m"\n[environment.seabed]\ncontact = false\n'
+    (msg,) = _warnings(_case(env), caplog)
+    assert msg.startswith("environment.seabed.contact: false, and the cable can hang to z = ")
+    assert "below the seabed at z = 50 m" in msg
+
+
+def test_a_seabed_with_contact_does_not_warn(caplog: pytest.LogCaptureFixture) -> None:
+    assert _warnings(_case('[environment]\nwater_depth = "50 m"\n'), caplog) == []
 
 
 def test_warns_of_a_million_outputs(caplog: pytest.LogCaptureFixture) -> None:

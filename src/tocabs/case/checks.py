@@ -23,6 +23,41 @@ def warn_doubtful(case: CaseModel, data: Mapping[str, Any]) -> None:
     _output_count(case)
     _after_end(case)
     _plain_angles(data)
+    _depth_reach(case)
+
+
+DEEPEST_OCEAN = 11000.0  # m: about the Challenger Deep
+
+
+def _depth_reach(case: CaseModel) -> None:
+    """Warn where the cable can hang through a seabed whose contact is off, or deeper than any ocean
+    with no water_depth given (the longest path from the tow point, hanging straight down)."""
+    env = case.environment
+    if env.fluid != "water":
+        return
+    start: dict[str, float] = {}
+    deepest = 0.0
+    for cable in case.cables:
+        top = 0.0
+        if isinstance(cable.from_, BranchPoint):
+            top = start.get(cable.from_.cable, 0.0) + cable.from_.arc_length
+        start[cable.name] = top
+        deepest = max(deepest, top + sum(s.length for s in cable.sections))
+    reach = case.ship.tow_point[2] + deepest
+    if env.water_depth is None and reach > DEEPEST_OCEAN:
+        log.warning(
+            "environment.water_depth: not given, and the cable can hang to z = %.4g m, deeper than any ocean "
+            "(about 11 km); give water_depth for a seabed the cable rests on.",
+            reach,
+        )
+    bed = env.water_depth + (env.free_surface or 0.0) if env.water_depth is not None else None
+    if bed is not None and env.seabed is not None and not env.seabed.contact and reach > bed:
+        log.warning(
+            "environment.seabed.contact: false, and the cable can hang to z = %.4g m, below the seabed at "
+            "z = %.4g m: its nodes would pass through the seabed (set contact = true).",
+            reach,
+            bed,
+        )
 
 
 def _unused_types(case: CaseModel) -> None:
