@@ -1,0 +1,75 @@
+"""Seabed contact cost: one right-hand side of a chain lying wholly on the seabed (every node in
+contact, with friction) against the same chain with no seabed, 10 to 1000 links.
+
+Run: python benchmarks/bench_contact.py   (prints a table; nothing here is a unit test)
+
+Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit
+
+from tocabs import Cable, CableType, Environment, Seabed, Section, Ship, System
+from tocabs.analysis.initial import InitialState
+from tocabs.core.prepared import prepare
+from tocabs.core.rhs import evaluate
+
+DEPTH = 150.0
+
+
+def grounded_chain(n_links: int, seabed: bool) -> System:
+    """5 m links of chain trailing from a tow point on the seabed, dragged at 0.5 m/s."""
+    env = (
+        Environment(water_depth=DEPTH, seabed=Seabed(friction_axial=0.5, friction_lateral=1.0))
+        if seabed
+        else Environment()
+    )
+    return System(
+        cables=[Cable("line", [Section("chain", 5.0 * n_links, n_links)])],
+        cable_types=[CableType("chain", 0.1, 28.43, normal_drag=1.2, tangential_drag=0.01)],
+        environment=env,
+        ship=Ship(speed=0.5, tow_point=(0.0, 0.0, DEPTH)),
+    )
+
+
+@njit
+def _rhs_loop(count, y, dydt, m, dr, wk):
+    acc = 0.0
+    for i in range(count):
+        evaluate(0.001 * i, y, dydt, m, dr, wk)
+        acc += dydt[0]
+    return acc
+
+
+def rhs_cost(n_links: int, seabed: bool) -> tuple[float, int]:
+    """(seconds per right-hand side, nodes in contact) for the chain lying 1 mm into the seabed."""
+    pr = prepare(grounded_chain(n_links, seabed))
+    m, dr, wk = pr.arrays, pr.drive, pr.work
+    d = np.tile([-1.0, 0.0, 0.0], (n_links, 1))
+    d[0] = [-np.sqrt(1 - 2e-4**2), 0.0, 2e-4]  # the first 5 m link dips 1 mm: the rest lies below the bed
+    y = InitialState(d, np.zeros((n_links, 3))).state_vector(pr.layout, 0.0, 0.0)
+    dydt = np.zeros_like(y)
+    _rhs_loop(10, y, dydt, m, dr, wk)
+    count = max(200, int(2e6 / n_links))
+    best = np.inf
+    for _ in range(5):
+        t0 = time.perf_counter()
+        _rhs_loop(count, y, dydt, m, dr, wk)
+        best = min(best, (time.perf_counter() - t0) / count)
+    return best, int(np.count_nonzero(wk.bed[:, 0]))
+
+
+def main() -> None:
+    print(f"{'links':>6} {'no seabed us':>13} {'contact us':>11} {'in contact':>11} {'added':>7}")
+    for n in (10, 100, 1000):
+        free, _ = rhs_cost(n, False)
+        bed, touching = rhs_cost(n, True)
+        print(f"{n:6d} {free * 1e6:13.2f} {bed * 1e6:11.2f} {touching:11d} {bed / free - 1:7.1%}")
+
+
+if __name__ == "__main__":
+    main()
