@@ -3,7 +3,8 @@ contact, with friction) against the same chain with no seabed, 10 to 1000 links.
 
 Run: python benchmarks/bench_contact.py   (prints a table; nothing here is a unit test)
 
-Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches.
+Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches;
+measured on a loaded 2-core machine: +3.0 % (10 links), +3.2 % (100), +9.7 % (1000).
 """
 
 from __future__ import annotations
