@@ -8,6 +8,7 @@ from tocabs.analysis.status import Failure, Outcome, SimulationError, Status
 from tocabs.analysis.steady import SteadyState, SteadyStateError, steady_state
 from tocabs.case import load_case
 from tocabs.model import (
+    Anchor,
     BranchPoint,
     Cable,
     CableType,
@@ -19,6 +20,7 @@ from tocabs.model import (
     PointBody,
     RigidBody,
     Schedule,
+    Seabed,
     Section,
     Ship,
     SimulationSettings,
@@ -27,6 +29,7 @@ from tocabs.model import (
 from tocabs.sweeps import sweep
 
 __all__ = [
+    "Anchor",
     "BranchPoint",
     "Cable",
     "CableType",
@@ -43,6 +46,7 @@ __all__ = [
     "Result",
     "RigidBody",
     "Schedule",
+    "Seabed",
     "Section",
     "Ship",
     "SimulationError",
