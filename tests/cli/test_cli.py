@@ -40,11 +40,12 @@ def test_example_runs_shortened(example: Path, tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     assert result.output.startswith("completed: 2 s simulated")
     assert f"results in {out}" in result.output
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    with xr.open_dataset(out) as ds:
         assert ds.attrs["status"] == "completed"
         assert float(ds["time"][-1]) == 2.0
         assert ds.attrs["case"] == example.read_text()
-        commanded = bool(np.isfinite(ds["control_command"].values).any())
+        # a case without lifting surfaces has no control_command in the file (no empty dimensions in netCDF classic)
+        commanded = "control_command" in ds and bool(np.isfinite(ds["control_command"].values).any())
         assert commanded == ("[[controllers]]" in example.read_text())  # run passes the case's autopilots
 
 
@@ -52,7 +53,7 @@ def test_summary_names_tension_and_body_depth(tmp_path: Path) -> None:
     result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "1 s", "--output-interval", "0.25 s")
     assert result.exit_code == 0, result.output
     assert "final tow tension" in result.output and "fish at depth" in result.output
-    with xr.open_dataset(tmp_path / "a.nc", engine="h5netcdf") as ds:
+    with xr.open_dataset(tmp_path / "a.nc") as ds:
         assert ds.sizes["time"] == 5
 
 
@@ -86,7 +87,7 @@ def test_failed_simulation_exits_1_and_keeps_partial_results(tmp_path: Path) -> 
     assert result.exit_code == 1, result.output
     assert "Traceback" not in result.output
     assert f"saved in {out}" in result.output
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    with xr.open_dataset(out) as ds:
         assert ds.attrs["status"].startswith("failed at t=")
 
 

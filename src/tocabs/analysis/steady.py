@@ -74,11 +74,12 @@ class SteadyState:
     residual: float
     topology: Topology = field(repr=False)
 
-    def to_netcdf(self, path: str | Path) -> Path:
-        """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        path = Path(path)
-        self.dataset.to_netcdf(path, engine="h5netcdf")
-        return path
+    def to_netcdf(self, path: str | Path, *, overwrite: bool = False) -> Path:
+        """Write the dataset to a netCDF file (classic 64-bit offset format, created atomically); returns
+        the path. An existing file is refused unless ``overwrite``; the folder must exist."""
+        from tocabs.results.ncfile import write_dataset
+
+        return write_dataset(self.dataset, path, overwrite=overwrite)
 
 
 def tangent_basis(y: np.ndarray, lay: StateLayout, psi: float) -> np.ndarray:

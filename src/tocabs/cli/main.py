@@ -10,6 +10,7 @@ import json
 import logging
 import math
 import re
+import sys
 import time
 from pathlib import Path
 from typing import Annotated
@@ -40,8 +41,39 @@ app = typer.Typer(
     "  tocabs plot towed.nc -o figures",
     no_args_is_help=True,
     add_completion=False,
-    pretty_exceptions_show_locals=False,
+    pretty_exceptions_enable=False,
 )
+
+FORCE_HELP = "replace the output file if it exists"
+
+
+def main() -> None:
+    """The console entry point: every failure ends as one paragraph on stderr and exit 1 (the run or
+    the machine failed) or 2 (bad input), never a traceback (``--debug``: the traceback as well)."""
+    debug = "--debug" in sys.argv[1:]
+    if debug:
+        sys.argv.remove("--debug")
+    try:
+        app()
+    except KeyboardInterrupt:
+        _fail(EXIT_FAILED, "interrupted before the run started; nothing was written", debug)
+    except MemoryError:
+        _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
+    except RecursionError:
+        _fail(EXIT_BAD_INPUT, "the input is nested too deeply to read", debug)
+    except OSError as e:
+        _fail(EXIT_FAILED, f"{e}", debug)
+    except Exception as e:  # a defect of tocabs: say so in one paragraph
+        _fail(EXIT_FAILED, f"internal error ({type(e).__name__}: {e}); run again with --debug for the traceback", debug)
+
+
+def _fail(code: int, message: str, debug: bool) -> None:
+    if debug:
+        import traceback
+
+        traceback.print_exc()
+    typer.echo(f"error: {message}", err=True)
+    sys.exit(code)
 
 
 class _EchoHandler(logging.Handler):
@@ -127,26 +159,32 @@ def _simulate_and_save(
     output: Path,
     quiet: bool,
     controllers: list[Controller],
+    force: bool = False,
     **settings: float | None,
 ) -> Result:
     """Run with ``controllers``, writing the netCDF file as the run goes (a killed run leaves every output
-    so far), and report; exits 1 on failure, 2 on bad settings or an unwritable output."""
+    so far), and report; exits 1 on failure, 2 on bad settings or an output that exists (without
+    ``force``) or whose folder is missing."""
     try:
-        output.parent.mkdir(parents=True, exist_ok=True)
         with _ProgressBar(enabled=not quiet) as progress:
             result = simulate(
-                system, progress=progress, case_text=text, output=output, controllers=controllers, **settings
-            )
+                system, progress=progress, case_text=text, output=output, controllers=controllers,
+                overwrite=force, **settings,
+            )  # fmt: skip
     except ModelError as e:
         raise _bad_input(str(e)) from None
+    except (FileExistsError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
+        raise _bad_input(str(e)) from None
     except OSError as e:
-        raise _bad_input(f"cannot write {output}: {e}") from None
+        typer.echo(f"error: cannot write {output}: {e}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
     except SimulationError as e:  # no steady state to start from, or a failure with no results to keep
         typer.echo(f"error: {e}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     if not result.ok:
-        last = float(result.dataset["time"][-1]) if result.dataset.sizes["time"] else 0.0
-        typer.echo(f"error: the run stopped early; results up to t={last:g} s saved in {output}", err=True)
+        saved = result.saved_until
+        where = f"results up to t={saved:g} s saved in {output}" if saved is not None else f"no results in {output}"
+        typer.echo(f"error: the run {result.status}; {where}", err=True)
         raise typer.Exit(EXIT_FAILED)
     if not quiet:
         typer.echo(_summary(result, output))
@@ -205,8 +243,9 @@ def run(
         str | None, typer.Option(help='override simulation.output_interval, e.g. "0.1 s"')
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
+    force: Annotated[bool, typer.Option("--force", "-f", help=FORCE_HELP)] = False,
 ) -> None:
-    """Simulate a case (with the autopilots of its [[controllers]]) and write the results to a netCDF file.
+    """Simulate a case (with the autopilots of its \\[\\[controllers]]) and write the results to a netCDF file.
 
     Prints one summary line: status, final tow tension, body depths and where the results are.
     Exit code 0 on success, 1 if the simulation failed (partial results are written), 2 on bad input.
@@ -225,7 +264,41 @@ def run(
         "duration": _override(duration, "--duration"),
         "output_interval": _override(output_interval, "--output-interval"),
     }
-    _simulate_and_save(system, text, output, quiet, controllers, **settings)
+    _simulate_and_save(system, text, output, quiet, controllers, force, **settings)
+
+
+def _open_results(paths: list[Path]) -> list[tuple[xr.Dataset, str]]:
+    """Each result file opened (dataset, label); exit 2 naming the file that is not a tocabs result."""
+    from tocabs.plot import open_result
+
+    opened = []
+    for p in paths:
+        try:
+            opened.append(open_result(p))
+        except Exception as e:  # any reader's error on a file that is not netCDF (TOML, corrupt, empty)
+            raise _bad_input(f"cannot read the results file {p}: it is not a readable netCDF file ({e})") from None
+        if "time" not in opened[-1][0].dims:
+            raise _bad_input(f"cannot read the results file {p}: no time dimension (not a tocabs result)")
+    return opened
+
+
+def _check_output(output: Path, force: bool) -> None:
+    """Exit 2 when ``output`` exists (without ``force``), is a folder, or its folder is missing."""
+    from tocabs.results.ncfile import check_output_path
+
+    try:
+        check_output_path(output, force)
+    except OSError as e:
+        raise _bad_input(str(e)) from None
+
+
+def _write_or_exit(write, output: Path):
+    """``write()``; a refused write (permissions, disk full) exits 1 with the reason."""
+    try:
+        return write()
+    except OSError as e:
+        typer.echo(f"error: cannot write {output}: {e.strerror or e}", err=True)
+        raise typer.Exit(EXIT_FAILED) from None
 
 
 def _read_text(path: Path) -> str:
@@ -259,13 +332,8 @@ def plot(
 
       tocabs plot towed.nc -o figures --var "node_position:node=-1,axis=z"
     """
-    from tocabs.plot import open_result
-
     _setup_logging(quiet=False)
-    try:
-        opened = [open_result(p) for p in results]
-    except (OSError, ValueError) as e:
-        raise _bad_input(f"cannot read the results: {e}") from None
+    opened = _open_results(results)
     datasets = [ds for ds, _ in opened]
     labels = [name for _, name in opened]
     if len(set(labels)) < len(labels):
@@ -317,7 +385,7 @@ def demo(
         raise typer.Exit(EXIT_FAILED) from None
     output_dir.mkdir(parents=True, exist_ok=True)
     for rate, result in runs.items():
-        output = result.to_netcdf(output_dir / f"payout_{rate:g}ftps.nc")
+        output = result.to_netcdf(output_dir / f"payout_{rate:g}ftps.nc", overwrite=True)  # the demo's own files
         if not result.ok:
             typer.echo(f"error: the {rate:g} ft/s run {result.status}; its results are in {output}", err=True)
             raise typer.Exit(EXIT_FAILED)
@@ -334,6 +402,7 @@ def steady(
     case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
     output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file for the steady state")],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary line")] = False,
+    force: Annotated[bool, typer.Option("--force", "-f", help=FORCE_HELP)] = False,
 ) -> None:
     """Solve the steady tow (equilibrium in the mean ship frame at the t = 0 speed and heading).
 
@@ -344,14 +413,14 @@ def steady(
       tocabs steady examples/towed_body.toml -o steady.nc
     """
     _setup_logging(quiet)
-    system = _load(case.read_text(encoding="utf-8"), str(case))
+    system = _load(_read_text(case), str(case))
+    _check_output(output, force)
     try:
         state = steady_state(system)
     except SteadyStateError as e:
         typer.echo(f"error: {e}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
-    output.parent.mkdir(parents=True, exist_ok=True)
-    state.to_netcdf(output)
+    _write_or_exit(lambda: state.to_netcdf(output, overwrite=force), output)
     if not quiet:
         ds = state.dataset
         parts = [f"steady state: tow tension {float(ds['tow_tension'][0]):.4g} N"]
@@ -377,7 +446,7 @@ def modes(
     from tocabs.plot import plot_mode_shape
 
     _setup_logging(quiet=True)
-    system = _load(case.read_text(encoding="utf-8"), str(case))
+    system = _load(_read_text(case), str(case))
     try:
         lin = linearize(system)
     except SteadyStateError as e:
@@ -410,6 +479,7 @@ def animate(
     view: Annotated[str, typer.Option("--view", help='"side" (x-z of M) or "top" (x-y)')] = "side",
     fps: Annotated[int, typer.Option("--fps", min=1, help="frames per second")] = 10,
     frames: Annotated[int, typer.Option("--frames", min=2, help="at most this many frames")] = 200,
+    force: Annotated[bool, typer.Option("--force", "-f", help=FORCE_HELP)] = False,
 ) -> None:
     """Animate the cable shape over time as a GIF.
 
@@ -419,11 +489,11 @@ def animate(
 
       tocabs animate turn.nc -o turn.gif --view top --frames 100
     """
-    from tocabs.plot import animate_shapes, open_result
+    from tocabs.plot import animate_shapes
 
     if view not in ("side", "top"):
         raise _bad_input(f'--view: got {show(view)}, expected "side" or "top"')
-    ds, _ = open_result(result_file)
-    output.parent.mkdir(parents=True, exist_ok=True)
-    path = animate_shapes(ds, output, view=view, fps=fps, max_frames=frames)
+    _check_output(output, force)
+    ds = _open_results([result_file])[0][0]
+    path = _write_or_exit(lambda: animate_shapes(ds, output, view=view, fps=fps, max_frames=frames), output)
     typer.echo(f"wrote {path}")

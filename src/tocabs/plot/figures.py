@@ -27,7 +27,7 @@ def open_result(source: Source) -> tuple[xr.Dataset, str]:
     if isinstance(source, xr.Dataset):
         return source, source.attrs.get("title") or "result"
     path = Path(source)
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
+    with xr.open_dataset(path) as ds:
         return ds.load(), path.stem
 
 

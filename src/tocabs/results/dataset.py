@@ -80,7 +80,8 @@ def make_dataset(
     theta2 = np.degrees(np.arcsin(np.clip(-u[..., 1], -1.0, 1.0)))
     theta1 = np.degrees(np.arctan2(u[..., 2], -u[..., 0]))
     link_len = lengths
-    cable_len = np.stack([np.nansum(link_len[:, idx], axis=1) for idx in topo.cable_links], axis=1)
+    # a running sum along each row: the same value whatever rows are made together (files appended by chunks)
+    cable_len = np.stack([np.nancumsum(link_len[:, idx], axis=1)[:, -1] for idx in topo.cable_links], axis=1)
     bnode = topo.body_node
     cable_names = list(topo.cable_names)
     nb = len(topo.body_names)

@@ -1,58 +1,42 @@
-"""Results written while the run goes on: every chunk of outputs is appended to the netCDF file and
-the file is closed again, so a run that is interrupted, killed or crashes leaves a readable file with
-every output step computed so far. Its ``status`` attribute says "incomplete ..." until the run ends
-(the caller's text, tocabs.analysis.status.Status.incomplete)."""
+"""Results written while the run goes on (tocabs.results.ncfile.RecordFile): each chunk of outputs is
+appended and committed, so a run that is interrupted, killed, crashes or fills the disk leaves a
+readable file with every output step up to its last commit. Its ``status`` attribute says
+"incomplete ..." until the run ends; the statistics attributes are those of the run so far."""
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from pathlib import Path
 
-import h5netcdf
-import numpy as np
 import xarray as xr
+
+from tocabs.results.ncfile import RecordFile
+
+STATS = ("n_steps", "n_rejected", "n_rhs", "n_remesh", "max_constraint_drift", "wall_time")
+CHANGING_COORDS = ("link_arc", "node_arc")  # feed mode: arc lengths at the end of the run
 
 
 class IncrementalWriter:
-    """Appends time slices of result datasets (same variables, ``time`` first) to one netCDF file.
+    """The results file of one run at ``path``, created at once (status ``status``) from ``template``
+    (the run's dataset with no time steps); ``overwrite``: replace an existing file, else refuse."""
 
-    ``running(t)``: the file's status while the run goes on, t (s) the time of the last output in it.
-    """
+    def __init__(self, path: str | Path, template: xr.Dataset, status: str, *, overwrite: bool = False) -> None:
+        self.file = RecordFile(path, template, status, dict.fromkeys(STATS, float("nan")), overwrite=overwrite)
+        self.path = self.file.path
 
-    def __init__(self, path: str | Path, running: Callable[[float], object]) -> None:
-        self.path = Path(path)
-        self.running = running
-        self.started = False
+    def append(self, chunk: xr.Dataset, status: str, stats: dict[str, float]) -> None:
+        """Add the time steps of ``chunk`` (made by tocabs.results.dataset.make_dataset) and commit them."""
+        self.file.append(chunk)
+        self.file.commit(status, stats)
 
-    def append(self, chunk: xr.Dataset) -> None:
-        """Add the time steps of ``chunk`` (a dataset made by tocabs.results.dataset.make_dataset)."""
-        if chunk.sizes.get("time", 0) == 0:
-            return
-        last = float(chunk.time.values[-1])
-        if not self.started:
-            first = chunk.copy()
-            first.attrs["status"] = str(self.running(last))
-            self.path.parent.mkdir(parents=True, exist_ok=True)
-            first.to_netcdf(self.path, engine="h5netcdf", unlimited_dims=["time"])
-            self.started = True
-            return
-        with h5netcdf.File(self.path, "a") as f:
-            n0 = f.dimensions["time"].size
-            n1 = n0 + chunk.sizes["time"]
-            f.resize_dimension("time", n1)
-            for name, var in chunk.variables.items():
-                if var.dims and var.dims[0] == "time":
-                    f.variables[name][n0:n1, ...] = np.asarray(var.values, dtype=f.variables[name].dtype)
-            f.attrs["status"] = str(self.running(last))
+    def finish(self, final: xr.Dataset, status: str, stats: dict[str, float]) -> None:
+        """The final status, statistics and the coordinates that changed during the run; closes the file."""
+        try:
+            self.file.set_fixed(final, [c for c in CHANGING_COORDS if c in self.file.fixed])
+            self.file.commit(status, stats)
+        finally:
+            self.file.close()
 
-    def finish(self, final: xr.Dataset) -> None:
-        """Write the final attributes (status, statistics) and coordinates that changed during the run."""
-        if not self.started:
-            final.to_netcdf(self.path, engine="h5netcdf", unlimited_dims=["time"])
-            return
-        with h5netcdf.File(self.path, "a") as f:
-            for name, coord in final.coords.items():
-                if "time" not in coord.dims and name in f.variables and coord.dtype.kind == "f":
-                    f.variables[name][...] = coord.values
-            for key, value in final.attrs.items():
-                f.attrs[key] = value
+    def discard(self) -> None:
+        """Remove the file (nothing was computed: an interrupt before the first output)."""
+        self.file.close()
+        self.path.unlink(missing_ok=True)
