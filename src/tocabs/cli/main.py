@@ -10,6 +10,7 @@ import json
 import logging
 import math
 import re
+import signal
 import sys
 import time
 from pathlib import Path
@@ -53,10 +54,11 @@ def main() -> None:
     debug = "--debug" in sys.argv[1:]
     if debug:
         sys.argv.remove("--debug")
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM stops a command as Ctrl-C does
     try:
         app()
     except KeyboardInterrupt:
-        _fail(EXIT_FAILED, "interrupted before the run started; nothing was written", debug)
+        _fail(EXIT_FAILED, "interrupted while no time loop was running; nothing more was written", debug)
     except MemoryError:
         _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
     except RecursionError:
