@@ -266,9 +266,16 @@ class Run:
         while samples.done < len(self.times) and not stop.stopped:
             t_list, rows, t_ctrl = self.next_times(chunk)
             c0 = wallclock.perf_counter()
-            code, k, out = self.advance_chunk(t_list, stop.flag)
+            try:
+                code, k, out = self.advance_chunk(t_list, stop.flag)
+            except ArithmeticError:  # a division by zero in the kernels: the chunk's outputs are lost
+                return self._nonfinite(self.t), saved
             commands = self.controls.command if self.controls is not None else None
             samples.store(out, min(k, rows), self.slots.link_slots(self.pr.topology), commands)
+            bad = _first_nonfinite(out, min(k, rows))
+            if bad is not None:
+                samples.done -= min(k, rows) - bad
+                return self._nonfinite(float(t_list[bad])), saved
             if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
                 try:
                     saved = _later(self._commit(writer), saved)
@@ -299,6 +306,11 @@ class Run:
             return Status.interrupted(self.t), saved
         return Status.completed(), saved
 
+    def _nonfinite(self, t: float) -> Status:
+        status = Status.failed(t, Failure.NONFINITE)
+        log.error("simulation %s", status)
+        return status
+
     def _commit(self, writer: IncrementalWriter) -> float | None:
         """Append the rows not yet in the file and commit them: the time of the last one (None: none)."""
         done = self.samples.done
@@ -326,6 +338,17 @@ class Run:
                     status = Status.failed(self.t, Failure.OUTPUT, str(error))
         ds = self.dataset(0, done, str(status), stats)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
+
+
+def _first_nonfinite(out: Outputs, rows: int) -> int | None:
+    """The first of ``rows`` sampled rows with a non-finite position, tension or tow force (magnitude
+    included: a tow force of 1e300 N has no finite tension), else None."""
+    tow = out.tow[:rows]
+    with np.errstate(over="ignore", invalid="ignore"):
+        ok = np.isfinite(np.einsum("ij,ij->i", tow, tow))
+        ok &= np.isfinite(out.pos[:rows]).all(axis=(1, 2)) & np.isfinite(out.ten[:rows]).all(axis=1)
+    bad = np.flatnonzero(~ok)
+    return int(bad[0]) if bad.size else None
 
 
 def _later(new: float | None, old: float | None) -> float | None:
