@@ -328,9 +328,12 @@ class Run:
         done = self.samples.done
         layout = self.slots.layout(self.pr.topology)
         _report_slack(self.times[:done], self.samples.out.ten[:done], layout)
-        if writer is not None and status.failure is not Failure.OUTPUT:
+        if writer is not None:
             try:
-                saved = _later(self._commit(writer), saved)
+                if status.failure is Failure.OUTPUT:
+                    writer.file.pending = 0  # the refused append is not committed; the status is (in place)
+                else:
+                    saved = _later(self._commit(writer), saved)
                 writer.finish(self.dataset(0, 0, "", {}), str(status), stats)
             except ResultFileError as error:
                 log.error("%s", error)

@@ -305,7 +305,7 @@ def _write_or_exit(write, output: Path):
 
 def _read_text(path: Path) -> str:
     try:
-        return path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8-sig")  # a byte-order mark is not part of the TOML
     except (OSError, UnicodeDecodeError) as e:
         raise _bad_input(f"cannot read {path}: {e}") from None
 

@@ -1,0 +1,237 @@
+"""The fault corpus of issue 12: each input or fault that once gave a traceback, lost results or a
+lying file now gives one paragraph and exit 2 (bad input) or 1 (failed run), and any results file
+says what it holds. Commands run in this process through the console entry point ``main()``."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import xarray as xr
+
+import tocabs
+from tocabs.cli.main import main
+
+ROOT = Path(__file__).parents[2]
+TOWED = ROOT / "examples" / "towed_body.toml"
+
+
+def _tocabs(capsys, *args: object) -> tuple[int, str]:
+    """Run the command line in this process: (exit code, stderr)."""
+    argv = sys.argv
+    sys.argv = ["tocabs", *map(str, args)]
+    try:
+        main()
+        code = 0
+    except SystemExit as e:
+        code = int(e.code or 0)
+    finally:
+        sys.argv = argv
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    return code, err
+
+
+def _case(tmp_path: Path, name: str, *changes: tuple[str, str]) -> Path:
+    text = TOWED.read_text().replace('duration = "120 s"', 'duration = "2 s"')
+    for old, new in changes:
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / f"{name}.toml"
+    path.write_text(text)
+    return path
+
+
+def _one_error(err: str) -> str:
+    lines = [line for line in err.splitlines() if line.startswith("error: ")]
+    assert lines, err
+    return lines[-1]
+
+
+@pytest.mark.parametrize(
+    ("name", "change"),
+    [
+        ("huge_cable", ('length = "300 ft", links = 50', 'length = "1e300 m", links = 5')),  # tension inf
+        ("heavy_body", ('mass = "200 kg"', 'mass = "1e30 kg"')),  # a division by zero in the kernels
+        ("light_cable", ('mass_per_length = "1.2 lb/ft"', 'mass_per_length = "1e-30 kg/m"')),
+    ],
+)
+def test_nonfinite_runs_fail_honestly(capsys, tmp_path: Path, name: str, change: tuple[str, str]) -> None:
+    out = tmp_path / "out.nc"
+    code, err = _tocabs(capsys, "run", _case(tmp_path, name, change), "-o", out, "-q")
+    assert code == 1
+    assert "non-finite" in _one_error(err)
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"].startswith("failed at t=")
+        assert "non-finite" in ds.attrs["status"]
+        assert (abs(ds.tow_tension.values) < float("inf")).all()
+
+
+@pytest.mark.parametrize("command", ["steady", "modes", "run"])
+@pytest.mark.parametrize("encoding", ["utf-16", "binary"])
+def test_unreadable_case_file_is_bad_input(capsys, tmp_path: Path, command: str, encoding: str) -> None:
+    case = tmp_path / "case.toml"
+    if encoding == "binary":
+        case.write_bytes(bytes(range(256)) * 4)
+    else:
+        case.write_text(TOWED.read_text(), encoding=encoding)
+    args = [command, case] + (["-o", tmp_path / "out.nc"] if command != "modes" else [])
+    code, err = _tocabs(capsys, *args)
+    assert code == 2
+    assert f"cannot read {case}" in _one_error(err)
+    assert not (tmp_path / "out.nc").exists()
+
+
+@pytest.mark.parametrize("content", [b"\x89HDF\r\n\x1a\n" + b"\0" * 100, b"CDF\x02garbage", b'title = "x"\n'])
+def test_animate_a_file_that_is_not_a_result_is_bad_input(capsys, tmp_path: Path, content: bytes) -> None:
+    bad = tmp_path / "bad.nc"
+    bad.write_bytes(content)
+    code, err = _tocabs(capsys, "animate", bad, "-o", tmp_path / "a.gif")
+    assert code == 2
+    assert f"cannot read the results file {bad}" in _one_error(err)
+
+
+def test_deeply_nested_arrays_are_bad_input(capsys, tmp_path: Path) -> None:
+    case = _case(tmp_path, "nested", ('heading = "0 deg"', 'heading = ' + "[" * 5000 + "]" * 5000))
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert "nested too deeply" in _one_error(err)
+
+
+def test_a_byte_order_mark_is_read(capsys, tmp_path: Path) -> None:
+    case = tmp_path / "bom.toml"
+    case.write_bytes(b"\xef\xbb\xbf" + _case(tmp_path, "plain").read_bytes())
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc", "-q")
+    assert code == 0, err
+
+
+def test_existing_output_is_refused_without_force(capsys, tmp_path: Path) -> None:
+    out = tmp_path / "notes.nc"
+    out.write_text("my notes, not a result")
+    case = _case(tmp_path, "case")
+    for command in ("run", "steady"):
+        code, err = _tocabs(capsys, command, case, "-o", out)
+        assert code == 2
+        assert "exists; give --force" in _one_error(err)
+        assert out.read_text() == "my notes, not a result"
+    code, err = _tocabs(capsys, "run", case, "-o", out, "-q", "--force")
+    assert code == 0, err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"] == "completed"
+
+
+def test_missing_output_folder_is_refused(capsys, tmp_path: Path) -> None:
+    case = _case(tmp_path, "case")
+    for command in ("run", "steady"):
+        code, err = _tocabs(capsys, command, case, "-o", tmp_path / "nowhere" / "out.nc")
+        assert code == 2
+        assert f"the folder {tmp_path / 'nowhere'} of the output" in _one_error(err)
+        assert not (tmp_path / "nowhere").exists()
+
+
+def test_python_api_overwrite_policy(tmp_path: Path) -> None:
+    system = tocabs.load_case(_case(tmp_path, "case"))
+    out = tmp_path / "r.nc"
+    out.write_text("old")
+    with pytest.raises(FileExistsError, match="overwrite=True"):
+        tocabs.simulate(system, output=out)
+    result = tocabs.simulate(system, output=out, overwrite=True)
+    with pytest.raises(FileExistsError):
+        result.to_netcdf(out)
+    result.to_netcdf(out, overwrite=True)
+    with pytest.raises(FileNotFoundError):
+        result.to_netcdf(tmp_path / "nowhere" / "r.nc")
+
+
+def test_a_stale_file_never_outlives_the_start_of_a_new_run(tmp_path: Path) -> None:
+    """A run with overwrite, killed before its first write (here: as its time loop is entered), leaves no
+    file rather than the previous run's completed file."""
+    system = tocabs.load_case(_case(tmp_path, "case"))
+    out = tmp_path / "r.nc"
+    tocabs.simulate(system.with_settings(duration=1.0), output=out)
+    pid = os.fork()
+    if pid == 0:
+        try:
+            import tocabs.analysis.simulate as sm
+
+            sm.Run.execute = lambda self, **kw: os.kill(os.getpid(), signal.SIGKILL)
+            tocabs.simulate(system, output=out, overwrite=True)
+        finally:
+            os._exit(0)
+    _, status = os.waitpid(pid, 0)
+    assert os.WIFSIGNALED(status)
+    assert not out.exists()
+
+
+def test_help_shows_the_controllers_table_name(capsys) -> None:
+    argv = sys.argv
+    sys.argv = ["tocabs", "run", "--help"]
+    try:
+        with pytest.raises(SystemExit):
+            main()
+    finally:
+        sys.argv = argv
+    assert "[[controllers]]" in capsys.readouterr().out  # not eaten as console markup
+
+
+def test_ctrl_c_with_a_long_output_interval_stops_at_once(tmp_path: Path) -> None:
+    """SIGINT one second into the time loop of a run whose next output is 50 000 s of simulated time
+    away: the run stops within one integration step (bound: 20 s on a loaded CI machine; before, it
+    ran on to the next output), exits 1 and keeps the sample at t = 0."""
+    out = tmp_path / "long.nc"
+    cmd = [sys.executable, "-m", "tocabs", "run", str(TOWED), "-o", str(out), "--duration", "100000 s",
+           "--output-interval", "50000 s", "-q"]  # fmt: skip
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, text=True, env=env)
+    try:
+        deadline = time.monotonic() + 300
+        while not out.exists() and time.monotonic() < deadline and proc.poll() is None:
+            time.sleep(0.05)
+        time.sleep(1.0)
+        proc.send_signal(signal.SIGINT)
+        sent = time.monotonic()
+        _, err = proc.communicate(timeout=60)
+        latency = time.monotonic() - sent
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert proc.returncode == 1, err
+    assert latency < 20.0
+    assert "Traceback" not in err and "interrupted at t=" in err
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["status"].startswith("interrupted at t=")
+        assert ds.sizes["time"] == 1
+
+
+def _mount_tmpfs(path: Path, size: str) -> bool:
+    if shutil.which("mount") is None or os.geteuid() != 0:
+        return False
+    path.mkdir()
+    done = subprocess.run(["mount", "-t", "tmpfs", "-o", f"size={size}", "tmpfs", str(path)], capture_output=True)
+    return done.returncode == 0
+
+
+def test_disk_full(capsys, tmp_path: Path) -> None:
+    """A 200 KiB filesystem fills during the run: exit 1 with the reason, and the file holds every
+    output up to the last commit, readable, its status saying the run failed writing it."""
+    disk = tmp_path / "disk"
+    if not _mount_tmpfs(disk, "200k"):
+        pytest.skip("mounting a small tmpfs needs root and the mount command (not available here)")
+    try:
+        out = disk / "out.nc"
+        code, err = _tocabs(capsys, "run", TOWED, "-o", out, "--duration", "100 s", "-q")
+        assert code == 1
+        assert "No space left on device" in _one_error(err)
+        with xr.open_dataset(out) as ds:
+            status = ds.attrs["status"]
+            assert status.startswith("failed at t=") and "No space left on device" in status, status
+            assert ds.sizes["time"] >= 1
+            assert (abs(ds.tow_tension.values) < float("inf")).all()
+    finally:
+        subprocess.run(["umount", str(disk)], check=False)
