@@ -35,9 +35,10 @@ def main(rows_per_commit: int = 200, commits: int = 400) -> None:
         w.finish(ds.isel(time=slice(0, 0)), "completed", stats)
     costs = np.array(costs) * 1e3
     n = len(costs) // 10
-    print(f"{rows_per_commit} rows of {ds.sizes['link']} links per commit, {commits} commits, final file {size / 1e6:.0f} MB")
-    print(f"commit: first tenth median {np.median(costs[:n]):.1f} ms, last tenth median {np.median(costs[-n:]):.1f} ms, "
-          f"max {costs.max():.1f} ms")
+    links = ds.sizes["link"]
+    print(f"{rows_per_commit} rows of {links} links per commit, {commits} commits, final file {size / 1e6:.0f} MB")
+    first, last = np.median(costs[:n]), np.median(costs[-n:])
+    print(f"commit: first tenth median {first:.1f} ms, last tenth median {last:.1f} ms, max {costs.max():.1f} ms")
 
 
 if __name__ == "__main__":

@@ -18,6 +18,7 @@ import xarray as xr
 
 from tocabs.analysis.actuators import Actuators
 from tocabs.analysis.arguments import check_simulate
+from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import Interrupts
@@ -340,6 +341,7 @@ class Run:
                 if status.ok or status.outcome is Outcome.INTERRUPTED:
                     status = Status.failed(self.t, Failure.OUTPUT, str(error))
         ds = self.dataset(0, done, str(status), stats)
+        warn_above_surface(self.system, ds)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
 
 
@@ -391,7 +393,8 @@ def _report_slack(times: np.ndarray, ten: np.ndarray, topo: Layout) -> None:
     edges = np.diff(np.concatenate([[0], any_slack, [0]]))
     for i0, i1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
         links = np.flatnonzero(slack[i0:i1].any(axis=0))
-        k = np.unravel_index(np.argmin(ten[i0:i1]), ten[i0:i1].shape)
+        span = np.where(np.isnan(ten[i0:i1]), np.inf, ten[i0:i1])  # NaN: unused feed-mode slots
+        k = np.unravel_index(np.argmin(span), span.shape)
         worst = int(k[1])
         log.warning(
             "slack cable from t=%.6g s to t=%.6g s in %d link(s) (links %s); most negative tension %.4g N in link %d "

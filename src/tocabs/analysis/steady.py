@@ -31,6 +31,7 @@ import scipy.linalg
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
+from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
@@ -164,6 +165,7 @@ def solve_steady(
     }
     status = str(Status.completed())
     ds = make_dataset(pr.system, Layout.of(eq.topology), Samples.single(0.0, eq.outputs), status, stats)
+    warn_above_surface(pr.system, ds)
     initial = InitialState.from_state_vector(eq.state, eq.layout, eq.heading, 0.0)
     return SteadyState(
         ds, initial, eq.state.copy(), eq.heading, eq.speed, eq.sweeps, eq.iterations, eq.residual, eq.topology
