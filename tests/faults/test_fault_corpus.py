@@ -12,6 +12,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -235,3 +236,99 @@ def test_disk_full(capsys, tmp_path: Path) -> None:
             assert (abs(ds.tow_tension.values) < float("inf")).all()
     finally:
         subprocess.run(["umount", str(disk)], check=False)
+
+
+def _long_chain(links: int) -> tocabs.System:
+    from tocabs import Cable, CableType, PointBody, Section, Ship, System
+
+    return System(
+        cables=[Cable("c", [Section("w", 1000.0, links)], body="b")],
+        cable_types=[CableType("w", 0.02, 1.0, normal_drag=1.2, tangential_drag=0.01)],
+        bodies=[PointBody("b", 100.0)],
+        ship=Ship(speed=2.0),
+    )
+
+
+def test_a_steady_state_too_large_for_newton_is_refused_or_swept(tmp_path: Path) -> None:
+    """Beyond 4000 links the dense Jacobian (298 GiB for the 1e5 links of the issue) is never built. A
+    chain in uniform flow is solved by the O(N) leaf-to-root sweeps; where they do not converge the
+    refusal names the limit. 20 000 links keep the test short; 1e5 take the same path."""
+    from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, ResourceError, check_dense_jacobian
+
+    state = tocabs.steady_state(_long_chain(20_000))
+    assert state.iterations == 0 and state.residual < 1e-3
+    assert abs(state.dataset["tow_tension"].values[0]) < float("inf")
+    with pytest.raises(ResourceError, match=f"at most {MAX_DENSE_UNKNOWNS} unknowns"):
+        check_dense_jacobian(200_000, 100_000)
+
+
+def test_a_run_larger_than_the_memory_is_refused_before_work(capsys, tmp_path: Path) -> None:
+    code, err = _tocabs(capsys, "run", TOWED, "-o", tmp_path / "out.nc", "--duration", "1e6 s",
+                        "--output-interval", "1 ms")  # fmt: skip
+    assert code == 1
+    assert "GiB of memory, more than the" in _one_error(err)
+    assert not (tmp_path / "out.nc").exists()
+
+
+def test_the_large_output_warning_also_follows_a_command_line_duration(caplog, tmp_path: Path) -> None:
+    """2e6 samples from a --duration override (the case's own settings are checked when it is loaded)."""
+    import tocabs.analysis.simulate as sm
+
+    seen = []
+    real = sm.check_run_memory
+    sm.check_run_memory = lambda *a, **k: seen.append((a, k)) or real(*a, **k)
+    try:
+        with caplog.at_level("WARNING", logger="tocabs"):
+            with pytest.raises(KeyboardInterrupt):  # stop before any work: only the check matters here
+                sm.Run._initial_state = _interrupt
+                tocabs.simulate(tocabs.load_case(_case(tmp_path, "case")), duration=1e6)
+    finally:
+        sm.check_run_memory = real
+        sm.Run._initial_state = _initial_state
+    assert seen and seen[0][1] == {"warn": True}
+    assert any("output samples" in r.getMessage() for r in caplog.records)
+
+
+_initial_state = __import__("tocabs.analysis.simulate", fromlist=["Run"]).Run._initial_state
+
+
+def _interrupt(self, initial):
+    raise KeyboardInterrupt
+
+
+def test_controllers_shared_by_two_threads(tmp_path: Path) -> None:
+    """One controllers list passed to two runs side by side gives each the result of a run alone."""
+    import threading
+
+    from tocabs.case import load_controllers
+
+    case = ROOT / "examples" / "kamman_huston_autopilot.toml"
+    text = case.read_text()
+    system = tocabs.load_case(case).with_settings(duration=3.0)
+    controllers = load_controllers(text, str(case))
+    alone = tocabs.simulate(system, controllers=controllers).dataset["tow_tension"].values
+    results: list[np.ndarray] = []
+
+    def one() -> None:
+        results.append(tocabs.simulate(system, controllers=controllers).dataset["tow_tension"].values)
+
+    threads = [threading.Thread(target=one) for _ in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert len(results) == 2
+    for r in results:
+        assert np.array_equal(r, alone)
+
+
+def test_a_huge_title_is_stored_once(tmp_path: Path) -> None:
+    """The title and case text are in the file once each (a 50 MB title made a 200 MB file)."""
+    title = "t" * 5_000_000
+    case = _case(tmp_path, "titled", ('title = "', f'title = "{title}'))
+    out = tmp_path / "out.nc"
+    text = case.read_text()
+    tocabs.simulate(tocabs.load_case(case).with_settings(duration=0.5), output=out, case_text=text)
+    assert out.stat().st_size < 2 * len(title) + 1_000_000  # title attribute + case text + the data
+    with xr.open_dataset(out) as ds:
+        assert ds.attrs["title"].startswith("ttt") and ds.attrs["case"] == text

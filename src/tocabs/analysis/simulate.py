@@ -22,6 +22,7 @@ from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import Interrupts
+from tocabs.analysis.resources import check_run_memory
 from tocabs.analysis.status import Failure, Outcome, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
@@ -127,7 +128,8 @@ def simulate(
     changes = {k: v for k, v in settings.items() if v is not None}
     if changes:
         system = system.with_settings(**changes)
-    run = Run(system, initial=initial, controllers=controllers, case_text=case_text)
+    overridden = changes.keys() & {"duration", "output_interval"}
+    run = Run(system, initial=initial, controllers=controllers, case_text=case_text, warn=bool(overridden))
     return run.execute(output=output, progress=progress)
 
 
@@ -143,19 +145,23 @@ class Run:
         initial: InitialState | None = None,
         controllers: Sequence[Controller] = (),
         case_text: str = "",
+        warn: bool = True,
     ) -> None:
+        """``warn``: warn of a large output (settings not checked when a case file was loaded)."""
         cfg = system.simulation
         self.system = system
         self.case_text = case_text
         self.pr = prepare(system)
         lay = self.pr.layout
-        self.y = self._initial_state(initial)
         n_out = round(cfg.duration / cfg.output_interval)
+        self.slots = Slots.for_run(system, self.pr.topology)
+        n_surfaces = self.pr.n_surfaces
+        check_run_memory(n_out + 1, self.slots.n_links, lay.n_rigid, n_surfaces, cfg.output_interval, warn=warn)
         self.times = np.arange(n_out + 1) * cfg.output_interval
         kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
         self.stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
         self.method = TABLEAUS[cfg.method].method(cfg.rtol, cfg.atol, cfg.max_step)
-        self.slots = Slots.for_run(system, self.pr.topology)
+        self.y = self._initial_state(initial)
         self.samples = Samples.empty(self.times, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces)
         self.stats = np.zeros(STAT_SIZE)
         self.t, self.h = 0.0, cfg.step

@@ -33,6 +33,7 @@ import xarray as xr
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
 from tocabs.core.layout import StateLayout, directions, response_layout
@@ -192,11 +193,16 @@ def equilibrium(
     n, nr = lay.n_links, lay.n_rigid
     start = guess if guess is not None else default_guess(n, nr)
     y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
-    sweeps, _ = sweep(0.0, y, arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
+    sweeps, turn = sweep(0.0, y, arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
     pb = make_probe(arrays)
-    iterations, residual = _newton(y, psi, pr, pb, tolerance, max_iterations)
     f = np.empty(lay.nq + response_layout(n, nr).size)
+    if lay.nq > MAX_DENSE_UNKNOWNS and turn <= SWEEP_TOLERANCE:  # too large for Newton: the O(N) sweeps' answer
+        iterations = 0
+    else:
+        iterations, residual = _newton(y, psi, pr, pb, tolerance, max_iterations)
     respond(0.0, y, tangent_basis(y, lay, psi), np.zeros(2 * lay.nq), arrays, pr.drive, pr.work, pb, f)
+    if iterations == 0:
+        residual = float(np.max(np.abs(f[: lay.nq]), initial=0.0))
     ten = pb.out.ten[0]
     if ten.min(initial=0.0) < -1e-9 * np.abs(ten).max(initial=0.0):
         j = int(np.argmin(ten))
@@ -221,6 +227,7 @@ def _newton(
     z = np.zeros(2 * nq)
     f = np.empty(nq)
     trial = np.empty(nq)
+    check_dense_jacobian(nq, n)
     jac = np.empty((nq, nq))
     steps = np.full(nq, FD_STEP)
     wrap = np.zeros(nq, dtype=np.bool_)

@@ -419,7 +419,7 @@ def steady(
     _check_output(output, force)
     try:
         state = steady_state(system)
-    except SteadyStateError as e:
+    except SimulationError as e:  # no equilibrium, or one too large to solve
         typer.echo(f"error: {e}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     _write_or_exit(lambda: state.to_netcdf(output, overwrite=force), output)
@@ -451,7 +451,7 @@ def modes(
     system = _load(_read_text(case), str(case))
     try:
         lin = linearize(system)
-    except SteadyStateError as e:
+    except SimulationError as e:
         typer.echo(f"error: {e}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     m = lin.modes(count=count)
