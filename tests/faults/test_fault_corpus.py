@@ -17,6 +17,7 @@ import pytest
 import xarray as xr
 
 import tocabs
+import tocabs.case
 from tocabs.cli.main import main
 
 ROOT = Path(__file__).parents[2]
@@ -332,3 +333,18 @@ def test_a_huge_title_is_stored_once(tmp_path: Path) -> None:
     assert out.stat().st_size < 2 * len(title) + 1_000_000  # title attribute + case text + the data
     with xr.open_dataset(out) as ds:
         assert ds.attrs["title"].startswith("ttt") and ds.attrs["case"] == text
+
+
+def test_every_cross_reference_error_is_reported(tmp_path: Path) -> None:
+    """Three wrong names and an orphan body in one case: one message names all four (only the first
+    was reported)."""
+    case = _case(
+        tmp_path, "refs",
+        ('type = "armored"', 'type = "armoured"'), ('to = "fish"', 'to = "fsh"'),
+    )  # fmt: skip
+    case.write_text(case.read_text() + '\n[[cables]]\nname = "side"\nfrom = "mian@10 m"\n'
+                    'sections = [{ type = "armored", length = "10 m", links = 2 }]\n')  # fmt: skip
+    with pytest.raises(tocabs.case.CaseError) as info:
+        tocabs.load_case(case)
+    paths = {p.path for p in info.value.problems}
+    assert paths == {"cables[0].sections[0].type", "cables[0].to", "cables[1].from", "bodies.fish"}

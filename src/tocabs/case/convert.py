@@ -20,6 +20,7 @@ from tocabs.case.schema import (
 )
 from tocabs.control import Controller, DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
 from tocabs.model import (
+    BranchPoint,
     Cable,
     CableType,
     Environment,
@@ -41,8 +42,36 @@ from tocabs.model.errors import Location, key_path
 CABLE_KEYS = {"origin": "from", "body": "to"}
 
 
+def _cross_references(case: CaseModel, source: str) -> None:
+    """Every name that refers to nothing (cable types, bodies, branch cables) and every body no cable
+    ends at, reported together; a single one is left to the model's own check (the same message)."""
+    types, bodies, cables = sorted(case.cable_types), sorted(case.bodies), [c.name for c in case.cables]
+    problems = []
+    used = set()
+    for i, c in enumerate(case.cables):
+        for k, sec in enumerate(c.sections):
+            if sec.type not in case.cable_types:
+                expected = "one of the cable types: " + ", ".join(types)
+                at = f"cables[{i}].sections[{k}].type"
+                problems.append(Problem(at, f"got {show(sec.type)}, expected {expected}"))
+        if c.to is not None:
+            used.add(c.to)
+            if c.to not in case.bodies:
+                expected = "a defined body: " + (", ".join(bodies) or "(none defined)")
+                problems.append(Problem(f"cables[{i}].to", f"got {show(c.to)}, expected {expected}"))
+        if isinstance(c.from_, BranchPoint) and c.from_.cable not in cables:
+            expected = "a point on one of the cables: " + ", ".join(cables)
+            problems.append(Problem(f"cables[{i}].from", f"got {show(str(c.from_))}, expected {expected}"))
+    for b in bodies:
+        if b not in used:
+            problems.append(Problem(f"bodies.{b}", f"got {show(b)}, expected a body at the end of a cable"))
+    if len(problems) > 1:
+        raise CaseError(problems, source)
+
+
 def to_system(case: CaseModel, source: str = "case") -> System:
     """Build the :class:`System` a validated case describes; raises :class:`CaseError`."""
+    _cross_references(case, source)
     try:
         system = System(
             cables=tuple(_cable(i, c) for i, c in enumerate(case.cables)),
