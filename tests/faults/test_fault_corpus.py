@@ -348,3 +348,20 @@ def test_every_cross_reference_error_is_reported(tmp_path: Path) -> None:
         tocabs.load_case(case)
     paths = {p.path for p in info.value.problems}
     assert paths == {"cables[0].sections[0].type", "cables[0].to", "cables[1].from", "bodies.fish"}
+
+
+@pytest.mark.parametrize("delay", [0.3, 0.8])
+def test_ctrl_c_while_starting_exits_1_with_one_line(tmp_path: Path, delay: float) -> None:
+    """SIGINT while tocabs imports its libraries or loads the case (before the time loop): exit 1,
+    one line, no traceback, no file."""
+    out = tmp_path / "out.nc"
+    env = {**os.environ, "PYTHONPATH": str(ROOT / "src")}
+    proc = subprocess.Popen([sys.executable, "-m", "tocabs", "run", str(TOWED), "-o", str(out), "-q"],
+                            stderr=subprocess.PIPE, text=True, env=env)  # fmt: skip
+    time.sleep(delay)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 1, err
+    assert "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1 and err.startswith("error: interrupted"), err
+    assert not out.exists()
