@@ -25,7 +25,7 @@ import tocabs
 import tocabs.analysis.simulate as simulate_module
 
 EXAMPLES = Path(__file__).parents[2] / "examples"
-CASES = {"towed_body": 1e5, "tethered_buoy": 1e5}  # duration, s: runs far longer than any try
+CASES = {"towed_body": 2e4, "tethered_buoy": 2e4}  # duration, s: runs far longer than any try
 COMMIT_EVERY = 0.02  # s of wall time between commits in the forked runs
 FAST, SLOW = 10, 50  # tries per case and signal: default run, and the slow run
 
