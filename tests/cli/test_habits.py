@@ -4,6 +4,8 @@ naturally, one error line and exit code 2 for bad input; CF conventions in the r
 from __future__ import annotations
 
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 import h5py
@@ -38,8 +40,15 @@ def test_version() -> None:
 
 
 def test_shell_completion_script() -> None:
-    done = _run("--show-completion", "bash")
-    assert done.exit_code == 0 and "_TOCABS_COMPLETE" in done.output
+    """In a fresh process, as a shell runs it (in-process, after the whole suite's earlier CLI tests,
+    typer's completion callback once exited 1 with no output: state left by other tests)."""
+    done = subprocess.run(
+        [sys.executable, "-c", "from tocabs.cli.main import app; app(prog_name='tocabs')", "--show-completion", "bash"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert done.returncode == 0 and "_TOCABS_COMPLETE" in done.stdout, done.stderr
 
 
 def test_every_command_is_listed_and_takes_quiet_and_verbose() -> None:
