@@ -9,15 +9,10 @@ measured on a loaded 2-core machine: +3.0 % (10 links), +3.2 % (100), +9.7 % (10
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
-from numba import njit
 
+from bench_core import rhs_seconds
 from tocabs import Cable, CableType, Environment, Seabed, Section, Ship, System
-from tocabs.analysis.initial import InitialState
-from tocabs.core.prepared import prepare
-from tocabs.core.rhs import evaluate
 
 DEPTH = 150.0
 
@@ -37,31 +32,12 @@ def grounded_chain(n_links: int, seabed: bool) -> System:
     )
 
 
-@njit
-def _rhs_loop(count, y, dydt, m, dr, wk):
-    acc = 0.0
-    for i in range(count):
-        evaluate(0.001 * i, y, dydt, m, dr, wk)
-        acc += dydt[0]
-    return acc
-
-
 def rhs_cost(n_links: int, seabed: bool) -> tuple[float, int]:
     """(seconds per right-hand side, nodes in contact) for the chain lying 1 mm into the seabed."""
-    pr = prepare(grounded_chain(n_links, seabed))
-    m, dr, wk = pr.arrays, pr.drive, pr.work
     d = np.tile([-1.0, 0.0, 0.0], (n_links, 1))
     d[0] = [-np.sqrt(1 - 2e-4**2), 0.0, 2e-4]  # the first 5 m link dips 1 mm: the rest lies below the bed
-    y = InitialState(d, np.zeros((n_links, 3))).state_vector(pr.layout, 0.0, 0.0)
-    dydt = np.zeros_like(y)
-    _rhs_loop(10, y, dydt, m, dr, wk)
-    count = max(200, int(2e6 / n_links))
-    best = np.inf
-    for _ in range(5):
-        t0 = time.perf_counter()
-        _rhs_loop(count, y, dydt, m, dr, wk)
-        best = min(best, (time.perf_counter() - t0) / count)
-    return best, int(np.count_nonzero(wk.bed[:, 0]))
+    seconds, pr = rhs_seconds(grounded_chain(n_links, seabed), d)
+    return seconds, int(np.count_nonzero(pr.work.bed[:, 0]))
 
 
 def main() -> None:

@@ -44,21 +44,26 @@ def _rhs_loop(count, y, dydt, m, dr, wk):
     return acc
 
 
-def rhs_cost(n_links: int) -> float:
-    """Seconds per right-hand-side evaluation for a towed cable of ``n_links`` links."""
-    pr = prepare(towed_system(n_links))
+def rhs_seconds(system: System, directions: np.ndarray) -> tuple[float, object]:
+    """(seconds per right-hand-side evaluation, the Prepared problem) at rest with link directions (N, 3)."""
+    pr = prepare(system)
     m, dr, wk = pr.arrays, pr.drive, pr.work
-    d = np.tile([-np.cos(0.5), 0.0, np.sin(0.5)], (n_links, 1))
-    y = InitialState(d, np.zeros((n_links, 3))).state_vector(pr.layout, 0.0, 0.0)
+    y = InitialState(directions, np.zeros_like(directions)).state_vector(pr.layout, 0.0, 0.0)
     dydt = np.zeros_like(y)
     _rhs_loop(10, y, dydt, m, dr, wk)
-    count = max(200, int(2e6 / n_links))
+    count = max(200, int(2e6 / len(directions)))
     best = np.inf
     for _ in range(5):
         t0 = time.perf_counter()
         _rhs_loop(count, y, dydt, m, dr, wk)
         best = min(best, (time.perf_counter() - t0) / count)
-    return best
+    return best, pr
+
+
+def rhs_cost(n_links: int) -> float:
+    """Seconds per right-hand-side evaluation for a towed cable of ``n_links`` links."""
+    d = np.tile([-np.cos(0.5), 0.0, np.sin(0.5)], (n_links, 1))
+    return rhs_seconds(towed_system(n_links), d)[0]
 
 
 def realtime_factor() -> list[tuple[str, float, float, float, int]]:

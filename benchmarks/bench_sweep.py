@@ -3,11 +3,11 @@ with workers, issue 18: a speed-up >= 1.6 on 2 workers against 1).
 
 Run: python benchmarks/bench_sweep.py [--points 1000] [--dynamic 8]   (prints figures; not a unit test)
 
-Steady: a 500 m, 50-link tow with a 400 kg point body, 40 speeds (1-8 kn) x 25 body masses (200-680 kg),
-through tocabs.sweep exactly as `tocabs sweep` runs it (every point validated and converted from the
-case tables, solved, summarised; the pool's start and the dataset included), on 2 local workers, after
-the kernels are in numba's cache. Dynamic: 60 s runs of the same tow heaved 1 m at 8 s at the tow
-point, 1 worker (in this process) against 2 worker processes, the same points.
+Steady: examples/tow_chart.toml (a 500 m, 50-link tow, 400 kg point body), 40 speeds (1-8 kn) x 25
+body masses (200-680 kg), through tocabs.sweep exactly as `tocabs sweep` runs it (every point
+validated and converted from the case tables, solved, summarised; the pool's start and the dataset
+included), on 2 local workers, after the kernels are in numba's cache. Dynamic: 60 s runs of the same tow
+heaved 1 m at 8 s at the tow point, 1 worker (in this process) against 2 worker processes, the same points.
 """
 
 from __future__ import annotations
@@ -19,33 +19,20 @@ os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 import argparse
 import resource
 import time
+from pathlib import Path
 
 import tocabs
 
-CASE = """title = "bench: 50-link tow"
-[ship]
-speed = "5 kn"
-[cable_types.armored]
-diameter = "0.68 in"
-mass_per_length = "1.2 lb/ft"
-normal_drag = 1.5
-tangential_drag = 0.01
-[[cables]]
-name = "main"
-sections = [{ type = "armored", length = "500 m", links = 50 }]
-to = "fish"
-[bodies.fish]
-kind = "point"
-mass = "400 kg"
-volume = "0.1 m^3"
-drag_area = "0.4 m^2"
-"""
-HEAVED = CASE + """
+CASE = (Path(__file__).parents[1] / "examples" / "tow_chart.toml").read_text()  # the documented tow chart base
+HEAVED = (
+    CASE
+    + """
 [[ship.tow_point_motion]]
 axis = "z"
 amplitude = "1 m"
 period = "8 s"
 """
+)
 
 
 def cpu() -> float:
