@@ -48,3 +48,27 @@ def test_drag_force_is_coulomb_when_sliding_and_creep_below(speed: float) -> Non
     assert -ss.dataset["tow_force"].values[0, 0] == pytest.approx(coulomb * factor, rel=1e-4)
     below = MU * W * (L - (n // 2) * link - 0.5 * link) * factor
     assert ss.dataset["link_tension"].values[0, n // 2] == pytest.approx(below, rel=2e-4)
+
+
+@pytest.mark.parametrize("speed", [0.5, 0.005])
+def test_contact_outputs_of_the_dragged_chain(speed: float) -> None:
+    """Per-node outputs against the hand figures: an interior node carries its lumped wet weight
+    w l on the seabed and the friction -mu w l min(V / v_reg, 1) along x of M (measured 1.6e-6 and
+    4.0e-7 relative away from the tow point's link and the free end: held to 1e-5); the friction
+    forces add up to the tow force (the chain's only horizontal load: no drag, to 1e-9); the whole
+    chain lies on the seabed (contact_length = L, touchdown at the tow point on the seabed)."""
+    n = 20
+    link = L / n
+    ds = tocabs.steady_state(dragged(n, speed), guess=InitialState.straight(n)).dataset
+    factor = min(speed / V_REG, 1.0)
+    normal = ds["seabed_contact_force"].values[0]
+    friction = ds["seabed_friction_force"].values[0]
+    assert normal[0] == 0.0  # the tow point is prescribed
+    assert normal[2:-1] == pytest.approx(W * link, rel=1e-5)
+    assert normal[-1] == pytest.approx(0.5 * W * link, rel=1e-5)
+    assert friction[2:-1, 0] == pytest.approx(-MU * W * link * factor, rel=1e-5)
+    assert abs(friction[:, 1:]).max() <= 1e-9 * MU * W * link
+    assert friction[:, 0].sum() == pytest.approx(ds["tow_force"].values[0, 0], rel=1e-9)
+    assert ds["contact_length"].values[0, 0] == pytest.approx(L, rel=1e-12)
+    assert ds["touchdown_arc"].values[0, 0] == 0.0
+    assert ds["touchdown_position"].values[0, 0].tolist() == pytest.approx([0.0, 0.0, DEPTH], abs=1e-9)

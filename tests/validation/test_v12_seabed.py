@@ -94,11 +94,21 @@ def test_steady_grounded_catenary_converges_to_v12() -> None:
     -19, +10, -6.6, +3.6 N, N |error| <= 780 N; held to 2000 N / N (0.2 % at N = 25). The touchdown
     node lies within one link of V12's touchdown (arc length and horizontal distance), and the
     errors' fitted order over N = 25..200 is at least 0.7 (measured 1.1).
+
+    Contact outputs (docs/seabed.md): the touchdown point (interpolated within the link across it to
+    zero penetration) lies within half a link of V12's: measured touchdown_arc - Ls = -7.58, +4.35,
+    -1.59, +0.049 m (0.32, 0.36, 0.27, 0.016 links), its horizontal distance from the fairlead
+    likewise, its depth on the seabed surface; contact_length is V12's grounded length L - Ls by the
+    same figures (one grounded stretch: it adds up to L with touchdown_arc). The grounded nodes away
+    from the touchdown and the anchor (two links off) carry their lumped wet weight w l on the seabed
+    (measured within 1.0e-5 relative, the tension's vertical part decaying past the touchdown: held to
+    3e-5).
     """
     errors = []
     ns = (25, 50, 100, 200)
     for n in ns:
-        s = _solution(tocabs.steady_state(mooring(n)).dataset)
+        ds = tocabs.steady_state(mooring(n)).dataset
+        s = _solution(ds)
         assert REACH_V12 - s["reach"] == pytest.approx(s["H"] / 1e7, rel=1e-3)
         assert s["sink"] == pytest.approx(W / (3e6 * D), rel=2e-3)
         h_ref, ls_ref, span_ref = grounded_catenary(s["reach"], HEIGHT + s["sink"])
@@ -107,6 +117,14 @@ def test_steady_grounded_catenary_converges_to_v12() -> None:
         assert abs(dh) <= 2000.0 / n and abs(dt) <= 2000.0 / n, (n, dh, dt)
         assert abs(s["touchdown_arc"] - ls_ref) <= s["link"]
         assert abs(s["touchdown_x"] - span_ref) <= s["link"]
+        touchdown = ds["touchdown_arc"].values[0, 0]
+        assert abs(touchdown - ls_ref) <= 0.5 * s["link"], (n, touchdown - ls_ref)
+        assert ds["contact_length"].values[0, 0] == pytest.approx(LENGTH - touchdown, abs=1e-9)
+        x, _, z = ds["touchdown_position"].values[0, 0]
+        assert abs(-x - span_ref) <= 0.5 * s["link"] and z == pytest.approx(DEPTH, abs=1e-9)
+        first = math.ceil(touchdown / s["link"])  # first node beyond the touchdown
+        weight = ds["seabed_contact_force"].values[0, first + 2 : n - 2]
+        np.testing.assert_allclose(weight, W * s["link"], rtol=3e-5)
         errors.append(abs(dh))
     order = -np.polyfit(np.log(ns), np.log(errors), 1)[0]
     assert order >= 0.7, (errors, order)

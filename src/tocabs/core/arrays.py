@@ -99,7 +99,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
-        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 5)),
+        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 4)),
     )  # fmt: skip
 
 

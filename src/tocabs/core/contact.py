@@ -44,7 +44,8 @@ from tocabs.core.layout import (
 @njit(cache=True, inline="always")
 def contact_loads(m, wk, u):
     """Add the seabed's and the anchors' forces to wk.q (N+1, 3); per-node seabed normal force and
-    friction into wk.bed (N+1, 4: vertical force up N, friction x, y N, lumped length in contact m).
+    friction into wk.bed (N+1, 4: vertical force up N, friction x, y N in R, penetration z - D m,
+    negative above the seabed; all 0 without seabed contact).
 
     Needs wk.pos, wk.vel (node positions relative to the tow point and velocities, R axes), wk.tp and
     the link unit vectors u (N, 3).
@@ -63,7 +64,7 @@ def _seabed(m, wk, u, n, bed):
     sb = m.seabed
     lump = wk.bed_lump
     lump[:, :] = 0.0
-    for j in range(n):  # lumped stiffness, damping, length and tangent of every node
+    for j in range(n):  # lumped stiffness, damping and tangent of every node
         a = m.up[j]
         b = j + 1
         h = 0.5 * wk.length[j]
@@ -71,20 +72,21 @@ def _seabed(m, wk, u, n, bed):
         for node in (a, b):
             lump[node, 0] += kh
             lump[node, 1] += ch
-            lump[node, 2] += h
-            lump[node, 3] += u[j, 0]
-            lump[node, 4] += u[j, 1]
+            lump[node, 2] += u[j, 0]
+            lump[node, 3] += u[j, 1]
     depth = sb[SB_DEPTH] - wk.tp[TP_POS + 2]  # seabed depth below the tow point
+    bed[0, 3] = -depth
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
         pen = wk.pos[node, 2] - depth
+        bed[node, 3] = pen
         if pen <= 0.0:
             continue
         fn = lump[node, 0] * pen + lump[node, 1] * wk.vel[node, 2]
         if fn <= 0.0:
             continue
         vx, vy = wk.vel[node, 0], wk.vel[node, 1]
-        tx, ty = lump[node, 3], lump[node, 4]
+        tx, ty = lump[node, 2], lump[node, 3]
         tn = math.sqrt(tx * tx + ty * ty)
         if tn > 1e-6:
             ex, ey = tx / tn, ty / tn
@@ -102,7 +104,6 @@ def _seabed(m, wk, u, n, bed):
         bed[node, 0] = fn
         bed[node, 1] = fx
         bed[node, 2] = fy
-        bed[node, 3] = lump[node, 2]
 
 
 @njit(cache=True)

@@ -41,12 +41,13 @@ from tocabs.core.payout import payout_rates
 from tocabs.core.slack import free_lengths, release, stretch_rates
 from tocabs.core.tension import assemble, factor_solve
 
-Outputs = namedtuple("Outputs", "pos vel ten len tow body defl ship")
+Outputs = namedtuple("Outputs", "pos vel ten len tow body defl ship bed")
 Outputs.__doc__ = (
     "Sampled outputs, K rows (one per output time): pos, vel (K, N+1, 3) node positions and velocities in M "
     "(velocity in R, components on M's axes), ten, len (K, N) link tensions and lengths, tow (K, 3) force of the "
     "cable on the tow point in M, body (K, R, RB_OUT) rigid-body records, defl (K, S) surface deflections, "
-    "ship (K, SHIP_SIZE) heading and speed (tocabs.core.layout)."
+    "ship (K, SHIP_SIZE) heading and speed (tocabs.core.layout), bed (K, N+1, 4) per node the seabed's normal "
+    "force N, its friction x, y N in M and the penetration below the seabed m (tocabs.core.contact)."
 )
 
 
@@ -57,6 +58,7 @@ def make_outputs(rows: int, n_links: int, n_rigid: int = 0, n_surfaces: int = 0,
         pos=np.full((rows, n + 1, 3), fill), vel=np.full((rows, n + 1, 3), fill), ten=np.full((rows, n), fill),
         len=np.full((rows, n), fill), tow=np.full((rows, 3), fill), body=np.full((rows, n_rigid, RB_OUT), fill),
         defl=np.full((rows, n_surfaces), fill), ship=np.full((rows, SHIP_SIZE), fill),
+        bed=np.full((rows, n + 1, 4), fill),
     )  # fmt: skip
 
 
@@ -173,6 +175,11 @@ def sample(t, y, dydt, m, dr, wk, out, i):
         vel[k, 0] = c * vx + s * vy
         vel[k, 1] = -s * vx + c * vy
         vel[k, 2] = wk.vel[k, 2]
+        fx, fy = wk.bed[k, 1], wk.bed[k, 2]
+        out.bed[i, k, 0] = wk.bed[k, 0]
+        out.bed[i, k, 1] = c * fx + s * fy
+        out.bed[i, k, 2] = -s * fx + c * fy
+        out.bed[i, k, 3] = wk.bed[k, 3]
     out.ship[i, SHIP_HEADING] = psi
     out.ship[i, SHIP_SPEED] = wk.tp[TP_SPEED]
     f0 = wk.q[0, 0] - wk.mass[0] * wk.acc[0, 0]

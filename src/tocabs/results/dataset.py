@@ -18,6 +18,7 @@ from tocabs.core.layout import (
     SHIP_SPEED,
 )
 from tocabs.model import System
+from tocabs.results.contact import contact_variables
 from tocabs.results.samples import Samples
 
 CONVENTIONS = (
@@ -149,6 +150,9 @@ def make_dataset(
     if samples.slack is not None:
         data.update(slack_record(samples.slack, times))
         went_slack |= np.nan_to_num(samples.slack[:, 1]) > 0
+    seabed = system.environment.seabed
+    if seabed is not None and seabed.contact:
+        data.update(contact_variables(out.bed, pos, lengths, topo.up, topo.cable_links))
     ds = xr.Dataset(
         {
             name: xr.Variable(dims, values, {"units": unit, "long_name": long})

@@ -39,12 +39,13 @@ class Samples:
     def store(self, chunk: Outputs, rows: int, link_slot: np.ndarray, commands: np.ndarray | None) -> None:
         """Append the first ``rows`` rows of ``chunk`` (the run's numbering, links in slots link_slot (N,)).
 
-        Nodes of unused slots sit at the tow point (node 0) and move with it.
+        Nodes of unused slots sit at the tow point (node 0) and move with it (and take its seabed record:
+        no contact).
         """
         i0, i1 = self.done, self.done + rows
         node_slot = np.concatenate([[0], link_slot + 1])
         o = self.out
-        for full, part in ((o.pos, chunk.pos), (o.vel, chunk.vel)):
+        for full, part in ((o.pos, chunk.pos), (o.vel, chunk.vel), (o.bed, chunk.bed)):
             full[i0:i1] = part[:rows, :1]
             full[i0:i1, node_slot] = part[:rows]
         o.ten[i0:i1, link_slot] = chunk.ten[:rows]
