@@ -25,6 +25,7 @@ from tocabs.model import (
     Ship,
     SimulationSettings,
     System,
+    Waves,
 )
 from tocabs.sweeps import sweep
 
@@ -55,6 +56,7 @@ __all__ = [
     "SteadyState",
     "SteadyStateError",
     "System",
+    "Waves",
     "__version__",
     "linearize",
     "load_case",

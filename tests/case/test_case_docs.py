@@ -30,6 +30,7 @@ from tocabs.case.schema import (
     SimulationCase,
     SurfaceCase,
     SweepCase,
+    WavesCase,
 )
 
 DOC = (Path(__file__).parents[2] / "docs" / "case-file.md").read_text()
@@ -53,6 +54,7 @@ HEADINGS = {
     DepthPitchControllerCase: "## `[[controllers]]`",
     NoiseCase: "### `noise`",
     SweepCase: "## `[sweep]`",
+    WavesCase: "## `[waves]`",
 }
 
 

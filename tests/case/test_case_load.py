@@ -133,6 +133,7 @@ def test_schema_lists_every_table() -> None:
         "title", "simulation", "environment", "ship", "cable_types", "cables", "bodies", "payout", "controllers",
         "sweep",
         "anchors",
+        "waves",
     }  # fmt: skip
     assert schema["required"] == ["cable_types", "cables"]
 

@@ -36,6 +36,7 @@ from tocabs.model import (
     Ship,
     SimulationSettings,
     System,
+    Waves,
 )
 from tocabs.model.errors import Location, key_path
 
@@ -56,6 +57,7 @@ def to_system(case: CaseModel, source: str = "case") -> System:
             simulation=SimulationSettings(**case.simulation.model_dump(exclude_none=True)),
             payout=_payout(case.payout) if case.payout is not None else None,
             title=case.title,
+            waves=_waves(case),
         )
     except ModelError as e:
         cables = {c.name: i for i, c in enumerate(case.cables)}
@@ -91,6 +93,13 @@ def _environment(case: CaseModel) -> Environment:
     env = case.environment
     seabed = Seabed(**env.seabed.model_dump()) if env.seabed is not None else None
     return Environment(**env.model_dump(exclude={"seabed"}), seabed=seabed)
+
+
+def _waves(case: CaseModel) -> Waves | None:
+    w = case.waves
+    if w is None:
+        return None
+    return Waves(**w.model_dump())
 
 
 def _cable(i: int, c: CableCase) -> Cable:

@@ -67,6 +67,7 @@ from tocabs.model.payout import MODES
 from tocabs.model.seabed import Anchor, Seabed
 from tocabs.model.settings import METHODS, STARTS
 from tocabs.model.ship import AXES
+from tocabs.model.waves import COMPONENTS, SPECTRA, Waves
 
 NAME_PATTERN = r"^[A-Za-z][A-Za-z0-9_-]*$"
 Name = Annotated[str, StringConstraints(pattern=NAME_PATTERN)]
@@ -274,6 +275,73 @@ class ShipCase(_Table):
     blend: PositiveTime = Field(
         _default(Ship, "blend"),
         description="width of the window around each speed and heading breakpoint over which the slope changes",
+    )
+
+
+def _spectrum(value: object) -> str | tuple[tuple[float, float], ...]:
+    """A spectrum name, or rows [frequency, density] read in rad/s and m^2 s/rad (never Hz)."""
+    if isinstance(value, str) and value in SPECTRA:
+        return value
+    expected = 'one of "jonswap", "pierson_moskowitz", "regular", or a table of [frequency, density] rows'
+    if not isinstance(value, list):
+        raise PydanticCustomError("spectrum", expected)
+    rows = []
+    for i, row in enumerate(value):
+        if not isinstance(row, list) or len(row) != 2:
+            raise PydanticCustomError("spectrum", "{e}: row [{i}] is not [frequency, density]", {"e": expected, "i": i})
+        read = []
+        for j, (x, unit) in enumerate(zip(row, ("rad/s", "m^2*s/rad"), strict=True)):
+            if isinstance(x, str) and "hz" in x.lower():
+                reason = "rad/s, not Hz (1 Hz is 2 pi rad/s; a density per Hz is 2 pi times one per rad/s)"
+                raise PydanticCustomError("spectrum", "[{i}][{j}]: {r}", {"i": i, "j": j, "r": reason})
+            try:
+                read.append(to_si(x, unit))
+            except ValueError as e:
+                raise PydanticCustomError("spectrum", "[{i}][{j}]: {r}", {"i": i, "j": j, "r": str(e)}) from None
+        rows.append(tuple(read))
+    return tuple(rows)
+
+
+Spectrum = Annotated[
+    str | tuple,
+    PlainValidator(_spectrum),
+    WithJsonSchema(
+        {
+            "anyOf": [
+                {"enum": list(SPECTRA)},
+                {"type": "array", "items": {"type": "array", "minItems": 2, "maxItems": 2}, "minItems": 2},
+            ],
+            "description": "a spectrum name or rows [frequency rad/s, density m^2 s/rad]",
+        }
+    ),
+]
+
+
+class WavesCase(_Table):
+    """[waves]: the sea state (linear waves on the mean free surface; docs/sea.md)."""
+
+    spectrum: Spectrum = Field(
+        _default(Waves, "spectrum"),
+        description='"jonswap", "pierson_moskowitz", "regular", or rows [frequency, density] (rad/s, m^2 s/rad)',
+    )
+    significant_height: PositiveLength | None = Field(None, description="significant wave height Hs (named spectra)")
+    peak_period: PositiveTime | None = Field(None, description="peak period Tp (named spectra)")
+    gamma: Number = Field(_default(Waves, "gamma"), description="JONSWAP peak enhancement factor (>= 1)")
+    height: PositiveLength | None = Field(None, description="regular wave: height, crest to trough")
+    period: PositiveTime | None = Field(None, description="regular wave: period")
+    direction: Angle = Field(
+        _default(Waves, "direction"), description="where the waves travel to, from X towards Y of R"
+    )
+    spreading: PositiveNumber | None = Field(
+        None, description="exponent n of cos^n directional spreading (omit: long-crested)"
+    )
+    components: Annotated[int, Field(strict=True, ge=1)] = Field(COMPONENTS, description="number of wave components")
+    seed: Annotated[int, Field(strict=True, ge=0)] = Field(0, description="seed of the random frequencies and phases")
+    ramp: NonNegativeTime | None = Field(
+        None, description="build-up time of the sea from t = 0 (default 2 peak periods)"
+    )
+    kinematics_interval: NonNegativeTime | None = Field(
+        None, description="time grid of the wave kinematics (default 1/12 of the shortest period; 0: every evaluation)"
     )
 
 
@@ -508,3 +576,4 @@ class CaseModel(_Table):
     payout: PayoutCase | None = Field(None, description="pay-out and reel-in at the tow point")
     controllers: list[ControllerCase] = Field([], description="autopilots commanding controlled surfaces")
     sweep: SweepCase | None = Field(None, description="grid of key values for tocabs sweep")
+    waves: WavesCase | None = Field(None, description="the sea state: waves acting on the cable and bodies")

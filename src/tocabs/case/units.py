@@ -36,6 +36,7 @@ DIMENSIONS = {
     "N*s/m": ("damping", "2e5 N*s/m"),
     "N/m^2": ("stiffness per length", "3e5 N/m^2"),
     "N*s/m^2": ("damping per length", "3e4 N*s/m^2"),
+    "m^2*s/rad": ("spectral density", "0.8 m^2*s/rad"),
     "1": ("number", "1.5"),
 }
 

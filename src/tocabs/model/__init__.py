@@ -11,6 +11,7 @@ from tocabs.model.seabed import Anchor, Seabed
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Harmonic, Ship
 from tocabs.model.system import System
+from tocabs.model.waves import Waves
 
 __all__ = [
     "Anchor",
@@ -31,4 +32,5 @@ __all__ = [
     "Ship",
     "SimulationSettings",
     "System",
+    "Waves",
 ]

@@ -15,6 +15,7 @@ from tocabs.model.rigid import RigidBody
 from tocabs.model.seabed import Anchor
 from tocabs.model.settings import SimulationSettings
 from tocabs.model.ship import Ship
+from tocabs.model.waves import Waves
 
 ANCHOR_TOLERANCE = 1e-3  # m: an anchor is on the seabed when this close to it
 NODE_TOLERANCE = 1e-6  # m: a branch point's arc length must be this close to a node of its cable
@@ -27,6 +28,7 @@ class System:
     cables are listed so that every branch comes after the cable it starts on (they are reordered
     if not). Each body may hang at the end of one cable. A cable may instead end at an anchor:
     its ``body`` names one of ``anchors`` (fixed points in R; the ship must then hold still).
+    waves: the sea state (:class:`tocabs.model.waves.Waves`), or None for still water.
     """
 
     cables: tuple[Cable, ...]
@@ -38,6 +40,7 @@ class System:
     payout: Payout | None = None
     title: str = ""
     anchors: tuple[Anchor, ...] = ()
+    waves: Waves | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "cables", tuple(self.cables))
@@ -80,6 +83,8 @@ class System:
         for a in sorted(anchors - set(used)):
             raise ModelError(("anchors", a), a, "an anchor at the end of a cable (no cable ends at it)")
         _check_boundaries(self, anchors & set(used))
+        if self.waves is not None and self.environment.fluid != "water":
+            raise ModelError(("waves",), "a table", f'fluid = "water" (got fluid = "{self.environment.fluid}")')
         for b in sorted(bodies - set(used)):
             raise ModelError(("bodies", b), b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
