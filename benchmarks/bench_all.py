@@ -394,7 +394,7 @@ def second_start(log) -> dict[str, float]:
             t0 = time.perf_counter()
             subprocess.run(run, check=True, capture_output=True)
             total = min(total, time.perf_counter() - t0)
-        with xr.open_dataset(out, engine="h5netcdf") as ds:
+        with xr.open_dataset(out) as ds:
             loop = float(ds.attrs.get("wall_time", np.nan))
     proc = subprocess.run([sys.executable, "-c", BREAKDOWN, str(case)], check=True, capture_output=True, text=True)
     parts = json.loads(proc.stdout.strip().splitlines()[-1])

@@ -1,5 +1,5 @@
 """`python -m tocabs ...` runs the command line."""
 
-from tocabs.cli.main import app
+from tocabs.cli.entry import run
 
-app()
+run()

@@ -76,7 +76,7 @@ def test_statistics_and_netcdf_round_trip(tmp_path) -> None:
     assert result.stats["n_rhs"] >= 6 * result.stats["n_steps"]
     assert result.stats["max_constraint_drift"] < 1e-6
     path = result.to_netcdf(tmp_path / "run.nc")
-    back = xr.open_dataset(path, engine="h5netcdf")
+    back = xr.open_dataset(path)
     try:
         xr.testing.assert_allclose(back.link_tension, result.dataset.link_tension)
         assert back.link_tension.attrs["units"] == "N"
@@ -120,7 +120,7 @@ def test_results_written_while_running(tmp_path) -> None:
     holds exactly the in-memory results."""
     path = tmp_path / "run.nc"
     result = tocabs.simulate(_towed(duration=20.0, output_interval=0.1), output=path)
-    back = xr.open_dataset(path, engine="h5netcdf")
+    back = xr.open_dataset(path)
     try:
         assert back.attrs["status"] == "completed" and back.sizes["time"] == 201
         xr.testing.assert_equal(back.link_tension, result.dataset.link_tension)

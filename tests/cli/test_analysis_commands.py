@@ -18,7 +18,7 @@ def test_steady_writes_a_one_instant_result(tmp_path: Path) -> None:
     result = runner.invoke(app, ["steady", EXAMPLE, "-o", str(out)])
     assert result.exit_code == 0, result.output
     assert "steady state: tow tension" in result.output
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    with xr.open_dataset(out) as ds:
         assert ds.sizes["time"] == 1 and ds.attrs["analysis"] == "steady_state"
         assert float(ds.tow_tension[0]) > 0
 

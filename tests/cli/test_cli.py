@@ -17,6 +17,7 @@ from typer.testing import CliRunner
 from tocabs.cli import main
 from tocabs.cli.demo import DEMO_CASE
 from tocabs.cli.main import app
+from tocabs.results import open_result
 
 ROOT = Path(__file__).parents[2]
 EXAMPLES = sorted((ROOT / "examples").glob("*.toml"))
@@ -40,19 +41,19 @@ def test_example_runs_shortened(example: Path, tmp_path: Path) -> None:
     assert result.exit_code == 0, result.output
     assert result.output.startswith("completed: 2 s simulated")
     assert f"results in {out}" in result.output
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
-        assert ds.attrs["status"] == "completed"
-        assert float(ds["time"][-1]) == 2.0
-        assert ds.attrs["case"] == example.read_text()
-        commanded = bool(np.isfinite(ds["control_command"].values).any())
-        assert commanded == ("[[controllers]]" in example.read_text())  # run passes the case's autopilots
+    ds = open_result(out)  # variables over an empty dimension (no surfaces) put back
+    assert ds.attrs["status"] == "completed"
+    assert float(ds["time"][-1]) == 2.0
+    assert ds.attrs["case"] == example.read_text()
+    commanded = bool(np.isfinite(ds["control_command"].values).any())
+    assert commanded == ("[[controllers]]" in example.read_text())  # run passes the case's autopilots
 
 
 def test_summary_names_tension_and_body_depth(tmp_path: Path) -> None:
     result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "1 s", "--output-interval", "0.25 s")
     assert result.exit_code == 0, result.output
     assert "final tow tension" in result.output and "fish at depth" in result.output
-    with xr.open_dataset(tmp_path / "a.nc", engine="h5netcdf") as ds:
+    with xr.open_dataset(tmp_path / "a.nc") as ds:
         assert ds.sizes["time"] == 5
 
 
@@ -86,7 +87,7 @@ def test_failed_simulation_exits_1_and_keeps_partial_results(tmp_path: Path) -> 
     assert result.exit_code == 1, result.output
     assert "Traceback" not in result.output
     assert f"saved in {out}" in result.output
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    with xr.open_dataset(out) as ds:
         assert ds.attrs["status"].startswith("failed at t=")
 
 
@@ -94,8 +95,8 @@ def test_failed_simulation_exits_1_and_keeps_partial_results(tmp_path: Path) -> 
     ("flag", "value", "named"),
     [
         ("--duration", "5 kg", "--duration"),
-        ("--duration", "-5 s", "simulation.duration"),
-        ("--output-interval", "0.7 s", "simulation.output_interval"),
+        ("--duration", "-5 s", '--duration: got "-5 s", expected a positive number in s'),  # the option typed,
+        ("--output-interval", "0.7 s", '--output-interval: got "0.7 s"'),  # not the case key it replaces
     ],
 )
 def test_bad_override_exits_2(flag: str, value: str, named: str, tmp_path: Path) -> None:

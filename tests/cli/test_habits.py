@@ -6,8 +6,8 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-import h5py
 import pytest
+import scipy.io
 import typer.completion
 import xarray as xr
 from typer.testing import CliRunner
@@ -98,12 +98,12 @@ def test_bad_input_is_one_message_and_exit_2(args: tuple[str, ...], says: str, r
 def test_result_files_follow_cf_conventions(result: Path) -> None:
     """CF-1.x: a Conventions attribute, a units attribute on every variable, a time coordinate with
     units, standard_name and axis and no fill value (coordinates never carry one)."""
-    with h5py.File(result) as f:
-        assert f.attrs["Conventions"].startswith("CF-1.")
-        time = f["time"].attrs
-        assert time["units"] == "s" and time["standard_name"] == "time" and time["axis"] == "T"
+    with scipy.io.netcdf_file(result, mmap=False) as f:  # the attributes as stored, not decoded
+        assert f._attributes["Conventions"].decode().startswith("CF-1.")
+        time = f.variables["time"]._attributes
+        assert time["units"] == b"s" and time["standard_name"] == b"time" and time["axis"] == b"T"
         for name in ("time", "link", "node", "node_arc", "link_arc"):
-            assert "_FillValue" not in f[name].attrs, name
-    with xr.open_dataset(result, engine="h5netcdf") as ds:
+            assert "_FillValue" not in f.variables[name]._attributes, name
+    with xr.open_dataset(result) as ds:
         missing = [name for name, var in ds.data_vars.items() if "units" not in var.attrs]
     assert missing == []

@@ -44,7 +44,7 @@ def test_killed_run_leaves_a_readable_file(tmp_path: Path) -> None:
     finally:
         if proc.poll() is None:
             proc.kill()
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    with xr.open_dataset(out) as ds:
         assert ds.attrs["status"].startswith("incomplete")
         n = ds.sizes["time"]
         assert n > 2 and ds.time.values[-1] < 200000.0

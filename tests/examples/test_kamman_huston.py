@@ -163,7 +163,7 @@ def test_demo_writes_results_and_figures(tmp_path: Path) -> None:
         assert str(tmp_path / name) in result.output
     assert all((tmp_path / name).stat().st_size > 30_000 for name in figures)
     for rate, name in zip(RATES, results, strict=True):
-        with xr.open_dataset(tmp_path / name, engine="h5netcdf") as ds:
+        with xr.open_dataset(tmp_path / name) as ds:
             assert ds.attrs["status"] == "completed" and float(ds["time"][-1]) == 60.0
             assert paid_out(ds) / FT == pytest.approx(25 * rate, abs=0.01)
             assert f"scaled to {rate:g} ft/s" in ds.attrs["case"]

@@ -222,7 +222,7 @@ def test_cli_summary_says_links_went_slack(tmp_path) -> None:
     result = CliRunner().invoke(app, ["run", str(case), "-o", str(out), "--duration", "4 s"])
     assert result.exit_code == 0, result.output
     assert "10 link(s) went slack, peak snap tension" in result.output
-    with xr.open_dataset(out, engine="h5netcdf") as ds:
+    with xr.open_dataset(out) as ds:
         assert ds.attrs["slack_links"] == 10
         assert float(ds.slack_fraction.max()) > 0.2
         assert float(ds.link_tension.min()) >= 0.0

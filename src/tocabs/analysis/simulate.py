@@ -19,9 +19,12 @@ import xarray as xr
 from tocabs.analysis import slack
 from tocabs.analysis.actuators import Actuators
 from tocabs.analysis.arguments import check_simulate
+from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
-from tocabs.analysis.status import Failure, Status
+from tocabs.analysis.interrupt import Interrupts
+from tocabs.analysis.resources import check_run_memory
+from tocabs.analysis.status import Failure, Outcome, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
@@ -43,10 +46,11 @@ from tocabs.core.layout import (
 from tocabs.core.motion import frame_motion
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import Outputs, make_outputs
-from tocabs.core.stepper import OK, REMESH, TABLEAUS, advance
+from tocabs.core.stepper import INTERRUPTED, OK, REMESH, TABLEAUS, advance
 from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
+from tocabs.results.ncfile import ResultFileError, check_output_path
 from tocabs.results.samples import Samples
 from tocabs.results.writer import IncrementalWriter, write_netcdf
 
@@ -55,6 +59,7 @@ log = logging.getLogger("tocabs")
 CHUNK_WALL_TARGET = 0.25  # s of wall time between returns to Python (progress, interrupts)
 CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to the results file
 MAX_CHUNK = 1000  # output times per chunk at most
+NO_OUTPUT_YET = "incomplete: the run stopped without finishing (killed or crashed) before its first output"
 
 
 @dataclass
@@ -68,14 +73,16 @@ class Result:
     final_state: InitialState
     topology: Topology = field(repr=False)
     final_system: System | None = field(default=None, repr=False)  # the tree at the end (feed mode changes it)
+    saved_until: float | None = None  # time of the last output in the results file written during the run
 
     @property
     def ok(self) -> bool:
         return self.status.ok
 
-    def to_netcdf(self, path: str | Path) -> Path:
-        """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        return write_netcdf(self.dataset, path)
+    def to_netcdf(self, path: str | Path, *, overwrite: bool = False) -> Path:
+        """Write the dataset to a netCDF file (classic 64-bit offset format, created atomically); returns
+        the path. An existing file is refused unless ``overwrite``; the folder must exist."""
+        return write_netcdf(self.dataset, path, overwrite=overwrite)
 
 
 def simulate(
@@ -94,6 +101,7 @@ def simulate(
     case_text: str = "",
     output: str | Path | None = None,
     controllers: Sequence[Controller] = (),
+    overwrite: bool = False,
 ) -> Result:
     """Simulate ``system`` from t = 0 and return the sampled :class:`Result`.
 
@@ -102,20 +110,31 @@ def simulate(
     tocabs.SteadyStateError where there is none, or "straight"). ``progress(t, duration)`` is called after each
     chunk of output steps. A failure (non-finite state, constraint blow-up, step collapse) or Ctrl-C
     stops the run and keeps every output computed so far; ``result.status`` says why. With ``output``
-    (a netCDF path) the results are appended to that file about once a second of computing, so a
-    killed run still leaves every output step up to the last append (its status then reads
-    "incomplete ...").
+    (a netCDF path, whose folder must exist; an existing file is refused unless ``overwrite``, and
+    then removed before any work) the results are appended and committed to that file about once a
+    second of computing, so a killed run still leaves every output step up to the last commit (its
+    status then reads "incomplete ..."); a write that fails (disk full) ends the run as failed.
+    Ctrl-C or SIGTERM during the time loop stops it within one integration step (result status
+    "interrupted"); before the loop (steady start, compilation) it raises KeyboardInterrupt, leaving
+    no file. From the call on, signals only set a flag (tocabs.analysis.interrupt), so none is lost.
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
     settings = dict(duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol,
                     step=step, max_step=max_step, start=start)  # fmt: skip
     check_simulate(system, settings, initial, progress, case_text, output, controllers)
-    changes = {k: v for k, v in settings.items() if v is not None}
-    if changes:
-        system = system.with_settings(**changes)
-    run = Run(system, initial=initial, controllers=controllers, case_text=case_text)
-    return run.execute(output=output, progress=progress)
+    if output is not None:
+        check_output_path(Path(output), overwrite)
+    with Interrupts() as stop:
+        if output is not None:
+            Path(output).unlink(missing_ok=True)  # never leave another run's results at this run's path
+        changes = {k: v for k, v in settings.items() if v is not None}
+        if changes:
+            system = system.with_settings(**changes)
+        overridden = changes.keys() & {"duration", "output_interval"}
+        run = Run(system, initial=initial, controllers=controllers, case_text=case_text, warn=bool(overridden))
+        stop.raise_if_stopped()
+        return run.execute(output=output, progress=progress)
 
 
 class Run:
@@ -130,21 +149,24 @@ class Run:
         initial: InitialState | None = None,
         controllers: Sequence[Controller] = (),
         case_text: str = "",
+        warn: bool = True,
     ) -> None:
+        """``warn``: warn of a large output (settings not checked when a case file was loaded)."""
         cfg = system.simulation
         self.system = system
         self.case_text = case_text
         self.pr = prepare(system)
         lay = self.pr.layout
+        n_out = round(cfg.duration / cfg.output_interval)
+        self.slots = Slots.for_run(system, self.pr.topology)
+        check_run_memory(n_out + 1, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces, cfg.output_interval, warn=warn)
         self.y = self._initial_state(initial)
         slack.start(self.pr, self.y, 0.0)
         slack.check_resolution(self.pr, self.y)
-        n_out = round(cfg.duration / cfg.output_interval)
         self.times = np.arange(n_out + 1) * cfg.output_interval
         kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
         self.stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
         self.method = TABLEAUS[cfg.method].method(cfg.rtol, cfg.atol, cfg.max_step)
-        self.slots = Slots.for_run(system, self.pr.topology)
         self.samples = Samples.empty(self.times, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces)
         self.stats = np.zeros(STAT_SIZE)
         self.t, self.h = 0.0, cfg.step
@@ -170,13 +192,15 @@ class Run:
         frame_motion(t, self.pr.arrays, self.pr.drive, tp)
         return tp
 
-    def advance_chunk(self, t_list: np.ndarray) -> tuple[int, int, Outputs]:
-        """Integrate through the times t_list, sampling there: (stepper status, outputs written, outputs)."""
+    def advance_chunk(self, t_list: np.ndarray, stop: np.ndarray | None = None) -> tuple[int, int, Outputs]:
+        """Integrate through the times t_list, sampling there, until the flag stop (1,) int64 is set
+        (tocabs.analysis.interrupt): (stepper status, outputs written, outputs)."""
         pr = self.pr
         lay = pr.layout
         out = make_outputs(len(t_list), lay.n_links, lay.n_rigid, pr.n_surfaces)
+        stop = np.zeros(1, np.int64) if stop is None else stop
         code, self.t, self.h, k = advance(
-            self.t, self.y, self.h, t_list, self.stops, self.method, pr.arrays, pr.drive, pr.work, out, self.stats
+            self.t, self.y, self.h, t_list, self.stops, self.method, pr.arrays, pr.drive, pr.work, out, self.stats, stop
         )
         return code, k, out
 
@@ -231,32 +255,50 @@ class Run:
     def execute(
         self, *, output: str | Path | None = None, progress: Callable[[float, float], None] | None = None
     ) -> Result:
-        """Run to the end (or to a failure or Ctrl-C), appending to ``output`` as it goes."""
+        """Run to the end (or to a failure, Ctrl-C or SIGTERM), committing to ``output`` as it goes."""
+        with Interrupts() as stop:
+            self.advance_chunk(self.times[:0], stop.flag)  # compile before the clock starts
+            stop.raise_if_stopped()
+            writer = None
+            if output is not None:
+                writer = IncrementalWriter(output, self.dataset(0, 0, "", {}), NO_OUTPUT_YET)
+            try:
+                status, saved = self._loop(writer, stop, progress)
+                return self._result(status, saved, writer)
+            finally:
+                if writer is not None:
+                    writer.file.close()
+
+    def _loop(
+        self, writer: IncrementalWriter | None, stop: Interrupts, progress: Callable[[float, float], None] | None
+    ) -> tuple[Status, float | None]:
+        """The time loop: (how it ended, time of the last output committed to the file)."""
         cfg = self.system.simulation
-        self.advance_chunk(self.times[:0])  # compile before the clock starts
-        writer = IncrementalWriter(output, Status.incomplete) if output is not None else None
         target = CHUNK_WALL_TARGET if writer is None else CHUNK_WALL_TARGET_WRITING
         samples = self.samples
-        wall0 = wallclock.perf_counter()
-        written, last_write = 0, -np.inf  # rows already in the output file; the first chunk goes at once
-        status = Status.completed()
+        self.wall0 = wallclock.perf_counter()
+        self.written, last_write, saved = 0, -np.inf, None  # rows in the output file; the first chunk goes at once
         chunk = 1
-        while samples.done < len(self.times):
+        while samples.done < len(self.times) and not stop.stopped:
             t_list, rows, t_ctrl = self.next_times(chunk)
             c0 = wallclock.perf_counter()
             try:
-                code, k, out = self.advance_chunk(t_list)
-            except KeyboardInterrupt:
-                status = Status.interrupted(self.t)
-                break
+                code, k, out = self.advance_chunk(t_list, stop.flag)
+            except ArithmeticError:  # a division by zero in the kernels: the chunk's outputs are lost
+                return self._nonfinite(self.t), saved
             commands = self.controls.command if self.controls is not None else None
             samples.store(out, min(k, rows), self.slots.link_slots(self.pr.topology), commands)
-            try:
-                if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
-                    writer.append(self.dataset(written, samples.done, "running", {}))
-                    written, last_write = samples.done, wallclock.perf_counter()
-            except KeyboardInterrupt:  # the file was closed cleanly on the way out of the append
-                status = Status.interrupted(self.t)
+            bad = _first_nonfinite(out, min(k, rows))
+            if bad is not None:
+                samples.done -= min(k, rows) - bad
+                return self._nonfinite(float(t_list[bad])), saved
+            if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
+                try:
+                    saved = _later(self._commit(writer), saved)
+                except ResultFileError as error:
+                    return Status.failed(self.t, Failure.OUTPUT, str(error)), saved
+                last_write = wallclock.perf_counter()
+            if code == INTERRUPTED:
                 break
             if code == REMESH:
                 self.remesh()
@@ -264,27 +306,73 @@ class Run:
             if code != OK:
                 status = Status.from_code(code, self.t)
                 log.error("simulation %s", status)
-                break
+                return status, saved
             if self.controls is not None and k == len(t_list) and abs(self.t - t_ctrl) <= 1e-9:
                 try:
                     self.control(t_ctrl, Outputs(*(a[k - 1 : k] for a in out)))
                 except ControllerError as error:
                     status = Status.failed(self.t, Failure.CONTROLLER, str(error))
                     log.error("simulation %s", status)
-                    break
+                    return status, saved
             elapsed = wallclock.perf_counter() - c0
             chunk = max(1, min(MAX_CHUNK, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
             if progress is not None:
                 progress(self.t, cfg.duration)
+        if stop.stopped:
+            return Status.interrupted(self.t), saved
+        return Status.completed(), saved
+
+    def _nonfinite(self, t: float) -> Status:
+        status = Status.failed(t, Failure.NONFINITE)
+        log.error("simulation %s", status)
+        return status
+
+    def _commit(self, writer: IncrementalWriter) -> float | None:
+        """Append the rows not yet in the file and commit them: the time of the last one (None: none)."""
+        done = self.samples.done
+        if done == self.written:
+            return None
+        stats = self.statistics(wallclock.perf_counter() - self.wall0)
+        writer.append(self.dataset(self.written, done, "", {}), str(Status.incomplete(self.times[done - 1])), stats)
+        self.written = done
+        return float(self.times[done - 1])
+
+    def _result(self, status: Status, saved: float | None, writer: IncrementalWriter | None) -> Result:
+        """The result of a run that ended with ``status``; the file's last commit (final status)."""
+        wall0 = getattr(self, "wall0", wallclock.perf_counter())
         stats = self.statistics(wallclock.perf_counter() - wall0)
-        done = samples.done
+        done = self.samples.done
         layout = self.slots.layout(self.pr.topology)
-        _report_slack(self.times[:done], samples.out.ten[:done], layout)
-        ds = self.dataset(0, done, str(status), stats)
+        _report_slack(self.times[:done], self.samples.out.ten[:done], layout)
         if writer is not None:
-            writer.append(self.dataset(written, done, "running", {}))
-            writer.finish(ds)
-        return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system)
+            try:
+                if status.failure is Failure.OUTPUT:
+                    writer.file.pending = 0  # the refused append is not committed; the status is (in place)
+                else:
+                    saved = _later(self._commit(writer), saved)
+                writer.finish(self.dataset(0, 0, "", {}), str(status), stats)
+            except ResultFileError as error:
+                log.error("%s", error)
+                if status.ok or status.outcome is Outcome.INTERRUPTED:
+                    status = Status.failed(self.t, Failure.OUTPUT, str(error))
+        ds = self.dataset(0, done, str(status), stats)
+        warn_above_surface(self.system, ds)
+        return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
+
+
+def _first_nonfinite(out: Outputs, rows: int) -> int | None:
+    """The first of ``rows`` sampled rows with a non-finite position, tension or tow force (magnitude
+    included: a tow force of 1e300 N has no finite tension), else None."""
+    tow = out.tow[:rows]
+    with np.errstate(over="ignore", invalid="ignore"):
+        ok = np.isfinite(np.einsum("ij,ij->i", tow, tow))
+        ok &= np.isfinite(out.pos[:rows]).all(axis=(1, 2)) & np.isfinite(out.ten[:rows]).all(axis=1)
+    bad = np.flatnonzero(~ok)
+    return int(bad[0]) if bad.size else None
+
+
+def _later(new: float | None, old: float | None) -> float | None:
+    return old if new is None else new
 
 
 def _drive(arrays) -> tuple:
@@ -326,7 +414,8 @@ def _report_slack(times: np.ndarray, ten: np.ndarray, topo: Layout) -> None:
     edges = np.diff(np.concatenate([[0], any_slack, [0]]))
     for i0, i1 in zip(np.flatnonzero(edges == 1), np.flatnonzero(edges == -1), strict=True):
         links = np.flatnonzero(slack[i0:i1].any(axis=0))
-        k = np.unravel_index(np.argmin(ten[i0:i1]), ten[i0:i1].shape)
+        span = np.where(np.isnan(ten[i0:i1]), np.inf, ten[i0:i1])  # NaN: unused feed-mode slots
+        k = np.unravel_index(np.argmin(span), span.shape)
         worst = int(k[1])
         log.warning(
             "slack cable from t=%.6g s to t=%.6g s in %d link(s) (links %s); most negative tension %.4g N in link %d "

@@ -42,6 +42,7 @@ class Failure(Enum):
         f"link lengths drifted by more than {DRIFT_LIMIT:.0%} within one step (constraint blow-up); reduce the step"
     )
     CONTROLLER = "a controller raised an exception; its name, the time and its message follow"
+    OUTPUT = "the results file could not be written (disk full?); the path and the reason follow"
 
 
 FAILURE_BY_CODE = {

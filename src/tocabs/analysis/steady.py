@@ -32,7 +32,10 @@ import scipy.optimize
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
+from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.initial import InitialState
+from tocabs.analysis.interrupt import raise_if_interrupted
+from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
 from tocabs.core.layout import ANC_K, LP_AREA, LP_MASS, SB_ON, SBL_K, StateLayout, directions, response_layout
@@ -77,9 +80,10 @@ class SteadyState:
     residual: float
     topology: Topology = field(repr=False)
 
-    def to_netcdf(self, path: str | Path) -> Path:
-        """Write the dataset to a netCDF4 file (h5netcdf engine); returns the path."""
-        return write_netcdf(self.dataset, path)
+    def to_netcdf(self, path: str | Path, *, overwrite: bool = False) -> Path:
+        """Write the dataset to a netCDF file (classic 64-bit offset format, created atomically); returns
+        the path. An existing file is refused unless ``overwrite``; the folder must exist."""
+        return write_netcdf(self.dataset, path, overwrite=overwrite)
 
 
 def tangent_basis(y: np.ndarray, lay: StateLayout, psi: float) -> np.ndarray:
@@ -225,6 +229,7 @@ def solve_steady(
     }
     status = str(Status.completed())
     ds = make_dataset(pr.system, Layout.of(eq.topology), Samples.single(0.0, eq.outputs), status, stats)
+    warn_above_surface(pr.system, ds)
     initial = InitialState.from_state_vector(eq.state, eq.layout, eq.heading, 0.0)
     return SteadyState(
         ds, initial, eq.state.copy(), eq.heading, eq.speed, eq.sweeps, eq.iterations, eq.residual, eq.topology
@@ -252,16 +257,19 @@ def equilibrium(
     start = guess if guess is not None else anchored_guess(system, topo, default_guess(n, nr))
     y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
     stages = _stiffening(pr)
-    sweeps = 0
+    sweeps, turn = 0, math.inf
     if len(stages) == 1:  # a sweep's fixed point diverges on a stiff pin or seabed: Newton alone
-        sweeps, _ = sweep(0.0, y, stages[0].arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
+        sweeps, turn = sweep(0.0, y, stages[0].arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
     pb = make_probe(arrays)
     iterations = 0
-    for stage in stages:
+    sweeps_only = lay.nq > MAX_DENSE_UNKNOWNS and turn <= SWEEP_TOLERANCE  # too large for Newton's dense Jacobian
+    for stage in [] if sweeps_only else stages:
         done, residual = _newton(y, psi, stage, pb, tolerance, max_iterations)
         iterations += done
     f = np.empty(lay.nq + response_layout(n, nr).size)
     respond(0.0, y, tangent_basis(y, lay, psi), np.zeros(2 * lay.nq), arrays, pr.drive, pr.work, pb, f)
+    if sweeps_only:
+        residual = float(np.max(np.abs(f[: lay.nq]), initial=0.0))
     ten = pb.out.ten[0]
     if ten.min(initial=0.0) < -1e-9 * np.abs(ten).max(initial=0.0):
         j = int(np.argmin(ten))
@@ -309,6 +317,7 @@ def _newton(
     z = np.zeros(2 * nq)
     f = np.empty(nq)
     trial = np.empty(nq)
+    check_dense_jacobian(nq, n)
     jac = np.empty((nq, nq))
     steps = np.full(nq, FD_STEP)
     wrap = np.zeros(nq, dtype=np.bool_)
@@ -316,6 +325,7 @@ def _newton(
     solve = None
     previous = math.inf
     for it in range(1, max_iterations + 1):
+        raise_if_interrupted()
         basis = tangent_basis(y, lay, psi)
         z[:] = 0.0
         respond(0.0, y, basis, z, arrays, drive, work, pb, f)

@@ -14,7 +14,8 @@ import typer
 
 from tocabs.case import CaseError, load_case_text, to_si
 from tocabs.case.errors import show
-from tocabs.cli.main import Quiet, Verbose, _bad_input, _open_results, _read_text, _setup_logging
+from tocabs.cli.errors import bad_input
+from tocabs.cli.main import Quiet, Verbose, _open_results, _read_text, _setup_logging
 
 log = logging.getLogger("tocabs.cli")
 
@@ -50,7 +51,7 @@ def view(
         try:
             start = to_si(at, "s")
         except ValueError as e:
-            raise _bad_input(f'--at: got {show(at)}, expected a time such as "30 s": {e}') from None
+            raise bad_input(f'--at: got {show(at)}, expected a time such as "30 s": {e}') from None
     ds = _open_results([result])[0][0]
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
@@ -58,9 +59,9 @@ def view(
         shown = len(frame_indices(ds.sizes["time"], frames))
         log.info(f"{shown} frames of {ds.sizes['time']} output samples, {ds.sizes['link']} links")
     except ValueError as e:
-        raise _bad_input(f"{result}: {e}") from None
+        raise bad_input(f"{result}: {e}") from None
     except OSError as e:
-        raise _bad_input(f"cannot write {output}: {e}") from None
+        raise bad_input(f"cannot write {output}: {e}") from None
     if not quiet:
         typer.echo(f"wrote {path} ({path.stat().st_size / 1e6:.2g} MB)")
 
@@ -92,7 +93,7 @@ def export(
 
     _setup_logging(quiet, verbose)
     if vtk is None and csv is None:
-        raise _bad_input("export: give --vtk DIR, --csv FILE or both")
+        raise bad_input("export: give --vtk DIR, --csv FILE or both")
     ds = _open_results([result])[0][0]
     written = []
     try:
@@ -101,7 +102,7 @@ def export(
         if csv is not None:
             written.append(write_csv(ds, csv))
     except OSError as e:
-        raise _bad_input(f"cannot write the export: {e}") from None
+        raise bad_input(f"cannot write the export: {e}") from None
     log.info(f"{ds.sizes['time']} samples exported")
     if not quiet:
         for path in written:
@@ -135,12 +136,12 @@ def import_moordyn(
         case, notes = convert(text, source=str(lines), folder=lines.parent)
         load_case_text(case, source=str(output))
     except (MoorDynError, CaseError) as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
     try:
         output.parent.mkdir(parents=True, exist_ok=True)
         output.write_text(case, encoding="utf-8")
     except OSError as e:
-        raise _bad_input(f"cannot write {output}: {e}") from None
+        raise bad_input(f"cannot write {output}: {e}") from None
     bodies = case.count('kind = "point"')
     log.info(f"{case.count('[[cables]]')} cables and {bodies} point bodies")
     if notes and not quiet:

@@ -11,7 +11,10 @@ import json
 import logging
 import math
 import re
+import signal
+import sys
 import time
+from collections.abc import Callable
 from pathlib import Path
 from typing import Annotated
 
@@ -23,6 +26,7 @@ from rich.console import Console
 from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
 from tocabs._version import __version__
+from tocabs.analysis.interrupt import Interrupts
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.analysis.status import SimulationError
 from tocabs.analysis.steady import SteadyStateError, steady_state
@@ -31,11 +35,12 @@ from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
 from tocabs.cli import sweep as sweep_command
+from tocabs.cli.errors import EXIT_BAD_INPUT, EXIT_FAILED, bad_input, failed
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
+from tocabs.results.ncfile import ResultReadError, check_output_path, open_result
 from tocabs.sweeps.summary import describe_last
 
-EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
 
 app = typer.Typer(
@@ -48,13 +53,44 @@ app = typer.Typer(
     no_args_is_help=True,
     add_completion=True,
     rich_markup_mode=None,
-    pretty_exceptions_show_locals=False,
+    pretty_exceptions_enable=False,
 )
 # help lists an argument by its metavar (RESULT.nc), as it does options, not by its Python type
 typer.core.TyperArgument.display_type_rich = lambda self, ctx: None  # type: ignore[method-assign]
 
 Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="print errors only")]
 Verbose = Annotated[bool, typer.Option("--verbose", "-v", help="also print informational messages")]
+Force = Annotated[bool, typer.Option("--force", "-f", help="replace the output file if it exists")]
+
+
+def main() -> None:
+    """The console entry point: every failure ends as one paragraph on stderr and exit 1 (the run or
+    the machine failed) or 2 (bad input), never a traceback (``--debug``: the traceback as well)."""
+    debug = "--debug" in sys.argv[1:]
+    if debug:
+        sys.argv.remove("--debug")
+    signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM stops a command as Ctrl-C does
+    try:
+        app()
+    except KeyboardInterrupt:
+        _fail(EXIT_FAILED, "interrupted while no time loop was running; nothing more was written", debug)
+    except MemoryError:
+        _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
+    except RecursionError:
+        _fail(EXIT_BAD_INPUT, "the input is nested too deeply to read", debug)
+    except OSError as e:
+        _fail(EXIT_FAILED, f"{e}", debug)
+    except Exception as e:  # a defect of tocabs: say so in one paragraph
+        _fail(EXIT_FAILED, f"internal error ({type(e).__name__}: {e}); run again with --debug for the traceback", debug)
+
+
+def _fail(code: int, message: str, debug: bool) -> None:
+    if debug:
+        import traceback
+
+        traceback.print_exc()
+    typer.echo(f"error: {message}", err=True)
+    sys.exit(code)
 
 
 def _print_version(value: bool) -> None:
@@ -89,11 +125,6 @@ def _setup_logging(quiet: bool, verbose: bool = False) -> None:
     level = logging.ERROR if quiet else logging.INFO if verbose else logging.WARNING
     _HANDLER.setLevel(level)
     log.setLevel(min(level, logging.WARNING))
-
-
-def _bad_input(message: str) -> typer.Exit:
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(EXIT_BAD_INPUT)
 
 
 def _stderr_console() -> Console:
@@ -139,7 +170,10 @@ def _load(text: str, source: str) -> System:
     try:
         return load_case_text(text, source=source)
     except CaseError as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
+
+
+OPTIONS = {"duration": "--duration", "output_interval": "--output-interval"}  # settings the run command overrides
 
 
 def _override(value: str | None, flag: str) -> float | None:
@@ -148,7 +182,37 @@ def _override(value: str | None, flag: str) -> float | None:
     try:
         return to_si(value, "s")
     except ValueError as e:
-        raise _bad_input(f"{flag}: got {show(value)}, expected {describe('s', gt=0)}: {e}.") from None
+        raise bad_input(f"{flag}: got {show(value)}, expected {describe('s', gt=0)}: {e}.") from None
+
+
+def _with_overrides(system: System, given: dict[str, str | None]) -> System:
+    """``system`` with the settings given on the command line (``given``: setting name -> the text typed);
+    a refused value is bad input naming the option, not the case key it replaces."""
+    values = {k: _override(v, OPTIONS[k]) for k, v in given.items() if v is not None}
+    try:
+        return system.with_settings(**values) if values else system
+    except ModelError as e:
+        name = e.location[-1] if e.location[:1] == ("simulation",) else None
+        if name in values:
+            raise bad_input(f"{OPTIONS[name]}: got {show(given[name])}, expected {e.expected}") from None
+        raise bad_input(str(e)) from None
+
+
+def _check_output(output: Path, force: bool) -> None:
+    """Exit 2 when ``output`` exists (without ``force``), is a folder, or its folder is missing or
+    cannot be written: checked before any work."""
+    try:
+        check_output_path(output, force)
+    except OSError as e:
+        raise bad_input(str(e)) from None
+
+
+def _write_or_exit(write: Callable[[], Path], output: Path) -> Path:
+    """``write()``; a refused write (permissions, disk full) exits 1 with the reason."""
+    try:
+        return write()
+    except OSError as e:
+        raise failed(f"cannot write {output}: {e.strerror or e}") from None
 
 
 def _simulate_and_save(
@@ -157,27 +221,29 @@ def _simulate_and_save(
     output: Path,
     quiet: bool,
     controllers: list[Controller],
-    **settings: float | None,
+    force: bool = False,
 ) -> Result:
     """Run with ``controllers``, writing the netCDF file as the run goes (a killed run leaves every output
-    so far), and report; exits 1 on failure, 2 on bad settings or an unwritable output."""
+    so far), and report; exits 1 on failure, 2 on bad settings or an output that exists (without
+    ``force``), is a folder, or whose folder is missing or not writable."""
+    _check_output(output, force)
     try:
-        output.parent.mkdir(parents=True, exist_ok=True)
         with _ProgressBar(enabled=not quiet) as progress:
             result = simulate(
-                system, progress=progress, case_text=text, output=output, controllers=controllers, **settings
+                system, progress=progress, case_text=text, output=output, controllers=controllers, overwrite=force
             )
     except ModelError as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
+    except (FileExistsError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
+        raise bad_input(str(e)) from None
     except OSError as e:
-        raise _bad_input(f"cannot write {output}: {e}") from None
+        raise failed(f"cannot write {output}: {e}") from None
     except SimulationError as e:  # no steady state to start from, or a failure with no results to keep
-        typer.echo(f"error: {e}", err=True)
-        raise typer.Exit(EXIT_FAILED) from None
+        raise failed(str(e)) from None
     if not result.ok:
-        last = float(result.dataset["time"][-1]) if result.dataset.sizes["time"] else 0.0
-        typer.echo(f"error: the run stopped early; results up to t={last:g} s saved in {output}", err=True)
-        raise typer.Exit(EXIT_FAILED)
+        saved = result.saved_until
+        where = f"results up to t={saved:g} s saved in {output}" if saved is not None else f"no results in {output}"
+        raise failed(f"the run {result.status}; {where}")
     if not quiet:
         typer.echo(_summary(result, output))
     return result
@@ -214,7 +280,7 @@ def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:
     for item in filter(None, rest.split(",")):
         dim, eq, value = (s.strip() for s in item.partition("="))
         if not eq or not dim or not value:
-            raise _bad_input(f'--var: got {show(spec)}, expected NAME or NAME:DIM=VALUE,... e.g. "link_tension:link=0"')
+            raise bad_input(f'--var: got {show(spec)}, expected NAME or NAME:DIM=VALUE,... e.g. "link_tension:link=0"')
         select[dim] = int(value) if re.fullmatch(r"[+-]?\d+", value) else value
     return name.strip(), select
 
@@ -238,7 +304,7 @@ def _save_figures(sources: list[xr.Dataset], labels: list[str], specs: list[str]
                 written.append(out_dir / f"{label}_shape_{view}.png")
                 plot_shapes(ds, view=view).savefig(written[-1], dpi=120)
     except ValueError as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
     return written
 
 
@@ -254,6 +320,7 @@ def run(
     ] = None,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
     verbose: Verbose = False,
+    force: Force = False,
 ) -> None:
     """Simulate a case (with the autopilots of its [[controllers]]) and write the results to a netCDF file.
 
@@ -267,36 +334,34 @@ def run(
       tocabs run examples/ship_turn.toml -o turn.nc --duration "60 s" --output-interval "0.5 s"
     """
     _setup_logging(quiet, verbose)
-    text = _read_text(case)
-    system = _load(text, str(case))
-    controllers = load_controllers(text, str(case))  # the case is valid: _load checked it
-    settings = {
-        "duration": _override(duration, "--duration"),
-        "output_interval": _override(output_interval, "--output-interval"),
-    }
-    _simulate_and_save(system, text, output, quiet, controllers, **settings)
+    _check_output(output, force)
+    with Interrupts() as stop:  # from here on a signal is a flag that simulate reads: never lost
+        text = _read_text(case)
+        system = _load(text, str(case))
+        controllers = load_controllers(text, str(case))  # the case is valid: _load checked it
+        system = _with_overrides(system, {"duration": duration, "output_interval": output_interval})
+        stop.raise_if_stopped()
+        _simulate_and_save(system, text, output, quiet, controllers, force)
 
 
 def _read_text(path: Path) -> str:
     try:
-        return path.read_text(encoding="utf-8")
+        return path.read_text(encoding="utf-8-sig")  # a byte-order mark is not part of the TOML
     except (OSError, UnicodeDecodeError) as e:
-        raise _bad_input(f"cannot read {path}: {e}") from None
+        raise bad_input(f"cannot read {path}: {e}") from None
 
 
 def _open_results(paths: list[Path]) -> list[tuple[xr.Dataset, str]]:
     """Result datasets and labels of ``paths``; a file that is not a readable result is bad input (exit 2)."""
-    from tocabs.plot import open_result
-
     opened = []
     for path in paths:
         try:
-            opened.append(open_result(path))
-        except (OSError, ValueError) as e:
-            raise _bad_input(f"cannot read the results: {path} is not a readable netCDF file ({e})") from None
+            opened.append((open_result(path), path.stem))
+        except ResultReadError as e:
+            raise bad_input(str(e)) from None
     for (ds, _), path in zip(opened, paths, strict=True):
         if "node_position" not in ds or "time" not in ds.dims:
-            raise _bad_input(f"{path} is not a tocabs result file (it has no node_position over time)")
+            raise bad_input(f"{path} is not a tocabs result file (it has no node_position over time)")
     return opened
 
 
@@ -381,14 +446,12 @@ def demo(
     try:
         runs = run_rates(system, text)
     except SteadyStateError as e:
-        typer.echo(f"error: no steady state to start from: {e}", err=True)
-        raise typer.Exit(EXIT_FAILED) from None
+        raise failed(f"no steady state to start from: {e}") from None
     output_dir.mkdir(parents=True, exist_ok=True)
     for rate, result in runs.items():
-        output = result.to_netcdf(output_dir / f"payout_{rate:g}ftps.nc")
+        output = result.to_netcdf(output_dir / f"payout_{rate:g}ftps.nc", overwrite=True)  # the demo's own files
         if not result.ok:
-            typer.echo(f"error: the {rate:g} ft/s run {result.status}; its results are in {output}", err=True)
-            raise typer.Exit(EXIT_FAILED)
+            raise failed(f"the {rate:g} ft/s run {result.status}; its results are in {output}")
         if not quiet:
             typer.echo(_summary(result, output))
     stop = max(system.payout.rate.times)
@@ -408,6 +471,7 @@ def steady(
     ],
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no summary line")] = False,
     verbose: Verbose = False,
+    force: Force = False,
 ) -> None:
     """Solve the steady tow (equilibrium in the mean ship frame at the t = 0 speed and heading).
 
@@ -418,14 +482,13 @@ def steady(
       tocabs steady examples/towed_body.toml -o steady.nc
     """
     _setup_logging(quiet, verbose)
+    _check_output(output, force)
     system = _load(_read_text(case), str(case))
     try:
         state = steady_state(system)
-    except SteadyStateError as e:
-        typer.echo(f"error: {e}", err=True)
-        raise typer.Exit(EXIT_FAILED) from None
-    output.parent.mkdir(parents=True, exist_ok=True)
-    state.to_netcdf(output)
+    except SimulationError as e:  # no equilibrium, or one too large to solve
+        raise failed(str(e)) from None
+    _write_or_exit(lambda: state.to_netcdf(output, overwrite=force), output)
     if not quiet:
         ds = state.dataset
         parts = [f"steady state: tow tension {float(ds['tow_tension'][0]):.4g} N"]
@@ -456,9 +519,8 @@ def modes(
     system = _load(_read_text(case), str(case))
     try:
         lin = linearize(system)
-    except SteadyStateError as e:
-        typer.echo(f"error: {e}", err=True)
-        raise typer.Exit(EXIT_FAILED) from None
+    except SimulationError as e:
+        raise failed(str(e)) from None
     m = lin.modes(count=count)
     console = Console()
     console.print(f"{'mode':>4} {'omega (rad/s)':>14} {'f (Hz)':>10} {'period (s)':>11} {'damping':>9}")
@@ -491,6 +553,7 @@ def animate(
     frames: Annotated[int, typer.Option("--frames", min=2, help="at most this many frames", metavar="N")] = 200,
     quiet: Quiet = False,
     verbose: Verbose = False,
+    force: Force = False,
 ) -> None:
     """Animate the cable shape over time as a GIF.
 
@@ -503,11 +566,11 @@ def animate(
     from tocabs.plot import animate_shapes
 
     if view not in ("side", "top"):
-        raise _bad_input(f'--view: got {show(view)}, expected "side" or "top"')
+        raise bad_input(f'--view: got {show(view)}, expected "side" or "top"')
     _setup_logging(quiet, verbose)
+    _check_output(output, force)
     ds = _open_results([result_file])[0][0]
-    output.parent.mkdir(parents=True, exist_ok=True)
-    path = animate_shapes(ds, output, view=view, fps=fps, max_frames=frames)
+    path = _write_or_exit(lambda: animate_shapes(ds, output, view=view, fps=fps, max_frames=frames), output)
     if not quiet:
         typer.echo(f"wrote {path}")
 

@@ -16,14 +16,9 @@ import xarray as xr
 
 from tocabs.case import to_si
 from tocabs.case.errors import show
+from tocabs.cli.errors import bad_input
+from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.results.statistics import DEFAULT_VARIABLES, STATISTICS, statistics
-
-EXIT_BAD_INPUT = 2
-
-
-def _bad_input(message: str) -> typer.Exit:
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(EXIT_BAD_INPUT)
 
 
 def stats(
@@ -45,21 +40,20 @@ def stats(
     """Statistics of a run's time series: mean, std, min, max, significant amplitude (2 std) and the most
     probable maximum (mean + std sqrt(2 ln(D / Tz)), Rayleigh peaks) over a stated duration."""
     try:
-        with xr.open_dataset(result, engine="h5netcdf") as f:
-            ds = f.load()
-    except (OSError, ValueError) as error:
-        raise _bad_input(f"{result}: cannot be read as a tocabs result file ({error})") from None
+        ds = open_result(result)
+    except ResultReadError as error:
+        raise bad_input(f"{result}: cannot be read as a tocabs result file ({error})") from None
     span = _seconds(duration, "--duration")
     start = _seconds(skip, "--skip") or 0.0
     if span is not None and not (math.isfinite(span) and span > 0):
-        raise _bad_input(f"--duration: got {show(duration)}, expected a positive time")
+        raise bad_input(f"--duration: got {show(duration)}, expected a positive time")
     names = tuple(var) if var else tuple(v for v in DEFAULT_VARIABLES if v in ds)
     if "time" not in ds.dims:
-        raise _bad_input(f"{result}: holds no time series (no time dimension)")
+        raise bad_input(f"{result}: holds no time series (no time dimension)")
     try:
         table = statistics(ds.sel(time=slice(start, None)), names, span)
     except ValueError as error:
-        raise _bad_input(f"{result}: {error}") from None
+        raise bad_input(f"{result}: {error}") from None
     rows = _rows(table, names)
     if as_json:
         typer.echo(json.dumps({"duration": table.attrs["duration"], "statistics": rows}, indent=2))
@@ -79,7 +73,7 @@ def _seconds(value: str | None, option: str) -> float | None:
     try:
         return to_si(value, "s")
     except ValueError as error:
-        raise _bad_input(f'{option}: got {show(value)}, expected a time such as "3 h": {error}') from None
+        raise bad_input(f'{option}: got {show(value)}, expected a time such as "3 h": {error}') from None
 
 
 def _rows(table: xr.Dataset, names: tuple[str, ...]) -> list[dict]:

@@ -18,16 +18,12 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from tocabs.case import CaseError, to_si
 from tocabs.case.errors import show
+from tocabs.cli.errors import EXIT_FAILED, bad_input
+from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.evaluate import COMPLETED, COMPUTES
 from tocabs.sweeps.execute import SCHEDULER_ENV
 
-EXIT_FAILED, EXIT_BAD_INPUT = 1, 2
 MAX_REASONS = 3  # failed points listed in the summary
-
-
-def _bad_input(message: str) -> typer.Exit:
-    typer.echo(f"error: {message}", err=True)
-    return typer.Exit(EXIT_BAD_INPUT)
 
 
 def _pairs(items: list[str], option: str, example: str) -> dict[str, str]:
@@ -35,9 +31,9 @@ def _pairs(items: list[str], option: str, example: str) -> dict[str, str]:
     for item in items:
         key, eq, values = (s.strip() for s in item.partition("="))
         if not eq or not key or not values:
-            raise _bad_input(f"{option}: got {show(item)}, expected KEY=VALUES, e.g. {example}")
+            raise bad_input(f"{option}: got {show(item)}, expected KEY=VALUES, e.g. {example}")
         if key in out:
-            raise _bad_input(f"{option}: {key} given twice")
+            raise bad_input(f"{option}: {key} given twice")
         out[key] = values
     return out
 
@@ -48,7 +44,7 @@ def _seconds(value: str | None, option: str) -> float | None:
     try:
         return to_si(value, "s")
     except ValueError as e:
-        raise _bad_input(f'{option}: got {show(value)}, expected a time such as "60 s": {e}') from None
+        raise bad_input(f'{option}: got {show(value)}, expected a time such as "60 s": {e}') from None
 
 
 class _PointProgress:
@@ -144,15 +140,15 @@ def sweep(
     try:
         table = read_table(read_case(case)[0])
     except CaseError as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
     sets, drawn = {**table.sets, **sets}, {**table.draws, **drawn}
     if not sets and not drawn:
-        raise _bad_input(
+        raise bad_input(
             'sweep: nothing to sweep: give --set KEY=VALUES (e.g. --set "ship.speed=2,5,8kn"), --draw, or a [sweep] '
             "table in the case"
         )
     if compute not in COMPUTES:
-        raise _bad_input(f"--compute: got {show(compute)}, expected one of {', '.join(COMPUTES)}")
+        raise bad_input(f"--compute: got {show(compute)}, expected one of {', '.join(COMPUTES)}")
     zips = table.zips + [[k.strip() for k in group.split(",")] for group in zip_ or []]
     draws = table.count if draws is None else draws
     seed = table.seed if seed is None else seed
@@ -166,24 +162,24 @@ def sweep(
             _seconds(transient, "--transient") or 0.0,
         )
     except ValueError as e:
-        raise _bad_input(f"--quantity: {e}") from None
+        raise bad_input(f"--quantity: {e}") from None
     try:
         plan = make_plan(case, make_sweep(sets, zips=zips, draws=drawn, count=draws, seed=seed), task)
     except SweepError as e:
-        raise _bad_input(f"sweep: {e}") from None
+        raise bad_input(f"sweep: {e}") from None
     except CaseError as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
     started = time.perf_counter()
     progress = _PointProgress(enabled=not quiet)
     try:
         ds = run_plan(plan, jobs=jobs, scheduler=scheduler, output=output, resume=resume, progress=progress)
     except SweepError as e:
-        raise _bad_input(f"sweep: {e}") from None
+        raise bad_input(f"sweep: {e}") from None
     except SweepInterrupted as e:
         typer.echo(f"error: the sweep stopped: {e}; results so far in {output}", err=True)
         raise typer.Exit(EXIT_FAILED) from None
     except OSError as e:
-        raise _bad_input(f"cannot write {output}: {e}") from None
+        raise bad_input(f"cannot write {output}: {e}") from None
     finally:
         progress.close()
     failed = [(i, s) for i, s in enumerate(ds["status"].values.ravel()) if s != COMPLETED]
@@ -231,22 +227,19 @@ def chart(
 
       tocabs chart chart.nc -o figures --var cable_tension --var body_depth --contour
     """
-    import xarray as xr
-
     from tocabs.plot.chart import SPEED, plot_contour, plot_lines, tow_chart
 
     try:
-        with xr.open_dataset(sweep_file, engine="h5netcdf") as opened:
-            ds = opened.load()
-    except (OSError, ValueError) as e:
-        raise _bad_input(f"cannot read {sweep_file}: {e}") from None
+        ds = open_result(sweep_file)
+    except ResultReadError as e:
+        raise bad_input(str(e)) from None
     if "status" not in ds:
-        raise _bad_input(f"{sweep_file} is not a sweep (no status variable): make it with tocabs sweep")
+        raise bad_input(f"{sweep_file} is not a sweep (no status variable): make it with tocabs sweep")
     picks = _pairs(select or [], "--select", "body=fish")
     try:
         ds = ds.sel({d: _label_value(ds, d, v) for d, v in picks.items()})
     except (KeyError, ValueError) as e:
-        raise _bad_input(f"--select: {e}") from None
+        raise bad_input(f"--select: {e}") from None
     dims = list(ds["status"].dims)
     out = {}
     try:
@@ -262,7 +255,7 @@ def chart(
             else:
                 out[name] = plot_lines(ds, name, first, lines=other)
     except ValueError as e:
-        raise _bad_input(str(e)) from None
+        raise bad_input(str(e)) from None
     output_dir.mkdir(parents=True, exist_ok=True)
     for name, fig in out.items():
         path = output_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", name) + ".png")

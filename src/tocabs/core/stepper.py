@@ -23,7 +23,7 @@ from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJE
 from tocabs.core.rhs import evaluate, sample
 from tocabs.core.slack import after_step
 
-OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH = 0, 1, 2, 3, 4  # messages: tocabs.analysis.status
+OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH, INTERRUPTED = 0, 1, 2, 3, 4, 5  # tocabs.analysis.status
 DRIFT_LIMIT = 0.05
 
 Method = namedtuple("Method", "a b c e adaptive fsal order rtol atol max_step")
@@ -118,14 +118,16 @@ def project(y, lay):
     return drift
 
 
-@njit(cache=True)
-def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
+@njit(cache=True, nogil=True)
+def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
     """Integrate y from t through every time of t_out, sampling outputs there.
 
     y (lay.size,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted
     times the steps must not cross. meth: :data:`Method`. m, dr, wk: model, drive, work
     (tocabs.core.arrays). out: tocabs.core.rhs.Outputs with at least len(t_out) rows, receiving the
     samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
+    stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
+    INTERRUPTED at once. Runs without the interpreter lock.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
@@ -147,6 +149,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
         while t < target:
+            if stop[0] != 0:
+                return INTERRUPTED, t, h, i_out
             while ist < stops.shape[0] and stops[ist] <= t:
                 ist += 1
             t_end = target

@@ -18,6 +18,7 @@ from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
 from tocabs.plot.style import force_scale, payout_periods, short_label
+from tocabs.results.ncfile import open_result as read_result
 
 Source = xr.Dataset | str | Path
 MAX_LINES = 12  # lines one variable may draw per result; select entries of larger dimensions
@@ -30,8 +31,7 @@ def open_result(source: Source) -> tuple[xr.Dataset, str]:
     if isinstance(source, xr.Dataset):
         return source, source.attrs.get("title") or "result"
     path = Path(source)
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return ds.load(), path.stem
+    return read_result(path), path.stem
 
 
 def plot_timeseries(

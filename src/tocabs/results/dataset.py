@@ -80,7 +80,8 @@ def make_dataset(
     theta2 = np.degrees(np.arcsin(np.clip(-u[..., 1], -1.0, 1.0)))
     theta1 = np.degrees(np.arctan2(u[..., 2], -u[..., 0]))
     link_len = lengths
-    cable_len = np.stack([np.nansum(link_len[:, idx], axis=1) for idx in topo.cable_links], axis=1)
+    # a running sum along each row: the same value whatever rows are made together (files appended by chunks)
+    cable_len = np.stack([np.nancumsum(link_len[:, idx], axis=1)[:, -1] for idx in topo.cable_links], axis=1)
     bnode = topo.body_node
     cable_names = list(topo.cable_names)
     nb = len(topo.body_names)
@@ -145,10 +146,8 @@ def make_dataset(
         "link_theta1": (("time", "link"), theta1, "deg", "link angle theta1 (rotation about y of M, Eq. 2)"),
         "link_theta2": (("time", "link"), theta2, "deg", "link angle theta2 (rotation about z of M, Eq. 2)"),
     }
-    went_slack = slack.any(axis=0)
     if samples.slack is not None:
         data.update(slack_record(samples.slack, times))
-        went_slack |= np.nan_to_num(samples.slack[:, 1]) > 0
     ds = xr.Dataset(
         {
             name: xr.Variable(dims, values, {"units": unit, "long_name": long})
@@ -182,7 +181,7 @@ def make_dataset(
         rtol=cfg.rtol,
         atol=cfg.atol,
         step=cfg.step,
-        slack_links=int(went_slack.sum()),
+        slack_links=int(went_slack(ds).sum()),
         **stats,
     )
     add_scene(ds, system, case_text)
@@ -259,3 +258,12 @@ def slack_record(record: np.ndarray, times: np.ndarray) -> dict[str, tuple]:
         "snap_tension": (("link",), record[:, 2], "N", "peak tension after the link first went slack (snap load)"),
         "snap_time": (("link",), record[:, 3], "s", "time of the peak snap tension"),
     }
+
+
+def went_slack(ds: xr.Dataset) -> np.ndarray:
+    """(link,) bool: the links slack in some row of ``ds`` or with a slack episode in its slack record
+    (the ``slack_links`` attribute counts them)."""
+    went = ds["slack"].values.any(axis=0)
+    if "slack_episodes" in ds:
+        went |= np.nan_to_num(ds["slack_episodes"].values) > 0
+    return went
