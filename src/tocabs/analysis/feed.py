@@ -76,7 +76,12 @@ def remesh(system: System, topo: Topology, lay: StateLayout, y: np.ndarray, t: f
     quaternions(new_y, new_lay)[:] = quaternions(y, lay)
     body_rates(new_y, new_lay)[:] = body_rates(y, lay)
     variable_lengths(new_y, new_lay)[:] = new_l0
-    return replace(system, cables=cables), new_y
+    # validated but for the pay-out capacity: the case's check covered the whole schedule from t = 0 with
+    # the cable as loaded, which the cable shortened by reel-in so far would fail (reel-ins it accepted
+    # must complete; the runtime guard above stops one at the shortest cable)
+    remeshed = replace(system, cables=cables, payout=None)
+    object.__setattr__(remeshed, "payout", po)
+    return remeshed, new_y
 
 
 @dataclass(frozen=True)

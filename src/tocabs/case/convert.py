@@ -21,6 +21,7 @@ from tocabs.case.schema import (
 from tocabs.control import Controller, DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
 from tocabs.model import (
     Anchor,
+    BranchPoint,
     Cable,
     CableType,
     Environment,
@@ -43,8 +44,40 @@ from tocabs.model.errors import Location, key_path
 CABLE_KEYS = {"origin": "from", "body": "to"}
 
 
+def _cross_references(case: CaseModel, source: str) -> None:
+    """Every name that refers to nothing (cable types, bodies and anchors, branch cables) and every body
+    or anchor no cable ends at, reported together; a single one is left to the model's own check (the
+    same message)."""
+    types, cables = sorted(case.cable_types), [c.name for c in case.cables]
+    ends = sorted({*case.bodies, *case.anchors})
+    problems = []
+    used = set()
+    for i, c in enumerate(case.cables):
+        for k, sec in enumerate(c.sections):
+            if sec.type not in case.cable_types:
+                expected = "one of the cable types: " + ", ".join(types)
+                at = f"cables[{i}].sections[{k}].type"
+                problems.append(Problem(at, f"got {show(sec.type)}, expected {expected}"))
+        if c.to is not None:
+            used.add(c.to)
+            if c.to not in ends:
+                expected = "a defined body or anchor: " + (", ".join(ends) or "(none defined)")
+                problems.append(Problem(f"cables[{i}].to", f"got {show(c.to)}, expected {expected}"))
+        if isinstance(c.from_, BranchPoint) and c.from_.cable not in cables:
+            expected = "a point on one of the cables: " + ", ".join(cables)
+            problems.append(Problem(f"cables[{i}].from", f"got {show(str(c.from_))}, expected {expected}"))
+    for kind, names in (("bodies", sorted(case.bodies)), ("anchors", sorted(case.anchors))):
+        for b in names:
+            if b not in used:
+                what = "a body" if kind == "bodies" else "an anchor"
+                problems.append(Problem(f"{kind}.{b}", f"got {show(b)}, expected {what} at the end of a cable"))
+    if len(problems) > 1:
+        raise CaseError(problems, source)
+
+
 def to_system(case: CaseModel, source: str = "case") -> System:
     """Build the :class:`System` a validated case describes; raises :class:`CaseError`."""
+    _cross_references(case, source)
     try:
         system = System(
             cables=tuple(_cable(i, c) for i, c in enumerate(case.cables)),

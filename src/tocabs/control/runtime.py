@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 from typing import NamedTuple
 
 import numpy as np
@@ -27,7 +28,7 @@ class ControlRuntime:
     """
 
     def __init__(self, system: System, controllers: list[Controller], surface_names: list[str]) -> None:
-        self.controllers = list(controllers)
+        self.controllers = [_own_copy(c) for c in controllers]  # runs in two threads never share state
         self.names = surface_names
         surfaces = [sf for b in system.bodies if isinstance(b, RigidBody) for sf in b.surfaces]
         self.controlled = np.array([sf.controlled for sf in surfaces], dtype=bool)
@@ -76,3 +77,14 @@ class ControlRuntime:
             )  # fmt: skip
         deflections = dict(zip(self.names, map(float, rec["deflection"]), strict=True))
         return Sensors(t, float(np.linalg.norm(rec["tow_force"])), bodies, deflections)
+
+
+def _own_copy(controller: Controller) -> Controller:
+    """A deep copy of ``controller`` for one run (a controller's state belongs to the run using it)."""
+    try:
+        return copy.deepcopy(controller)
+    except Exception as error:  # a user's controller holding something that cannot be copied (a lock, a file)
+        raise TypeError(
+            f"controller {controller.name!r}: cannot be copied for this run ({type(error).__name__}: {error}); "
+            "each run works on its own copy of its controllers, so that runs side by side never share state"
+        ) from None

@@ -304,12 +304,15 @@ class RecordFile:
 
 
 def check_output_path(path: Path, overwrite: bool) -> None:
-    """Refuse an output path whose folder is missing, or that exists while ``overwrite`` is false
-    (FileExistsError, FileNotFoundError, IsADirectoryError: messages name the path)."""
+    """Refuse an output path whose folder is missing or cannot be written, that is a folder, or that
+    exists while ``overwrite`` is false (FileNotFoundError, PermissionError, IsADirectoryError,
+    FileExistsError: messages name the path)."""
     if not path.parent.is_dir():
         raise FileNotFoundError(f"the folder {path.parent} of the output {path} does not exist (create it first)")
     if path.is_dir():
         raise IsADirectoryError(f"the output {path} is a folder, expected a file name")
+    if not os.access(path.parent, os.W_OK | os.X_OK):
+        raise PermissionError(f"the folder {path.parent} of the output {path} cannot be written (permission denied)")
     if path.exists() and not overwrite:
         raise FileExistsError(f"the output {path} exists; give --force (Python: overwrite=True) to replace it")
 

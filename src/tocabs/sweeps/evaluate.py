@@ -154,9 +154,12 @@ def _compute(system: System, doc: Mapping[str, Any], task: Task, source: str) ->
             out[name] = v
         return out
     from tocabs.analysis.simulate import simulate
+    from tocabs.analysis.status import Outcome
 
     controllers = to_controllers(CaseModel.model_validate(doc), source)
     result = simulate(system, duration=task.duration, output_interval=task.output_interval, controllers=controllers)
+    if result.status.outcome is Outcome.INTERRUPTED:  # Ctrl-C stops the sweep, not just this point
+        raise KeyboardInterrupt
     if not result.ok:
         return f"the run {result.status}"
     ds = result.dataset
