@@ -11,7 +11,8 @@ from numbers import Integral, Real
 
 from tocabs.analysis.initial import InitialState
 from tocabs.control.base import Controller
-from tocabs.model import System
+from tocabs.control.pid import targets
+from tocabs.model import RigidBody, System
 from tocabs.model.settings import METHODS, STARTS
 
 SETTING_UNITS = {"duration": "s", "output_interval": "s", "step": "s", "max_step": "s", "rtol": "", "atol": ""}
@@ -123,3 +124,22 @@ def check_simulate(
     if output is not None and not isinstance(output, (str, os.PathLike)):
         raise refuse(TypeError, f, "output", output, "None or the path of a netCDF file to write")
     check_controllers(f, controllers)
+    check_targets(f, system, controllers)
+
+
+def check_targets(function: str, system: System, controllers: Sequence[Controller]) -> None:
+    """The body and surface of each autopilot (tocabs.control.pid) exist, the surface controlled (other
+    laws name their surfaces only when called: tocabs.control.ControllerError at that time)."""
+    rigid = {b.name: b for b in system.bodies if isinstance(b, RigidBody)}
+    controlled = [f"{b}.{sf.name}" for b, body in rigid.items() for sf in body.surfaces if sf.controlled]
+    for i, c in enumerate(controllers):
+        found = targets(c)
+        if found is None:
+            continue
+        body, surface = found
+        if body not in rigid:
+            expected = "one of the rigid bodies: " + (", ".join(rigid) or "(none)")
+            raise refuse(ValueError, function, f"controllers[{i}] ({c.name!r}) body", body, expected)
+        if surface not in controlled:
+            expected = "one of the controlled surfaces: " + (", ".join(controlled) or "(none: set controlled=True)")
+            raise refuse(ValueError, function, f"controllers[{i}] ({c.name!r}) surface", surface, expected)

@@ -36,7 +36,7 @@ import numpy as np
 import scipy.linalg
 import xarray as xr
 
-from tocabs.analysis.arguments import check_instance, check_number, check_system
+from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.steady import SteadyState, solve_steady, tangent_basis
 from tocabs.core.equilibrium import jacobian, make_probe, respond
 from tocabs.core.layout import (
@@ -100,13 +100,16 @@ class LinearModel:
         """Eigen-modes of the cable and bodies (the frame states' zero eigenvalues left out).
 
         One entry per complex-conjugate pair (and per real eigenvalue, as MATLAB's ``damp``), in
-        ascending natural frequency; ``count`` keeps the lowest ones. Variables: eigenvalue (mode)
-        1/s; natural_frequency |lambda| rad/s; damping_ratio -Re(lambda)/|lambda|; shape (mode,
-        coordinate) complex shape in the minimal coordinates; node_shape (mode, node, axis) the node
-        displacements in M; modal_mass (mode) shape^H M shape, kg m^2 per unit shape. Shapes are
-        scaled so their largest node displacement is 1 and real positive; they are orthogonal in the
-        mass matrix (for coinciding eigenvalues, made so; real where the modes are undamped).
+        ascending natural frequency; ``count`` (an integer >= 1, or None: all) keeps the lowest ones.
+        Variables: eigenvalue (mode) 1/s; natural_frequency |lambda| rad/s; damping_ratio
+        -Re(lambda)/|lambda|; shape (mode, coordinate) complex shape in the minimal coordinates;
+        node_shape (mode, node, axis) the node displacements in M; modal_mass (mode) shape^H M shape,
+        kg m^2 per unit shape. Shapes are scaled so their largest node displacement is 1 and real
+        positive; they are orthogonal in the mass matrix (for coinciding eigenvalues, made so; real
+        where the modes are undamped).
         """
+        if count is not None:
+            check_count("LinearModel.modes", "count", count, 1)
         nq = self.n_coordinates
         lam, vec = scipy.linalg.eig(self.A[: 2 * nq, : 2 * nq])
         keep = np.flatnonzero(lam.imag >= 0.0)

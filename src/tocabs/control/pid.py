@@ -78,6 +78,12 @@ class _Law:
                 part.reset()
 
 
+def targets(controller: Controller) -> tuple[str, str] | None:
+    """(body, surface) that an autopilot of this module senses and commands; None for another law."""
+    law = controller.law
+    return (law.body, law.surface) if isinstance(law, _Law) else None
+
+
 @dataclass
 class _DepthLaw(_Law):
     setpoint: float | Schedule

@@ -2,9 +2,13 @@
 
 from __future__ import annotations
 
+import math
+import sys
 from dataclasses import dataclass
 
 from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
+
+MAX_D = math.sqrt(sys.float_info.max)  # m: a larger diameter overflows its section area
 
 
 @dataclass(frozen=True)
@@ -35,6 +39,8 @@ class CableType:
     def __post_init__(self) -> None:
         p = ("cable_types", self.name)
         object.__setattr__(self, "diameter", check_positive((*p, "diameter"), self.diameter, "m"))
+        if not math.isfinite(self.diameter * self.diameter):  # the section area, buoyancy and added mass need d^2
+            raise ModelError((*p, "diameter"), self.diameter, f"a diameter in m whose square is finite (<= {MAX_D:g})")
         object.__setattr__(
             self, "mass_per_length", check_positive((*p, "mass_per_length"), self.mass_per_length, "kg/m")
         )

@@ -80,6 +80,7 @@ class System:
         for a in sorted(anchors - set(used)):
             raise ModelError(("anchors", a), a, "an anchor at the end of a cable (no cable ends at it)")
         _check_boundaries(self, anchors & set(used))
+        _check_speed(self)
         for b in sorted(bodies - set(used)):
             raise ModelError(("bodies", b), b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
@@ -171,6 +172,27 @@ def _check_payout(system: System) -> None:
         raise ModelError(
             ("payout", "rate"), f"{-low:g} m reeled in", f"at most {room_in:g} m (the cable's length above its minimum)"
         )
+
+
+SOUND_SPEED = {"water": 1480.0, "air": 343.0}  # m/s, at 10-20 deg C: the drag model's incompressible-flow limit
+
+
+def _check_speed(system: System) -> None:
+    """Ship speeds below the speed of sound of every fluid the cable may meet (air too, above a free
+    surface): tocabs' drag, lift and added mass are those of incompressible flow, and a faster tow
+    (such as 1e6 kn) would only make the integrator crawl through meaningless forces."""
+    env = system.environment
+    media = [env.fluid] + (["air"] if env.free_surface is not None else [])
+    limits = [(SOUND_SPEED[f], f) for f in media if f in SOUND_SPEED]
+    if not limits:
+        return
+    limit, fluid = min(limits)
+    speeds = np.abs(np.asarray(system.ship.speed.values, dtype=float))
+    if speeds.max(initial=0.0) >= limit:
+        raise ModelError(
+            ("ship", "speed"), list(system.ship.speed.values),
+            f"speeds below the speed of sound in {fluid} ({limit:g} m/s): the loads are those of incompressible flow",
+        )  # fmt: skip
 
 
 def _check_boundaries(system: System, anchored: set[str]) -> None:

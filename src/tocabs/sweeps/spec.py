@@ -4,7 +4,8 @@ Values of a key (on the command line, ``--set KEY=VALUES``, or in a mapping):
 - a list, ``2,5,8kn`` or ``2 kn, 5 kn, 8 kn`` (items without a unit take the last item's unit), or a
   list of case values (numbers, strings with units) from Python or a ``[sweep]`` table;
 - a range ``START:STOP:COUNT[UNIT]``, ``500:2000:4 m``: COUNT values evenly spaced from START to STOP,
-  both included (integers where START and STOP are integers and every value is a whole number);
+  both included (integers where START and STOP are integers and every value is a whole number); a
+  COUNT of 1 needs START = STOP (one value cannot span a range: refused);
 - names or flags (``dopri5,rk4``, ``true,false``) for keys that are not quantities.
 Keys zipped together share one dimension (their lists must be equally long), named by the first key.
 Monte Carlo draws: ``KEY=uniform(LOW,HIGH)UNIT``, ``normal(MEAN,SD)UNIT``, ``integers(LOW,HIGH)`` (both
@@ -191,6 +192,9 @@ def parse_values(key: str, text: str) -> tuple[object, ...]:
         if count < 1:
             raise SweepError(key, f"got {text!r}: a range START:STOP:COUNT needs COUNT >= 1")
         start, stop = m["start"], m["stop"]
+        if count == 1 and float(start) != float(stop):
+            raise SweepError(key, f"got {text!r}: one value cannot span {start} to {stop}; give COUNT >= 2, "
+                             f"or the single value {start}{' ' + m['unit'] if m['unit'] else ''}")  # fmt: skip
         grid = np.linspace(float(start), float(stop), count) if count > 1 else np.array([float(start)])
         integers = _is_int(start) and _is_int(stop) and bool(np.all(grid == np.round(grid)))
         numbers = [int(v) if integers else float(v) for v in grid]

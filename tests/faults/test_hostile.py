@@ -1,0 +1,154 @@
+"""Findings of a hostile test of main, each refused before any work with one message naming the key
+path (or option, or argument), the value and what is expected: exit 2 on the command line, never a
+traceback. Commands run in this process through the console entry point ``main()``."""
+
+from __future__ import annotations
+
+import os
+import sys
+from pathlib import Path
+
+import pytest
+
+import tocabs
+import tocabs.cli.main as cli
+from tocabs import Cable, CableType, LiftingSurface, RigidBody, Section, Ship, SimulationSettings, System
+from tocabs.control import DepthAutopilot
+from tocabs.sweeps.spec import SweepError, parse_values
+
+ROOT = Path(__file__).parents[2]
+TOWED = ROOT / "examples" / "towed_body.toml"
+
+
+def _tocabs(capsys, *args: object) -> tuple[int, str]:
+    """Run the command line in this process: (exit code, the last error line)."""
+    argv, sys.argv = sys.argv, ["tocabs", *map(str, args)]
+    try:
+        cli.main()
+        code = 0
+    except SystemExit as e:
+        code = int(e.code or 0)
+    finally:
+        sys.argv = argv
+    err = capsys.readouterr().err
+    assert "Traceback" not in err
+    errors = [line for line in err.splitlines() if line.startswith("error: ")]
+    return code, errors[-1] if errors else ""
+
+
+def _case(tmp_path: Path, old: str, new: str) -> Path:
+    text = TOWED.read_text()
+    assert old in text
+    path = tmp_path / "case.toml"
+    path.write_text(text.replace(old, new))
+    return path
+
+
+@pytest.fixture
+def no_run(monkeypatch):
+    """Fail the test if a command gets as far as simulating (the refusal must come before)."""
+    monkeypatch.setattr(cli, "simulate", lambda *a, **k: pytest.fail("the run started"))
+
+
+def test_a_diameter_whose_area_overflows_is_bad_input(capsys, tmp_path: Path, no_run) -> None:
+    """1e308 m gave an OverflowError traceback in build_topology (d**2); now the case is refused."""
+    case = _case(tmp_path, 'diameter = "0.68 in"', 'diameter = "1e308 m"')
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert "cable_types.armored.diameter: got 1e+308, expected a diameter in m whose square is finite" in err
+
+
+def test_a_ship_faster_than_sound_is_bad_input(capsys, tmp_path: Path, no_run) -> None:
+    """1e6 kn made the run crawl (ever smaller steps through meaningless forces); refused up front."""
+    case = _case(tmp_path, '[["0 s", "8 kn"], ["60 s", "8 kn"]', '[["0 s", "1e6 kn"], ["60 s", "8 kn"]')
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert "ship.speed: got [514444.44" in err and "expected speeds below the speed of sound in water (1480 m/s)" in err
+
+
+def _winged() -> System:
+    wing = LiftingSurface("wing", area=0.12, span_axis=(0, -1, 0), controlled=True, max_deflection=0.3)
+    body = RigidBody("fish", mass=50.0, inertia=(2.0, 8.0, 8.0), length=1.5, volume=0.04, surfaces=(wing,))
+    return System(
+        (Cable("tow", (Section("wire", 30.0, 10),), body="fish"),),
+        (CableType("wire", diameter=0.01, mass_per_length=0.2),),
+        (body,),
+        ship=Ship(speed=3.0),
+        simulation=SimulationSettings(duration=1.0, output_interval=0.1),
+    )
+
+
+@pytest.mark.parametrize(
+    ("body", "surface", "message"),
+    [
+        ("fish", "fish.rudder", "controllers[0] ('depth') surface: got 'fish.rudder' (a str), expected one of the "
+                                "controlled surfaces: fish.wing"),
+        ("fsh", "fish.wing", "controllers[0] ('depth') body: got 'fsh' (a str), expected one of the rigid bodies: "
+                             "fish"),
+    ],
+)  # fmt: skip
+def test_an_autopilot_of_a_missing_surface_is_refused_before_the_run(
+    monkeypatch, body: str, surface: str, message: str
+) -> None:
+    """It failed at t = 0 of the run (after the steady start); now simulate refuses it at once."""
+    import tocabs.analysis.simulate as sm
+
+    monkeypatch.setattr(sm, "Run", lambda *a, **k: pytest.fail("the run started"))
+    pilot = DepthAutopilot("depth", body, surface, setpoint=10.0, kp=1.0)
+    with pytest.raises(ValueError) as info:
+        tocabs.simulate(_winged(), controllers=[pilot])
+    assert str(info.value) == "simulate(): " + message
+
+
+@pytest.mark.parametrize(("count", "error"), [(0, ValueError), (-1, ValueError), (1.5, TypeError)])
+def test_modes_count_is_checked(count: object, error: type) -> None:
+    lin = tocabs.linearize(_winged())
+    with pytest.raises(error, match=f"LinearModel.modes\\(\\): count: got {count!r} .*expected an integer >= 1"):
+        lin.modes(count=count)
+    assert lin.modes(count=1).sizes["mode"] == 1
+
+
+def test_an_output_that_is_a_folder_is_refused_before_the_run(capsys, tmp_path: Path, no_run) -> None:
+    code, err = _tocabs(capsys, "run", TOWED, "-o", tmp_path)
+    assert code == 2
+    assert err == f"error: the output {tmp_path} is a folder, expected a file name"
+
+
+@pytest.mark.skipif(os.geteuid() == 0, reason="root may write into any folder: the refusal cannot be seen as root")
+def test_an_output_in_a_folder_that_cannot_be_written_is_refused_before_the_run(
+    capsys, tmp_path: Path, no_run
+) -> None:
+    locked = tmp_path / "locked"
+    locked.mkdir(mode=0o500)
+    code, err = _tocabs(capsys, "run", TOWED, "-o", locked / "out.nc")
+    assert code == 2
+    assert f"the folder {locked} of the output {locked / 'out.nc'} cannot be written" in err
+
+
+@pytest.mark.parametrize(
+    ("option", "value", "message"),
+    [
+        ("--duration", "-5 s", 'error: --duration: got "-5 s", expected a positive number in s'),
+        ("--duration", "0 s", 'error: --duration: got "0 s", expected a positive number in s'),
+        ("--output-interval", "500 s", 'error: --output-interval: got "500 s", expected at most the duration'),
+    ],
+)
+def test_override_errors_name_the_option_typed(
+    capsys, tmp_path: Path, no_run, option: str, value: str, message: str
+) -> None:
+    """They named simulation.duration, a key the user never typed."""
+    code, err = _tocabs(capsys, "run", TOWED, "-o", tmp_path / "out.nc", option, value)
+    assert code == 2
+    assert err.startswith(message), err
+
+
+def test_a_sweep_range_of_one_value_must_not_span(capsys, tmp_path: Path) -> None:
+    """START:STOP:1 with START != STOP silently kept START; it is refused (one value cannot span a
+    range), while START:START:1 stays the single value."""
+    with pytest.raises(SweepError, match="one value cannot span 2 to 8; give COUNT >= 2, or the single value 2 kn"):
+        parse_values("ship.speed", "2:8:1 kn")
+    assert parse_values("ship.speed", "2:2:1 kn") == ("2 kn",)
+    code, err = _tocabs(capsys, "sweep", TOWED, "--set", "ship.speed=2:8:1 kn", "-o", tmp_path / "s.nc")
+    assert code == 2
+    assert "ship.speed: got '2:8:1 kn': one value cannot span 2 to 8" in err
+    assert not (tmp_path / "s.nc").exists()
