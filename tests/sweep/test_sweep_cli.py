@@ -14,6 +14,7 @@ from typer.testing import CliRunner
 
 import tocabs
 from tocabs.cli.main import app
+from tocabs.results import open_result
 
 runner = CliRunner()
 
@@ -23,8 +24,7 @@ def _run(*args: object):
 
 
 def _open(path: Path) -> xr.Dataset:
-    with xr.open_dataset(path, engine="h5netcdf") as ds:
-        return ds.load()
+    return open_result(path)  # sweep files (netCDF-4) and steady states (netCDF classic) alike
 
 
 @pytest.fixture
