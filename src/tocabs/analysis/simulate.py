@@ -344,18 +344,19 @@ class Run:
         done = self.samples.done
         layout = self.slots.layout(self.pr.topology)
         _report_slack(self.times[:done], self.samples.out.ten[:done], layout)
+        ds = self.dataset(0, done, str(status), stats)
         if writer is not None:
             try:
                 if status.failure is Failure.OUTPUT:
                     writer.file.pending = 0  # the refused append is not committed; the status is (in place)
                 else:
                     saved = _later(self._commit(writer), saved)
-                writer.finish(self.dataset(0, 0, "", {}), str(status), stats)
+                writer.finish(ds, str(status), stats)  # per-link summaries over the whole run
             except ResultFileError as error:
                 log.error("%s", error)
                 if status.ok or status.outcome is Outcome.INTERRUPTED:
                     status = Status.failed(self.t, Failure.OUTPUT, str(error))
-        ds = self.dataset(0, done, str(status), stats)
+                    ds.attrs["status"] = str(status)
         warn_above_surface(self.system, ds)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
 
