@@ -10,7 +10,9 @@ steady start, compilation, the file's creation), "inside" (as soon as the file h
 an append, before its commit) and "after" (a random time within one commit interval after the K-th
 growth). The strikes are placed by what the file shows, not by the clock, so they land in the same
 places on a fast or a loaded machine. One JSON line per try goes to stdout: the mode, K, the child's
-wait status and exit code, and the CPU time (s) the child used after the signal.
+exit code or killing signal, the time steps committed when the signal was sent (read from the file's
+header) and the CPU time (s) the child used after the signal. (The file grows page by page within one
+append, so K growths are not K appends: what the file had committed is read, not inferred.)
 
 Signals are blocked across each fork and unblocked by the child once it runs its own code: a signal
 that arrives while CPython runs its after-fork hooks is otherwise printed as "Exception ignored" and
@@ -63,6 +65,17 @@ def cpu_time(pid: int) -> float:
     return (int(fields[11]) + int(fields[12])) / TICK
 
 
+def committed(path: Path) -> int:
+    """The record count of the file's header (bytes 4-8 of netCDF classic, big-endian): the time steps
+    committed so far; 0 without a file."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(8)
+    except FileNotFoundError:
+        return 0
+    return int.from_bytes(head[4:8], "big") if len(head) == 8 else 0
+
+
 def strike(pid: int, path: Path, sig: int, mode: str, k: int, rng: random.Random) -> dict:
     """Wait for the strike point of ``mode``, send ``sig`` and wait for the child's end."""
     if mode == "early":
@@ -81,6 +94,7 @@ def strike(pid: int, path: Path, sig: int, mode: str, k: int, rng: random.Random
             time.sleep(0.0002)
         if mode == "after":
             time.sleep(rng.uniform(0.0, COMMIT_EVERY))
+    seen = committed(path)
     try:
         before = cpu_time(pid)
     except (OSError, IndexError):  # already gone (it cannot end on its own: its run is far too long)
@@ -90,7 +104,7 @@ def strike(pid: int, path: Path, sig: int, mode: str, k: int, rng: random.Random
     code = os.WEXITSTATUS(status) if os.WIFEXITED(status) else None
     killed_by = os.WTERMSIG(status) if os.WIFSIGNALED(status) else None
     cpu_after = usage.ru_utime + usage.ru_stime - before
-    return {"mode": mode, "k": k, "code": code, "signal": killed_by, "cpu_after": cpu_after}
+    return {"mode": mode, "k": k, "seen": seen, "code": code, "signal": killed_by, "cpu_after": cpu_after}
 
 
 def main(case: str, duration: str, sig: str, tries: str, seed: str, out_dir: str) -> None:

@@ -61,7 +61,7 @@ def _assert_prefixes(system: tocabs.System, files: list[xr.Dataset]) -> None:
 
 def _hunt(tmp_path: Path, sig: int, tries: int) -> None:
     for case in CASES:
-        files = []
+        files, seen = [], []
         for r in _hunt_files(case, sig, tries, tmp_path):
             path = Path(r["path"])
             where = f"{case} try {path.stem} ({r['mode']}, growth {r['k']})"
@@ -75,8 +75,7 @@ def _hunt(tmp_path: Path, sig: int, tries: int) -> None:
                 assert text.startswith("incomplete: "), (where, text)
                 if ds.sizes["time"]:
                     assert text.endswith(f"after the output at t={float(ds.time[-1]):g} s"), (where, text)
-                if r["mode"] != "early" and r["k"] >= 2:  # the second append starts after the first commit
-                    assert ds.sizes["time"] > 0, where
+                assert ds.sizes["time"] >= r["seen"], (where, r)  # every commit made before the kill is kept
             else:
                 assert r["code"] in (3, 4), (where, r)  # exited: interrupted, or KeyboardInterrupt before the loop
                 assert r["cpu_after"] < CPU_AFTER_SIGNAL, (where, r)  # stopped within a step, not at the next output
@@ -88,9 +87,10 @@ def _hunt(tmp_path: Path, sig: int, tries: int) -> None:
                     continue
                 ds = _open(path)
                 assert ds.attrs["status"].startswith("interrupted at t="), (where, ds.attrs["status"])
-                if r["mode"] != "early":  # the file had grown: rows were computed, and the interrupt keeps them all
-                    assert ds.sizes["time"] > 0, where
+                assert ds.sizes["time"] >= r["seen"], (where, r)  # the interrupt keeps every row computed
             files.append(ds)
+            seen.append(r["seen"])
+        assert sum(n > 0 for n in seen) >= len(seen) // 4, seen  # not a vacuous hunt: many strikes follow commits
         _assert_prefixes(tocabs.load_case(EXAMPLES / f"{case}.toml").with_settings(duration=DURATION), files)
 
 
