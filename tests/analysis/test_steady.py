@@ -260,7 +260,9 @@ def test_hanging_tree_in_still_water() -> None:
 def test_buoyant_body_at_a_free_surface_has_no_equilibrium() -> None:
     """A body buoyant in water but heavy in air, hung from a tow point above the surface, can settle
     nowhere: it rises while submerged and falls once out. (The only balance of rigid links is the
-    cable standing on the submerged body in compression.) The error says so, naming the body."""
+    cable standing on the submerged body in compression.) The error says so, naming the body.
+    This is a body without a shape, which changes medium at once; with a shape its buoyancy follows
+    its draft and it floats (tests/validation/test_floating.py)."""
     system = System(
         cables=[Cable("line", [Section("c", 30.0, 10)], body="float")],
         cable_types=[CableType("c", 0.01, 0.1)],

@@ -37,6 +37,19 @@ def test_touchdown_inside_the_link_that_crosses_the_seabed() -> None:
     assert v["seabed_contact_force"][1][0].tolist() == [0.0, 0.0, 40.0, 20.0]
 
 
+def test_a_cable_that_starts_on_the_seabed_touches_down_where_it_lifts_off() -> None:
+    """A chain from a tow point on the seabed (a moored buoy's anchor): node 0 at zero penetration
+    (the prescribed tow point takes no contact force), node 1 in contact, node 2 0.1 m into the
+    seabed, node 3 0.3 m above it: links 0 and 1 lie on the seabed, link 2 over 0.1 / 0.4 of its
+    2 m from its upper end, so it lifts off 4.5 m from the top."""
+    bed = _bed([0.0, 0.05, 0.1, -0.3], [0.0, 20.0, 40.0, 0.0])
+    pos = np.array([[[0.0, 0.0, 2.0], [2.0, 0.0, 2.0], [4.0, 0.0, 2.0], [6.0, 0.0, 0.0]]])
+    v = contact_variables(bed, pos, LENGTHS, UP, (np.arange(3),))
+    assert v["contact_length"][1][0, 0] == pytest.approx(4.5)
+    assert v["touchdown_arc"][1][0, 0] == pytest.approx(4.5)
+    assert v["touchdown_position"][1][0, 0].tolist() == pytest.approx([4.5, 0.0, 1.5])
+
+
 def test_a_node_below_the_seabed_that_lifts_off_counts_its_whole_link() -> None:
     """A node below the seabed that the seabed no longer pushes (lifting off faster than the damping
     allows) is not in contact, but its link from a node in contact lies wholly below the seabed."""

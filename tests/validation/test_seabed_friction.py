@@ -56,7 +56,8 @@ def test_contact_outputs_of_the_dragged_chain(speed: float) -> None:
     w l on the seabed and the friction -mu w l min(V / v_reg, 1) along x of M (measured 1.6e-6 and
     4.0e-7 relative away from the tow point's link and the free end: held to 1e-5); the friction
     forces add up to the tow force (the chain's only horizontal load: no drag, to 1e-9); the whole
-    chain lies on the seabed (contact_length = L, touchdown at the tow point on the seabed)."""
+    chain lies on the seabed from the tow point on it (contact_length = L; it never lifts off, so
+    the touchdown is its end)."""
     n = 20
     link = L / n
     ds = tocabs.steady_state(dragged(n, speed), guess=InitialState.straight(n)).dataset
@@ -70,5 +71,6 @@ def test_contact_outputs_of_the_dragged_chain(speed: float) -> None:
     assert abs(friction[:, 1:]).max() <= 1e-9 * MU * W * link
     assert friction[:, 0].sum() == pytest.approx(ds["tow_force"].values[0, 0], rel=1e-9)
     assert ds["contact_length"].values[0, 0] == pytest.approx(L, rel=1e-12)
-    assert ds["touchdown_arc"].values[0, 0] == 0.0
-    assert ds["touchdown_position"].values[0, 0].tolist() == pytest.approx([0.0, 0.0, DEPTH], abs=1e-9)
+    assert ds["touchdown_arc"].values[0, 0] == pytest.approx(L, rel=1e-12)  # it never lifts off: the end
+    end = ds["node_position"].values[0, -1]
+    assert ds["touchdown_position"].values[0, 0].tolist() == pytest.approx(end.tolist(), abs=1e-12)

@@ -32,6 +32,7 @@ import scipy.optimize
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
+from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_guess, relax
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
@@ -250,16 +251,28 @@ def equilibrium(
     psi, speed = float(system.ship.heading(0.0)), float(system.ship.speed(0.0))
     n, nr = lay.n_links, lay.n_rigid
     start = guess if guess is not None else anchored_guess(system, topo, default_guess(n, nr))
+    floating = floating_bodies(system)  # tocabs.analysis.floating: their sweeps never settle
+    if floating and guess is None:
+        start = floating_guess(system, topo, start)
     y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
     stages = _stiffening(pr)
     sweeps = 0
-    if len(stages) == 1:  # a sweep's fixed point diverges on a stiff pin or seabed: Newton alone
+    if len(stages) == 1 and not floating:  # a sweep's fixed point diverges on a stiff pin or seabed: Newton alone
         sweeps, _ = sweep(0.0, y, stages[0].arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
     pb = make_probe(arrays)
     iterations = 0
-    for stage in stages:
-        done, residual = _newton(y, psi, stage, pb, tolerance, max_iterations)
-        iterations += done
+    for attempt in range(RELAX_TRIES + 1 if floating and guess is None else 1):
+        try:
+            for stage in stages:
+                done, residual = _newton(y, psi, stage, pb, tolerance, max_iterations)
+                iterations += done
+            break
+        except SteadyStateError:  # floating bodies: relax dynamically, then Newton again
+            if attempt == RELAX_TRIES or not floating or guess is not None:
+                raise
+            start = relax(system, start)
+            y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
+            stages = stages[-1:]  # the run settled on the seabed and pins as they are: no softening
     f = np.empty(lay.nq + response_layout(n, nr).size)
     respond(0.0, y, tangent_basis(y, lay, psi), np.zeros(2 * lay.nq), arrays, pr.drive, pr.work, pb, f)
     ten = pb.out.ten[0]

@@ -326,6 +326,11 @@ class PointBodyCase(_Table):
     added_mass_coefficient: NonNegativeNumber = Field(
         _default(PointBody, "added_mass_coefficient"), description="added mass = coefficient * density * volume"
     )
+    shape: Literal["sphere", "vertical_cylinder"] | None = Field(
+        None, description="geometry centred on the node: buoyancy, added mass and drag of the part below the surface"
+    )
+    diameter: PositiveLength | None = Field(None, description="diameter of the sphere or cylinder (with shape)")
+    height: PositiveLength | None = Field(None, description="height of the vertical cylinder (with shape)")
 
 
 class SurfaceCase(_Table):

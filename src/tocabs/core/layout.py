@@ -101,8 +101,9 @@ ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2,
 # link_props (N, LP_SIZE): diameter m, mass per length kg/m, Cn, Ct, CL, cross-section area m^2, axial
 # stiffness EA N (0: rigid link), axial damping BA N s
 LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_EA, LP_BA, LP_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
-# body_props (P, BP_SIZE) of point bodies: mass kg, volume m^3, drag area m^2, added-mass coefficient
-BP_MASS, BP_VOLUME, BP_CDA, BP_CA, BP_SIZE = 0, 1, 2, 3, 4
+# body_props (P, BP_SIZE) of point bodies: mass kg, volume m^3, drag area m^2, added-mass coefficient,
+# shape (tocabs.core.floating SHAPE_*), diameter m, height m (0 where the shape has none)
+BP_MASS, BP_VOLUME, BP_CDA, BP_CA, BP_SHAPE, BP_DIAMETER, BP_HEIGHT, BP_SIZE = 0, 1, 2, 3, 4, 5, 6, 7
 # tow-point harmonics harm (H, HARM_SIZE): axis of M (0, 1, 2), amplitude m, omega rad/s, phase rad, start s,
 # ramp s (build-up time; 0: the motion starts at full amplitude, a velocity jump taken by impulse)
 HARM_AXIS, HARM_AMP, HARM_OMEGA, HARM_PHASE, HARM_START, HARM_RAMP, HARM_SIZE = 0, 1, 2, 3, 4, 5, 6

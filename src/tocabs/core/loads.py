@@ -14,6 +14,7 @@ import math
 
 from numba import njit
 
+from tocabs.core.floating import submerged_fraction_of_body
 from tocabs.core.layout import (
     BP_CA,
     BP_CDA,
@@ -76,7 +77,8 @@ def node_loads(
     for rigid links): mass, weight and buoyancy go with the unstretched length, drag with the chord.
     pos: node positions relative to the tow point (R axes), zoff: tow-point depth, so depth = zoff +
     pos[:, 2]. vel: node velocities in R. u: link unit vectors (N, 3). scratch: (9,) work array.
-    Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V.
+    Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V, the
+    water's for their submerged fraction and the air's for the rest (tocabs.core.floating).
     """
     rho, rho_air, g = env[ENV_RHO], env[ENV_RHO_AIR], env[ENV_G]
     has_surface = env[ENV_HAS_SURFACE] > 0.0
@@ -128,19 +130,26 @@ def node_loads(
             continue
         mb, vol, cda, ca = body_props[k, BP_MASS], body_props[k, BP_VOLUME], body_props[k, BP_CDA], body_props[k, BP_CA]
         z = zoff + pos[node, 2]
-        rho_b = rho
-        if has_surface and z < zs:
-            rho_b = rho_air
+        f = submerged_fraction_of_body(body_props[k], z, zs) if has_surface else 1.0  # tocabs.core.floating
+        if f > 0.0:  # the submerged part: water, relative to the current (at the surface when above it)
+            current_at(max(z, zs) if has_surface else z, current, vf)
+            _body_drag(f * rho, cda, vel[node], vf, vr, q[node])
+        if f < 1.0:  # the part in still air
             vf[:] = 0.0
-        else:
-            current_at(z, current, vf)
-        sp2 = 0.0
-        for i in range(3):
-            vr[i] = vel[node, i] - vf[i]
-            sp2 += vr[i] * vr[i]
-        drag = -0.5 * rho_b * cda * math.sqrt(sp2)
-        for i in range(3):
-            q[node, i] += drag * vr[i]
+            _body_drag((1.0 - f) * rho_air, cda, vel[node], vf, vr, q[node])
+        rho_b = f * rho + (1.0 - f) * rho_air if has_surface else rho
         q[node, 2] += (mb - rho_b * vol) * g
         mass[node] += mb + ca * rho_b * vol
         mass_g[node] += mb
+
+
+@njit(cache=True, inline="always")
+def _body_drag(rho, cda, vel, vf, vr, q):
+    """Add a point body's drag -0.5 rho CdA |v| v (v = vel - vf, m/s; vr (3,) scratch) to its load q (3,)."""
+    sp2 = 0.0
+    for i in range(3):
+        vr[i] = vel[i] - vf[i]
+        sp2 += vr[i] * vr[i]
+    drag = -0.5 * rho * cda * math.sqrt(sp2)
+    for i in range(3):
+        q[i] += drag * vr[i]

@@ -16,12 +16,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from tocabs.core.floating import shape_columns
+from tocabs.core.layout import BP_SIZE
 from tocabs.model import BranchPoint, RigidBody, System
 from tocabs.model.system import NODE_TOLERANCE
 
 LINK_PROPS = ("diameter", "mass_per_length", "normal_drag", "tangential_drag", "lift_coefficient", "area",
               "axial_stiffness", "axial_damping")  # fmt: skip
-BODY_PROPS = ("mass", "volume", "drag_area", "added_mass_coefficient")
+BODY_PROPS = ("mass", "volume", "drag_area", "added_mass_coefficient")  # then the shape (tocabs.core.floating)
 
 
 @dataclass(frozen=True)
@@ -36,7 +38,7 @@ class Topology:
     child_ptr: np.ndarray  # (N + 2,) CSR row pointers over nodes
     child_idx: np.ndarray  # links leaving each node
     node_body: np.ndarray  # (N + 1,) int64, point-body index (into body_props) at each node or -1
-    body_props: np.ndarray  # (P, 4) float64, columns BODY_PROPS, point bodies
+    body_props: np.ndarray  # (P, BP_SIZE) float64, columns BODY_PROPS then the shape's, point bodies
     body_node: np.ndarray  # (B,) int64, node carrying each body (system order)
     body_rigid: np.ndarray  # (B,) int64, index among the rigid bodies, or -1 for a point body
     rb_node: np.ndarray  # (R,) int64, node each rigid body hangs from
@@ -135,9 +137,9 @@ def build_topology(system: System) -> Topology:
     child_ptr[1:] = np.cumsum([len(c) for c in children])
     child_idx = np.asarray([j for c in children for j in c], dtype=np.int64)
     pattern = _tension_pattern(up_a, children, rb_node_a)
-    body_props = np.array([[getattr(b, p) for p in BODY_PROPS] for b in point_bodies], dtype=np.float64).reshape(
-        len(point_bodies), len(BODY_PROPS)
-    )
+    body_props = np.array(
+        [[*(getattr(b, p) for p in BODY_PROPS), *shape_columns(b)] for b in point_bodies], dtype=np.float64
+    ).reshape(len(point_bodies), BP_SIZE)
     return Topology(
         up=up_a,
         length=np.asarray(length, dtype=np.float64),

@@ -5,8 +5,10 @@ A node is in contact where the seabed pushes on it (normal force > 0). A link wi
 contact lies on the seabed over its whole length; one with one end in contact, over the part where
 the straight link is below the seabed, from the penetrations p of its ends: p_in / (p_in - p_out)
 of its length (all of it where the other end is below the seabed too, lifting off). The touchdown
-point of a cable is the first point in contact from the cable's top (its arc length from there and
-its position in M); NaN where the cable does not touch the seabed.
+point of a cable (its arc length from the cable's top and its position in M) is where its suspended
+part meets the seabed: the first point in contact from the top, or, for a cable that starts on the
+seabed (a chain from an anchor at the tow point up to a buoy), the end of its first grounded
+stretch; NaN where the cable does not touch the seabed.
 """
 
 from __future__ import annotations
@@ -48,19 +50,14 @@ def contact_variables(
     where = np.full((k, nc, 3), np.nan)
     for c, links in enumerate(cable_links):
         length = np.nan_to_num(lengths[:, links])
-        top = np.cumsum(length, axis=1) - length  # arc length of each link's upper end
         f = frac[:, links]
         contact_length[:, c] = (f * length).sum(axis=1)
-        touching = f > 0.0
-        rows = np.flatnonzero(touching.any(axis=1))
-        first = np.argmax(touching[rows], axis=1)
-        j = links[first]
-        a, b = up[j], j + 1
-        # from the upper end: 0 where the upper node is in contact, else the free part (1 - fraction)
-        s = np.where(on_node[rows, a], 0.0, 1.0 - frac[rows, j])
-        lj = length[rows, first]
-        arc[rows, c] = top[rows, first] + s * lj
-        where[rows, c] = pos[rows, a] + s[:, None] * (pos[rows, b] - pos[rows, a])
+        s, j = _touchdown(f, on_node[:, up[links]])
+        top = np.cumsum(length, axis=1) - length  # arc length of each link's upper end
+        rows = np.flatnonzero(np.isfinite(s))
+        arc[rows, c] = top[rows, j[rows]] + s[rows] * length[rows, j[rows]]
+        a, b = up[links[j[rows]]], links[j[rows]] + 1
+        where[rows, c] = pos[rows, a] + s[rows, None] * (pos[rows, b] - pos[rows, a])
     return {
         "seabed_contact_force": (
             ("time", "node"), bed[..., BED_NORMAL], "N", "seabed contact force on the node (normal, pushing up)"
@@ -79,3 +76,35 @@ def contact_variables(
             ("time", "cable", "axis"), where, "m", "touchdown point (first contact from the top) in M"
         ),
     }  # fmt: skip
+
+
+def _touchdown(f: np.ndarray, upper_on: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The touchdown point of one cable as (position along its link 0..1 (K,), NaN: no contact; that
+    link's index in the cable (K,)), from the links' contact fractions f (K, L), whether each link's
+    upper node is in contact (K, L).
+
+    A cable that does not start on the seabed touches down at the start of its first contact. One that
+    starts on it (a moored buoy's chain from an anchor at the tow point) lifts off where its first
+    grounded stretch ends: that is its touchdown (the cable's end where it lies wholly on the seabed).
+    A link with only its upper node in contact is in contact over its upper part, otherwise over its
+    lower part.
+    """
+    touching = f > 0.0
+    from_top = touching & (upper_on | (f >= 1.0))  # the contact reaches the link's upper end
+    s = np.full(f.shape[0], np.nan)
+    j = np.zeros(f.shape[0], dtype=np.int64)
+    starts = from_top[:, 0]
+    first = np.argmax(touching, axis=1)
+    down = ~starts & touching.any(axis=1)
+    j[down] = first[down]
+    fd = f[down, first[down]]
+    s[down] = np.where(upper_on[down, first[down]], 0.0, 1.0 - fd)
+    ends = ~touching | (f < 1.0)  # the first link the grounded stretch does not cover wholly
+    lift = np.argmax(ends, axis=1)
+    none = ~ends.any(axis=1)
+    jl = np.where(none, f.shape[1] - 1, lift)
+    j[starts] = jl[starts]
+    fl = f[starts, jl[starts]]
+    lifts_inside = touching[starts, jl[starts]] & from_top[starts, jl[starts]]
+    s[starts] = np.where(none[starts], 1.0, np.where(lifts_inside, fl, 0.0))
+    return s, j

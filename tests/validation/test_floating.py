@@ -1,0 +1,123 @@
+"""Floating point bodies (docs/floating.md): a vertical cylinder and a sphere at the free surface on
+a light tether held in a current, against Archimedes and REFERENCES V13 (second bullet).
+
+The buoy floats at the end of a 40 m rope rising from a fixed point 30 m deep (ship at rest); a
+0.5 m/s current holds the rope and the buoy downstream. The rope's wet weight, 1.75 N/m, is 5.5e-5
+of the cylinder's rho g A_wp (V13 asks below 3e-3), so the heave frequency is the buoy's own.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+import scipy.optimize
+
+import tocabs
+from _support.systems import RHO, RHO_AIR, G
+from tocabs import Cable, CableType, Environment, PointBody, Section, Ship, System
+
+D, HEIGHT, MASS, CA = 2.0, 4.0, 6000.0, 0.5  # cylinder: diameter m, height m, mass kg, added-mass coefficient
+AREA = math.pi * D**2 / 4  # waterplane area, m^2
+ROPE_D, ROPE_MASS, ROPE_LENGTH, N, CN, CT = 0.02, 0.5, 40.0, 20, 1.2, 0.01
+CURRENT = 0.5  # m/s along X of R
+
+
+def moored(body: PointBody) -> System:
+    rope = CableType("rope", ROPE_D, ROPE_MASS, normal_drag=CN, tangential_drag=CT)
+    return System(
+        cables=(Cable("tether", (Section("rope", ROPE_LENGTH, N),), body=body.name),),
+        cable_types=(rope,),
+        bodies=(body,),
+        environment=Environment(free_surface=0.0, current=((0.0, CURRENT, 0.0, 0.0),)),
+        ship=Ship(speed=0.0, tow_point=(0.0, 0.0, 30.0)),
+    )
+
+
+def cylinder() -> PointBody:
+    return PointBody(
+        "buoy", MASS, drag_area=1.0, added_mass_coefficient=CA, shape="vertical_cylinder", diameter=D, height=HEIGHT
+    )
+
+
+def tether_pull(ds) -> float:
+    """Downward load of the rope on the buoy's node, N: the last link's tension along it plus half the
+    link's weight less buoyancy and half its drag in the current (docs/case-file.md conventions: the
+    link's submerged fraction f in water, the rest in still air; the link at rest)."""
+    pos = ds["node_position"].values[0]
+    top, bottom = pos[-1, 2], pos[-2, 2]
+    u = (pos[-1] - pos[-2]) / np.linalg.norm(pos[-1] - pos[-2])
+    f = min(max(bottom / (bottom - top), 0.0), 1.0) if top < 0.0 else 1.0  # the surface at z = 0
+    rho = f * RHO + (1 - f) * RHO_AIR
+    link = ROPE_LENGTH / N
+    wet = (ROPE_MASS - rho * math.pi * ROPE_D**2 / 4) * G * link
+    v = np.array([-CURRENT, 0.0, 0.0])  # the link relative to the water
+    vt = v @ u
+    vn = v - vt * u
+    drag = -0.5 * f * RHO * link * ROPE_D * (CN * np.linalg.norm(vn) * vn + CT * math.pi * abs(vt) * vt * u)
+    return float(-ds["link_tension"].values[0, -1] * u[2] + 0.5 * (wet + drag[2]))
+
+
+def test_floating_cylinder_draft_is_archimedes() -> None:
+    """Steady state: the cylinder's draft s = z + H/2 balances rho g A s + rho_air g A (H - s) (water
+    below the surface, air above) = m g + the tether's pull, exactly (measured 5.8e-14 relative: the
+    equilibrium's round-off; held to 1e-9), and within the tether's share (0.17 %) of the bare
+    m / (rho A) = 1.8633 m."""
+    ds = tocabs.steady_state(moored(cylinder())).dataset
+    draft = ds["body_position"].values[0, 0, 2] + HEIGHT / 2
+    carried = MASS * G + tether_pull(ds) - RHO_AIR * G * AREA * HEIGHT
+    assert draft == pytest.approx(carried / ((RHO - RHO_AIR) * G * AREA), rel=1e-9)
+    assert draft == pytest.approx(MASS / (RHO * AREA), rel=2e-3)
+
+
+def test_floating_sphere_draft_is_archimedes() -> None:
+    """A sphere of 2 m floats with the cap of height h below the surface whose volume V_cap =
+    pi h^2 (3 r - h) / 3 carries its weight and the tether's pull, the air's buoyancy on the rest:
+    rho V_cap + rho_air (V - V_cap) = m + pull / g (solved here by hand for h; measured 3.1e-14
+    relative, held to 1e-9)."""
+    r, mass = 1.0, 2000.0
+    sphere = PointBody("buoy", mass, drag_area=1.0, shape="sphere", diameter=2 * r)
+    ds = tocabs.steady_state(moored(sphere)).dataset
+    h = ds["body_position"].values[0, 0, 2] + r
+    volume = (mass + tether_pull(ds) / G - RHO_AIR * 4 * math.pi * r**3 / 3) / (RHO - RHO_AIR)
+    cap = scipy.optimize.brentq(lambda x: math.pi * x * x * (3 * r - x) / 3 - volume, 0.0, 2 * r, xtol=1e-14)
+    assert h == pytest.approx(cap, rel=1e-9)
+    assert 0.0 < h < 2 * r
+
+
+def test_heave_natural_frequency_against_v13() -> None:
+    """REFERENCES V13: omega = sqrt(rho g A_wp / (m + a33)), a33 = Ca rho A s the added mass of the
+    submerged part (tocabs' model). The linearisation about the steady state has the heave mode (the
+    largest vertical motion of the buoy) at 1.87057 rad/s against 1.87297 (measured -0.13 %: the
+    rope's mass moving with the buoy, 20 kg of 9000 kg with the added mass, and its own stiffness);
+    held to 0.5 % (V13 asks 1 %)."""
+    system = moored(cylinder())
+    ds = tocabs.steady_state(system).dataset
+    draft = ds["body_position"].values[0, 0, 2] + HEIGHT / 2
+    modes = tocabs.linearize(system).modes()
+    k = int(np.argmax(np.abs(modes["node_shape"].values[:, -1, 2])))
+    omega = math.sqrt(RHO * G * AREA / (MASS + CA * RHO * AREA * draft))
+    assert modes["natural_frequency"].values[k] == pytest.approx(omega, rel=5e-3)
+
+
+def test_bodies_without_a_shape_change_medium_at_once() -> None:
+    """Today's behaviour, unchanged: a point body without a shape has the water's buoyancy with its
+    node just below the surface and the air's just above it, whatever its volume (a vertical
+    chain of 5 links in still fluid: the tow force is the cable's and the body's weight less
+    buoyancy, to 1e-12)."""
+    rope = CableType("rope", ROPE_D, ROPE_MASS)
+    area = math.pi * ROPE_D**2 / 4
+    for depth, rho_body in ((0.01, RHO), (-0.01, 1.225)):
+        system = System(
+            cables=(Cable("line", (Section("rope", 10.0, 5),), body="weight"),),
+            cable_types=(rope,),
+            bodies=(PointBody("weight", 500.0, volume=0.2),),
+            environment=Environment(free_surface=10.0 - depth),
+            ship=Ship(speed=0.0, tow_point=(0.0, 0.0, 0.0)),
+        )
+        ds = tocabs.steady_state(system).dataset
+        wet = max(depth, 0.0)  # rope below the surface, m
+        rope_weight = (ROPE_MASS - 1.225 * area) * G * (10.0 - wet) + (ROPE_MASS - RHO * area) * G * wet
+        expected = rope_weight + (500.0 - rho_body * 0.2) * G
+        assert ds["tow_force"].values[0, 2] == pytest.approx(expected, rel=1e-12)
