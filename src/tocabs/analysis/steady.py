@@ -36,7 +36,17 @@ from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_gues
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
-from tocabs.core.layout import ANC_K, LP_AREA, LP_MASS, SB_ON, SBL_K, StateLayout, directions, response_layout
+from tocabs.core.layout import (
+    ANC_K,
+    LP_AREA,
+    LP_MASS,
+    SB_ON,
+    SBB_K,
+    SBL_K,
+    StateLayout,
+    directions,
+    response_layout,
+)
 from tocabs.core.prepared import Prepared, prepare
 from tocabs.core.rhs import Outputs
 from tocabs.core.topology import Topology
@@ -303,9 +313,11 @@ def _stiffening(pr: Prepared) -> list[Prepared]:
         sb_link[:, SBL_K] *= scale
         anchor = a.anchor.copy()
         anchor[:, ANC_K] *= scale
-        for value in (sb_link, anchor):
+        sb_body = a.sb_body.copy()
+        sb_body[:, SBB_K] *= scale
+        for value in (sb_link, anchor, sb_body):
             value.flags.writeable = False  # read-only like the model's own arrays (the same compiled types)
-        stages.append(replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor)))
+        stages.append(replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor, sb_body=sb_body)))
     return [*stages, pr]
 
 

@@ -31,6 +31,7 @@ from tocabs.core.layout import (
     SB_ON,
     SB_SIZE,
     SB_VREG,
+    SBB_SIZE,
     SBL_C,
     SBL_K,
     SBL_SIZE,
@@ -43,15 +44,15 @@ from tocabs.core.layout import (
 )
 from tocabs.core.topology import Topology
 from tocabs.model import System
-from tocabs.model.rigid import FORCES, MOTIONS
-from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA
+from tocabs.model.rigid import FORCES, MOTIONS, RigidBody
+from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA, body_contact_law
 from tocabs.model.ship import AXES
 
 ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor"
+    " seabed sb_link anchor sb_body"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -216,7 +217,19 @@ def contact_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
         "seabed": seabed,
         "sb_link": sb_link,
         "anchor": np.asarray(rows, dtype=np.float64).reshape(len(rows), ANC_SIZE),
+        "sb_body": body_contact(system, topo),
     }
+
+
+def body_contact(system: System, topo: Topology) -> np.ndarray:
+    """Seabed contact of the point bodies (P, SBB_SIZE), in body_props order (tocabs.model.seabed.body_contact_law)."""
+    law = system.environment.seabed
+    rows = np.zeros((topo.body_props.shape[0], SBB_SIZE))
+    if law is not None and law.contact:
+        point = [b for b in system.bodies if not isinstance(b, RigidBody)]
+        for k, body in enumerate(point):
+            rows[k] = body_contact_law(law, body)
+    return rows
 
 
 def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:

@@ -11,6 +11,10 @@ lateral part, and each is resisted by the regularised Coulomb law
 proportional to the sliding speed below v_reg (a viscous creep at v_reg F / (mu f_n) under a load F
 below mu f_n), mu f_n in magnitude above it.
 
+Point bodies touch with their lowest point (SBB_EXTENT below their node) by the same law, with
+their own stiffness and damping (tocabs.model.seabed.body_contact_law) and the lateral friction
+coefficient in every direction (a point body has no axis); their force adds to the node's record.
+
 Anchors. The end node of an anchored cable is held at the anchor by an elastic pin (a stiff spring
 and damper, -k (r - r_A) - c r'): the rigid-link tension solve then stays the O(N) tree solve, the
 pin stretches by the anchor load / k, and steady state and linearisation need nothing else.
@@ -34,6 +38,9 @@ from tocabs.core.layout import (
     SB_MU_LATERAL,
     SB_ON,
     SB_VREG,
+    SBB_C,
+    SBB_EXTENT,
+    SBB_K,
     SBL_C,
     SBL_K,
     TP_POS,
@@ -104,6 +111,24 @@ def _seabed(m, wk, u, n, bed):
         bed[node, 0] = fn
         bed[node, 1] = fx
         bed[node, 2] = fy
+    for node in range(1, n + 1):  # point bodies: their lowest point, SBB_EXTENT below the node
+        k = m.node_body[node]
+        if k < 0 or m.sb_body[k, SBB_K] == 0.0:
+            continue
+        pen = wk.pos[node, 2] + m.sb_body[k, SBB_EXTENT] - depth
+        if pen <= 0.0:
+            continue
+        fn = m.sb_body[k, SBB_K] * pen + m.sb_body[k, SBB_C] * wk.vel[node, 2]
+        if fn <= 0.0:
+            continue
+        vx, vy = wk.vel[node, 0], wk.vel[node, 1]
+        f = -mu_l * fn / max(math.sqrt(vx * vx + vy * vy), vreg)  # no axis: lateral friction every way
+        wk.q[node, 0] += f * vx
+        wk.q[node, 1] += f * vy
+        wk.q[node, 2] -= fn
+        bed[node, 0] += fn
+        bed[node, 1] += f * vx
+        bed[node, 2] += f * vy
 
 
 @njit(cache=True)

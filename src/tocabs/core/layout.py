@@ -172,3 +172,6 @@ SB_ON, SB_DEPTH, SB_MU_AXIAL, SB_MU_LATERAL, SB_VREG, SB_SIZE = 0, 1, 2, 3, 4, 5
 SBL_K, SBL_C, SBL_SIZE = 0, 1, 2
 # anchors anchor (A, ANC_SIZE): end node (as float), position in R (3) m, pin stiffness N/m, damping N s/m
 ANC_NODE, ANC_POS, ANC_K, ANC_C, ANC_SIZE = 0, 1, 4, 5, 6
+# point bodies on the seabed sb_body (P, SBB_SIZE): half the body's vertical extent m (its lowest point
+# below its node), contact stiffness N/m and damping N s/m (0: the body does not touch)
+SBB_EXTENT, SBB_K, SBB_C, SBB_SIZE = 0, 1, 2, 3

@@ -3,8 +3,10 @@ Coulomb friction, and anchors (fixed points a cable may end at). docs/seabed.md 
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
+from tocabs.model.body import PointBody
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
 
 # MoorDyn's default seabed stiffness and damping per unit contact area (kBot Pa/m, cBot Pa s/m); per
@@ -73,3 +75,24 @@ class Anchor:
         object.__setattr__(self, "stiffness", check_positive((*p, "stiffness"), self.stiffness, "N/m"))
         if self.damping is not None:
             object.__setattr__(self, "damping", check_nonnegative((*p, "damping"), self.damping, "N s/m"))
+
+
+def body_contact_law(law: Seabed, body: PointBody) -> tuple[float, float, float]:
+    """(extent m, stiffness N/m, damping N s/m) of a point body on the seabed (docs/seabed.md).
+
+    The body touches where its lowest point, ``extent`` below its node, is below the seabed: a shape's
+    half height (tocabs.model.body.PointBody.extent), else the radius of the sphere of its volume. It
+    presses like a piece of cable of its diameter d and length d: stiffness k(d) d, damping c(d) d with
+    the law's per-length values (default STIFFNESS_PER_AREA d, DAMPING_PER_AREA d). A body without
+    shape or volume is a point and does not touch (its node's cable contact still acts).
+    """
+    if body.shape is not None:
+        d, extent = float(body.diameter), body.extent
+    else:
+        d = (6.0 * body.volume / math.pi) ** (1.0 / 3.0)
+        extent = 0.5 * d
+    if d == 0.0:
+        return 0.0, 0.0, 0.0
+    k = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
+    c = law.damping if law.damping is not None else DAMPING_PER_AREA * d
+    return extent, k * d, c * d

@@ -1,7 +1,8 @@
 """Seabed-contact outputs of a result: per node the contact and friction forces, per cable the length
 in contact and the touchdown point (docs/seabed.md, "Outputs").
 
-A node is in contact where the seabed pushes on it (normal force > 0). A link with both ends in
+A node is in contact where the seabed pushes on it (normal force > 0) and it is below the seabed
+(a body's node is pushed through the body's lowest point). A link with both ends in
 contact lies on the seabed over its whole length; one with one end in contact, over the part where
 the straight link is below the seabed, from the penetrations p of its ends: p_in / (p_in - p_out)
 of its length (all of it where the other end is below the seabed too, lifting off). The touchdown
@@ -18,13 +19,19 @@ import numpy as np
 BED_NORMAL, BED_FRICTION, BED_PENETRATION = 0, 1, 3  # columns of Outputs.bed (tocabs.core.rhs)
 
 
+def cable_contact(bed: np.ndarray) -> np.ndarray:
+    """Nodes (K, N+1) where the cable is in contact: pushed by the seabed and below it (a body's node
+    may be pushed through the body's lowest point while the node itself is above the seabed)."""
+    return (np.nan_to_num(bed[..., BED_NORMAL]) > 0.0) & (np.nan_to_num(bed[..., BED_PENETRATION]) > 0.0)
+
+
 def link_contact_fraction(bed: np.ndarray, up: np.ndarray) -> np.ndarray:
     """Fraction (K, N) of each link's length lying on the seabed, from the sampled bed record (K, N+1, 4)
     and the upper node of each link up (N,); 0 for unused slots (NaN records)."""
-    force = np.nan_to_num(bed[..., BED_NORMAL])
     pen = np.nan_to_num(bed[..., BED_PENETRATION])
+    on = cable_contact(bed)
     lower = np.arange(1, len(up) + 1)
-    on_a, on_b = force[:, up] > 0.0, force[:, lower] > 0.0
+    on_a, on_b = on[:, up], on[:, lower]
     p_a, p_b = pen[:, up], pen[:, lower]
     p_in = np.where(on_a, p_a, p_b)
     p_out = np.minimum(np.where(on_a, p_b, p_a), 0.0)
@@ -44,7 +51,7 @@ def contact_variables(
     """
     k, nc = bed.shape[0], len(cable_links)
     frac = link_contact_fraction(bed, up)
-    on_node = np.nan_to_num(bed[..., BED_NORMAL]) > 0.0
+    on_node = cable_contact(bed)
     contact_length = np.zeros((k, nc))
     arc = np.full((k, nc), np.nan)
     where = np.full((k, nc, 3), np.nan)
