@@ -8,6 +8,7 @@ of the cylinder's rho g A_wp (V13 asks below 3e-3), so the heave frequency is th
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -121,3 +122,28 @@ def test_bodies_without_a_shape_change_medium_at_once() -> None:
         rope_weight = (ROPE_MASS - 1.225 * area) * G * (10.0 - wet) + (ROPE_MASS - RHO * area) * G * wet
         expected = rope_weight + (500.0 - rho_body * 0.2) * G
         assert ds["tow_force"].values[0, 2] == pytest.approx(expected, rel=1e-12)
+
+
+def test_free_decay_heave_against_v13_and_the_linearisation() -> None:
+    """A run from the steady state of the buoy 5 % heavier (9 cm deeper) with the real mass: the buoy
+    heaves about its draft. A fitted damped cosine (plus a slow quadratic drift: the rope's swing)
+    gives 1.87082 rad/s, -0.11 % from V13 (held to 0.5 %, as the linearisation), 1.3e-4 from the
+    linearisation's heave mode (a self-consistency check: held to 1e-3) and its damping ratio 0.02346
+    against the linearisation's 0.02344 (the current's drag on the buoy; held to 5 %)."""
+    system = moored(cylinder())
+    start = tocabs.steady_state(moored(dataclasses.replace(cylinder(), mass=1.05 * MASS))).initial_state
+    run = tocabs.simulate(system, duration=40.0, output_interval=0.05, initial=start)
+    assert run.ok, run.status
+    t, z = run.dataset["time"].values, run.dataset["body_position"].values[:, 0, 2]
+    draft = tocabs.steady_state(system).dataset["body_position"].values[0, 0, 2] + HEIGHT / 2
+    omega = math.sqrt(RHO * G * AREA / (MASS + CA * RHO * AREA * draft))
+
+    def decay(t, a, zeta, w, phase, c0, c1, c2):
+        return a * np.exp(-zeta * w * t) * np.cos(w * math.sqrt(1 - zeta**2) * t + phase) + c0 + c1 * t + c2 * t * t
+
+    (_, zeta, w, *_), _ = scipy.optimize.curve_fit(decay, t, z, p0=[z[0] - z[-1], 0.01, omega, 0.0, z[-1], 0.0, 0.0])
+    assert w == pytest.approx(omega, rel=5e-3)
+    modes = tocabs.linearize(system).modes()
+    k = int(np.argmax(np.abs(modes["node_shape"].values[:, -1, 2])))
+    assert w == pytest.approx(modes["natural_frequency"].values[k], rel=1e-3)
+    assert zeta == pytest.approx(modes["damping_ratio"].values[k], rel=0.05)
