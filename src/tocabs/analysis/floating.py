@@ -16,6 +16,7 @@ ended, up to RELAX_TRIES times.
 
 from __future__ import annotations
 
+import logging
 import math
 from dataclasses import replace
 
@@ -108,4 +109,10 @@ def relax(system: System, start: InitialState, duration: float = RELAX_TIME) -> 
     ship = system.ship
     steady_ship = replace(ship, speed=float(ship.speed(0.0)), heading=float(ship.heading(0.0)), tow_point_motion=())
     frame = replace(system, ship=steady_ship, payout=None)
-    return simulate(frame, duration=duration, output_interval=duration, initial=start).final_state
+    log = logging.getLogger("tocabs")
+    level = log.level
+    log.setLevel(logging.ERROR)  # this run is the solver's, not the user's: no slack warnings from it
+    try:
+        return simulate(frame, duration=duration, output_interval=duration, initial=start).final_state
+    finally:
+        log.setLevel(level)
