@@ -33,12 +33,23 @@ import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.checks import warn_above_surface
+from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_guess, relax
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import raise_if_interrupted
 from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
-from tocabs.core.layout import ANC_K, LP_AREA, LP_MASS, SB_ON, SBL_K, StateLayout, directions, response_layout
+from tocabs.core.layout import (
+    ANC_K,
+    LP_AREA,
+    LP_MASS,
+    SB_ON,
+    SBB_K,
+    SBL_K,
+    StateLayout,
+    directions,
+    response_layout,
+)
 from tocabs.core.prepared import Prepared, prepare
 from tocabs.core.rhs import Outputs
 from tocabs.core.topology import Topology
@@ -255,17 +266,29 @@ def equilibrium(
     psi, speed = float(system.ship.heading(0.0)), float(system.ship.speed(0.0))
     n, nr = lay.n_links, lay.n_rigid
     start = guess if guess is not None else anchored_guess(system, topo, default_guess(n, nr))
+    floating = floating_bodies(system)  # tocabs.analysis.floating: their sweeps never settle
+    if floating and guess is None:
+        start = floating_guess(system, topo, start)
     y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
     stages = _stiffening(pr)
     sweeps, turn = 0, math.inf
-    if len(stages) == 1:  # a sweep's fixed point diverges on a stiff pin or seabed: Newton alone
+    if len(stages) == 1 and not floating:  # a sweep's fixed point diverges on a stiff pin or seabed: Newton alone
         sweeps, turn = sweep(0.0, y, stages[0].arrays, pr.drive, pr.work, MAX_SWEEPS, SWEEP_TOLERANCE)
     pb = make_probe(arrays)
     iterations = 0
     sweeps_only = lay.nq > MAX_DENSE_UNKNOWNS and turn <= SWEEP_TOLERANCE  # too large for Newton's dense Jacobian
-    for stage in [] if sweeps_only else stages:
-        done, residual = _newton(y, psi, stage, pb, tolerance, max_iterations)
-        iterations += done
+    for attempt in range(RELAX_TRIES + 1 if floating and guess is None else 1):
+        try:
+            for stage in [] if sweeps_only else stages:
+                done, residual = _newton(y, psi, stage, pb, tolerance, max_iterations)
+                iterations += done
+            break
+        except SteadyStateError:  # floating bodies: relax dynamically, then Newton again
+            if attempt == RELAX_TRIES or not floating or guess is not None:
+                raise
+            start = relax(system, start)
+            y = start.state_vector(lay, psi, 0.0, topo.length[arrays.pay_idx])
+            stages = stages[-1:]  # the run settled on the seabed and pins as they are: no softening
     f = np.empty(lay.nq + response_layout(n, nr).size)
     respond(0.0, y, tangent_basis(y, lay, psi), np.zeros(2 * lay.nq), arrays, pr.drive, pr.work, pb, f)
     if sweeps_only:
@@ -298,9 +321,11 @@ def _stiffening(pr: Prepared) -> list[Prepared]:
         sb_link[:, SBL_K] *= scale
         anchor = a.anchor.copy()
         anchor[:, ANC_K] *= scale
-        for value in (sb_link, anchor):
+        sb_body = a.sb_body.copy()
+        sb_body[:, SBB_K] *= scale
+        for value in (sb_link, anchor, sb_body):
             value.flags.writeable = False  # read-only like the model's own arrays (the same compiled types)
-        stages.append(replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor)))
+        stages.append(replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor, sb_body=sb_body)))
     return [*stages, pr]
 
 
