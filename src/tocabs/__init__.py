@@ -29,7 +29,8 @@ _HOMES = {
     "sweep": "tocabs.sweeps",
     **dict.fromkeys(
         ["Anchor", "BranchPoint", "Cable", "CableType", "Environment", "Harmonic", "LiftingSurface", "ModelError",
-         "Payout", "PointBody", "RigidBody", "Schedule", "Seabed", "Section", "Ship", "SimulationSettings", "System"],
+         "Payout", "PointBody", "RigidBody", "Schedule", "Seabed", "Section", "Ship", "SimulationSettings", "System",
+         "Waves"],
         "tocabs.model",
     ),
 }
@@ -61,6 +62,7 @@ __all__ = [
     "SteadyState",
     "SteadyStateError",
     "System",
+    "Waves",
     "__version__",
     "linearize",
     "load_case",
@@ -107,5 +109,6 @@ if TYPE_CHECKING:
         Ship,
         SimulationSettings,
         System,
+        Waves,
     )
     from tocabs.sweeps import sweep

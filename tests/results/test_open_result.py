@@ -29,10 +29,11 @@ def _assert_same(back: xr.Dataset, ds: xr.Dataset) -> None:
         assert back.attrs[key] == value, key  # integer statistics come back as floats of the same value
 
 
-@pytest.mark.parametrize(("case", "duration"), [("towed_body", 3.0), ("slack_heave", 4.0)])
+@pytest.mark.parametrize(("case", "duration"), [("towed_body", 3.0), ("slack_heave", 4.0), ("bottom_sled", 2.0)])
 def test_a_file_written_while_running_reads_back_as_the_result(tmp_path: Path, case: str, duration: float) -> None:
     """towed_body: a point body, no lifting surfaces (empty surface dimension); slack_heave: tension-only
-    links, whose slack summaries and slack_links are written as the run goes and at its end."""
+    links, whose slack summaries and slack_links are written as the run goes and at its end; bottom_sled:
+    seabed contact outputs."""
     path = tmp_path / "run.nc"
     result = tocabs.simulate(tocabs.load_case(EXAMPLES / f"{case}.toml").with_settings(duration=duration), output=path)
     assert result.ok
