@@ -384,10 +384,10 @@ def second_start(log) -> dict[str, float]:
 
     case = ROOT / "examples" / "towed_body.toml"
     exe = Path(sys.executable).with_name("tocabs")
-    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "tocabs.cli.main"]
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "tocabs"]
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "towed.nc"
-        run = [*cmd, "run", str(case), "-o", str(out)]
+        run = [*cmd, "run", str(case), "-o", str(out), "--force"]  # the same output each time
         subprocess.run(run, check=True, capture_output=True)  # the first run compiles and caches
         total = np.inf
         for _ in range(3):  # best of three later starts
