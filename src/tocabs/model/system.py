@@ -83,9 +83,9 @@ class System:
         for a in sorted(anchors - set(used)):
             raise ModelError(("anchors", a), a, "an anchor at the end of a cable (no cable ends at it)")
         _check_boundaries(self, anchors & set(used))
+        _check_speed(self)
         if self.waves is not None and self.environment.fluid != "water":
             raise ModelError(("waves",), "a table", f'fluid = "water" (got fluid = "{self.environment.fluid}")')
-        _check_speed(self)
         for b in sorted(bodies - set(used)):
             raise ModelError(("bodies", b), b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
