@@ -17,7 +17,10 @@ from tocabs.cli.main import app
 
 ROOT = Path(__file__).parents[2]
 TOWED = ROOT / "examples" / "towed_body.toml"
-COMMANDS = ["run", "plot", "schema", "demo", "steady", "modes", "animate", "view", "export", "import-moordyn"]
+COMMANDS = [
+    "run", "plot", "schema", "demo", "steady", "modes", "animate", "view", "export", "import-moordyn", "sweep", "chart",
+    "stats",
+]  # fmt: skip
 runner = CliRunner()
 
 
@@ -72,6 +75,28 @@ def test_verbose_prints_information(result: Path, tmp_path: Path) -> None:
     done = _run("view", result, "-o", tmp_path / "r.html", "-v")
     assert done.exit_code == 0
     assert "info: 9 frames of 9 output samples" in done.output
+
+
+def test_quiet_and_verbose_on_stats(result: Path) -> None:
+    """stats: -q leaves the table alone (no footnote), -v adds the samples it used."""
+    plain, quiet, verbose = (_run("stats", result, *flag) for flag in ((), ("-q",), ("-v",)))
+    assert plain.exit_code == quiet.exit_code == verbose.exit_code == 0
+    assert plain.output.startswith("variable") and "MPM over" in plain.output
+    assert quiet.output == plain.output[: plain.output.index("MPM over")]
+    assert "info: 9 samples from t = 0 s to 4 s" in verbose.output
+
+
+def test_quiet_and_verbose_on_sweep_and_chart(tmp_path: Path) -> None:
+    """sweep -v names the points it will compute; chart -q writes its figures without a word, -v names its axes."""
+    out = tmp_path / "chart.nc"
+    chart = ROOT / "examples" / "tow_chart.toml"
+    done = _run("sweep", chart, "--set", "ship.speed=3,5kn", "-o", out, "--jobs", "1", "-v")
+    assert done.exit_code == 0, done.output
+    assert "info: 2 points over ship.speed (2); compute = steady" in done.output
+    quiet = _run("chart", out, "-o", tmp_path / "q", "-q")
+    assert quiet.exit_code == 0 and quiet.output == "" and list((tmp_path / "q").glob("*.png")), quiet.output
+    verbose = _run("chart", out, "-o", tmp_path / "v", "-v")
+    assert verbose.exit_code == 0 and "info: horizontal axis ship.speed" in verbose.output, verbose.output
 
 
 @pytest.mark.parametrize(

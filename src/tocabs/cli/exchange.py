@@ -15,7 +15,8 @@ import typer
 from tocabs.case import CaseError, load_case_text, to_si
 from tocabs.case.errors import show
 from tocabs.cli.errors import bad_input
-from tocabs.cli.main import Quiet, Verbose, _open_results, _read_text, _setup_logging
+from tocabs.cli.main import _open_results, _read_text
+from tocabs.cli.messages import Quiet, Verbose, setup_logging
 
 log = logging.getLogger("tocabs.cli")
 
@@ -45,7 +46,7 @@ def view(
     """
     from tocabs.plot.view import frame_indices, write_view
 
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     start = None
     if at is not None:
         try:
@@ -91,7 +92,7 @@ def export(
     """
     from tocabs.results.export import write_csv, write_vtk
 
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     if vtk is None and csv is None:
         raise bad_input("export: give --vtk DIR, --csv FILE or both")
     ds = _open_results([result])[0][0]
@@ -130,7 +131,7 @@ def import_moordyn(
     """
     from tocabs.case.moordyn import MoorDynError, convert
 
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     text = _read_text(lines)
     try:
         case, notes = convert(text, source=str(lines), folder=lines.parent)

@@ -8,7 +8,6 @@ one-paragraph message naming the key, no traceback).
 from __future__ import annotations
 
 import json
-import logging
 import math
 import re
 import signal
@@ -36,6 +35,7 @@ from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
 from tocabs.cli import sweep as sweep_command
 from tocabs.cli.errors import EXIT_BAD_INPUT, EXIT_FAILED, bad_input, failed
+from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
 from tocabs.results.ncfile import ResultReadError, check_output_path, open_result
@@ -58,8 +58,6 @@ app = typer.Typer(
 # help lists an argument by its metavar (RESULT.nc), as it does options, not by its Python type
 typer.core.TyperArgument.display_type_rich = lambda self, ctx: None  # type: ignore[method-assign]
 
-Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="print errors only")]
-Verbose = Annotated[bool, typer.Option("--verbose", "-v", help="also print informational messages")]
 Force = Annotated[bool, typer.Option("--force", "-f", help="replace the output file if it exists")]
 
 
@@ -106,25 +104,6 @@ def _main(
     ] = False,
 ) -> None:
     """Towed and tethered cable systems (finite-segment method of Kamman & Huston)."""
-
-
-class _EchoHandler(logging.Handler):
-    """Writes tocabs log records to stderr as plain lines ("warning: ...")."""
-
-    def emit(self, record: logging.LogRecord) -> None:
-        typer.echo(f"{record.levelname.lower()}: {record.getMessage()}", err=True)
-
-
-_HANDLER = _EchoHandler()
-
-
-def _setup_logging(quiet: bool, verbose: bool = False) -> None:
-    log = logging.getLogger("tocabs")
-    if _HANDLER not in log.handlers:
-        log.addHandler(_HANDLER)
-    level = logging.ERROR if quiet else logging.INFO if verbose else logging.WARNING
-    _HANDLER.setLevel(level)
-    log.setLevel(min(level, logging.WARNING))
 
 
 def _stderr_console() -> Console:
@@ -333,7 +312,7 @@ def run(
 
       tocabs run examples/ship_turn.toml -o turn.nc --duration "60 s" --output-interval "0.5 s"
     """
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     _check_output(output, force)
     with Interrupts() as stop:  # from here on a signal is a flag that simulate reads: never lost
         text = _read_text(case)
@@ -393,7 +372,7 @@ def plot(
 
       tocabs plot towed.nc -o figures --var "node_position:node=-1,axis=z"
     """
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     opened = _open_results(results)
     datasets = [ds for ds, _ in opened]
     labels = [name for _, name in opened]
@@ -413,7 +392,7 @@ def schema(quiet: Quiet = False, verbose: Verbose = False) -> None:
 
       tocabs schema > tocabs-case.schema.json
     """
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     typer.echo(json.dumps(case_schema(), indent=2))
 
 
@@ -440,7 +419,7 @@ def demo(
     """
     from tocabs.cli.demo import figures, paper_case, run_rates
 
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     system, text = paper_case()
     started = time.perf_counter()
     try:
@@ -481,7 +460,7 @@ def steady(
 
       tocabs steady examples/towed_body.toml -o steady.nc
     """
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     _check_output(output, force)
     system = _load(_read_text(case), str(case))
     try:
@@ -515,7 +494,7 @@ def modes(
     from tocabs.analysis.linearize import linearize
     from tocabs.plot import plot_mode_shape
 
-    _setup_logging(True, verbose)
+    setup_logging(True, verbose)
     system = _load(_read_text(case), str(case))
     try:
         lin = linearize(system)
@@ -567,7 +546,7 @@ def animate(
 
     if view not in ("side", "top"):
         raise bad_input(f'--view: got {show(view)}, expected "side" or "top"')
-    _setup_logging(quiet, verbose)
+    setup_logging(quiet, verbose)
     _check_output(output, force)
     ds = _open_results([result_file])[0][0]
     path = _write_or_exit(lambda: animate_shapes(ds, output, view=view, fps=fps, max_frames=frames), output)

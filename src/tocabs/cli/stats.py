@@ -7,6 +7,7 @@ an unknown variable, a single-instant result) with one message.
 from __future__ import annotations
 
 import json
+import logging
 import math
 from pathlib import Path
 from typing import Annotated
@@ -17,8 +18,11 @@ import xarray as xr
 from tocabs.case import to_si
 from tocabs.case.errors import show
 from tocabs.cli.errors import bad_input
+from tocabs.cli.messages import Verbose, setup_logging
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.results.statistics import DEFAULT_VARIABLES, STATISTICS, statistics
+
+log = logging.getLogger("tocabs.cli")
 
 
 def stats(
@@ -36,9 +40,19 @@ def stats(
         str | None, typer.Option(help='leave out the start of the record, e.g. "60 s" (transients)', metavar="TIME"),
     ] = None,
     as_json: Annotated[bool, typer.Option("--json", help="print JSON instead of a table")] = False,
+    quiet: Annotated[bool, typer.Option("--quiet", "-q", help="the table only (no footnote, no warnings)")] = False,
+    verbose: Verbose = False,
 ) -> None:
     """Statistics of a run's time series: mean, std, min, max, significant amplitude (2 std) and the most
-    probable maximum (mean + std sqrt(2 ln(D / Tz)), Rayleigh peaks) over a stated duration."""
+    probable maximum (mean + std sqrt(2 ln(D / Tz)), Rayleigh peaks) over a stated duration.
+
+    Examples:
+
+      tocabs stats towed.nc
+
+      tocabs stats towed.nc --var tow_tension --skip "60 s" --duration "3 h" --json
+    """
+    setup_logging(quiet, verbose)
     try:
         ds = open_result(result)
     except ResultReadError as error:
@@ -50,8 +64,12 @@ def stats(
     names = tuple(var) if var else tuple(v for v in DEFAULT_VARIABLES if v in ds)
     if "time" not in ds.dims:
         raise bad_input(f"{result}: holds no time series (no time dimension)")
+    record = ds.sel(time=slice(start, None))
+    if record.sizes["time"]:
+        t = record["time"].values
+        log.info(f"{record.sizes['time']} samples from t = {t[0]:g} s to {t[-1]:g} s of {result}")
     try:
-        table = statistics(ds.sel(time=slice(start, None)), names, span)
+        table = statistics(record, names, span)
     except ValueError as error:
         raise bad_input(f"{result}: {error}") from None
     rows = _rows(table, names)
@@ -64,7 +82,8 @@ def stats(
     for line in lines:
         typer.echo("  ".join(cell.rjust(w) if i > 1 else cell.ljust(w) for i, (cell, w) in enumerate(zip(line, widths,
                                                                                                     strict=True))))
-    typer.echo(f"MPM over {table.attrs['duration']:g} s; Tz: mean zero-upcrossing period, s")
+    if not quiet:
+        typer.echo(f"MPM over {table.attrs['duration']:g} s; Tz: mean zero-upcrossing period, s")
 
 
 def _seconds(value: str | None, option: str) -> float | None:

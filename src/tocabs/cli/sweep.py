@@ -7,6 +7,7 @@ runs, naming the key path).
 
 from __future__ import annotations
 
+import logging
 import re
 import time
 from pathlib import Path
@@ -19,9 +20,12 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 from tocabs.case import CaseError, to_si
 from tocabs.case.errors import show
 from tocabs.cli.errors import EXIT_FAILED, bad_input
+from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.evaluate import COMPLETED, COMPUTES
 from tocabs.sweeps.execute import SCHEDULER_ENV
+
+log = logging.getLogger("tocabs.cli")
 
 MAX_REASONS = 3  # failed points listed in the summary
 
@@ -70,46 +74,62 @@ class _PointProgress:
 
 
 def sweep(
-    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False)],
-    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file for the sweep")],
+    case: Annotated[Path, typer.Argument(help="case file (TOML)", exists=True, dir_okay=False, metavar="CASE.toml")],
+    output: Annotated[Path, typer.Option("--output", "-o", help="netCDF file for the sweep", metavar="SWEEP.nc")],
     set_: Annotated[
         list[str] | None,
         typer.Option(
             "--set",
             help='KEY=VALUES, repeatable: a list "2,5,8kn" or a range START:STOP:COUNT[UNIT] "500:2000:4 m"',
+            metavar="KEY=VALUES",
         ),
     ] = None,
     zip_: Annotated[
-        list[str] | None, typer.Option("--zip", help="KEY,KEY,...: swept keys that share one dimension")
+        list[str] | None, typer.Option("--zip", help="KEY,KEY,...: swept keys that share one dimension", metavar="KEYS")
     ] = None,
     draw: Annotated[
         list[str] | None,
         typer.Option(
-            help='KEY=DIST, repeatable: "uniform(LOW,HIGH)UNIT", "normal(MEAN,SD)UNIT", "integers(A,B)", "seeds"'
+            help='KEY=DIST, repeatable: "uniform(LOW,HIGH)UNIT", "normal(MEAN,SD)UNIT", "integers(A,B)", "seeds"',
+            metavar="KEY=DIST",
         ),
     ] = None,
-    draws: Annotated[int | None, typer.Option(min=0, help="number of Monte Carlo draws")] = None,
-    seed: Annotated[int | None, typer.Option(min=0, help="seed of the generator of the draws")] = None,
-    compute: Annotated[str, typer.Option(help='"steady", "run" (statistics of a dynamic run) or "modes"')] = "steady",
+    draws: Annotated[int | None, typer.Option(min=0, help="number of Monte Carlo draws", metavar="N")] = None,
+    seed: Annotated[int | None, typer.Option(min=0, help="seed of the generator of the draws", metavar="SEED")] = None,
+    compute: Annotated[
+        str, typer.Option(help='"steady", "run" (statistics of a dynamic run) or "modes"', metavar="WHAT")
+    ] = "steady",
     quantity: Annotated[
         list[str] | None,
         typer.Option(
-            help="run: summary to take statistics of, repeatable (tow_tension, max_tension, body_depth, body_layback)"
+            help="run: summary to take statistics of, repeatable (tow_tension, max_tension, body_depth, body_layback)",
+            metavar="NAME",
         ),
     ] = None,
-    modes: Annotated[int, typer.Option(min=1, help="modes: how many of the lowest")] = 4,
-    duration: Annotated[str | None, typer.Option(help='run: override simulation.duration, e.g. "300 s"')] = None,
-    output_interval: Annotated[str | None, typer.Option(help="run: override simulation.output_interval")] = None,
-    transient: Annotated[str | None, typer.Option(help='run: time left out of the statistics, e.g. "30 s"')] = None,
-    jobs: Annotated[int | None, typer.Option(min=1, help="local worker processes (default: the usable cores)")] = None,
+    modes: Annotated[int, typer.Option(min=1, help="modes: how many of the lowest", metavar="N")] = 4,
+    duration: Annotated[
+        str | None, typer.Option(help='run: override simulation.duration, e.g. "300 s"', metavar="TIME")
+    ] = None,
+    output_interval: Annotated[
+        str | None, typer.Option(help="run: override simulation.output_interval", metavar="TIME")
+    ] = None,
+    transient: Annotated[
+        str | None, typer.Option(help='run: time left out of the statistics, e.g. "30 s"', metavar="TIME")
+    ] = None,
+    jobs: Annotated[
+        int | None, typer.Option(min=1, help="local worker processes (default: the usable cores)", metavar="N")
+    ] = None,
     scheduler: Annotated[
         str | None,
-        typer.Option(envvar=SCHEDULER_ENV, help="address of a dask.distributed scheduler to run the points on"),
+        typer.Option(
+            envvar=SCHEDULER_ENV, help="address of a dask.distributed scheduler to run the points on", metavar="ADDRESS"
+        ),
     ] = None,
     resume: Annotated[
         bool, typer.Option(help="keep the points finished by an interrupted sweep, compute the rest")
     ] = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
+    verbose: Verbose = False,
 ) -> None:
     """Evaluate a case over a grid of key values (a tow chart, a sensitivity study, Monte Carlo draws).
 
@@ -127,14 +147,13 @@ def sweep(
 
       tocabs sweep tow.toml --draw "bodies.fish.drag_area=normal(0.5,0.05) m^2" --draws 20 -o mc.nc
     """
-    from tocabs.cli.main import _setup_logging
     from tocabs.sweeps import SweepError, SweepInterrupted, make_plan, make_sweep
     from tocabs.sweeps import execute as run_plan
     from tocabs.sweeps.evaluate import Task
     from tocabs.sweeps.plan import read_case
     from tocabs.sweeps.spec import read_table
 
-    _setup_logging(quiet)
+    setup_logging(quiet, verbose)
     sets: dict[str, object] = dict(_pairs(set_ or [], "--set", '"ship.speed=2,5,8kn"'))
     drawn = _pairs(draw or [], "--draw", '"bodies.fish.mass=normal(400,20) kg"')
     try:
@@ -169,6 +188,8 @@ def sweep(
         raise bad_input(f"sweep: {e}") from None
     except CaseError as e:
         raise bad_input(str(e)) from None
+    dims = ", ".join(f"{d.name} ({d.size})" for d in plan.sweep.dimensions)
+    log.info(f"{plan.sweep.size} points over {dims}; compute = {compute}")
     started = time.perf_counter()
     progress = _PointProgress(enabled=not quiet)
     try:
@@ -204,19 +225,29 @@ def _where(plan, index: int) -> str:
 
 def chart(
     sweep_file: Annotated[
-        Path, typer.Argument(help="sweep file (netCDF from tocabs sweep)", exists=True, dir_okay=False)
+        Path,
+        typer.Argument(help="sweep file (netCDF from tocabs sweep)", exists=True, dir_okay=False, metavar="SWEEP.nc"),
     ],
-    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for the PNG figures")],
+    output_dir: Annotated[Path, typer.Option("--output-dir", "-o", help="folder for the PNG figures", metavar="DIR")],
     var: Annotated[
         list[str] | None,
-        typer.Option(help="summary to plot against one sweep dimension (lines) or two (contours), repeatable"),
+        typer.Option(
+            help="summary to plot against one sweep dimension (lines) or two (contours), repeatable", metavar="NAME"
+        ),
     ] = None,
-    x: Annotated[str | None, typer.Option(help="horizontal-axis dimension (default ship.speed or the first)")] = None,
-    lines: Annotated[str | None, typer.Option(help="dimension drawn as separate lines (default: the other)")] = None,
+    x: Annotated[
+        str | None, typer.Option(help="horizontal-axis dimension (default ship.speed or the first)", metavar="DIM")
+    ] = None,
+    lines: Annotated[
+        str | None, typer.Option(help="dimension drawn as separate lines (default: the other)", metavar="DIM")
+    ] = None,
     select: Annotated[
-        list[str] | None, typer.Option(help="DIM=VALUE picking one entry of another dimension, e.g. body=fish")
+        list[str] | None,
+        typer.Option(help="DIM=VALUE picking one entry of another dimension, e.g. body=fish", metavar="DIM=VALUE"),
     ] = None,
     contour: Annotated[bool, typer.Option(help="draw two-dimensional summaries as contours, not lines")] = False,
+    quiet: Quiet = False,
+    verbose: Verbose = False,
 ) -> None:
     """Draw a sweep: the tow chart (depth, tension and layback against ship speed, one line per scope)
     when the sweep has ship.speed, and line or contour plots of each --var.
@@ -229,6 +260,7 @@ def chart(
     """
     from tocabs.plot.chart import SPEED, plot_contour, plot_lines, tow_chart
 
+    setup_logging(quiet, verbose)
     try:
         ds = open_result(sweep_file)
     except ResultReadError as e:
@@ -249,6 +281,7 @@ def chart(
         if first not in dims:
             raise ValueError(f"--x: got {show(first)}, expected one of the sweep's dimensions {', '.join(dims)}")
         other = lines or next((d for d in dims if d != first), None)
+        log.info(f"horizontal axis {first}" + (f", {'contours' if contour else 'lines'} over {other}" if other else ""))
         for name in var or ([] if out else [v for v in ds.data_vars if v != "status"]):
             if contour and other is not None:
                 out[name] = plot_contour(ds, name, first, other)
@@ -260,7 +293,8 @@ def chart(
     for name, fig in out.items():
         path = output_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", name) + ".png")
         fig.savefig(path, dpi=120)
-        typer.echo(f"wrote {path}")
+        if not quiet:
+            typer.echo(f"wrote {path}")
 
 
 def _label_value(ds, dim: str, value: str) -> object:

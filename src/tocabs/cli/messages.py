@@ -1,0 +1,33 @@
+"""What the commands print besides their results: the ``-q``/``-v`` options and the tocabs logger's
+records as plain ``warning: ...`` lines on stderr."""
+
+from __future__ import annotations
+
+import logging
+from typing import Annotated
+
+import typer
+
+Quiet = Annotated[bool, typer.Option("--quiet", "-q", help="print errors only")]
+Verbose = Annotated[bool, typer.Option("--verbose", "-v", help="also print informational messages")]
+
+
+class _EchoHandler(logging.Handler):
+    """Writes tocabs log records to stderr as plain lines ("warning: ...")."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        typer.echo(f"{record.levelname.lower()}: {record.getMessage()}", err=True)
+
+
+_HANDLER = _EchoHandler()
+
+
+def setup_logging(quiet: bool, verbose: bool = False) -> None:
+    """Show the tocabs logger's errors only (quiet), also its informational records (verbose), or its
+    warnings and errors (neither)."""
+    log = logging.getLogger("tocabs")
+    if _HANDLER not in log.handlers:
+        log.addHandler(_HANDLER)
+    level = logging.ERROR if quiet else logging.INFO if verbose else logging.WARNING
+    _HANDLER.setLevel(level)
+    log.setLevel(min(level, logging.WARNING))
