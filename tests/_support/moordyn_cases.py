@@ -24,8 +24,8 @@ Conventions matched between the two codes (each is a place where a naive transla
   diameter (rho g pi d^2 / 4 per length) in both.
 - **Lumping.** Both codes lump half of each link (segment) at each end node, so the end body carries
   half of the last link, as in tocabs. MoorDyn applies a node's drag with the node's own velocity and
-  the mean direction of its two segments; tocabs applies each link's drag from its mean velocity and
-  direction, half to each end. The two lumpings agree to second order in the link length.
+  the mean direction of its two segments; tocabs applies each half-link's drag from its end node's
+  velocity and the link's direction. The two lumpings agree to second order in the link length.
 - **Tensions.** tocabs ``tow_tension`` is the force of the cable on the tow point: the top link's
   tension plus the half-link loads lumped at the tow point, less that lumped mass times the tow
   point's acceleration. MoorDyn's force on a coupled point is the same without the inertia term, so

@@ -12,6 +12,7 @@ from scipy.linalg import eigh
 from scipy.special import roots_laguerre
 
 import tocabs
+from _support import moordyn_cases as mc
 from _support.systems import G, half_lumped_chain, one_cable_tow, winged_fish
 from _support.systems import point_mass_chain as chain_of_point_masses
 from tocabs import (
@@ -261,3 +262,25 @@ def test_python_control_state_space() -> None:
     assert sys.input_labels[:4] == ["tow_x_ddot", "tow_y_ddot", "tow_z_ddot", "speed_dot"]
     assert sys.output_labels == [n.replace(".", "_") for n in lin.output_names]
     assert "fish_depth" in sys.output_labels
+
+
+def test_zigzag_mode_damped_as_the_continuum() -> None:
+    """The least-damped oscillatory mode of the 100 m, 20-link tow at 3 m/s (tests/_support/moordyn_cases
+    TOWED) is the node-to-node zig-zag out of the tow plane. With each half-link's drag from its own
+    node's velocity (tocabs.core.loads) its decay rate sigma = zeta omega lies in the continuum's
+    linearised out-of-plane drag damping, sigma = 0.5 rho Cn d V |sin phi| / (2 m_l), over the cable's
+    steady angles phi to the flow (measured 5.80 1/s in 5.50..10.27 1/s; in-plane modes pair with it at
+    ~2x, as the continuum's in-plane damping is twice). With the link-centred drag it was 0.10 1/s
+    (omega 22.0 rad/s, zeta 0.0045): nearly undamped."""
+    case = dataclasses.replace(mc.TOWED, speed=3.0)
+    system = mc.tocabs_system(case, motion=False)
+    p = tocabs.steady_state(system).dataset.node_position.values.reshape(-1, case.links + 1, 3)[0]
+    u = np.diff(p, axis=0)
+    u /= np.linalg.norm(u, axis=1, keepdims=True)
+    sigma = 0.5 * mc.RHO * case.normal_drag * case.diameter * case.speed * np.sqrt(1.0 - u[:, 0] ** 2)
+    sigma /= 2.0 * case.mass_per_length
+    modes = tocabs.linearize(system).modes()
+    f, z = modes.natural_frequency.values, modes.damping_ratio.values
+    osc = (f > 1e-6) & (z < 1.0)
+    k = np.argmin(z[osc])
+    assert sigma.min() <= f[osc][k] * z[osc][k] <= sigma.max()

@@ -8,10 +8,12 @@ buoy in a sheared current, steady and in the transient after the current is swit
 Where the two codes differ, and so what each tolerance is made of:
 
 1. Lumping. MoorDyn applies drag at each node with the node's velocity and the mean direction of its
-   two segments; tocabs applies each link's drag from the link's mean velocity and its direction,
-   half to each end node. Both are second-order discretisations of the same cable, so the
-   difference falls as 1/N^2 where the cable is smooth. It is largest at a driven tow point, where
-   the node velocity differs most from its links' mean velocities. Each dynamic case runs at 20 and
+   two segments; tocabs applies each half-link's drag from its end node's velocity and the link's
+   direction. Both are second-order discretisations of the same cable, so the difference falls as
+   1/N^2 where the cable is smooth. (With tocabs' earlier link-centred drag, from each link's mean
+   velocity, the hanging line's differences were 10-200x larger: body displacement 4.2e-2 / 1.1e-2 at
+   20 / 40 links, now 1.8e-4 / 5.9e-5; the tow-point tension 5.1e-3 / 1.4e-3, now 1.9e-4 / 3.4e-4,
+   at a floor set by the other differences.) Each dynamic case runs at 20 and
    40 links and checks that the difference shrinks (``test_*_differences_shrink``): that is what
    shows the residual is discretisation, not a mismatched convention. Tolerances are 1.5 to 2 times
    the difference measured at that number of links; where that difference is near round-off (the
@@ -158,11 +160,14 @@ def test_hanging_line_disturbed_at_top(links: int) -> None:
 
 
 def test_hanging_line_differences_shrink() -> None:
-    """Doubling the links (20 -> 40) cuts the tow-tension and body-displacement differences by more
-    than 2.5 (measured 3.6 and 4.0; second order would give 4): the residual is discretisation."""
+    """Doubling the links (20 -> 40) cuts the body-tension and body-displacement differences by more
+    than 2.5 (measured 4.5 and 3.1; second order would give 4): the residual is discretisation. The
+    tow-point tension's difference is already at a floor of ~3e-4 of the mean at 20 links (measured
+    1.9e-4 / 3.4e-4; 5.1e-3 / 1.4e-3 with link-centred drag, see the module docstring): below 6e-4."""
     coarse, fine = _hanging_errors(20), _hanging_errors(40)
-    for name in ("tow_tension", "body_tension", "body"):
+    for name in ("body_tension", "body"):
         assert coarse[name] > 2.5 * fine[name], (name, coarse[name], fine[name])
+    assert max(coarse["tow_tension"], fine["tow_tension"]) < 6e-4
 
 
 # -- towed line: steady tow, then the tow point heaving ---------------------------------------------------

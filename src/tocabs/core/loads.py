@@ -1,11 +1,14 @@
 """External loads on links and point bodies (compiled).
 
-Per link, from the link's mean velocity relative to the fluid v and its unit vector u:
-normal drag -0.5 rho Cn d l |v_n| v_n, tangential drag -0.5 rho Ct pi d l |v_t| v_t, lift
-0.5 rho CL d l |v_n|^2 along the part of u normal to v, weight m_l l g and buoyancy -rho g A l along Z.
-A link crossing the free surface takes each medium's loads in proportion to its length in it (the
-current acts below the surface, still air above). Half of each link's load goes to each end node
-(the paper's Q of Eqs. 12, 14, 16).
+Per half-link, from its end node's velocity relative to the fluid v and the link's unit vector u,
+with l the link's length: normal drag -0.25 rho Cn d l |v_n| v_n, tangential drag
+-0.25 rho Ct pi d l |v_t| v_t, lift 0.25 rho CL d l |v_n|^2 along the part of u normal to v (each
+half of the link's drag, lift at the node, as MoorDyn applies drag at nodes); weight m_l l g and
+buoyancy -rho g A l along Z, half to each end node (the paper's Q of Eqs. 12, 14, 16). The fluid
+velocity is taken at the link's midpoint. Where both end nodes move alike this is the link-centred
+drag of the link's mean velocity; unlike it, it damps node-to-node (zig-zag) motion, as the
+continuum's drag damps every wavelength. A link crossing the free surface takes each medium's loads
+in proportion to its length in it (the current acts below the surface, still air above).
 """
 
 from __future__ import annotations
@@ -55,6 +58,17 @@ def _link_fluid_force(rho, vx, vy, vz, ux, uy, uz, length, d, cn, ct, cl):
     return fx, fy, fz
 
 
+@njit(cache=True, inline="always")
+def _half_link_forces(rho, vel, a, b, cx, cy, cz, u, j, length, d, cn, ct, cl):
+    """Fluid forces (6 floats, N) on the halves of link j at its end nodes a and b (vel (N+1, 3), m/s),
+    each from that node's velocity relative to the fluid velocity c at the link, along the link's u."""
+    ux, uy, uz = u[j, 0], u[j, 1], u[j, 2]
+    h = 0.5 * length
+    ax, ay, az = _link_fluid_force(rho, vel[a, 0] - cx, vel[a, 1] - cy, vel[a, 2] - cz, ux, uy, uz, h, d, cn, ct, cl)
+    bx, by, bz = _link_fluid_force(rho, vel[b, 0] - cx, vel[b, 1] - cy, vel[b, 2] - cz, ux, uy, uz, h, d, cn, ct, cl)
+    return ax, ay, az, bx, by, bz
+
+
 @njit(cache=True)
 def submerged_fraction(za, zb, z_surface):
     """Fraction of a straight segment from depth za to zb lying below z_surface (Z down)."""
@@ -92,33 +106,30 @@ def node_loads(
         b = j + 1
         lj = length[j]
         d, cn, ct, cl = link_props[j, LP_D], link_props[j, LP_CN], link_props[j, LP_CT], link_props[j, LP_CL]
-        ux, uy, uz = u[j, 0], u[j, 1], u[j, 2]
-        vx = 0.5 * (vel[a, 0] + vel[b, 0])
-        vy = 0.5 * (vel[a, 1] + vel[b, 1])
-        vz = 0.5 * (vel[a, 2] + vel[b, 2])
         za = zoff + pos[a, 2]
         zb = zoff + pos[b, 2]
         frac = submerged_fraction(za, zb, zs) if has_surface else 1.0
-        fx = fy = fz = 0.0
+        fa0 = fa1 = fa2 = fb0 = fb1 = fb2 = 0.0
         if rho > 0.0 and frac > 0.0:
-            cx = cy = cz = 0.0
+            cx = cy = cz = 0.0  # fluid velocity at the link
             if not no_current:
                 current_at(0.5 * (za + zb), current, vf)
                 cx, cy, cz = vf[0], vf[1], vf[2]
-            fx, fy, fz = _link_fluid_force(frac * rho, vx - cx, vy - cy, vz - cz, ux, uy, uz, lj, d, cn, ct, cl)
+            fa0, fa1, fa2, fb0, fb1, fb2 = _half_link_forces(frac * rho, vel, a, b, cx, cy, cz, u, j, lj, d, cn, ct, cl)
         if has_surface and frac < 1.0 and rho_air > 0.0:
-            gx, gy, gz = _link_fluid_force((1.0 - frac) * rho_air, vx, vy, vz, ux, uy, uz, lj, d, cn, ct, cl)
-            fx, fy, fz = fx + gx, fy + gy, fz + gz
+            air = (1.0 - frac) * rho_air  # still air above the surface
+            g0, g1, g2, g3, g4, g5 = _half_link_forces(air, vel, a, b, 0.0, 0.0, 0.0, u, j, lj, d, cn, ct, cl)
+            fa0, fa1, fa2, fb0, fb1, fb2 = fa0 + g0, fa1 + g1, fa2 + g2, fb0 + g3, fb1 + g4, fb2 + g5
         l0 = lj - stretch[j]
         m = link_props[j, LP_MASS] * l0
         rho_mean = frac * rho + (1.0 - frac) * (rho_air if has_surface else rho)
-        fz += (m - rho_mean * link_props[j, LP_AREA] * l0) * g
-        q[a, 0] += 0.5 * fx
-        q[a, 1] += 0.5 * fy
-        q[a, 2] += 0.5 * fz
-        q[b, 0] += 0.5 * fx
-        q[b, 1] += 0.5 * fy
-        q[b, 2] += 0.5 * fz
+        wz = 0.5 * (m - rho_mean * link_props[j, LP_AREA] * l0) * g
+        q[a, 0] += fa0
+        q[a, 1] += fa1
+        q[a, 2] += fa2 + wz
+        q[b, 0] += fb0
+        q[b, 1] += fb1
+        q[b, 2] += fb2 + wz
         mass[a] += 0.5 * m
         mass[b] += 0.5 * m
     mass_g[:] = mass
