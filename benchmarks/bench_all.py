@@ -77,9 +77,11 @@ TOCABS_SETTINGS = (
     ("dopri5", 1e-4),
     ("dopri5", 1e-5),
     ("dopri5", 1e-6),
+    ("ros34pw2", 1e-3),
+    ("ros34pw2", 1e-4),
 )
 MOORDYN_RHS_PER_STEP = {"LEuler": 1, "Euler": 1, "RK2": 2, "RK4": 4}
-TOCABS_RHS_PER_STEP = {"rk4": 4, "bs32": 3, "dopri5": 6}  # first-same-as-last: one stage reused
+TOCABS_RHS_PER_STEP = {"rk4": 4, "bs32": 3, "dopri5": 6, "ros34pw2": 4}  # first-same-as-last: one stage reused
 MOORDYN_EA = (1e8, 1e7)
 MOORDYN_SCHEMES = ("LEuler", "Euler", "RK2", "RK4")  # Heun and AB2-AB4 diverged at once from a loaded state
 MOORDYN_FACTORS = (1.2, 1.0, 0.8, 0.6, 0.4)  # time step / axial crossing time of a segment

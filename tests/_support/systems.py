@@ -21,6 +21,7 @@ from tocabs import (
     RigidBody,
     Section,
     Ship,
+    SimulationSettings,
     System,
 )
 
@@ -181,3 +182,16 @@ def winged_fish() -> RigidBody:
             LiftingSurface("fin", area=0.15, position=(-1.0, 0.0, -0.2), span_axis=(0.0, 0.0, 1.0), lift_slope=4.0),
         ),
     )  # fmt: skip
+
+
+def heave_tow(n_links: int) -> System:
+    """Issue 17's towed body in heave: 200 m of 17.3 mm, 1 kg/m cable (Cn 1.5, Ct 0.01) at 3 m/s with a
+    500 kg point body (0.1 m^3, CdA 0.5 m^2), the tow point heaving 1 m at 6 s (ramped in over one
+    period), 30 s sampled every 0.1 s."""
+    return System(
+        cables=[Cable("main", [Section("armored", 200.0, n_links)], body="fish")],
+        cable_types=[CableType("armored", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
+        bodies=[PointBody("fish", 500.0, volume=0.1, drag_area=0.5)],
+        ship=Ship(speed=3.0, tow_point_motion=(Harmonic("z", 1.0, 6.0),)),
+        simulation=SimulationSettings(duration=30.0, output_interval=0.1),
+    )

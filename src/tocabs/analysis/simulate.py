@@ -25,6 +25,7 @@ from tocabs.analysis.status import Failure, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
+from tocabs.core.implicit import select_stepper
 from tocabs.core.impulse import apply_jumps
 from tocabs.core.layout import (
     RB_OUT_EULER,
@@ -43,7 +44,7 @@ from tocabs.core.layout import (
 from tocabs.core.motion import frame_motion
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import Outputs, make_outputs
-from tocabs.core.stepper import OK, REMESH, TABLEAUS, advance
+from tocabs.core.stepper import OK, REMESH
 from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
@@ -143,7 +144,7 @@ class Run:
         self.times = np.arange(n_out + 1) * cfg.output_interval
         kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
         self.stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
-        self.method = TABLEAUS[cfg.method].method(cfg.rtol, cfg.atol, cfg.max_step)
+        self.stepper, self.method = select_stepper(cfg.method, cfg.rtol, cfg.atol, cfg.max_step, cfg.output_interval)
         self.slots = Slots.for_run(system, self.pr.topology)
         self.samples = Samples.empty(self.times, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces)
         self.stats = np.zeros(STAT_SIZE)
@@ -175,7 +176,7 @@ class Run:
         pr = self.pr
         lay = pr.layout
         out = make_outputs(len(t_list), lay.n_links, lay.n_rigid, pr.n_surfaces)
-        code, self.t, self.h, k = advance(
+        code, self.t, self.h, k = self.stepper(
             self.t, self.y, self.h, t_list, self.stops, self.method, pr.arrays, pr.drive, pr.work, out, self.stats
         )
         return code, k, out

@@ -191,7 +191,8 @@ class SimulationCase(_Table):
         '"straight" (links along -x of M, at rest)',
     )
     method: Literal[METHODS] = Field(
-        _default(SimulationSettings, "method"), description="integrator: dopri5, bs32 (adaptive) or rk4 (fixed step)"
+        _default(SimulationSettings, "method"),
+        description="integrator: dopri5, bs32 (adaptive), rk4 (fixed step) or ros34pw2 (linearly implicit, adaptive)",
     )
     rtol: PositiveNumber = Field(_default(SimulationSettings, "rtol"), description="relative error tolerance")
     atol: PositiveNumber = Field(_default(SimulationSettings, "atol"), description="absolute error tolerance")

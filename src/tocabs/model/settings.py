@@ -7,7 +7,7 @@ from dataclasses import dataclass
 
 from tocabs.model.errors import ModelError, check_positive
 
-METHODS = ("dopri5", "bs32", "rk4")
+METHODS = ("dopri5", "bs32", "rk4", "ros34pw2")
 STARTS = ("steady", "straight")
 
 
@@ -18,7 +18,8 @@ class SimulationSettings:
     duration, output_interval: s. start: initial condition: "steady" (default: the equilibrium in M at
     the t = 0 speed and heading, tocabs.steady_state) or "straight" (every link along -x of M, bodies
     aligned with M, at rest relative to M). method: "dopri5" (adaptive Dormand-Prince 5(4), default), "bs32" (adaptive
-    Bogacki-Shampine 3(2)) or "rk4" (classical, fixed step). rtol, atol: error tolerances of the
+    Bogacki-Shampine 3(2)), "rk4" (classical, fixed step) or "ros34pw2" (linearly implicit Rosenbrock-W
+    3(2), tocabs.core.implicit: steps not held by the fastest link modes). rtol, atol: error tolerances of the
     adaptive methods on link directions (1) and their rates (1/s). step: the fixed step of "rk4", s
     (also the first trial step of the adaptive methods). max_step: upper bound on adaptive steps, s.
     """

@@ -1,0 +1,208 @@
+"""The linearly implicit stepper ros34pw2 (tocabs.core.implicit): order, constraints, energy, pay-out,
+and agreement with the explicit methods.
+
+Independent references: the exact 90-degree pendulum (Jacobi elliptic functions), energy conservation
+in vacuum, the exact top tension of a cable lowered in vacuum by feed-mode pay-out (REFERENCES V5).
+Tests marked *self-consistency* compare with tocabs' own explicit dopri5 at a tight tolerance.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+from scipy.special import ellipj, ellipk
+
+import tocabs
+from _support.systems import G, half_lumped_chain, one_cable_tow
+from _support.systems import heave_tow as heave_system
+from _support.systems import pendulum as shared_pendulum
+from tocabs import (
+    Cable,
+    CableType,
+    Environment,
+    InitialState,
+    Payout,
+    PointBody,
+    Schedule,
+    Section,
+    Ship,
+    SimulationSettings,
+    System,
+)
+from tocabs.core.implicit import GAMMA, W_A, W_ALPHA, W_C, W_E, W_M
+
+HORIZONTAL = InitialState(np.array([[1.0, 0.0, 0.0]]), np.zeros((1, 3)))
+
+
+def fixed_steps(h: float) -> dict[str, float]:
+    """Settings under which every step has length h: tolerances no error reaches, h as first and max step."""
+    return {"method": "ros34pw2", "rtol": 1e3, "atol": 1e3, "step": h, "max_step": h}
+
+
+def orders(errors: list[float]) -> np.ndarray:
+    e = np.asarray(errors)
+    return np.log2(e[:-1] / e[1:])
+
+
+def test_transformed_coefficients_reproduce_the_published_method() -> None:
+    """The stepper's a, c, m (W-free form, Hairer & Wanner IV.7) against ROS34PW2's alpha, gamma, b:
+    alpha = a Gamma, b = m Gamma with Gamma = (diag(1/gamma) - c)^-1; stage times sum alpha's rows."""
+    gam = np.linalg.inv(np.diag(np.full(4, 1.0 / GAMMA)) - W_C)
+    np.testing.assert_allclose(np.diag(gam), GAMMA, rtol=1e-14)
+    alpha = W_A @ gam
+    np.testing.assert_allclose(alpha[3], [0.0, 0.0, 1.0, 0.0], atol=1e-14)  # stiffly accurate: stage 4 = y1 - u4
+    np.testing.assert_allclose(W_M @ gam, [0.24212380706095346, -1.2232505839045147, 1.5452602553351020, GAMMA])
+    np.testing.assert_allclose((W_M - W_E) @ gam, [0.37810903145819369, -0.096042292212423178, 0.5, 0.2179332607542295])
+    np.testing.assert_allclose(W_ALPHA, alpha.sum(axis=1), atol=1e-15)
+
+
+def pendulum_exact(t: float) -> np.ndarray:
+    k = math.sin(math.pi / 4)
+    sn, _, _, _ = ellipj(ellipk(k * k) - math.sqrt(G) * t, k * k)
+    theta = 2 * math.asin(k * sn)
+    return np.array([math.sin(theta), 0.0, math.cos(theta)])
+
+
+def test_order_three_on_the_pendulum() -> None:
+    """Fixed steps h, h/2, h/4 on the 1 m, 90-degree pendulum in vacuum over 2 s: observed order 3 +- 0.3
+    (a W-method keeps its order whatever the approximate Jacobian). Observed errors 3.3e-6, 4.4e-7,
+    5.7e-8 m; orders 2.91, 2.96 (at h = 1/32 s the order is still 2.4: not yet asymptotic)."""
+    errors = []
+    for h in (1 / 128, 1 / 256, 1 / 512):
+        r = tocabs.simulate(shared_pendulum(1.0, 1.0), duration=2.0, output_interval=2.0, initial=HORIZONTAL,
+                            **fixed_steps(h))  # fmt: skip
+        assert r.ok, r.status
+        assert r.stats["n_steps"] == round(2.0 / h)
+        errors.append(float(np.linalg.norm(r.dataset.node_position.values[-1, 1] - pendulum_exact(2.0))))
+    np.testing.assert_allclose(orders(errors), 3.0, atol=0.3)
+
+
+def test_order_three_on_a_towed_cable() -> None:
+    """Fixed steps on a damped 10-link cable towed at 2 m/s from a straight start 0.5 rad below horizontal
+    (the stiff tension and drag terms inside W); positions at 4 s against dopri5 at 1e-13: order 3 +- 0.3.
+    Observed errors 5.7e-6, 7.7e-7, 1.0e-7 m at h = 1/64, 1/128, 1/256 s: orders 2.88, 2.93 (2.6 and
+    2.8 at 1/16 to 1/64 s, not yet asymptotic)."""
+    wire = CableType("wire", diameter=0.02, mass_per_length=1.0, normal_drag=1.2, tangential_drag=0.01)
+    system = one_cable_tow(wire, PointBody("fish", 50.0, volume=0.01, drag_area=0.2), 50.0, 10, ship=Ship(speed=2.0))
+    start = InitialState(np.tile([-math.cos(0.5), 0.0, math.sin(0.5)], (10, 1)), np.zeros((10, 3)))
+    ref = tocabs.simulate(system, duration=4.0, output_interval=4.0, rtol=1e-13, atol=1e-13, initial=start)
+    errors = []
+    for h in (1 / 64, 1 / 128, 1 / 256):
+        r = tocabs.simulate(system, duration=4.0, output_interval=4.0, initial=start, **fixed_steps(h))
+        assert r.ok, r.status
+        errors.append(float(np.max(np.abs(r.dataset.node_position.values[-1] - ref.dataset.node_position.values[-1]))))
+    np.testing.assert_allclose(orders(errors), 3.0, atol=0.3)
+
+
+def test_link_lengths_kept_to_round_off() -> None:
+    """Every sampled node pair of the 20-link heave case, at outputs from the interpolant inside steps
+    and at step ends, is one link length apart to 1e-12 (projection after each step and of each
+    interpolated state); before the projection the directions' unit length had drifted at most
+    2e-5 (measured 5.2e-6 at rtol 1e-4)."""
+    system = heave_system(20)
+    r = tocabs.simulate(system, duration=10.0, method="ros34pw2", rtol=1e-4, atol=1e-4)
+    assert r.ok, r.status
+    pos = r.dataset.node_position.values
+    gaps = np.linalg.norm(np.diff(pos, axis=1), axis=2)
+    np.testing.assert_allclose(gaps, 10.0, rtol=1e-12)
+    assert r.stats["max_constraint_drift"] < 2e-5
+
+
+def chain_energy(ds, masses: np.ndarray) -> np.ndarray:
+    v = ds.node_velocity.values
+    z = ds.node_position.sel(axis="z").values
+    return 0.5 * np.sum(masses * np.sum(v * v, axis=2), axis=1) - G * np.sum(masses * z, axis=1)
+
+
+def test_energy_of_a_chain_in_vacuum() -> None:
+    """A 5-link, 5 m, 1 kg/m chain with a 2 kg end mass released horizontal in vacuum (it whips: links go
+    slack), 10 s: kinetic plus potential energy stays within 3e-5 of m g L at rtol 1e-6 (measured
+    1.5e-5; dopri5 1.5e-6) and within 4e-7 at rtol 1e-8 (measured 1.5e-7): the method is not
+    symplectic, its error control bounds the loss, which falls with the tolerance."""
+    system = half_lumped_chain(5, 5.0, 1.0, end_mass=2.0)
+    start = InitialState(np.tile([1.0, 0.0, 0.0], (5, 1)), np.zeros((5, 3)))
+    masses = np.array([0.5, 1.0, 1.0, 1.0, 1.0, 2.5])
+    scale = G * float(masses.sum()) * 5.0
+    for tol, bound in ((1e-6, 3e-5), (1e-8, 4e-7)):
+        r = tocabs.simulate(system, duration=10.0, output_interval=0.05, initial=start, method="ros34pw2",
+                            rtol=tol, atol=tol)  # fmt: skip
+        assert r.ok, r.status
+        e = chain_energy(r.dataset, masses)
+        assert np.max(np.abs(e - e[0])) / scale < bound
+
+
+def test_feed_payout_lowering_tension_exact() -> None:
+    """REFERENCES V5 with ros34pw2: a 95 m cable lowered in vacuum at 2 m/s by feed-mode pay-out, two
+    link insertions; top tension T = (M + m_l L)(g - dP/dt) + m_l l_0 dP/dt / 2 at every output away
+    from the schedule's kinks, to 1e-9 (the explicit stepper's test holds 1e-10 at rtol 1e-10)."""
+    rate = Schedule((0.0, 1.0, 11.0, 12.0), (0.0, 2.0, 2.0, 0.0))
+    system = System(
+        cables=[Cable("c", [Section("w", 5.0, 1), Section("w", 90.0, 9)], body="b")],
+        cable_types=[CableType("w", 0.02, 2.0, normal_drag=0.0, tangential_drag=0.0)],
+        bodies=[PointBody("b", 100.0)],
+        environment=Environment(fluid="vacuum"),
+        payout=Payout("c", rate, min_length=2.0, max_length=12.0, mode="feed"),
+        simulation=SimulationSettings(duration=20.0, output_interval=0.05, method="ros34pw2", rtol=1e-8, atol=1e-8),
+    )
+    r = tocabs.simulate(system, initial=InitialState(np.tile([0.0, 0.0, 1.0], (10, 1)), np.zeros((10, 3))))
+    assert r.ok, r.status
+    assert r.stats["n_remesh"] == 2
+    ds = r.dataset
+    t = ds.time.values
+    length = ds.cable_length.values[:, 0]
+    top = np.array([row[~np.isnan(row)][0] for row in ds.link_length.values])
+    pdot = np.array([rate(x + 1e-3) - rate(x - 1e-3) for x in t]) / 2e-3
+    expected = (100.0 + 2.0 * length) * (G - pdot) + 2.0 * top / 2 * pdot
+    away = ~np.isin(t, rate.times)
+    np.testing.assert_allclose(ds.tow_tension.values[away], expected[away], rtol=1e-9)
+
+
+def test_heave_case_agrees_with_dopri5() -> None:
+    """Self-consistency: the 200 m towed body in 1 m / 6 s heave, 40 links, 30 s from its steady state:
+    ros34pw2 at rtol = atol = 1e-4 against dopri5 at 1e-9. Tow tension within 1.5 % of the peak at
+    every output (measured 0.74 %), peak within 0.6 % (measured 0.30 %), body depth within 0.2 m of its
+    85 m (measured 9.5 cm), with fewer than half of dopri5's (rtol 1e-6) steps (measured 359 against
+    779)."""
+    system = heave_system(40)
+    start = tocabs.steady_state(system).initial_state
+    ref = tocabs.simulate(system, initial=start, rtol=1e-9, atol=1e-9).dataset
+    run = tocabs.simulate(system, initial=start, method="ros34pw2", rtol=1e-4, atol=1e-4)
+    explicit = tocabs.simulate(system, initial=start)
+    assert run.ok, run.status
+    ds = run.dataset
+    peak = float(ref.tow_tension.max())
+    assert np.max(np.abs(ds.tow_tension.values - ref.tow_tension.values)) < 0.015 * peak
+    assert abs(float(ds.tow_tension.max()) - peak) < 0.006 * peak
+    assert np.max(np.abs(ds.body_depth.values - ref.body_depth.values)) < 0.2
+    assert run.stats["n_steps"] < explicit.stats["n_steps"] / 2
+
+
+def test_paper_example_agrees_with_dopri5() -> None:
+    """Self-consistency: the paper's example (rigid winged body with quaternion attitude, pay-out in the
+    paper's mode, a branch, faired links with lift), 20 s, ros34pw2 at rtol 1e-4 against dopri5 at 1e-8:
+    tow tension within 1.5e-3 of its mean (measured 5.0e-4), body depth within 2.5 cm (8.3 mm), body
+    Euler angles within 0.15 deg (0.048 deg); 205 steps against dopri5's 387 at rtol 1e-6."""
+    system = tocabs.load_case(Path(tocabs.__file__).parent / "examples" / "kamman_huston_fig6.toml")
+    ref = tocabs.simulate(system, duration=20.0, rtol=1e-8, atol=1e-8).dataset
+    r = tocabs.simulate(system, duration=20.0, method="ros34pw2", rtol=1e-4, atol=1e-4)
+    assert r.ok, r.status
+    ds = r.dataset
+    ten = np.max(np.abs(ds.tow_tension.values - ref.tow_tension.values)) / float(ref.tow_tension.mean())
+    depth = np.max(np.abs(ds.body_depth.values - ref.body_depth.values))
+    euler = np.max(np.abs(ds.body_euler.values - ref.body_euler.values))
+    assert ten < 1.5e-3, ten
+    assert depth < 0.025, depth
+    assert euler < 0.15, euler
+
+
+def test_heave_harmonic_is_smooth() -> None:
+    """The interpolated outputs carry no step-to-step jitter: the tow tension of the 40-link heave case
+    at rtol 1e-4 has second differences within 1.5x those of the dopri5 reference (measured 9.5 N
+    against 7.9 N; 70 N when steps were not capped at the output interval)."""
+    system = heave_system(40)
+    start = tocabs.steady_state(system).initial_state
+    ref = tocabs.simulate(system, initial=start, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
+    ten = tocabs.simulate(system, initial=start, method="ros34pw2", rtol=1e-4, atol=1e-4).dataset.tow_tension.values
+    assert np.max(np.abs(np.diff(ten, 2))) < 1.5 * np.max(np.abs(np.diff(ref, 2)))
