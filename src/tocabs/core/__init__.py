@@ -28,3 +28,5 @@ def _cache_dir() -> str:
 
 if not os.environ.get("NUMBA_CACHE_DIR"):
     numba.config.CACHE_DIR = _cache_dir()
+
+from tocabs.core import compiling  # noqa: E402, F401  (the "compiling kernels, once" notice)

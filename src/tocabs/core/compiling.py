@@ -1,0 +1,60 @@
+"""One line on the ``tocabs`` logger when numba compiles tocabs' kernels for longer than a second.
+
+The first run after an install (or after the core's sources changed) compiles the kernels, about a
+minute with nothing else to show; later runs load them from the on-disk cache. numba announces each
+compilation that the cache could not serve as a ``numba:compile`` event (a cache hit sends none), so
+a listener starts a one-second timer at the first such event of a tocabs kernel and, if compiling
+still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
+hides it). The line is logged at most once per process.
+"""
+
+from __future__ import annotations
+
+import logging
+import threading
+
+from numba.core import event
+
+log = logging.getLogger("tocabs")
+DELAY = 1.0  # s of compiling before the line is logged
+MESSAGE = "compiling kernels, once (about a minute; later runs load them from the cache)"
+
+
+class _Notice(event.Listener):
+    """Counts nested compilations of tocabs kernels; logs MESSAGE once if one lasts DELAY."""
+
+    def __init__(self) -> None:
+        self.depth = 0
+        self.timer: threading.Timer | None = None
+        self.done = False
+
+    def _fire(self) -> None:
+        if self.depth > 0 and not self.done:
+            self.done = True
+            log.warning(MESSAGE)
+
+    def on_start(self, ev: event.Event) -> None:
+        if self.done or not _ours(ev):
+            return
+        self.depth += 1
+        if self.depth == 1:
+            self.timer = threading.Timer(DELAY, self._fire)
+            self.timer.daemon = True
+            self.timer.start()
+
+    def on_end(self, ev: event.Event) -> None:
+        if self.done or not _ours(ev) or self.depth == 0:
+            return
+        self.depth -= 1
+        if self.depth == 0 and self.timer is not None:
+            self.timer.cancel()
+
+
+def _ours(ev: event.Event) -> bool:
+    dispatcher = (ev.data or {}).get("dispatcher")
+    module = getattr(getattr(dispatcher, "py_func", None), "__module__", "") or ""
+    return module.startswith("tocabs.")
+
+
+NOTICE = _Notice()
+event.register("numba:compile", NOTICE)

@@ -1,0 +1,69 @@
+"""The "compiling kernels, once" notice (tocabs.core.compiling): numba's compile events of tocabs
+kernels start it, a short compilation or another package's kernel does not, and it is logged at most
+once per process."""
+
+from __future__ import annotations
+
+import logging
+import time
+
+import numba
+import pytest
+from numba.core import event
+
+from tocabs.core import compiling
+
+
+def _kernel(module: str):
+    def total(x):
+        s = 0.0
+        for i in range(x):
+            s += i
+        return s
+
+    total.__module__ = module
+    return numba.njit(cache=False)(total)
+
+
+def _event(status: event.EventStatus, module: str) -> event.Event:
+    return event.Event("numba:compile", status, data={"dispatcher": _kernel(module)})
+
+
+@pytest.fixture
+def notice():
+    """A fresh listener in place of the process's own (which may have fired already)."""
+    fresh = compiling._Notice()
+    event.unregister("numba:compile", compiling.NOTICE)
+    event.register("numba:compile", fresh)
+    yield fresh
+    event.unregister("numba:compile", fresh)
+    event.register("numba:compile", compiling.NOTICE)
+
+
+def messages(caplog: pytest.LogCaptureFixture) -> list[str]:
+    return [r.getMessage() for r in caplog.records if r.name == "tocabs"]
+
+
+def test_logged_once_while_a_tocabs_kernel_compiles(notice, monkeypatch, caplog) -> None:
+    monkeypatch.setattr(compiling, "DELAY", 0.05)
+    with caplog.at_level(logging.WARNING, logger="tocabs"):
+        notice.on_start(_event(event.EventStatus.START, "tocabs.core.probe"))
+        notice.on_start(_event(event.EventStatus.START, "tocabs.core.inner"))  # nested: one timer
+        time.sleep(0.3)  # still compiling when the timer fires
+        notice.on_end(_event(event.EventStatus.END, "tocabs.core.inner"))
+        notice.on_end(_event(event.EventStatus.END, "tocabs.core.probe"))
+        notice.on_start(_event(event.EventStatus.START, "tocabs.core.again"))
+        time.sleep(0.3)
+        notice.on_end(_event(event.EventStatus.END, "tocabs.core.again"))
+    assert messages(caplog) == [compiling.MESSAGE]
+
+
+def test_silent_for_short_compiles_and_other_packages(notice, monkeypatch, caplog) -> None:
+    with caplog.at_level(logging.WARNING, logger="tocabs"):
+        monkeypatch.setattr(compiling, "DELAY", 30.0)
+        _kernel("tocabs.core.probe")(10)  # a real compilation, far shorter than DELAY
+        monkeypatch.setattr(compiling, "DELAY", 0.0)
+        _kernel("somebody.else")(10)  # not a tocabs kernel
+        time.sleep(0.1)
+    assert messages(caplog) == []
+    assert notice.depth == 0
