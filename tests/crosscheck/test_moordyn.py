@@ -227,13 +227,14 @@ def test_towed_line_heaving_tow_point(links: int) -> None:
     heaving by z = 1.5 m (sin wt - sin 2wt / 2), period 8 s, for 40 s: the tow tension swings by
     1500 N about 2300 N (a slack-free but strongly dynamic tow).
 
-    Measured differences (20 / 40 links): tension series 3.5e-3 / 1.6e-3 (tow point) and 4.3e-3 /
-    1.2e-3 (body) of the mean; tension harmonics (1 and 2 per period) within 0.23% / 0.07% of the
-    swing, phases within 0.3 / 0.16 deg; body displacement series within 1.4% / 0.4% of their range
-    (x, 0.73 m) and 0.6% / 0.15% (z, 1.5 m), harmonics within 0.4% / 0.1% of the range, phases
-    within 1.1 / 0.24 deg. Lumping, elasticity and the 0.5 ms coupling (module docstring); the
-    tension phase does not improve with links (0.13 -> 0.16 deg, a few ms: MoorDyn's coupling);
-    tolerances are about twice the measured values.
+    Measured differences (20 / 40 links; tolerances set with link-centred drag, about twice what it
+    gave: 3.5e-3 / 1.6e-3 tow-point and 4.3e-3 / 1.2e-3 body tension, body x 1.4% / 0.4%): with each
+    half-link's drag at its node, tension series 1.8e-3 / 1.5e-3 (tow point) and 6.8e-4 / 7.1e-4
+    (body) of the mean; tension harmonics (1 and 2 per period) within 0.05% / 0.04% of the swing,
+    phases within 0.25 deg; body displacement series within 0.52% / 0.21% of their range (x, 0.73 m)
+    and 0.35% / 0.13% (z, 1.5 m), harmonics within 0.03% / 0.02% of the range, phases within 0.09 /
+    0.07 deg. Lumping, elasticity and the 0.5 ms coupling (module docstring); the tension phase does
+    not improve with links (a few ms: MoorDyn's coupling).
     """
     err = _heave_errors(links)
     tol = HEAVE_TOL[links]
@@ -248,12 +249,16 @@ def test_towed_line_heaving_tow_point(links: int) -> None:
 
 
 def test_towed_line_differences_shrink() -> None:
-    """20 -> 40 links cuts the tension and body-motion differences by more than 1.8 (measured 2.2 for
-    the tow-point tension, 3.6 to 3.8 for the others): discretisation, with a floor near 1e-3 from
-    MoorDyn's coupling and elasticity that shows in the tow-point tension first."""
+    """20 -> 40 links cuts the body-motion differences by more than 1.8 (measured 2.5 for x, 2.7 for z):
+    discretisation. The tensions' differences are already at a floor near 1e-3 from MoorDyn's coupling
+    and elasticity (measured tow point 1.8e-3 / 1.5e-3, body 6.8e-4 / 7.1e-4 of the mean at 20 / 40
+    links; with tocabs' earlier link-centred drag they were 3.5e-3 / 1.6e-3 and 4.3e-3 / 1.2e-3, and
+    shrank towards that floor): below 3e-3 at both."""
     coarse, fine = _heave_errors(20), _heave_errors(40)
-    for name in ("tow_tension", "body_tension", "body_x", "body_z"):
+    for name in ("body_x", "body_z"):
         assert coarse[name] > 1.8 * fine[name], (name, coarse[name], fine[name])
+    for name in ("tow_tension", "body_tension"):
+        assert max(coarse[name], fine[name]) < 3e-3, (name, coarse[name], fine[name])
 
 
 # -- tethered buoy in a sheared current -------------------------------------------------------------------
