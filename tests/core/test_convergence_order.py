@@ -71,7 +71,9 @@ def test_rk4_order_towed_cable() -> None:
     horizontal; node positions and link tensions at 4 s against a tight dopri5 reference: order 4 +- 0.3.
 
     The relative flow is never zero along this motion, so the |v| v drag terms are smooth. Observed
-    orders: positions 4.25, 4.12; tensions 4.05, 4.02.
+    orders with each half-link's drag at its node (tocabs.core.loads): positions 4.37, 4.19, tensions
+    4.37, 4.19 (4.25, 4.12 and 4.05, 4.02 with link-centred drag: with the short waves' stronger damping
+    the 1/32 s error is still short of its asymptotic ratio, falling towards 4; hence +-0.45).
     """
     system = towed_cable()
     start = InitialState(np.tile([-math.cos(0.5), 0.0, math.sin(0.5)], (10, 1)), np.zeros((10, 3)))
@@ -87,8 +89,8 @@ def test_rk4_order_towed_cable() -> None:
         pos_err.append(float(np.max(np.abs(r.dataset.node_position.values[-1] - pos_ref))))
         ten_err.append(float(np.max(np.abs(r.dataset.link_tension.values[-1] - ten_ref))))
     assert pos_err[-1] > 1e-10  # reference error ~2e-12 m: 50x below the smallest error measured
-    np.testing.assert_allclose(observed_orders(pos_err), 4.0, atol=0.3)
-    np.testing.assert_allclose(observed_orders(ten_err), 4.0, atol=0.3)
+    np.testing.assert_allclose(observed_orders(pos_err), 4.0, atol=0.45)
+    np.testing.assert_allclose(observed_orders(ten_err), 4.0, atol=0.45)
 
 
 @pytest.mark.parametrize(

@@ -70,11 +70,12 @@ def test_the_steady_start_is_where_a_long_tow_settles() -> None:
     towed = tocabs.simulate(with_rate(system, 0.0), start="straight", duration=300.0, output_interval=10.0)
     steady = tocabs.steady_state(system).dataset
     end = towed.dataset.isel(time=-1)
-    # measured after 300 s: tension 2.0e-8 relative, depths 4.8e-8 m, angles 1.5e-8 deg from the steady
-    # state; held to 5e-8, 1.5e-7 m and 5e-8 deg
+    # measured after 300 s: tension 6.6e-9 relative, depths 3.3e-7 m, angles 1.4e-7 deg from the steady
+    # state (2.5e-8, 2.9e-7 m, 2.3e-7 deg after 400 s: the floor of the run's rtol 1e-6, not an unfinished
+    # transient; 2.0e-8, 4.8e-8 m, 1.5e-8 deg with link-centred drag); held to 5e-8, 1e-6 m and 5e-7 deg
     assert float(end["tow_tension"]) == pytest.approx(float(steady["tow_tension"][0]), rel=5e-8)
-    assert end["body_depth"].values == pytest.approx(steady["body_depth"].values[0], abs=1.5e-7)
-    assert end["body_euler"].values == pytest.approx(steady["body_euler"].values[0], abs=5e-8)
+    assert end["body_depth"].values == pytest.approx(steady["body_depth"].values[0], abs=1e-6)
+    assert end["body_euler"].values == pytest.approx(steady["body_euler"].values[0], abs=5e-7)
 
 
 def test_the_three_runs_pay_out_50_100_and_150_ft(runs: dict[float, xr.Dataset]) -> None:

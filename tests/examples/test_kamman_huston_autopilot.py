@@ -90,7 +90,9 @@ def test_wing_stays_within_its_stops_and_rate_limit(system: tocabs.System, runs:
 
 def test_gains_have_the_margins_the_comments_claim(system: tocabs.System) -> None:
     """Loop gain L = G(s) C(s) exp(-0.15 s) with G the wing-to-depth response of the linear model and
-    C the PID: crossover near 0.9 rad/s, phase margin about 50 deg, gain margin about 9."""
+    C the PID: crossover near 1.0 rad/s, phase margin about 50 deg, gain margin about 9 (measured 1.01
+    rad/s, 51.4 deg, 9.08; the crossover was 0.9 rad/s with link-centred drag, before each half-link's
+    drag came from its own node's velocity)."""
     (pilot,) = load_controllers(CASE)
     pid = pilot.law.pid
     omega = np.logspace(-3, 1.5, 3000)
@@ -99,6 +101,6 @@ def test_gains_have_the_margins_the_comments_claim(system: tocabs.System) -> Non
     cross = np.flatnonzero(np.abs(loop) < 1.0)[0]
     phase = np.unwrap(np.angle(loop))
     turn = np.flatnonzero(phase < -np.pi)[0]
-    assert omega[cross] == pytest.approx(0.9, rel=0.1)
+    assert omega[cross] == pytest.approx(1.0, rel=0.1)
     assert 180.0 + np.degrees(phase[cross]) == pytest.approx(50.0, abs=5.0)
     assert 1.0 / abs(loop[turn]) == pytest.approx(9.0, rel=0.15)
