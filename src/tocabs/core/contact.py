@@ -11,6 +11,10 @@ lateral part, and each is resisted by the regularised Coulomb law
 proportional to the sliding speed below v_reg (a viscous creep at v_reg F / (mu f_n) under a load F
 below mu f_n), mu f_n in magnitude above it.
 
+Point bodies touch with their lowest point (SBB_EXTENT below their node) by the same law, with
+their own stiffness and damping (tocabs.model.seabed.body_contact_law) and the lateral friction
+coefficient in every direction (a point body has no axis); their force adds to the node's record.
+
 Anchors. The end node of an anchored cable is held at the anchor by an elastic pin (a stiff spring
 and damper, -k (r - r_A) - c r'): the rigid-link tension solve then stays the O(N) tree solve, the
 pin stretches by the anchor load / k, and steady state and linearisation need nothing else.
@@ -34,6 +38,9 @@ from tocabs.core.layout import (
     SB_MU_LATERAL,
     SB_ON,
     SB_VREG,
+    SBB_C,
+    SBB_EXTENT,
+    SBB_K,
     SBL_C,
     SBL_K,
     TP_POS,
@@ -44,7 +51,8 @@ from tocabs.core.layout import (
 @njit(cache=True, inline="always")
 def contact_loads(m, wk, u):
     """Add the seabed's and the anchors' forces to wk.q (N+1, 3); per-node seabed normal force and
-    friction into wk.bed (N+1, 4: vertical force up N, friction x, y N, lumped length in contact m).
+    friction into wk.bed (N+1, 4: vertical force up N, friction x, y N in R, penetration z - D m,
+    negative above the seabed; all 0 without seabed contact).
 
     Needs wk.pos, wk.vel (node positions relative to the tow point and velocities, R axes), wk.tp and
     the link unit vectors u (N, 3).
@@ -63,7 +71,7 @@ def _seabed(m, wk, u, n, bed):
     sb = m.seabed
     lump = wk.bed_lump
     lump[:, :] = 0.0
-    for j in range(n):  # lumped stiffness, damping, length and tangent of every node
+    for j in range(n):  # lumped stiffness, damping and tangent of every node
         a = m.up[j]
         b = j + 1
         h = 0.5 * wk.length[j]
@@ -71,20 +79,21 @@ def _seabed(m, wk, u, n, bed):
         for node in (a, b):
             lump[node, 0] += kh
             lump[node, 1] += ch
-            lump[node, 2] += h
-            lump[node, 3] += u[j, 0]
-            lump[node, 4] += u[j, 1]
+            lump[node, 2] += u[j, 0]
+            lump[node, 3] += u[j, 1]
     depth = sb[SB_DEPTH] - wk.tp[TP_POS + 2]  # seabed depth below the tow point
+    bed[0, 3] = -depth
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
         pen = wk.pos[node, 2] - depth
+        bed[node, 3] = pen
         if pen <= 0.0:
             continue
         fn = lump[node, 0] * pen + lump[node, 1] * wk.vel[node, 2]
         if fn <= 0.0:
             continue
         vx, vy = wk.vel[node, 0], wk.vel[node, 1]
-        tx, ty = lump[node, 3], lump[node, 4]
+        tx, ty = lump[node, 2], lump[node, 3]
         tn = math.sqrt(tx * tx + ty * ty)
         if tn > 1e-6:
             ex, ey = tx / tn, ty / tn
@@ -102,7 +111,24 @@ def _seabed(m, wk, u, n, bed):
         bed[node, 0] = fn
         bed[node, 1] = fx
         bed[node, 2] = fy
-        bed[node, 3] = lump[node, 2]
+    for node in range(1, n + 1):  # point bodies: their lowest point, SBB_EXTENT below the node
+        k = m.node_body[node]
+        if k < 0 or m.sb_body[k, SBB_K] == 0.0:
+            continue
+        pen = wk.pos[node, 2] + m.sb_body[k, SBB_EXTENT] - depth
+        if pen <= 0.0:
+            continue
+        fn = m.sb_body[k, SBB_K] * pen + m.sb_body[k, SBB_C] * wk.vel[node, 2]
+        if fn <= 0.0:
+            continue
+        vx, vy = wk.vel[node, 0], wk.vel[node, 1]
+        f = -mu_l * fn / max(math.sqrt(vx * vx + vy * vy), vreg)  # no axis: lateral friction every way
+        wk.q[node, 0] += f * vx
+        wk.q[node, 1] += f * vy
+        wk.q[node, 2] -= fn
+        bed[node, 0] += fn
+        bed[node, 1] += f * vx
+        bed[node, 2] += f * vy
 
 
 @njit(cache=True)

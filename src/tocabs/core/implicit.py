@@ -55,6 +55,7 @@ from tocabs.core.slack import after_step
 from tocabs.core.stepper import (
     CONSTRAINT_BLOWUP,
     DRIFT_LIMIT,
+    INTERRUPTED,
     NONFINITE,
     OK,
     REMESH,
@@ -261,12 +262,13 @@ def _hermite(t0, h, y0, f0, y1, f1, tau, yout):
         yout[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
 
 
-@njit(cache=True)
-def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
+@njit(cache=True, nogil=True)
+def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
     """Integrate y from t through every time of t_out with ROS34PW2, sampling outputs there.
 
     The contract of :func:`tocabs.core.stepper.advance` (arguments, returns, statuses); meth supplies
-    rtol, atol and max_step. Steps cross output times but end at the last of t_out and at stops.
+    rtol, atol and max_step; stop (1,) int64 is read before every step (nonzero: INTERRUPTED). Steps
+    cross output times but end at the last of t_out and at stops.
     """
     ny = y.shape[0]
     lay = m.lay
@@ -305,6 +307,8 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats):
     nan_seen = False
     have_f0 = False
     while t < t_final:
+        if stop[0] != 0:
+            return INTERRUPTED, t, h, i_out
         if not have_f0:
             evaluate(t, y, f0, m, dr, wk)
             stats[STAT_RHS] += 1
