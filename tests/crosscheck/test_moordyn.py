@@ -8,10 +8,12 @@ buoy in a sheared current, steady and in the transient after the current is swit
 Where the two codes differ, and so what each tolerance is made of:
 
 1. Lumping. MoorDyn applies drag at each node with the node's velocity and the mean direction of its
-   two segments; tocabs applies each link's drag from the link's mean velocity and its direction,
-   half to each end node. Both are second-order discretisations of the same cable, so the
-   difference falls as 1/N^2 where the cable is smooth. It is largest at a driven tow point, where
-   the node velocity differs most from its links' mean velocities. Each dynamic case runs at 20 and
+   two segments; tocabs applies each half-link's drag from its end node's velocity and the link's
+   direction. Both are second-order discretisations of the same cable, so the difference falls as
+   1/N^2 where the cable is smooth. (With tocabs' earlier link-centred drag, from each link's mean
+   velocity, the hanging line's differences were 10-200x larger: body displacement 4.2e-2 / 1.1e-2 at
+   20 / 40 links, now 1.8e-4 / 5.9e-5; the tow-point tension 5.1e-3 / 1.4e-3, now 1.9e-4 / 3.4e-4,
+   at a floor set by the other differences.) Each dynamic case runs at 20 and
    40 links and checks that the difference shrinks (``test_*_differences_shrink``): that is what
    shows the residual is discretisation, not a mismatched convention. Tolerances are 1.5 to 2 times
    the difference measured at that number of links; where that difference is near round-off (the
@@ -158,11 +160,14 @@ def test_hanging_line_disturbed_at_top(links: int) -> None:
 
 
 def test_hanging_line_differences_shrink() -> None:
-    """Doubling the links (20 -> 40) cuts the tow-tension and body-displacement differences by more
-    than 2.5 (measured 3.6 and 4.0; second order would give 4): the residual is discretisation."""
+    """Doubling the links (20 -> 40) cuts the body-tension and body-displacement differences by more
+    than 2.5 (measured 4.5 and 3.1; second order would give 4): the residual is discretisation. The
+    tow-point tension's difference is already at a floor of ~3e-4 of the mean at 20 links (measured
+    1.9e-4 / 3.4e-4; 5.1e-3 / 1.4e-3 with link-centred drag, see the module docstring): below 6e-4."""
     coarse, fine = _hanging_errors(20), _hanging_errors(40)
-    for name in ("tow_tension", "body_tension", "body"):
+    for name in ("body_tension", "body"):
         assert coarse[name] > 2.5 * fine[name], (name, coarse[name], fine[name])
+    assert max(coarse["tow_tension"], fine["tow_tension"]) < 6e-4
 
 
 # -- towed line: steady tow, then the tow point heaving ---------------------------------------------------
@@ -222,13 +227,14 @@ def test_towed_line_heaving_tow_point(links: int) -> None:
     heaving by z = 1.5 m (sin wt - sin 2wt / 2), period 8 s, for 40 s: the tow tension swings by
     1500 N about 2300 N (a slack-free but strongly dynamic tow).
 
-    Measured differences (20 / 40 links): tension series 3.5e-3 / 1.6e-3 (tow point) and 4.3e-3 /
-    1.2e-3 (body) of the mean; tension harmonics (1 and 2 per period) within 0.23% / 0.07% of the
-    swing, phases within 0.3 / 0.16 deg; body displacement series within 1.4% / 0.4% of their range
-    (x, 0.73 m) and 0.6% / 0.15% (z, 1.5 m), harmonics within 0.4% / 0.1% of the range, phases
-    within 1.1 / 0.24 deg. Lumping, elasticity and the 0.5 ms coupling (module docstring); the
-    tension phase does not improve with links (0.13 -> 0.16 deg, a few ms: MoorDyn's coupling);
-    tolerances are about twice the measured values.
+    Measured differences (20 / 40 links; tolerances set with link-centred drag, about twice what it
+    gave: 3.5e-3 / 1.6e-3 tow-point and 4.3e-3 / 1.2e-3 body tension, body x 1.4% / 0.4%): with each
+    half-link's drag at its node, tension series 1.8e-3 / 1.5e-3 (tow point) and 6.8e-4 / 7.1e-4
+    (body) of the mean; tension harmonics (1 and 2 per period) within 0.05% / 0.04% of the swing,
+    phases within 0.25 deg; body displacement series within 0.52% / 0.21% of their range (x, 0.73 m)
+    and 0.35% / 0.13% (z, 1.5 m), harmonics within 0.03% / 0.02% of the range, phases within 0.09 /
+    0.07 deg. Lumping, elasticity and the 0.5 ms coupling (module docstring); the tension phase does
+    not improve with links (a few ms: MoorDyn's coupling).
     """
     err = _heave_errors(links)
     tol = HEAVE_TOL[links]
@@ -243,12 +249,16 @@ def test_towed_line_heaving_tow_point(links: int) -> None:
 
 
 def test_towed_line_differences_shrink() -> None:
-    """20 -> 40 links cuts the tension and body-motion differences by more than 1.8 (measured 2.2 for
-    the tow-point tension, 3.6 to 3.8 for the others): discretisation, with a floor near 1e-3 from
-    MoorDyn's coupling and elasticity that shows in the tow-point tension first."""
+    """20 -> 40 links cuts the body-motion differences by more than 1.8 (measured 2.5 for x, 2.7 for z):
+    discretisation. The tensions' differences are already at a floor near 1e-3 from MoorDyn's coupling
+    and elasticity (measured tow point 1.8e-3 / 1.5e-3, body 6.8e-4 / 7.1e-4 of the mean at 20 / 40
+    links; with tocabs' earlier link-centred drag they were 3.5e-3 / 1.6e-3 and 4.3e-3 / 1.2e-3, and
+    shrank towards that floor): below 3e-3 at both."""
     coarse, fine = _heave_errors(20), _heave_errors(40)
-    for name in ("tow_tension", "body_tension", "body_x", "body_z"):
+    for name in ("body_x", "body_z"):
         assert coarse[name] > 1.8 * fine[name], (name, coarse[name], fine[name])
+    for name in ("tow_tension", "body_tension"):
+        assert max(coarse[name], fine[name]) < 3e-3, (name, coarse[name], fine[name])
 
 
 # -- tethered buoy in a sheared current -------------------------------------------------------------------
