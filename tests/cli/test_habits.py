@@ -52,8 +52,8 @@ def test_shell_completion_script() -> None:
 
 def test_every_command_is_listed_and_takes_quiet_and_verbose() -> None:
     listed = _run("--help").output
-    for command in COMMANDS:
-        assert re.search(rf"^\s+{command}\s", listed, re.M), command
+    names = re.findall(r"^  ([a-z][a-z-]+)  ", listed.split("Commands:")[1], re.M)
+    assert sorted(names) == sorted(COMMANDS)  # every command of the app is checked here
         text = _run(command, "--help").output
         assert "-q, --quiet" in text and "-v, --verbose" in text, command
 
