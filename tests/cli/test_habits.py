@@ -54,6 +54,7 @@ def test_every_command_is_listed_and_takes_quiet_and_verbose() -> None:
     listed = _run("--help").output
     names = re.findall(r"^  ([a-z][a-z-]+)  ", listed.split("Commands:")[1], re.M)
     assert sorted(names) == sorted(COMMANDS)  # every command of the app is checked here
+    for command in COMMANDS:
         text = _run(command, "--help").output
         assert "-q, --quiet" in text and "-v, --verbose" in text, command
 
