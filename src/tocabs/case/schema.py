@@ -341,7 +341,7 @@ class WavesCase(_Table):
         None, description="build-up time of the sea from t = 0 (default 2 peak periods)"
     )
     kinematics_interval: NonNegativeTime | None = Field(
-        None, description="time grid of the wave kinematics (default 1/12 of the shortest period; 0: every evaluation)"
+        None, description="time grid of the wave kinematics (default: interpolation error 1e-3; 0: every evaluation)"
     )
 
 

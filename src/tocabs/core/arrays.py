@@ -34,31 +34,50 @@ from tocabs.core.layout import (
     SBL_C,
     SBL_K,
     SBL_SIZE,
+    SC_SIZE,
+    SEA_DEPTH,
+    SEA_INTERVAL,
+    SEA_RAMP,
+    SEA_SIZE,
+    SEA_TRACK_DT,
+    SEA_Z,
+    SN_SIZE,
     SPEED_SIZE,
     SREC_SIZE,
     SRF_SIZE,
+    ST_EVALS,
+    ST_SIZE,
     TOW_SIZE,
     TP_SIZE,
+    TRK_SIZE,
+    WV_AMP,
+    WV_OMEGA,
+    WV_SIZE,
     state_layout,
 )
 from tocabs.core.topology import Topology
+from tocabs.core.waves import ship_track, wave_arrays
 from tocabs.model import System
 from tocabs.model.rigid import FORCES, MOTIONS
 from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA
 from tocabs.model.ship import AXES
 
+TRACK_DT = 0.5  # s: spacing of the ship-track grid (cubic Hermite in between: errors ~1e-9 m in a turn)
+
 ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor"
+    " seabed sb_link anchor wave sea track"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
     "The model as kernel arrays (built by build_arrays; read-only: numpy refuses writes). lay: the "
     "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length); "
     "speed_h, head_h: blend half-widths at the schedules' breakpoints, s (tocabs.core.motion.blended); "
-    "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block."
+    "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block. "
+    "wave (M, WV_SIZE), sea (SEA_SIZE,), track (G, TRK_SIZE): the sea state's components, record and ship track "
+    "(tocabs.core.waves; no rows without waves)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -71,6 +90,7 @@ Drive.__doc__ = (
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
+    " sea_now sea_node sea_t sea_pts"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -78,7 +98,9 @@ Work.__doc__ = (
     "lacc (N,) the link lengths and their first and second derivatives at the evaluated state; stretch (N,) the "
     "elastic part of each length (free tension-only links); known (N + 3R,) 1 "
     "where the tension is known (a free tension-only link, tocabs.core.slack); slack_rec (T, SREC_SIZE) the "
-    "tension-only links' slack record, accumulated over a run by the stepper."
+    "tension-only links' slack record, accumulated over a run by the stepper. sea_now (P, SN_SIZE): the sea at the "
+    "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
+    "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves)."
 )
 
 
@@ -100,6 +122,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
         bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 5)),
+        **sea_work(m),
     )  # fmt: skip
 
 
@@ -121,9 +144,9 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
     e[ENV_RHO] = env.density
     e[ENV_RHO_AIR] = env.air_density
     e[ENV_G] = env.gravity
-    if env.free_surface is not None:
+    if env.free_surface is not None or system.waves is not None:  # waves: the surface is on (at z = 0 by default)
         e[ENV_HAS_SURFACE] = 1.0
-        e[ENV_Z_SURFACE] = env.free_surface
+        e[ENV_Z_SURFACE] = env.free_surface or 0.0
     current = np.asarray(env.current, dtype=np.float64).reshape(len(env.current), 4)
     ship = system.ship
     speed_t, speed_v = ship.speed.arrays()
@@ -176,6 +199,7 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         **pay,
         slack_idx=slack_idx,
         **contact_arrays(system, topo),
+        **sea_arrays(system, steady=steady),
     )
     for value in arrays[1:]:
         value.flags.writeable = False
@@ -217,6 +241,45 @@ def contact_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
         "sb_link": sb_link,
         "anchor": np.asarray(rows, dtype=np.float64).reshape(len(rows), ANC_SIZE),
     }
+
+
+def sea_arrays(system: System, *, steady: bool = False) -> dict[str, np.ndarray]:
+    """Wave components (WV_*), sea record (SEA_*) and the ship's track (TRK_*) of tocabs.core.waves; no
+    components (and a one-row track) without waves or in the steady frame.
+
+    The track grid runs from t = 0 to the end of the last blend window of the speed and heading schedules
+    (straight lines beyond, where they are constant), spaced TRACK_DT.
+    """
+    waves = system.waves
+    sea = np.zeros(SEA_SIZE)
+    sea[SEA_TRACK_DT] = TRACK_DT
+    if waves is None or steady:
+        return {"wave": np.zeros((0, WV_SIZE)), "sea": sea, "track": np.zeros((1, TRK_SIZE))}
+    env = system.environment
+    wave = wave_arrays(waves.realise(), env.water_depth, env.gravity)
+    sea[SEA_RAMP] = waves.ramp_time
+    sea[SEA_INTERVAL] = waves.interval(wave[:, WV_AMP], wave[:, WV_OMEGA])
+    sea[SEA_DEPTH] = env.water_depth or 0.0
+    sea[SEA_Z] = env.free_surface or 0.0
+    ship = system.ship
+    end = max([0.0, *ship.breakpoints()])
+    count = int(np.ceil(end / TRACK_DT)) + 2
+    track = np.zeros((count, TRK_SIZE))
+    speed_t, speed_v = ship.speed.arrays()
+    head_t, head_v = ship.heading.arrays()
+    speed_h = np.asarray(ship.speed.blend_half_widths(ship.blend), dtype=np.float64)
+    head_h = np.asarray(ship.heading.blend_half_widths(ship.blend), dtype=np.float64)
+    ship_track(TRACK_DT, count, speed_t, speed_v, speed_h, head_t, head_v, head_h, track)
+    return {"wave": wave, "sea": sea, "track": track}
+
+
+def sea_work(m: Arrays) -> dict[str, np.ndarray]:
+    """The sea's scratch (P kinematics points: links, point bodies, rigid bodies; none without waves)."""
+    npts = 0 if m.wave.shape[0] == 0 else m.lay.n_links + m.body_props.shape[0] + m.lay.n_rigid
+    t = np.full(ST_SIZE, -np.inf)
+    t[ST_EVALS] = 0.0
+    return {"sea_now": np.zeros((npts, SN_SIZE)), "sea_node": np.zeros((2, npts, SC_SIZE)), "sea_t": t,
+            "sea_pts": np.zeros((npts, 6))}  # fmt: skip
 
 
 def payout_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:

@@ -200,7 +200,7 @@ def _half_load(m, wk, j, u, za, vel_tow, lb, out):
         vel2[0, i] = vel_tow[i]
         vel2[1, i] = vel_tow[i]
     node_loads(up1, wk.length[j : j + 1], wk.stretch[j : j + 1], m.link_props[j : j + 1], nb1, m.body_props, m.env,
-               m.current, za, pos2, vel2, u1, q2, mass2, mg2, scratch)  # fmt: skip
+               m.current, za, pos2, vel2, u1, q2, mass2, mg2, scratch, wk.sea_now[:0])  # fmt: skip
     out[:] = q2[1]
 
 
@@ -362,7 +362,7 @@ def sweep(t, y, m, dr, wk, max_sweeps, tol):
         change = 0.0
         kinematics(m.up, wk.length, wk.lrate, u, w, vel_tow, wk.pos, wk.vel)
         node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current, zoff,
-                   wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
+                   wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
         contact_loads(m, wk, u)  # seabed and anchors at the previous sweep's positions
         carried[:, :] = wk.q
         for r in range(nr):

@@ -171,3 +171,21 @@ SB_ON, SB_DEPTH, SB_MU_AXIAL, SB_MU_LATERAL, SB_VREG, SB_SIZE = 0, 1, 2, 3, 4, 5
 SBL_K, SBL_C, SBL_SIZE = 0, 1, 2
 # anchors anchor (A, ANC_SIZE): end node (as float), position in R (3) m, pin stiffness N/m, damping N s/m
 ANC_NODE, ANC_POS, ANC_K, ANC_C, ANC_SIZE = 0, 1, 4, 5, 6
+
+# ----------------------------------------------------------------- sea state (tocabs.core.waves)
+# wave components wave (M, WV_SIZE), in increasing frequency: amplitude m, omega rad/s, wavenumber 1/m,
+# phase rad, cosine and sine of the direction travelled to, exp(-2 k h) (0 in deep water), 1 / (1 - exp(-2 k h))
+WV_AMP, WV_OMEGA, WV_K, WV_PHASE, WV_COS, WV_SIN, WV_E2, WV_C, WV_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
+# sea record sea (SEA_SIZE,): ramp s, kinematics interval s (0: exact at every evaluation), water depth below the
+# mean surface m (0: deep water), z of the mean surface in R m, spacing of the ship-track grid s
+SEA_RAMP, SEA_INTERVAL, SEA_DEPTH, SEA_Z, SEA_TRACK_DT, SEA_SIZE = 0, 1, 2, 3, 4, 5
+# ship track track (G, TRK_SIZE) on an even grid from t = 0: X, Y of M's origin in R m and their rates m/s
+TRK_POS, TRK_VEL, TRK_SIZE = 0, 2, 4
+# the sea at the kinematics points (link midpoints, then point bodies, then rigid-body mass centres),
+# wk.sea_now (P, SN_SIZE): surface elevation above the point m (up), water velocity (3) m/s and
+# acceleration (3) m/s^2 in R
+SN_ETA, SN_VEL, SN_ACC, SN_SIZE = 0, 1, 4, 7
+# the kinematics at two grid times, wk.sea_node (2, P, SC_SIZE): SN values, then their rates along the point's path
+SC_RATE, SC_SIZE = 7, 14
+# wk.sea_t (ST_SIZE,): the two grid times held in wk.sea_node s, evaluations of the wave field so far
+ST_T0, ST_T1, ST_EVALS, ST_SIZE = 0, 1, 2, 3

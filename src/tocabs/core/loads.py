@@ -30,8 +30,12 @@ from tocabs.core.layout import (
     LP_CT,
     LP_D,
     LP_MASS,
+    SN_ACC,
+    SN_ETA,
+    SN_VEL,
 )
 from tocabs.core.motion import current_at
+from tocabs.core.waves import link_inertia
 
 
 @njit(cache=True)
@@ -68,7 +72,8 @@ def submerged_fraction(za, zb, z_surface):
 
 @njit(cache=True, inline="always")
 def node_loads(
-    up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch
+    up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch,
+    sea,
 ):
     """External force q (N+1, 3), inertial mass and gravitational mass (N+1,) of every node.
 
@@ -77,6 +82,10 @@ def node_loads(
     pos: node positions relative to the tow point (R axes), zoff: tow-point depth, so depth = zoff +
     pos[:, 2]. vel: node velocities in R. u: link unit vectors (N, 3). scratch: (9,) work array.
     Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V.
+    sea (P, SN_SIZE): the waves at the link midpoints then the point bodies (tocabs.core.waves; no rows without
+    waves): their velocity adds to the current, the surface is displaced by their elevation, and their
+    acceleration gives the Froude-Krylov and added-mass force rho A l (1 + Can) a_n on links, (1 + Ca) rho V a
+    on point bodies.
     """
     rho, rho_air, g = env[ENV_RHO], env[ENV_RHO_AIR], env[ENV_G]
     has_surface = env[ENV_HAS_SURFACE] > 0.0
@@ -87,6 +96,7 @@ def node_loads(
     vf = scratch[0:3]
     vr = scratch[3:6]
     no_current = current.shape[0] == 0
+    has_sea = sea.shape[0] > 0
     for j in range(n):
         a = up[j]
         b = j + 1
@@ -98,14 +108,19 @@ def node_loads(
         vz = 0.5 * (vel[a, 2] + vel[b, 2])
         za = zoff + pos[a, 2]
         zb = zoff + pos[b, 2]
-        frac = submerged_fraction(za, zb, zs) if has_surface else 1.0
+        frac = submerged_fraction(za, zb, zs - sea[j, SN_ETA] if has_sea else zs) if has_surface else 1.0
         fx = fy = fz = 0.0
         if rho > 0.0 and frac > 0.0:
             cx = cy = cz = 0.0
             if not no_current:
                 current_at(0.5 * (za + zb), current, vf)
                 cx, cy, cz = vf[0], vf[1], vf[2]
+            if has_sea:
+                cx, cy, cz = cx + sea[j, SN_VEL], cy + sea[j, SN_VEL + 1], cz + sea[j, SN_VEL + 2]
             fx, fy, fz = _link_fluid_force(frac * rho, vx - cx, vy - cy, vz - cz, ux, uy, uz, lj, d, cn, ct, cl)
+            if has_sea:  # no cable added mass yet: its normal coefficient Can enters here as the 0.0
+                gx, gy, gz = link_inertia(frac * rho, link_props, j, lj - stretch[j], 0.0, ux, uy, uz, sea, j)
+                fx, fy, fz = fx + gx, fy + gy, fz + gz
         if has_surface and frac < 1.0 and rho_air > 0.0:
             gx, gy, gz = _link_fluid_force((1.0 - frac) * rho_air, vx, vy, vz, ux, uy, uz, lj, d, cn, ct, cl)
             fx, fy, fz = fx + gx, fy + gy, fz + gz
@@ -129,11 +144,16 @@ def node_loads(
         mb, vol, cda, ca = body_props[k, BP_MASS], body_props[k, BP_VOLUME], body_props[k, BP_CDA], body_props[k, BP_CA]
         z = zoff + pos[node, 2]
         rho_b = rho
-        if has_surface and z < zs:
+        if has_surface and z < (zs - sea[n + k, SN_ETA] if has_sea else zs):
             rho_b = rho_air
             vf[:] = 0.0
         else:
             current_at(z, current, vf)
+            if has_sea:  # the waves' velocity, and their Froude-Krylov and added-mass force
+                fk = (1.0 + ca) * rho * vol
+                for i in range(3):
+                    vf[i] += sea[n + k, SN_VEL + i]
+                    q[node, i] += fk * sea[n + k, SN_ACC + i]
         sp2 = 0.0
         for i in range(3):
             vr[i] = vel[node, i] - vf[i]

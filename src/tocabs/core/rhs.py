@@ -40,6 +40,7 @@ from tocabs.core.motion import frame_motion
 from tocabs.core.payout import payout_rates
 from tocabs.core.slack import free_lengths, release, stretch_rates
 from tocabs.core.tension import assemble, factor_solve
+from tocabs.core.waves import sea_state
 
 Outputs = namedtuple("Outputs", "pos vel ten len tow body defl ship")
 Outputs.__doc__ = (
@@ -105,8 +106,10 @@ def evaluate(t, y, dydt, m, dr, wk):
     any_free = lay.n_slack > 0 and free_lengths(y, m, wk)
     frame_motion(t, m, dr, wk.tp)
     kinematics(m.up, wk.length, wk.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
+    if m.wave.shape[0] > 0:
+        sea_state(t, y, m, wk)  # wave kinematics at the links and bodies (tocabs.core.waves)
     node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
-               wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
+               wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
     contact_loads(m, wk, u)  # seabed and anchors (tocabs.core.contact)
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
     assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)

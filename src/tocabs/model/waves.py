@@ -16,7 +16,7 @@ from tocabs.sea.spectra import BAND, WaveComponents, jonswap, pierson_moskowitz,
 SPECTRA = ("jonswap", "pierson_moskowitz", "regular")
 COMPONENTS = 200  # default number of components of an irregular sea
 RAMP_PERIODS = 2.0  # default build-up time, in peak (or regular) periods
-SAMPLES_PER_PERIOD = 12.0  # default kinematics interval: this many per period of the highest component
+INTERPOLATION_ERROR = 1e-3  # default kinematics interval: Hermite error bound of the acceleration, relative
 W = ("waves",)
 
 
@@ -32,7 +32,8 @@ class Waves:
     n of a cos^n directional spreading about it (DNV-RP-C205 3.5.8), or None (long-crested).
     ramp: s, the build-up time of the kinematics from t = 0 (default two peak periods);
     kinematics_interval: s, the time grid on which the kinematics are evaluated and interpolated
-    (default a twelfth of the highest component's period; 0: evaluated at every right-hand side).
+    (default: cubic Hermite error of the wave acceleration below INTERPOLATION_ERROR of its scale, at most a
+    quarter of the shortest period; 0: evaluated at every right-hand side).
     """
 
     spectrum: str | tuple[tuple[float, float], ...] = "jonswap"
@@ -138,11 +139,15 @@ class Waves:
             comp.amplitude, comp.omega, comp.phase, self.direction + spread(self.spreading, rng, self.components)
         )
 
-    def interval(self, omega_max: float) -> float:
-        """The kinematics interval, s, for components up to omega_max rad/s."""
+    def interval(self, amplitude: np.ndarray, omega: np.ndarray) -> float:
+        """The kinematics interval, s, of the components (amplitude m, omega rad/s): the given one, or the h
+        whose cubic Hermite error bound sum a w^2 (w h)^4 / 384 is INTERPOLATION_ERROR of sum a w^2, at most
+        pi / (2 w_max)."""
         if self.kinematics_interval is not None:
             return float(self.kinematics_interval)
-        return 2.0 * math.pi / omega_max / SAMPLES_PER_PERIOD
+        a, w = np.asarray(amplitude), np.asarray(omega)
+        h = (384.0 * INTERPOLATION_ERROR * np.sum(a * w**2) / np.sum(a * w**6)) ** 0.25
+        return float(min(h, 0.5 * math.pi / w.max()))
 
 
 def spread(n: float, rng: np.random.Generator, count: int) -> np.ndarray:

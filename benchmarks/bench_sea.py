@@ -1,0 +1,109 @@
+"""Sea-state benchmarks: the cost of wave kinematics on a 50-link tow in a 200-component sea.
+
+Run: python benchmarks/bench_sea.py          (prints a table; nothing here is a unit test)
+
+1. Right-hand-side cost of a 50-link, 500 m tow with a point body in still water, in a JONSWAP sea
+   (Hs 2.5 m, Tp 9 s, 200 components) with the kinematics evaluated exactly at every right-hand side
+   (kinematics_interval = 0), and with the default time grid; timed inside a compiled loop whose time
+   advances 1 ms per evaluation, as an explicit run's stages do.
+2. 120 s of the tow from its steady state (3 m/s, tow point 5 m deep): wall time and real-time factor
+   in still water and in the sea (default grid, and exact), and the tow tension's difference between
+   the grid and the exact kinematics (std of the difference over the std of the tension).
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+from numba import njit
+
+import tocabs
+from tocabs import Cable, CableType, PointBody, Section, Ship, SimulationSettings, System, Waves
+from tocabs.analysis.initial import InitialState
+from tocabs.core.layout import ST_EVALS
+from tocabs.core.prepared import prepare
+from tocabs.core.rhs import evaluate
+
+
+def tow(waves: Waves | None, duration: float = 120.0) -> System:
+    return System(
+        cables=[Cable("main", [Section("armored", 500.0, 50)], body="fish")],
+        cable_types=[CableType("armored", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
+        bodies=[PointBody("fish", 500.0, volume=0.1, drag_area=0.5)],
+        ship=Ship(speed=3.0, tow_point=(0.0, 0.0, 5.0)),
+        simulation=SimulationSettings(duration=duration, output_interval=0.5),
+        waves=waves,
+    )
+
+
+def sea(interval: float | None = None) -> Waves:
+    return Waves(significant_height=2.5, peak_period=9.0, components=200, seed=1, kinematics_interval=interval)
+
+
+@njit
+def _rhs_loop(count, y, dydt, m, dr, wk):
+    acc = 0.0
+    for i in range(count):
+        evaluate(20.0 + 0.001 * i, y, dydt, m, dr, wk)
+        acc += dydt[0]
+    return acc
+
+
+def rhs_cost(system: System) -> tuple[float, float]:
+    """Seconds per right-hand side, and wave-field evaluations per right-hand side."""
+    pr = prepare(system)
+    m, dr, wk = pr.arrays, pr.drive, pr.work
+    n = pr.layout.n_links
+    d = np.tile([-np.cos(0.5), 0.0, np.sin(0.5)], (n, 1))
+    y = InitialState(d, np.zeros((n, 3))).state_vector(pr.layout, 0.0, 0.0)
+    dydt = np.zeros_like(y)
+    _rhs_loop(10, y, dydt, m, dr, wk)
+    count = 20000
+    best = np.inf
+    evals = 0.0
+    for _ in range(5):
+        e0 = wk.sea_t[ST_EVALS] if wk.sea_t.size else 0.0
+        t0 = time.perf_counter()
+        _rhs_loop(count, y, dydt, m, dr, wk)
+        best = min(best, (time.perf_counter() - t0) / count)
+        evals = ((wk.sea_t[ST_EVALS] if wk.sea_t.size else 0.0) - e0) / count
+    return best, evals
+
+
+def runs() -> list[tuple[str, float, float, int, float]]:
+    """(setting, wall s, x real time, rhs, tension difference to exact / tension std) per setting."""
+    settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
+    rows = []
+    exact = None
+    for name, waves in (("exact kinematics (interval 0)", sea(0.0)), ("default grid", sea()), ("still water", None)):
+        wall = np.inf
+        run = None
+        for _ in range(2):
+            run = tocabs.simulate(tow(waves), initial=settle)
+            wall = min(wall, run.stats["wall_time"])
+        ten = run.dataset.tow_tension.values
+        if exact is None:
+            exact = ten
+        err = np.std(ten - exact) / np.std(exact)
+        rows.append((name, wall, 120.0 / wall, run.stats["n_rhs"], err))
+    return rows
+
+
+def main() -> None:
+    print("right-hand side of a 50-link tow, 200 components")
+    print("| sea | us per rhs | field evaluations per rhs |")
+    print("| --- | ---: | ---: |")
+    for name, system in (("still water", tow(None)), ("sea, exact", tow(sea(0.0))), ("sea, default grid", tow(sea()))):
+        cost, evals = rhs_cost(system)
+        print(f"| {name} | {cost * 1e6:.2f} | {evals:.4f} |")
+    print()
+    print("120 s from the steady tow (dopri5, rtol 1e-6)")
+    print("| sea | wall s | x real time | rhs | tension difference / tension std |")
+    print("| --- | ---: | ---: | ---: | ---: |")
+    for name, wall, factor, nrhs, err in runs():
+        print(f"| {name} | {wall:.3f} | {factor:.0f} | {nrhs} | {err:.2e} |")
+
+
+if __name__ == "__main__":
+    main()
