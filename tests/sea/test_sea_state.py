@@ -222,3 +222,36 @@ def test_runs_in_a_sea_are_reproducible_and_still_water_has_no_sea() -> None:
     still = prepare(hanging(None, links=5))
     assert still.arrays.wave.shape[0] == 0 and still.work.sea_now.shape[0] == 0
     assert prepare(system, steady=True).arrays.wave.shape[0] == 0  # the steady frame has no waves
+
+
+def test_froude_krylov_and_added_mass_on_a_rigid_sphere() -> None:
+    """A rigid sphere at rest below a regular wave (isotropic added mass, no derivatives): the waves add
+    (rho V + m_a) a_w to its force and, with the centre of buoyancy 0.1 m above the mass centre, cb x rho V a_w to
+    its moment (body axes = R at the identity attitude); the drag-free, omega-free Kirchhoff terms vanish."""
+    from tocabs import RigidBody
+
+    ma = 0.5 * RHO * 0.05
+
+    def system(waves: Waves | None) -> System:
+        body = RigidBody("sphere", 300.0, (10.0, 10.0, 10.0), 0.46, volume=0.05, centre_of_buoyancy=(0.0, 0.0, -0.1),
+                         attachment=(0.0, 0.0, -0.23), added_mass=tuple(tuple(ma * (i == j and i < 3) for j in range(6))
+                                                                       for i in range(6)))  # fmt: skip
+        return System(
+            cables=[Cable("main", [Section("wire", 10.0, 2)], body="sphere")],
+            cable_types=[CableType("wire", 0.02, 1.0)],
+            bodies=[body],
+            ship=Ship(speed=0.0, tow_point=(0.0, 0.0, 2.0)),
+            waves=waves,
+        )
+
+    waves = Waves(spectrum="regular", height=2.0, period=6.0, direction=1.0, ramp=0.0, kinematics_interval=0.0)
+    fields = []
+    for w in (None, waves):
+        pr = prepare(system(w))
+        y = InitialState(np.tile([0.0, 0.0, 1.0], (2, 1)), np.zeros((2, 3))).state_vector(pr.layout, 0.0, 0.0)
+        evaluate(3.1, y, np.zeros_like(y), pr.arrays, pr.drive, pr.work)
+        fields.append(pr.work.rb_f0[0].copy())
+    _, _, aw = airy(1.0, 2 * math.pi / 6.0, 0.0, 1.0, math.inf, 0.0, 0.0, 12.23, 3.1)  # the mass centre
+    force = (RHO * 0.05 + ma) * aw
+    moment = np.cross([0.0, 0.0, -0.1], RHO * 0.05 * aw)
+    np.testing.assert_allclose(fields[1] - fields[0], np.concatenate([force, moment]), rtol=1e-10, atol=1e-9)

@@ -8,12 +8,13 @@ from collections.abc import Mapping
 from typing import Any
 
 from tocabs.case.schema import CableCase, CaseModel, RigidBodyCase
-from tocabs.model import BranchPoint
+from tocabs.model import BranchPoint, System
 
 log = logging.getLogger("tocabs")
 
 LINK_RATIO = 0.1  # neighbouring links shorter than this fraction of each other are doubtful
 MAX_OUTPUTS = 1e6  # output samples in one run
+RAO_OUTSIDE = 0.01  # fraction of the sea's m0 outside the RAO table's frequencies worth a warning
 
 
 def warn_doubtful(case: CaseModel, data: Mapping[str, Any]) -> None:
@@ -201,3 +202,19 @@ def _angle_or_schedule(path: str, value: object) -> list[tuple[str, object, str]
     if isinstance(value, list):
         return [(f"{path}[{j}][1]", pair[1], "rad") for j, pair in enumerate(value)]
     return [(path, value, "rad")]
+
+
+def warn_sea(system: System) -> None:
+    """Warn where the RAO table's frequencies leave out more than RAO_OUTSIDE of the sea's m0."""
+    motion = system.ship.motion
+    if motion is None or system.waves is None:
+        return
+    comp = system.waves.realise()
+    frac = motion.outside(comp.omega, comp.amplitude)
+    if frac > RAO_OUTSIDE:
+        freqs = sorted({row[0] for row in motion.rao})
+        log.warning(
+            "ship.motion.rao: its frequencies (%.4g to %.4g rad/s) leave out %.1f%% of the sea's m0; the RAOs are "
+            "held at the table's end values there.",
+            freqs[0], freqs[-1], 100 * frac,
+        )  # fmt: skip

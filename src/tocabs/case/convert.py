@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Mapping
+from pathlib import Path
 
 from tocabs.case.errors import CaseError, Problem, show
 from tocabs.case.schema import (
@@ -16,6 +17,7 @@ from tocabs.case.schema import (
     PayoutCase,
     PointBodyCase,
     RigidBodyCase,
+    ShipMotionCase,
     SurfaceCase,
 )
 from tocabs.control import Controller, DepthAutopilot, DepthPitchAutopilot, PitchAutopilot
@@ -34,6 +36,7 @@ from tocabs.model import (
     Seabed,
     Section,
     Ship,
+    ShipMotion,
     SimulationSettings,
     System,
     Waves,
@@ -53,7 +56,7 @@ def to_system(case: CaseModel, source: str = "case") -> System:
             bodies=tuple(_body(name, b) for name, b in case.bodies.items()),
             environment=_environment(case),
             anchors=tuple(Anchor(name, **a.model_dump()) for name, a in case.anchors.items()),
-            ship=_ship(case),
+            ship=_ship(case, source),
             simulation=SimulationSettings(**case.simulation.model_dump(exclude_none=True)),
             payout=_payout(case.payout) if case.payout is not None else None,
             title=case.title,
@@ -133,9 +136,10 @@ def _payout(p: PayoutCase) -> Payout:
     return Payout(**p.model_dump(exclude={"rate"}), rate=_schedule(p.rate, ("payout", "rate")))
 
 
-def _ship(case: CaseModel) -> Ship:
+def _ship(case: CaseModel, source: str) -> Ship:
     s = case.ship
     return Ship(
+        motion=_motion(s.motion, source) if s.motion is not None else None,
         speed=_schedule(s.speed, ("ship", "speed")),
         heading=_schedule(s.heading, ("ship", "heading")),
         tow_point=s.tow_point,
@@ -145,6 +149,44 @@ def _ship(case: CaseModel) -> Ship:
             for i, h in enumerate(s.tow_point_motion)
         ),
     )
+
+
+def _motion(m: ShipMotionCase, source: str) -> ShipMotion:
+    """The RAO table (rows, or a CSV file beside the case) in SI: headings, phases and rotations from degrees."""
+    rows = m.rao
+    if isinstance(rows, str):
+        path = Path(source).parent / rows if source != "case" else Path(rows)
+        rows = read_rao(path)
+    table = [list(r) for r in rows]
+    for row in table:
+        for j in range(1, len(row)):
+            if j % 2 == 1 or j in DEGREE_AMPLITUDES:  # the heading and the phases, rotation amplitudes
+                row[j] = math.radians(row[j])
+    return ShipMotion(tuple(tuple(r) for r in table), m.reference_point)
+
+
+DEGREE_AMPLITUDES = (8, 10, 12)  # columns of the roll, pitch and yaw amplitudes (deg/m)
+
+
+def read_rao(path: Path) -> list[list[float]]:
+    """Rows of a RAO CSV file (docs/sea.md): '#' comments, an optional header line, comma-separated numbers."""
+    try:
+        lines = path.read_text(encoding="utf-8").splitlines()
+    except OSError as e:
+        raise ModelError(("ship", "motion", "rao"), path.name, f"a readable CSV file ({e.strerror}: {path})") from None
+    rows = []
+    for n, line in enumerate(lines, 1):
+        text = line.split("#", 1)[0].strip()
+        if not text:
+            continue
+        cells = [c.strip() for c in text.split(",")]
+        try:
+            rows.append([float(c) for c in cells])
+        except ValueError:
+            if rows:
+                raise ModelError(("ship", "motion", "rao"), f"{path.name} line {n}: {text}", "comma-separated "
+                                 "numbers") from None  # fmt: skip
+    return rows
 
 
 def _schedule(pairs: list[tuple[float, float]], location: Location) -> Schedule:

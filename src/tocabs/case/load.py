@@ -10,7 +10,7 @@ from typing import Any
 
 from pydantic import ValidationError
 
-from tocabs.case.checks import warn_doubtful
+from tocabs.case.checks import warn_doubtful, warn_sea
 from tocabs.case.convert import check_controllers, to_controllers, to_system
 from tocabs.case.errors import CaseError, from_validation_error
 from tocabs.case.schema import CaseModel
@@ -73,6 +73,7 @@ def load_case_data(data: Mapping[str, Any], source: str = "case") -> System:
     system = to_system(case, source)
     check_controllers(case, source)
     warn_doubtful(case, data)
+    warn_sea(system)
     return system
 
 

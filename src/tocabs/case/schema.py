@@ -265,6 +265,16 @@ class HarmonicCase(_Table):
     )
 
 
+class ShipMotionCase(_Table):
+    """[ship.motion]: the vessel's motion in the sea from RAOs (docs/sea.md gives the conventions)."""
+
+    rao: str | list[list[float]] = Field(
+        description="a CSV file (relative to the case file) or rows [frequency rad/s, heading deg, then amplitude and "
+        "phase deg of surge, sway, heave (m/m), roll, pitch, yaw (deg/m)]"
+    )
+    reference_point: Vector = Field((0.0, 0.0, 0.0), description="the motion reference point [x, y, z] in M")
+
+
 class ShipCase(_Table):
     """[ship]: motion of the mean ship frame M and the tow point in it."""
 
@@ -276,6 +286,7 @@ class ShipCase(_Table):
         _default(Ship, "blend"),
         description="width of the window around each speed and heading breakpoint over which the slope changes",
     )
+    motion: ShipMotionCase | None = Field(None, description="the vessel's motion in the sea from RAOs (needs [waves])")
 
 
 def _spectrum(value: object) -> str | tuple[tuple[float, float], ...]:

@@ -68,7 +68,7 @@ ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor wave sea track"
+    " seabed sb_link anchor wave sea track rao rao_hdg rao_ref"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -77,7 +77,8 @@ Arrays.__doc__ = (
     "speed_h, head_h: blend half-widths at the schedules' breakpoints, s (tocabs.core.motion.blended); "
     "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block. "
     "wave (M, WV_SIZE), sea (SEA_SIZE,), track (G, TRK_SIZE): the sea state's components, record and ship track "
-    "(tocabs.core.waves; no rows without waves)."
+    "(tocabs.core.waves; no rows without waves); rao (M, H + 1, 12), rao_hdg (H + 1,), rao_ref (3,): the vessel's "
+    "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -253,8 +254,9 @@ def sea_arrays(system: System, *, steady: bool = False) -> dict[str, np.ndarray]
     waves = system.waves
     sea = np.zeros(SEA_SIZE)
     sea[SEA_TRACK_DT] = TRACK_DT
+    none = {"rao": np.zeros((0, 2, 12)), "rao_hdg": np.zeros(2), "rao_ref": np.zeros(3)}
     if waves is None or steady:
-        return {"wave": np.zeros((0, WV_SIZE)), "sea": sea, "track": np.zeros((1, TRK_SIZE))}
+        return {"wave": np.zeros((0, WV_SIZE)), "sea": sea, "track": np.zeros((1, TRK_SIZE)), **none}
     env = system.environment
     wave = wave_arrays(waves.realise(), env.water_depth, env.gravity)
     sea[SEA_RAMP] = waves.ramp_time
@@ -270,7 +272,12 @@ def sea_arrays(system: System, *, steady: bool = False) -> dict[str, np.ndarray]
     speed_h = np.asarray(ship.speed.blend_half_widths(ship.blend), dtype=np.float64)
     head_h = np.asarray(ship.heading.blend_half_widths(ship.blend), dtype=np.float64)
     ship_track(TRACK_DT, count, speed_t, speed_v, speed_h, head_t, head_v, head_h, track)
-    return {"wave": wave, "sea": sea, "track": track}
+    if ship.motion is not None:
+        heads, h = ship.motion.transfer(wave[:, WV_OMEGA])
+        rao = np.zeros((len(wave), len(heads), 12))
+        rao[:, :, 0::2], rao[:, :, 1::2] = h.real, h.imag
+        none = {"rao": rao, "rao_hdg": heads, "rao_ref": np.asarray(ship.motion.reference_point, dtype=np.float64)}
+    return {"wave": wave, "sea": sea, "track": track, **none}
 
 
 def sea_work(m: Arrays) -> dict[str, np.ndarray]:

@@ -36,6 +36,9 @@ from tocabs.core.layout import (
     RB_CB,
     RB_MASS,
     RB_VOLUME,
+    SN_ACC,
+    SN_ETA,
+    SN_VEL,
     SRF_AREA,
     SRF_CD0,
     SRF_CDI,
@@ -131,8 +134,10 @@ def body_forces(t, m, dr, wk, y):
     g = env[ENV_G]
     has_surface = env[ENV_HAS_SURFACE] > 0.0
     vf = wk.scratch[0:3]
+    has_sea = wk.sea_now.shape[0] > 0
     for r in range(m.rb_node.shape[0]):
         b = m.rb_node[r]
+        row = m.lay.n_links + m.body_props.shape[0] + r  # the body's row of the sea (tocabs.core.waves)
         kq = m.lay.q + 4 * r
         kw = m.lay.omega + 3 * r
         rot = wk.rb_rot[r]
@@ -149,13 +154,16 @@ def body_forces(t, m, dr, wk, y):
         rho = env[ENV_RHO]
         sc = 1.0  # added mass and derivatives are given for the main fluid; scaled to air above a surface
         medium = 0
-        if has_surface and z < env[ENV_Z_SURFACE]:
+        if has_surface and z < env[ENV_Z_SURFACE] - (wk.sea_now[row, SN_ETA] if has_sea else 0.0):
             sc = env[ENV_RHO_AIR] / rho
             rho = env[ENV_RHO_AIR]
             medium = 1
             vf[:] = 0.0
         else:
             current_at(z, m.current, vf)
+            if has_sea:
+                for i in range(3):
+                    vf[i] += wk.sea_now[row, SN_VEL + i]
         wk.rb_medium[r] = medium
         v = wk.scratch[3:6]
         vc = wk.scratch[6:9]
@@ -216,6 +224,22 @@ def body_forces(t, m, dr, wk, y):
         o0, o1, o2 = _cross(om[0], om[1], om[2], vc[0], vc[1], vc[2])
         for i in range(6):
             tau[i] -= sc * (ma[i, 0] * o0 + ma[i, 1] * o1 + ma[i, 2] * o2)
+        if has_sea and medium == 0:  # Froude-Krylov rho V a (at the centre of buoyancy) and added mass A a of the waves
+            sa = wk.sea_now[row]
+            wx, wy, wz = sa[SN_ACC], sa[SN_ACC + 1], sa[SN_ACC + 2]  # R axes; body axes: R^T times
+            a0 = rot[0, 0] * wx + rot[1, 0] * wy + rot[2, 0] * wz
+            a1 = rot[0, 1] * wx + rot[1, 1] * wy + rot[2, 1] * wz
+            a2 = rot[0, 2] * wx + rot[1, 2] * wy + rot[2, 2] * wz
+            fk = rho * vol
+            tau[0] += fk * a0
+            tau[1] += fk * a1
+            tau[2] += fk * a2
+            mx, my, mz = _cross(bx, by, bz, fk * a0, fk * a1, fk * a2)
+            tau[3] += mx
+            tau[4] += my
+            tau[5] += mz
+            for i in range(6):
+                tau[i] += ma[i, 0] * a0 + ma[i, 1] * a1 + ma[i, 2] * a2
 
 
 @njit(cache=True)

@@ -14,6 +14,7 @@ from tocabs.core.layout import (
     HARM_PHASE,
     HARM_RAMP,
     HARM_START,
+    SEA_RAMP,
     SPEED_RATE,
     SPEED_VALUE,
     TOW_ACC,
@@ -26,6 +27,7 @@ from tocabs.core.layout import (
     TP_SPEED,
     TP_VEL,
 )
+from tocabs.core.vessel import vessel_motion
 
 
 @njit(cache=True)
@@ -132,7 +134,8 @@ def tow_point(t, speed_t, speed_v, speed_h, head_t, head_v, head_h, tp0, harm, o
 @njit(cache=True, inline="always")
 def frame_motion(t, m, dr, out):
     """Tow-point kinematics of the model m (tocabs.core.arrays.Arrays) at t with the drive's extra
-    tow-point motion dr.tow (in M) and extra speed dr.speed added, into out (layout TP_*)."""
+    tow-point motion dr.tow (in M), the vessel's RAO motion (tocabs.core.waves.vessel_motion) and extra
+    speed dr.speed added, into out (layout TP_*)."""
     tow_point(t, m.speed_t, m.speed_v, m.speed_h, m.head_t, m.head_v, m.head_h, m.tp0, m.harm, out)
     psi, psid = out[TP_PSI], out[TP_PSIDOT]
     c, s = math.cos(psi), math.sin(psi)
@@ -141,6 +144,18 @@ def frame_motion(t, m, dr, out):
     v0, v1, v2 = dr.tow[TOW_VEL], dr.tow[TOW_VEL + 1], dr.tow[TOW_VEL + 2]
     a0, a1, a2 = dr.tow[TOW_ACC], dr.tow[TOW_ACC + 1], dr.tow[TOW_ACC + 2]
     du, dud = dr.speed[SPEED_VALUE], dr.speed[SPEED_RATE]
+    if m.rao.shape[0] > 0:  # the vessel's motion in the sea from its RAOs (tocabs.core.vessel), ramped in
+        e = vessel_motion(t, psi, psid, out[TP_SPEED], m.wave, m.sea, m.track, m.rao, m.rao_hdg, m.rao_ref, m.tp0)
+        r, rd, rdd = 1.0, 0.0, 0.0
+        ramp = m.sea[SEA_RAMP]
+        if ramp > 0.0 and t < ramp:
+            r, rd, rdd = smootherstep(max(t, 0.0) / ramp)
+            rd, rdd = rd / ramp, rdd / (ramp * ramp)
+        d0, d1, d2 = d0 + r * e[0], d1 + r * e[1], d2 + r * e[2]
+        v0, v1, v2 = v0 + r * e[3] + rd * e[0], v1 + r * e[4] + rd * e[1], v2 + r * e[5] + rd * e[2]
+        a0 += r * e[6] + 2.0 * rd * e[3] + rdd * e[0]
+        a1 += r * e[7] + 2.0 * rd * e[4] + rdd * e[1]
+        a2 += r * e[8] + 2.0 * rd * e[5] + rdd * e[2]
     # the same moving-frame formulas as tow_point, for the extra displacement d (M axes)
     vm0 = v0 - psid * d1
     vm1 = v1 + psid * d0

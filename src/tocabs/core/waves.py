@@ -54,6 +54,7 @@ from tocabs.core.layout import (
     WV_SIZE,
 )
 from tocabs.core.motion import blended, smootherstep
+from tocabs.core.vessel import _hermite, track_at
 from tocabs.sea.kinematics import wavenumber
 
 DECAY = 1e-6  # depth factor below which a component (and every shorter one) is left out at a point
@@ -85,34 +86,6 @@ def ship_track(dt, count, speed_t, speed_v, speed_h, head_t, head_v, head_h, out
                 sy += wq * uq * math.sin(pq)
             x += h / 6.0 * sx
             y += h / 6.0 * sy
-
-
-@njit(cache=True, inline="always")
-def track_at(t, track, dt):
-    """M's origin (X, Y) in R at t: cubic Hermite on the track grid, straight lines beyond its ends (where the
-    schedules are constant)."""
-    g = track.shape[0]
-    if t <= 0.0:
-        return track[0, TRK_POS] + t * track[0, TRK_VEL], track[0, TRK_POS + 1] + t * track[0, TRK_VEL + 1]
-    i = int(t / dt)
-    if i >= g - 1:
-        tau = t - (g - 1) * dt
-        return (track[g - 1, TRK_POS] + tau * track[g - 1, TRK_VEL],
-                track[g - 1, TRK_POS + 1] + tau * track[g - 1, TRK_VEL + 1])  # fmt: skip
-    s = (t - i * dt) / dt
-    h00, h10, h01, h11 = _hermite(s)
-    x = h00 * track[i, TRK_POS] + h10 * dt * track[i, TRK_VEL] + h01 * track[i + 1, TRK_POS]
-    x += h11 * dt * track[i + 1, TRK_VEL]
-    y = h00 * track[i, TRK_POS + 1] + h10 * dt * track[i, TRK_VEL + 1] + h01 * track[i + 1, TRK_POS + 1]
-    y += h11 * dt * track[i + 1, TRK_VEL + 1]
-    return x, y
-
-
-@njit(cache=True, inline="always")
-def _hermite(s):
-    s2 = s * s
-    s3 = s2 * s
-    return 2.0 * s3 - 3.0 * s2 + 1.0, s3 - 2.0 * s2 + s, -2.0 * s3 + 3.0 * s2, s3 - s2
 
 
 @njit(cache=True)

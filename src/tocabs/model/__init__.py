@@ -4,6 +4,7 @@ from tocabs.model.body import PointBody
 from tocabs.model.cable import BranchPoint, Cable, CableType, Section
 from tocabs.model.environment import Environment
 from tocabs.model.errors import Location, ModelError
+from tocabs.model.motion import ShipMotion
 from tocabs.model.payout import Payout
 from tocabs.model.rigid import LiftingSurface, RigidBody
 from tocabs.model.schedule import Schedule
@@ -30,6 +31,7 @@ __all__ = [
     "Seabed",
     "Section",
     "Ship",
+    "ShipMotion",
     "SimulationSettings",
     "System",
     "Waves",

@@ -6,6 +6,7 @@ import math
 from dataclasses import dataclass, field
 
 from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
+from tocabs.model.motion import ShipMotion
 from tocabs.model.schedule import Schedule
 
 AXES = ("x", "y", "z")
@@ -68,6 +69,7 @@ class Ship:
     tow_point: tuple[float, float, float] = (0.0, 0.0, 0.0)
     tow_point_motion: tuple[Harmonic, ...] = ()
     blend: float = 2.0
+    motion: ShipMotion | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.speed, Schedule):

@@ -85,6 +85,8 @@ class System:
         _check_boundaries(self, anchors & set(used))
         if self.waves is not None and self.environment.fluid != "water":
             raise ModelError(("waves",), "a table", f'fluid = "water" (got fluid = "{self.environment.fluid}")')
+        if self.ship.motion is not None and self.waves is None:
+            raise ModelError(("ship", "motion"), "a table", "a [waves] table (the RAOs move the ship in its sea)")
         for b in sorted(bodies - set(used)):
             raise ModelError(("bodies", b), b, "a body at the end of a cable (no cable ends at it)")
         for b in self.bodies:
