@@ -14,6 +14,7 @@ import math
 
 from numba import njit
 
+from tocabs.core.floating import submerged_fraction_of_body
 from tocabs.core.layout import (
     BP_CA,
     BP_CDA,
@@ -81,11 +82,12 @@ def node_loads(
     for rigid links): mass, weight and buoyancy go with the unstretched length, drag with the chord.
     pos: node positions relative to the tow point (R axes), zoff: tow-point depth, so depth = zoff +
     pos[:, 2]. vel: node velocities in R. u: link unit vectors (N, 3). scratch: (9,) work array.
-    Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V.
+    Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V, the
+    water's for their submerged fraction and the air's for the rest (tocabs.core.floating).
     sea (P, SN_SIZE): the waves at the link midpoints then the point bodies (tocabs.core.waves; no rows without
     waves): their velocity adds to the current, the surface is displaced by their elevation, and their
-    acceleration gives the Froude-Krylov and added-mass force rho A l (1 + Can) a_n on links, (1 + Ca) rho V a
-    on point bodies.
+    acceleration gives the Froude-Krylov and added-mass force rho A l (1 + Can) a_n on links, (1 + Ca) f rho V a
+    on point bodies (f their submerged fraction).
     """
     rho, rho_air, g = env[ENV_RHO], env[ENV_RHO_AIR], env[ENV_G]
     has_surface = env[ENV_HAS_SURFACE] > 0.0
@@ -143,24 +145,32 @@ def node_loads(
             continue
         mb, vol, cda, ca = body_props[k, BP_MASS], body_props[k, BP_VOLUME], body_props[k, BP_CDA], body_props[k, BP_CA]
         z = zoff + pos[node, 2]
-        rho_b = rho
-        if has_surface and z < (zs - sea[n + k, SN_ETA] if has_sea else zs):
-            rho_b = rho_air
-            vf[:] = 0.0
-        else:
-            current_at(z, current, vf)
+        zs_k = zs - sea[n + k, SN_ETA] if has_sea else zs  # the instantaneous surface above the body
+        f = submerged_fraction_of_body(body_props[k], z, zs_k) if has_surface else 1.0  # tocabs.core.floating
+        if f > 0.0:  # the submerged part: water, relative to the current (at the surface when above it)
+            current_at(max(z, zs_k) if has_surface else z, current, vf)
             if has_sea:  # the waves' velocity, and their Froude-Krylov and added-mass force
-                fk = (1.0 + ca) * rho * vol
+                fk = (1.0 + ca) * f * rho * vol
                 for i in range(3):
                     vf[i] += sea[n + k, SN_VEL + i]
                     q[node, i] += fk * sea[n + k, SN_ACC + i]
-        sp2 = 0.0
-        for i in range(3):
-            vr[i] = vel[node, i] - vf[i]
-            sp2 += vr[i] * vr[i]
-        drag = -0.5 * rho_b * cda * math.sqrt(sp2)
-        for i in range(3):
-            q[node, i] += drag * vr[i]
+            _body_drag(f * rho, cda, vel[node], vf, vr, q[node])
+        if f < 1.0:  # the part in still air
+            vf[:] = 0.0
+            _body_drag((1.0 - f) * rho_air, cda, vel[node], vf, vr, q[node])
+        rho_b = f * rho + (1.0 - f) * rho_air if has_surface else rho
         q[node, 2] += (mb - rho_b * vol) * g
         mass[node] += mb + ca * rho_b * vol
         mass_g[node] += mb
+
+
+@njit(cache=True, inline="always")
+def _body_drag(rho, cda, vel, vf, vr, q):
+    """Add a point body's drag -0.5 rho CdA |v| v (v = vel - vf, m/s; vr (3,) scratch) to its load q (3,)."""
+    sp2 = 0.0
+    for i in range(3):
+        vr[i] = vel[i] - vf[i]
+        sp2 += vr[i] * vr[i]
+    drag = -0.5 * rho * cda * math.sqrt(sp2)
+    for i in range(3):
+        q[i] += drag * vr[i]
