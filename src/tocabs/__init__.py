@@ -29,8 +29,8 @@ _HOMES = {
     "sweep": "tocabs.sweeps",
     **dict.fromkeys(
         ["Anchor", "BranchPoint", "Cable", "CableType", "Environment", "Harmonic", "LiftingSurface", "ModelError",
-         "Payout", "PointBody", "RigidBody", "Schedule", "Seabed", "Section", "Ship", "SimulationSettings", "System",
-         "Waves"],
+         "Payout", "PointBody", "RigidBody", "Schedule", "Seabed", "Section", "Ship", "ShipMotion",
+         "SimulationSettings", "System", "Waves"],
         "tocabs.model",
     ),
 }
@@ -56,6 +56,7 @@ __all__ = [
     "Seabed",
     "Section",
     "Ship",
+    "ShipMotion",
     "SimulationError",
     "SimulationSettings",
     "Status",
@@ -107,6 +108,7 @@ if TYPE_CHECKING:
         Seabed,
         Section,
         Ship,
+        ShipMotion,
         SimulationSettings,
         System,
         Waves,

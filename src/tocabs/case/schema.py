@@ -266,6 +266,16 @@ class HarmonicCase(_Table):
     )
 
 
+class ShipMotionCase(_Table):
+    """[ship.motion]: the vessel's motion in the sea from RAOs (docs/sea.md gives the conventions)."""
+
+    rao: str | list[list[float]] = Field(
+        description="a CSV file (relative to the case file) or rows [frequency rad/s, heading deg, then amplitude and "
+        "phase deg of surge, sway, heave (m/m), roll, pitch, yaw (deg/m)]"
+    )
+    reference_point: Vector = Field((0.0, 0.0, 0.0), description="the motion reference point [x, y, z] in M")
+
+
 class ShipCase(_Table):
     """[ship]: motion of the mean ship frame M and the tow point in it."""
 
@@ -277,6 +287,7 @@ class ShipCase(_Table):
         _default(Ship, "blend"),
         description="width of the window around each speed and heading breakpoint over which the slope changes",
     )
+    motion: ShipMotionCase | None = Field(None, description="the vessel's motion in the sea from RAOs (needs [waves])")
 
 
 def _spectrum(value: object) -> str | tuple[tuple[float, float], ...]:
@@ -342,7 +353,7 @@ class WavesCase(_Table):
         None, description="build-up time of the sea from t = 0 (default 2 peak periods)"
     )
     kinematics_interval: NonNegativeTime | None = Field(
-        None, description="time grid of the wave kinematics (default 1/12 of the shortest period; 0: every evaluation)"
+        None, description="time grid of the wave kinematics (default: interpolation error 1e-3; 0: every evaluation)"
     )
 
 

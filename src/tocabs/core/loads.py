@@ -34,8 +34,12 @@ from tocabs.core.layout import (
     LP_CT,
     LP_D,
     LP_MASS,
+    SN_ACC,
+    SN_ETA,
+    SN_VEL,
 )
 from tocabs.core.motion import current_at
+from tocabs.core.waves import link_inertia
 
 
 @njit(cache=True)
@@ -83,7 +87,8 @@ def submerged_fraction(za, zb, z_surface):
 
 @njit(cache=True, inline="always")
 def node_loads(
-    up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch
+    up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch,
+    sea,
 ):
     """External force q (N+1, 3), inertial mass and gravitational mass (N+1,) of every node.
 
@@ -93,6 +98,10 @@ def node_loads(
     pos[:, 2]. vel: node velocities in R. u: link unit vectors (N, 3). scratch: (9,) work array.
     Point bodies add their weight, buoyancy, drag 0.5 rho CdA |v| v and added mass Ca rho V, the
     water's for their submerged fraction and the air's for the rest (tocabs.core.floating).
+    sea (P, SN_SIZE): the waves at the link midpoints then the point bodies (tocabs.core.waves; no rows without
+    waves): their velocity adds to the current, the surface is displaced by their elevation, and their
+    acceleration gives the Froude-Krylov and added-mass force rho A l (1 + Can) a_n on links, (1 + Ca) f rho V a
+    on point bodies (f their submerged fraction).
     """
     rho, rho_air, g = env[ENV_RHO], env[ENV_RHO_AIR], env[ENV_G]
     has_surface = env[ENV_HAS_SURFACE] > 0.0
@@ -103,6 +112,7 @@ def node_loads(
     vf = scratch[0:3]
     vr = scratch[3:6]
     no_current = current.shape[0] == 0
+    has_sea = sea.shape[0] > 0
     for j in range(n):
         a = up[j]
         b = j + 1
@@ -110,14 +120,21 @@ def node_loads(
         d, cn, ct, cl = link_props[j, LP_D], link_props[j, LP_CN], link_props[j, LP_CT], link_props[j, LP_CL]
         za = zoff + pos[a, 2]
         zb = zoff + pos[b, 2]
-        frac = submerged_fraction(za, zb, zs) if has_surface else 1.0
+        frac = submerged_fraction(za, zb, zs - sea[j, SN_ETA] if has_sea else zs) if has_surface else 1.0
         fa0 = fa1 = fa2 = fb0 = fb1 = fb2 = 0.0
         if rho > 0.0 and frac > 0.0:
             cx = cy = cz = 0.0  # fluid velocity at the link
             if not no_current:
                 current_at(0.5 * (za + zb), current, vf)
                 cx, cy, cz = vf[0], vf[1], vf[2]
+            if has_sea:
+                cx, cy, cz = cx + sea[j, SN_VEL], cy + sea[j, SN_VEL + 1], cz + sea[j, SN_VEL + 2]
             fa0, fa1, fa2, fb0, fb1, fb2 = _half_link_forces(frac * rho, vel, a, b, cx, cy, cz, u, j, lj, d, cn, ct, cl)
+            if has_sea:  # no cable added mass yet: its normal coefficient Can enters here as the 0.0
+                l0, ux, uy, uz = lj - stretch[j], u[j, 0], u[j, 1], u[j, 2]
+                gx, gy, gz = link_inertia(frac * rho, link_props, j, l0, 0.0, ux, uy, uz, sea, j)
+                fa0, fa1, fa2 = fa0 + 0.5 * gx, fa1 + 0.5 * gy, fa2 + 0.5 * gz
+                fb0, fb1, fb2 = fb0 + 0.5 * gx, fb1 + 0.5 * gy, fb2 + 0.5 * gz
         if has_surface and frac < 1.0 and rho_air > 0.0:
             air = (1.0 - frac) * rho_air  # still air above the surface
             g0, g1, g2, g3, g4, g5 = _half_link_forces(air, vel, a, b, 0.0, 0.0, 0.0, u, j, lj, d, cn, ct, cl)
@@ -141,9 +158,15 @@ def node_loads(
             continue
         mb, vol, cda, ca = body_props[k, BP_MASS], body_props[k, BP_VOLUME], body_props[k, BP_CDA], body_props[k, BP_CA]
         z = zoff + pos[node, 2]
-        f = submerged_fraction_of_body(body_props[k], z, zs) if has_surface else 1.0  # tocabs.core.floating
+        zs_k = zs - sea[n + k, SN_ETA] if has_sea else zs  # the instantaneous surface above the body
+        f = submerged_fraction_of_body(body_props[k], z, zs_k) if has_surface else 1.0  # tocabs.core.floating
         if f > 0.0:  # the submerged part: water, relative to the current (at the surface when above it)
-            current_at(max(z, zs) if has_surface else z, current, vf)
+            current_at(max(z, zs_k) if has_surface else z, current, vf)
+            if has_sea:  # the waves' velocity, and their Froude-Krylov and added-mass force
+                fk = (1.0 + ca) * f * rho * vol
+                for i in range(3):
+                    vf[i] += sea[n + k, SN_VEL + i]
+                    q[node, i] += fk * sea[n + k, SN_ACC + i]
             _body_drag(f * rho, cda, vel[node], vf, vr, q[node])
         if f < 1.0:  # the part in still air
             vf[:] = 0.0
