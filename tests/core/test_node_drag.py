@@ -44,7 +44,7 @@ def loads(pr, u: np.ndarray, vel: np.ndarray) -> np.ndarray:
     pos = np.zeros((N + 1, 3))
     pos[1:] = np.cumsum(length[:, None] * u, axis=0)
     node_loads(m.up, length, np.zeros(N), m.link_props, m.node_body, m.body_props, m.env, m.current, 5.0, pos,
-               vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
+               vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
     return wk.q.copy(), pos
 
 
