@@ -16,7 +16,10 @@ Conventions matched between the two codes (each is a place where a naive transla
   MoorDyn's CdAx. Point bodies: tocabs drag_area is MoorDyn's CdA (force 0.5 rho CdA |v| v in both);
   tocabs added_mass_coefficient * rho * volume is MoorDyn's point Ca * rho * V; point volume gives the
   buoyancy rho g V in both.
-- **Cable added mass.** tocabs cables have none (the paper's model), so MoorDyn's Ca and CaAx are 0.
+- **Cable added mass.** Both codes get the same coefficients (tocabs normal_added_mass and
+  tangential_added_mass are MoorDyn's Ca and CaAx, on rho pi d^2 / 4 per length; 1 and 0 by default).
+  MoorDyn gives a node the added mass of its half-segments about the node's mean tangent, tocabs about
+  each link's own direction (docs/added-mass.md): the same to second order in the link length.
 - **Slack.** A case with ``axial_stiffness`` gives tocabs tension-only links (docs/slack.md) and
   MoorDyn the same EA and BA; MoorDyn's line carries no EA part in compression, like tocabs, but its
   damping BA e'/l acts whether the segment is taut or slack, while tocabs damps only a stretched link.
@@ -29,7 +32,8 @@ Conventions matched between the two codes (each is a place where a naive transla
 - **Tensions.** tocabs ``tow_tension`` is the force of the cable on the tow point: the top link's
   tension plus the half-link loads lumped at the tow point, less that lumped mass times the tow
   point's acceleration. MoorDyn's force on a coupled point is the same without the inertia term, so
-  it is subtracted here (m_l l / 2 times the prescribed acceleration). The tension at the body is the
+  it is subtracted here (m_l l / 2 times the prescribed acceleration, plus the half top segment's added
+  mass on it). The tension at the body is the
   tension of the last link in tocabs and of the last segment in MoorDyn, EA strain + BA strain rate.
 - **Inextensibility.** MoorDyn lines are elastic: EA = 1e8 N gives strains of 1e-5 to 1e-4 at these
   tensions, and the segment's axial period sets MoorDyn's time step (~0.1-1 ms); tocabs links are rigid.
@@ -106,6 +110,8 @@ class CrossCase:
     motion: tuple[Harmonic, ...] = ()
     axial_stiffness: float | None = None  # N: tension-only links in tocabs, this EA in MoorDyn
     axial_damping: float = 0.0  # N s: BA in both codes (with axial_stiffness)
+    normal_added_mass: float = 1.0  # cable Can in tocabs, Ca in MoorDyn
+    tangential_added_mass: float = 0.0  # cable Cat in tocabs, CaAx in MoorDyn
 
     @property
     def link_length(self) -> float:
@@ -262,6 +268,8 @@ def tocabs_system(
                 tangential_drag=case.tangential_drag,
                 axial_stiffness=case.axial_stiffness,
                 axial_damping=case.axial_damping,
+                normal_added_mass=case.normal_added_mass,
+                tangential_added_mass=case.tangential_added_mass,
             )
         ],
         bodies=[
@@ -427,9 +435,9 @@ def moordyn_input(
     line_type = "  ".join(
         [
             "cable",
-            *(_f(v) for v in (c.diameter, c.mass_per_length, ea, ba, 0.0, c.normal_drag, 0.0)),
+            *(_f(v) for v in (c.diameter, c.mass_per_length, ea, ba, 0.0, c.normal_drag, c.normal_added_mass)),
             _f(c.tangential_drag),
-            "0.0",
+            _f(c.tangential_added_mass),
         ]
     )
     body = "  ".join(
@@ -567,6 +575,7 @@ def run_moordyn(
 
     n = case.links
     mend = 0.5 * case.mass_per_length * case.link_length  # mass lumped at the tow point
+    aend = 0.5 * RHO * math.pi * case.diameter**2 / 4 * case.link_length  # displaced by half the top segment
     ba = moordyn_damping(case, ea)
     l0 = case.link_length
     with tempfile.TemporaryDirectory(prefix="tocabs-moordyn-") as tmp:
@@ -607,6 +616,14 @@ def run_moordyn(
                     out.append(ls - l0)
                 return out[0], out[2], FLIP * np.array(moordyn.GetPointPos(point)), out[1], out[3]
 
+            def end_inertia(acc):
+                """Inertia (M axes, N) of the mass and added mass lumped at the tow point, at acceleration acc."""
+                d = FLIP * (np.array(moordyn.GetLineNodePos(line, 1)) - np.array(moordyn.GetLineNodePos(line, 0)))
+                d /= np.linalg.norm(d)
+                along = float(np.dot(d, acc))
+                can, cat = case.normal_added_mass, case.tangential_added_mass
+                return mend * acc + aend * (can * (acc - along * d) + cat * along * d)
+
             t = 0.0
             hold = [0.0, 0.0, 0.0]
             moving = motion and bool(case.motion)
@@ -644,7 +661,7 @@ def run_moordyn(
                             t += dt_c
                             j += 1
                         # force of the cable on the tow point in M: MoorDyn's force less the lumped inertia
-                        tow[k] = np.linalg.norm(FLIP * np.asarray(f) - mend * a_c[j])
+                        tow[k] = np.linalg.norm(FLIP * np.asarray(f) - end_inertia(a_c[j]))
                         top_t[k], body_t[k], body_p[k], stretch[k, 0], stretch[k, 1] = sample()
                 except RuntimeError as exc:  # MoorDyn raises on NaN (e.g. an unstable time step)
                     status = f"failed at t={times[k]:.6g} s: {exc}"

@@ -71,7 +71,7 @@ class LinearModel:
 
     A (nx, nx), B (nx, ni), C (no, nx), D (no, ni); nx = 2 nq + 7 with nq = 2N + 3R minimal
     coordinates. mass_matrix (nq, nq): kinetic-energy matrix in the minimal coordinates (node masses
-    with point-body added mass, rigid bodies with their added mass). node_jacobian (N + 1, 3, nq):
+    with point-body and cable added mass, rigid bodies with their added mass). node_jacobian (N + 1, 3, nq):
     node displacement in M per unit minimal coordinate. operating_point (no,): the outputs at the
     steady state.
     """
@@ -260,6 +260,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     f0 = np.empty(nf)
     respond(0.0, y0, basis, zero, arrays, drive, work, pb, f0)
     mass, rot, medium = work.mass.copy(), work.rb_rot.copy(), work.rb_medium.copy()
+    madd = work.madd.copy() if arrays.am_node.shape[0] > 0 else None
     jac = np.empty((nf, 2 * nq))
     jacobian(0.0, y0, basis, arrays, drive, work, pb, np.full(2 * nq, step), True, wrap, f0, jac)
 
@@ -307,6 +308,8 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     d = inp[rows]
     node_jac = _node_jacobian(topo, basis, psi)
     m_q = _mass_matrix(arrays, topo, node_jac, psi, mass, rot, medium)
+    if madd is not None:
+        m_q += _added_mass_matrix(node_jac, psi, madd)
     surfaces = [f"{bd.name}.{sf.name}" for bd in system.bodies if isinstance(bd, RigidBody) for sf in bd.surfaces]
     coords = [f"link{j}.a{k}" for j in range(n) for k in (1, 2)]
     rigid = [bd.name for bd in system.bodies if isinstance(bd, RigidBody)]
@@ -387,6 +390,18 @@ def _mass_matrix(arrays, topo, node_jac: np.ndarray, psi: float, mass, rot, medi
         jv[3:, k : k + 3] = np.eye(3)
         m6 = np.linalg.inv(arrays.rb_minv[r, medium[r]])
         m_q += jv.T @ m6 @ jv
+    return 0.5 * (m_q + m_q.T)
+
+
+def _added_mass_matrix(node_jac: np.ndarray, psi: float, madd: np.ndarray) -> np.ndarray:
+    """The cable's added mass in the kinetic-energy matrix (nq, nq): sum of J_b^T A_b J_b over the free nodes,
+    A_b the node's added-mass tensor (R axes, packed xx yy zz xy xz yz: tocabs.core.added_mass)."""
+    c, s = math.cos(psi), math.sin(psi)
+    to_r = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+    a = madd[1:]
+    full = np.stack([a[:, [0, 3, 4]], a[:, [3, 1, 5]], a[:, [4, 5, 2]]], axis=1)  # (N, 3, 3)
+    jr = np.einsum("ij,bjq->biq", to_r, node_jac[1:])
+    m_q = np.einsum("bip,bik,bkq->pq", jr, full, jr)
     return 0.5 * (m_q + m_q.T)
 
 

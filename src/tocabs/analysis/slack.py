@@ -12,6 +12,7 @@ import math
 
 import numpy as np
 
+from tocabs.core.added_mass import along_inverse_mass
 from tocabs.core.layout import LP_EA, SREC_EPISODES, SREC_PEAK, SREC_PEAK_TIME, SREC_TIME
 from tocabs.core.prepared import Prepared
 from tocabs.core.rhs import evaluate
@@ -39,14 +40,18 @@ def start(pr: Prepared, y: np.ndarray, t: float) -> None:
 
 def axial_period(pr: Prepared, y: np.ndarray) -> float:
     """Shortest axial period (s) of a tension-only link: 2 pi / sqrt(EA/l (1/m_a + 1/m_b)) with the lumped
-    node masses (the tow point fixed); inf without tension-only links."""
+    node masses along the link (the tow point fixed); inf without tension-only links."""
     m, wk = pr.arrays, pr.work
     if pr.layout.n_slack == 0:
         return math.inf
     evaluate(0.0, y, np.zeros_like(y), m, pr.drive, wk)
     j = m.slack_idx
     a = m.up[j]
-    inv = 1.0 / wk.mass[j + 1] + np.where(a > 0, 1.0 / wk.mass[a], 0.0)
+    if m.am_node.shape[0] > 0:  # along the link through the 3x3 node masses (tocabs.core.added_mass)
+        uj = wk.un[j]
+        inv = along_inverse_mass(wk.minv[j + 1], uj) + np.where(a > 0, along_inverse_mass(wk.minv[a], uj), 0.0)
+    else:
+        inv = 1.0 / wk.mass[j + 1] + np.where(a > 0, 1.0 / wk.mass[a], 0.0)
     omega = np.sqrt(m.link_props[j, LP_EA] / m.length[j] * inv)
     return float(2.0 * np.pi / omega.max())
 

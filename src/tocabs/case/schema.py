@@ -297,6 +297,14 @@ class CableTypeCase(_Table):
     axial_damping: NonNegativeDamping = Field(
         _default(CableType, "axial_damping"), description="axial damping BA of the stretch rate (needs EA)"
     )
+    normal_added_mass: NonNegativeNumber = Field(
+        _default(CableType, "normal_added_mass"),
+        description="added-mass coefficient Can normal to the cable, on the displaced mass rho pi d^2 / 4 per length",
+    )
+    tangential_added_mass: NonNegativeNumber = Field(
+        _default(CableType, "tangential_added_mass"),
+        description="added-mass coefficient Cat along the cable, on the displaced mass rho pi d^2 / 4 per length",
+    )
 
 
 class SectionCase(_Table):

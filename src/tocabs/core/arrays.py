@@ -11,6 +11,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from tocabs.core.added_mass import added_mass_nodes
 from tocabs.core.layout import (
     ANC_SIZE,
     CMD_SIZE,
@@ -51,14 +52,15 @@ ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor"
+    " seabed sb_link anchor am_node"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
     "The model as kernel arrays (built by build_arrays; read-only: numpy refuses writes). lay: the "
     "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length); "
     "speed_h, head_h: blend half-widths at the schedules' breakpoints, s (tocabs.core.motion.blended); "
-    "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block."
+    "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block; "
+    "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -70,7 +72,7 @@ Drive.__doc__ = (
 
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
-    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
+    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump madd minv"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -78,7 +80,8 @@ Work.__doc__ = (
     "lacc (N,) the link lengths and their first and second derivatives at the evaluated state; stretch (N,) the "
     "elastic part of each length (free tension-only links); known (N + 3R,) 1 "
     "where the tension is known (a free tension-only link, tocabs.core.slack); slack_rec (T, SREC_SIZE) the "
-    "tension-only links' slack record, accumulated over a run by the stepper."
+    "tension-only links' slack record, accumulated over a run by the stepper; madd, minv (N+1, 6) each node's "
+    "added-mass tensor and inverse mass matrix (tocabs.core.added_mass)."
 )
 
 
@@ -99,7 +102,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
-        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 5)),
+        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
     )  # fmt: skip
 
 
@@ -176,7 +179,11 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         **pay,
         slack_idx=slack_idx,
         **contact_arrays(system, topo),
-    )
+        am_node=added_mass_nodes(
+            topo.link_props, env.density if env.fluid == "water" else 0.0, topo.n_links + 1,
+            np.concatenate([np.flatnonzero(topo.node_body >= 0), topo.rb_node]),
+        ),
+    )  # fmt: skip
     for value in arrays[1:]:
         value.flags.writeable = False
     return arrays

@@ -5,7 +5,8 @@ velocity jumps by dv_0. Over the instant of the jump only the impulsive link ten
 (finite forces give no impulse), and the links stay inextensible, u_j . (dv_b - dv_a) = 0. With the node momentum
 balances m_b dv_b = -J_j u_j + sum_c J_c u_c (+ F at a rigid body's joint; the body then takes -F), these are the
 tension equations of :mod:`tocabs.core.tension` with no loads, no centripetal or length terms and dv_0 in place
-of the tow point's acceleration: the same tree matrix K = G M^-1 G^T, factored in O(N). Rigid bodies add their
+of the tow point's acceleration: the same tree matrix K = G M^-1 G^T (M_b the 3x3 node masses where the cable has
+added mass, tocabs.core.added_mass), factored in O(N). Rigid bodies add their
 joint rows (mu_b I + R W R^T) F - mu_b u_j J_j = 0, and their velocities change by dnu = -M^-1 C^T R^T F.
 The link rates then change by dw_j = (dv_b - dv_a) / l_j; positions, lengths and attitudes are unchanged.
 """
@@ -15,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
+from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass
 from tocabs.core.bodies import _cross, joint_matrix_rows
 from tocabs.core.layout import HARM_AMP, HARM_RAMP, HARM_START, JOINT, RB_ATTACH, TP_SIZE, TP_VEL
 from tocabs.core.motion import tow_point
@@ -61,8 +63,13 @@ def apply_jumps(t, y, m, dr, wk):
     evaluate(t, y, dydt, m, dr, wk)  # directions, lengths, inertial masses, body attitudes and media at t
     u = wk.un
     zero_q = np.zeros((n + 1, 3))
-    assemble(m.up, wk.length, np.zeros(n), u, np.zeros((n, 3)), zero_q, wk.mass, dv0, m.pos_parent, m.sib,
-             wk.diag, wk.val, wk.rhs)  # fmt: skip
+    added = m.am_node.shape[0] > 0  # evaluate left the 3x3 inverse node masses in wk.minv
+    if added:
+        assemble_added_mass(m.up, wk.length, np.zeros(n), u, np.zeros((n, 3)), zero_q, wk.minv, dv0, m.pos_parent,
+                            m.sib, wk.diag, wk.val, wk.rhs)  # fmt: skip
+    else:
+        assemble(m.up, wk.length, np.zeros(n), u, np.zeros((n, 3)), zero_q, wk.mass, dv0, m.pos_parent, m.sib,
+                 wk.diag, wk.val, wk.rhs)  # fmt: skip
     for r in range(nr):
         joint_matrix_rows(m, wk, r, u, wk.diag, wk.val)
         wk.rhs[n + JOINT * r : n + JOINT * r + 3] = 0.0
@@ -92,10 +99,13 @@ def apply_jumps(t, y, m, dr, wk):
             k = 3 + i
             y[lay.omega + 3 * r + i] -= minv[k, 0] * f0 + minv[k, 1] * f1 + minv[k, 2] * f2
             y[lay.omega + 3 * r + i] -= minv[k, 3] * t0 + minv[k, 4] * t1 + minv[k, 5] * t2
-    for b in range(1, n + 1):
-        mu = 1.0 / wk.mass[b]
-        for i in range(3):
-            dv[b, i] *= mu
+    if added:
+        apply_inverse_mass(wk.minv, dv)
+    else:
+        for b in range(1, n + 1):
+            mu = 1.0 / wk.mass[b]
+            for i in range(3):
+                dv[b, i] *= mu
     dv[0, :] = dv0
     for j in range(n):
         a = m.up[j]

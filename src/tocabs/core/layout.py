@@ -100,7 +100,10 @@ JOINT = 3
 ENV_RHO, ENV_RHO_AIR, ENV_G, ENV_HAS_SURFACE, ENV_Z_SURFACE, ENV_SIZE = 0, 1, 2, 3, 4, 5
 # link_props (N, LP_SIZE): diameter m, mass per length kg/m, Cn, Ct, CL, cross-section area m^2, axial
 # stiffness EA N (0: rigid link), axial damping BA N s
-LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_EA, LP_BA, LP_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
+LP_D, LP_MASS, LP_CN, LP_CT, LP_CL, LP_AREA, LP_EA, LP_BA = 0, 1, 2, 3, 4, 5, 6, 7
+# then the cable's added-mass coefficients normal to and along the link, Can and Cat, on the displaced
+# mass per length rho pi d^2 / 4 (tocabs.core.added_mass)
+LP_CAN, LP_CAT, LP_SIZE = 8, 9, 10
 # body_props (P, BP_SIZE) of point bodies: mass kg, volume m^3, drag area m^2, added-mass coefficient
 BP_MASS, BP_VOLUME, BP_CDA, BP_CA, BP_SIZE = 0, 1, 2, 3, 4
 # tow-point harmonics harm (H, HARM_SIZE): axis of M (0, 1, 2), amplitude m, omega rad/s, phase rad, start s,

@@ -6,7 +6,8 @@ to the tow point. With node
 accelerations a from Newton's law and the tensions and joint forces of :mod:`tocabs.core.tension`,
 each link direction obeys the coordinate-free form of paper Eq. 6:
     u'' = (a_b - a_a - l'' u - 2 l' u') / l,
-which has no singular orientation (the paper's link angles do, along +-Y of M).
+which has no singular orientation (the paper's link angles do, along +-Y of M). With cable added mass
+the node masses are 3x3 matrices (tocabs.core.added_mass); without it the scalar path runs unchanged.
 """
 
 from __future__ import annotations
@@ -17,6 +18,7 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
+from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
 from tocabs.core.bodies import body_accelerations, body_forces, body_joint_rows
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
@@ -109,7 +111,13 @@ def evaluate(t, y, dydt, m, dr, wk):
                wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch)  # fmt: skip
     contact_loads(m, wk, u)  # seabed and anchors (tocabs.core.contact)
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
-    assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
+    added = m.am_node.shape[0] > 0
+    if added:  # 3x3 node masses with the cable's added mass (tocabs.core.added_mass)
+        node_added_mass(m, wk, u)
+        assemble_added_mass(m.up, wk.length, wk.lacc, u, w, wk.q, wk.minv, acc_tow, m.pos_parent, m.sib, wk.diag,
+                            wk.val, wk.rhs)  # fmt: skip
+    else:
+        assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     if m.rb_node.shape[0] > 0:
         body_forces(t, m, dr, wk, y)
         body_joint_rows(m, wk, y, u, wk.diag, wk.val, wk.rhs)
@@ -130,10 +138,13 @@ def evaluate(t, y, dydt, m, dr, wk):
     if m.rb_node.shape[0] > 0:
         body_accelerations(m, wk, y, dydt, ten)
     acc[0, :] = acc_tow
-    for b in range(1, n + 1):
-        mu = 1.0 / wk.mass[b]
-        for i in range(3):
-            acc[b, i] *= mu
+    if added:
+        apply_inverse_mass(wk.minv, acc)
+    else:
+        for b in range(1, n + 1):
+            mu = 1.0 / wk.mass[b]
+            for i in range(3):
+                acc[b, i] *= mu
     if lay.n_slack > 0:
         stretch_rates(m, wk, w, dydt)
     du = dydt[lay.u : lay.w].reshape((n, 3))
@@ -178,6 +189,12 @@ def sample(t, y, dydt, m, dr, wk, out, i):
     f0 = wk.q[0, 0] - wk.mass[0] * wk.acc[0, 0]
     f1 = wk.q[0, 1] - wk.mass[0] * wk.acc[0, 1]
     f2 = wk.q[0, 2] - wk.mass[0] * wk.acc[0, 2]
+    if m.am_node.shape[0] > 0:  # the added mass lumped at the tow point moves with it
+        a0, a1, a2 = wk.acc[0, 0], wk.acc[0, 1], wk.acc[0, 2]
+        s0 = wk.madd[0]
+        f0 -= s0[0] * a0 + s0[3] * a1 + s0[4] * a2
+        f1 -= s0[3] * a0 + s0[1] * a1 + s0[5] * a2
+        f2 -= s0[4] * a0 + s0[5] * a1 + s0[2] * a2
     for j in range(n):
         out.ten[i, j] = wk.t[j]
         out.len[i, j] = wk.length[j]

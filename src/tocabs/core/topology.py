@@ -20,7 +20,7 @@ from tocabs.model import BranchPoint, RigidBody, System
 from tocabs.model.system import NODE_TOLERANCE
 
 LINK_PROPS = ("diameter", "mass_per_length", "normal_drag", "tangential_drag", "lift_coefficient", "area",
-              "axial_stiffness", "axial_damping")  # fmt: skip
+              "axial_stiffness", "axial_damping", "normal_added_mass", "tangential_added_mass")  # fmt: skip
 BODY_PROPS = ("mass", "volume", "drag_area", "added_mass_coefficient")
 
 
@@ -30,7 +30,7 @@ class Topology:
 
     up: np.ndarray  # (N,) int64, upper node of each link
     length: np.ndarray  # (N,) link lengths, m
-    link_props: np.ndarray  # (N, 8) float64, columns LINK_PROPS (area = pi d^2 / 4, EA 0 for rigid links)
+    link_props: np.ndarray  # (N, 10) float64, columns LINK_PROPS (area = pi d^2 / 4, EA 0 for rigid links)
     link_cable: np.ndarray  # (N,) int64, index of the link's cable
     link_arc: np.ndarray  # (N,) arc length of the link's lower end from its cable's start, m
     child_ptr: np.ndarray  # (N + 2,) CSR row pointers over nodes
@@ -100,6 +100,8 @@ def build_topology(system: System) -> Topology:
                 np.pi * ct.diameter**2 / 4.0,
                 ct.axial_stiffness or 0.0,
                 ct.axial_damping,
+                ct.normal_added_mass,
+                ct.tangential_added_mass,
             ]
             for _ in range(section.links):
                 up.append(node)

@@ -21,6 +21,9 @@ class CableType:
     a value makes the links tension-only: a link goes slack when its tension would turn negative and
     snaps tight elastically through EA (docs/slack.md). axial_damping: BA, N s, the internal damping
     of the stretch rate (tension EA e/l + BA e'/l, e the stretch of a link of length l); needs EA.
+    normal_added_mass, tangential_added_mass: Can and Cat, added-mass coefficients on the displaced mass
+    per length rho pi d^2 / 4 for the link's acceleration normal to and along it (defaults 1 and 0, a
+    circular cylinder; docs/added-mass.md).
     """
 
     name: str
@@ -31,6 +34,8 @@ class CableType:
     lift_coefficient: float = 0.0
     axial_stiffness: float | None = None
     axial_damping: float = 0.0
+    normal_added_mass: float = 1.0
+    tangential_added_mass: float = 0.0
 
     def __post_init__(self) -> None:
         p = ("cable_types", self.name)
@@ -54,6 +59,8 @@ class CableType:
         if damping > 0.0 and self.axial_stiffness is None:
             raise ModelError((*p, "axial_damping"), self.axial_damping, "0 unless axial_stiffness (EA) is given")
         object.__setattr__(self, "axial_damping", damping)
+        for key in ("normal_added_mass", "tangential_added_mass"):
+            object.__setattr__(self, key, check_nonnegative((*p, key), getattr(self, key), "(dimensionless)"))
 
     @property
     def tension_only(self) -> bool:
