@@ -36,8 +36,9 @@ VARIABLES = ("node_position", "link_tension", "tow_force", "body_euler", "body_v
              "joint_force", "surface_deflection")  # fmt: skip
 
 
-def winged_tow(speed: Schedule, current: tuple = (), heave: float = 0.0) -> System:
-    """A 50 kg winged body (spheroid hull, derivatives, wing, tail and fin) on 30 m of wire in 10 links."""
+def winged_tow(speed: Schedule, current: tuple = (), heave: float = 0.0, cable_added_mass: float = 1.0) -> System:
+    """A 50 kg winged body (spheroid hull, derivatives, wing, tail and fin) on 30 m of wire in 10 links
+    (normal added mass ``cable_added_mass``)."""
     at = ("bodies", "fish", "surfaces")
     surfaces = (
         LiftingSurface("wing", area=0.12, span_axis=(0, -1, 0), deflection=0.05, induced_drag=0.05, location=at),
@@ -54,7 +55,8 @@ def winged_tow(speed: Schedule, current: tuple = (), heave: float = 0.0) -> Syst
     motion = (Harmonic("z", heave, 6.0), Harmonic("y", 0.5 * heave, 9.0)) if heave else ()
     return System(
         (Cable("tow", (Section("wire", 30.0, 10),), body="fish"),),
-        (CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01),),
+        (CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01,
+                   normal_added_mass=cable_added_mass),),
         (body,),
         environment=Environment(current=current),
         ship=Ship(speed=speed, heading=Schedule.constant(HEADING, ("ship", "heading")), tow_point_motion=motion),
@@ -89,12 +91,15 @@ def test_current_profile_change_ends_at_the_new_steady_state() -> None:
     final state with the new profile starts 2.3 m from the new balance and after 200 s sits on
     tocabs.steady_state of the new profile. Measured: node positions within 8.3e-10 m, link tensions 4.3e-9
     relative, body angles 4.8e-10 deg (dopri5 at rtol 1e-8, still decaying); tolerances 3e-9 m, 1.5e-8, 1.5e-9 deg.
+    The cable has no added mass here: with Can = 1 the transient decays more slowly (1.1e-7 m left after
+    200 s), and this test is about the end state, not the decay rate.
     """
     old = ((0.0, 0.3, 0.0, 0.0),)
     new = ((0.0, 0.6, 0.4, 0.0), (10.0, 0.2, 0.2, 0.0), (30.0, -0.3, 0.0, 0.05))
-    before = tocabs.simulate(winged_tow(Schedule.constant(3.0), current=old), duration=20.0, method="dopri5")
+    before = tocabs.simulate(winged_tow(Schedule.constant(3.0), current=old, cable_added_mass=0.0), duration=20.0,
+                             method="dopri5")  # fmt: skip
     assert before.ok, before.status
-    system = winged_tow(Schedule.constant(3.0), current=new)
+    system = winged_tow(Schedule.constant(3.0), current=new, cable_added_mass=0.0)
     after = tocabs.simulate(
         system, initial=before.final_state, duration=200.0, output_interval=1.0, method="dopri5", rtol=1e-8, atol=1e-8
     )

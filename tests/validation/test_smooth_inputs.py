@@ -155,9 +155,10 @@ def test_tow_point_in_a_blended_turn_is_differentiable() -> None:
 def chain_impulse(u: np.ndarray, masses: np.ndarray, dv0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Impulsive tensions J (N,) and node velocity changes dv (N+1, 3) of a chain, tow point velocity step dv0.
 
-    u: (N, 3) link directions from the tow point down; masses: (N,) inertial masses of nodes 1..N. Unknowns J_j;
-    equations u_j . (dv_{j+1} - dv_j) = 0 with m_k dv_k = -J_{k-1} u_{k-1} + J_k u_k (J_N = 0), dv_0 given:
-    a tridiagonal system, solved densely (independently of tocabs' tree elimination).
+    u: (N, 3) link directions from the tow point down; masses: (N,) inertial masses of nodes 1..N, or (N, 3, 3)
+    their mass matrices (with the cable's added mass). Unknowns J_j; equations u_j . (dv_{j+1} - dv_j) = 0 with
+    M_k dv_k = -J_{k-1} u_{k-1} + J_k u_k (J_N = 0), dv_0 given: a tridiagonal system, solved densely
+    (independently of tocabs' tree elimination).
     """
     n = len(masses)
 
@@ -166,7 +167,7 @@ def chain_impulse(u: np.ndarray, masses: np.ndarray, dv0: np.ndarray) -> tuple[n
         dv[0] = dv0
         for k in range(1, n + 1):
             f = -jv[k - 1] * u[k - 1] + (jv[k] * u[k] if k < n else 0.0)
-            dv[k] = f / masses[k - 1]
+            dv[k] = f / masses[k - 1] if np.ndim(masses) == 1 else np.linalg.solve(masses[k - 1], f)
         return dv
 
     def residual(jv: np.ndarray) -> np.ndarray:
@@ -214,29 +215,39 @@ def test_impulse_two_link_chain_by_hand() -> None:
     assert dv[1:] == pytest.approx(np.array([dv1, dv2]), abs=1e-14)
 
 
-def towed(motion: tuple[Harmonic, ...], duration: float = 60.0) -> System:
-    """A 200 m tow at 2 m/s, 20 links of 10 m, a 400 kg body with added mass (the issue's quoted case's scale)."""
+def towed(motion: tuple[Harmonic, ...], duration: float = 60.0, cable_added_mass: float = 1.0) -> System:
+    """A 200 m tow at 2 m/s, 20 links of 10 m, a 400 kg body with added mass (the issue's quoted case's scale);
+    the cable's normal added mass ``cable_added_mass``."""
     return System(
         cables=[Cable("main", [Section("c", 200.0, 20)], body="fish")],
-        cable_types=[CableType("c", 0.02, 1.0, normal_drag=1.2, tangential_drag=0.01)],
+        cable_types=[
+            CableType("c", 0.02, 1.0, normal_drag=1.2, tangential_drag=0.01, normal_added_mass=cable_added_mass)
+        ],
         bodies=[PointBody("fish", mass=400.0, volume=0.1, drag_area=0.4, added_mass_coefficient=0.5)],
         ship=Ship(speed=2.0, tow_point_motion=motion),
         simulation=SimulationSettings(duration=duration, output_interval=0.05),
     )
 
 
-def test_impulse_200_m_tow_against_the_chain_solution() -> None:
+@pytest.mark.parametrize("can", [0.0, 1.0])
+def test_impulse_200_m_tow_against_the_chain_solution(can: float) -> None:
     """Heave 1 m / 6 s switched on at full amplitude at 20 s (ramp 0): the tow point's velocity steps by
     a omega = 1.047 m/s. Every node's velocity step equals the chain's impulse-momentum solution from the state at
-    20 s (measured to 7e-14 m/s; tolerance 2e-13): the body's by 0.117 m/s, not the rigid shift of 1.047 m/s."""
+    20 s (measured to 7e-14 m/s; tolerance 2e-13): the body's by 0.117 m/s, not the rigid shift of 1.047 m/s.
+    With the cable's added mass (Can = 1) each free node's mass is the 3x3 m I + sum of its links' halves of
+    Can rho pi d^2 / 4 l (I - u u^T) (docs/added-mass.md; none at the body's node)."""
     motion = (Harmonic("z", 1.0, 6.0, start=20.0, ramp=0.0),)
-    before = tocabs.simulate(towed(()), duration=20.0, output_interval=20.0)
-    jumped = after_jump(towed(motion), 20.0)
+    before = tocabs.simulate(towed((), cable_added_mass=can), duration=20.0, output_interval=20.0)
+    jumped = after_jump(towed(motion, cable_added_mass=can), 20.0)
     state = before.final_state
     lengths = np.full(20, 10.0)
     rel_before = np.vstack([np.zeros(3), np.cumsum(lengths[:, None] * state.rates, axis=0)])
-    masses = np.full(20, 10.0)
-    masses[-1] = 5.0 + 400.0 + 0.5 * 1025.0 * 0.1
+    u = state.directions
+    half = 0.5 * can * 1025.0 * math.pi * 0.02**2 / 4 * 10.0
+    normal = half * (np.eye(3) - np.einsum("ji,jk->jik", u, u))  # (N, 3, 3): each link's half, normal to it
+    masses = np.tile(10.0 * np.eye(3), (20, 1, 1))
+    masses[:-1] += normal[:-1] + normal[1:]  # node k = 1..N-1 takes from links k-1 and k
+    masses[-1] = (5.0 + 400.0 + 0.5 * 1025.0 * 0.1) * np.eye(3)
     dv0 = np.array([0.0, 0.0, 2 * math.pi / 6.0])
     _, dv = chain_impulse(state.directions, masses, dv0)
     step = jumped - rel_before + dv0

@@ -41,7 +41,10 @@ REMUS_ADDED = {
     "Z_qdot": -1.93,
 }  # partners N_vdot = +1.93, M_wdot = -1.93 are filled by symmetry
 REMUS_DIAGONAL = {"X_udot": -0.93, "Y_vdot": -35.5, "Z_wdot": -35.5, "M_qdot": -4.88, "N_rdot": -4.88}
-LINK = CableType("link", diameter=1e-3, mass_per_length=RHO * math.pi * 1e-6 / 4, normal_drag=0.0, tangential_drag=0.0)
+# V4 has the body's added mass only: the (nearly massless) link takes none (normal_added_mass = 0; with the
+# default 1 the link's 8e-4 kg/m of added mass moves the joint force by more than the 1.2e-11 held below)
+LINK = CableType("link", diameter=1e-3, mass_per_length=RHO * math.pi * 1e-6 / 4, normal_drag=0.0, tangential_drag=0.0,
+                 normal_added_mass=0.0)  # fmt: skip
 
 
 def remus(added: dict[str, float], **changes) -> RigidBody:

@@ -49,7 +49,10 @@ HYDRODYNAMICS = {
     "K_p": -2.0,
 }
 DEFLECTION = 0.08  # rad
-CABLE = CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01)
+# no cable added mass: the settling tolerances below were measured without it (with Can = 1 the wire settles
+# more slowly: joint force 7.8e-10 from its balance after 60 s); the equilibrium does not depend on it
+CABLE = CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01,
+                  normal_added_mass=0.0)  # fmt: skip
 
 
 def surfaces(span_y: float, deflection: float) -> tuple[LiftingSurface, ...]:
