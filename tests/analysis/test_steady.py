@@ -141,7 +141,8 @@ def test_steady_state_is_held_by_simulate(build) -> None:
     Integration tolerances 1e-10, so that what is measured is the equilibrium, not the integrator's
     error (at the default 1e-6 the tension wanders by ~1e-6 with the accelerations it depends on).
     Measured over the three systems: depth 5.1e-14, tow tension 1.5e-10, link tensions 1.6e-10
-    relative; held to 1.5e-13, 4e-10 and 4e-10."""
+    relative (6.0e-10 for the branched tow with the cable's added mass, which changes the steps and
+    the arithmetic, not the equilibrium); held to 1.5e-13, 4e-10 and 1.5e-9."""
     system = build()
     steady = tocabs.steady_state(system)
     assert steady.residual < 1e-9
@@ -152,7 +153,7 @@ def test_steady_state_is_held_by_simulate(build) -> None:
     assert np.max(np.abs(depth / depth[0] - 1)) < 1.5e-13
     assert np.max(np.abs(tension / tension[0] - 1)) < 4e-10
     np.testing.assert_allclose(depth[0], steady.dataset.body_depth.values[0], rtol=1e-12)
-    np.testing.assert_allclose(ds.link_tension.values[-1], steady.dataset.link_tension.values[0], rtol=4e-10)
+    np.testing.assert_allclose(ds.link_tension.values[-1], steady.dataset.link_tension.values[0], rtol=1.5e-9)
 
 
 def test_dataset_matches_a_one_instant_simulation() -> None:
