@@ -109,7 +109,7 @@ HANGING_RUN = ("hanging", 40.0, 0.1, "steady")
 # body x displacement series / its range; amplitude / range and phase (deg) of its first harmonic
 HANGING_TOL = {
     20: dict(tension=1.0e-2, amplitude=2.0e-2, phase=8.0, body=6.0e-2, body_amplitude=2.0e-3, body_phase=3.5),
-    40: dict(tension=3.0e-3, amplitude=8.0e-3, phase=2.5, body=1.6e-2, body_amplitude=5.0e-4, body_phase=1.0),
+    40: dict(tension=3.0e-3, amplitude=8.0e-3, phase=2.5, body=1.6e-2, body_amplitude=1.0e-3, body_phase=1.0),
 }
 
 
@@ -144,7 +144,10 @@ def test_hanging_line_disturbed_at_top(links: int) -> None:
     (body); body sideways displacement within 4.2% / 1.1% of its range, first-harmonic amplitude
     within 0.08% / 0.02% of that range, phase 2.1 / 0.5 deg. All of it is lumping at the driven top (see the module
     docstring): it falls as 1/N^2 (``test_hanging_line_differences_shrink``). Tolerances are those
-    figures with a margin of 1.5 to 2.
+    figures with a margin of 1.5 to 2. With the cable's added mass (Can = 1 in both codes) the figures
+    stay within them except the body's first-harmonic amplitude at 40 links, 0.058% of its range
+    (0.02% without): MoorDyn gives the end node's half-segment added mass to the body (0.3 kg on
+    210 kg at 40 links), tocabs none (docs/added-mass.md); held to 0.1%.
     """
     err = _hanging_errors(links)
     tol = HANGING_TOL[links]

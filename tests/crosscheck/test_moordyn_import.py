@@ -105,7 +105,9 @@ def test_a_branched_tree_with_a_free_end() -> None:
     assert [(c.origin.cable, c.origin.arc_length) for c in system.cables[1:]] == [("line1", 30.0)] * 2
     assert system.bodies[0].name == "point3" and system.bodies[0].volume == 0.5
     assert system.ship.tow_point == (0.0, 0.0, 50.0)
-    assert any("Ca = 1.0" in n for n in notes) and any("EA = 1e8" in n for n in notes)
+    assert any("EA = 1e8" in n for n in notes)
+    chain = system.cable_types[0]  # MoorDyn's Ca and CaAx are the cable's added-mass coefficients
+    assert (chain.normal_added_mass, chain.tangential_added_mass) == (1.0, 0.0)
 
 
 @pytest.mark.parametrize(

@@ -4,8 +4,9 @@ What maps (MoorDyn's global frame has z up with the surface at z = 0; tocabs' M 
 (x, y, z)_tocabs = (x, -y, -z)_MoorDyn, and MoorDyn has no moving ship: speed 0, heading 0):
 
 - LINE TYPES: Diam -> diameter, Mass/m -> mass_per_length, Cd -> normal_drag (both on d*l), CdAx ->
-  tangential_drag (both on pi*d*l). The columns are found by the header row's names (v2 names, or
-  v1's Cdn, Cdt, Can, Cat), in v2 order when there is none.
+  tangential_drag (both on pi*d*l), Ca -> normal_added_mass, CaAx -> tangential_added_mass (both on
+  rho pi d^2 / 4). The columns are found by the header row's names (v2 names, or v1's Cdn, Cdt, Can,
+  Cat), in v2 order when there is none.
 - POINTS: the one Fixed or Coupled (Vessel) point that holds the tree is the tow point; a Free point
   with mass is a point body (Mass, Volume, CdA -> drag_area, Ca -> added_mass_coefficient); a Free
   point without mass or volume at the end of one line is a free end; a Free point joining lines is a
@@ -188,7 +189,9 @@ def convert(text: str, *, source: str = "MoorDyn input", folder: str | Path = ".
     out += ["", "[ship]", "speed = 0.0", f"tow_point = [{', '.join(_g(v) for v in root)}]"]
     for name, props in types.items():
         out += ["", f"[cable_types.{name}]"]
-        out += [f"{k} = {_g(props[k])}" for k in ("diameter", "mass_per_length", "normal_drag", "tangential_drag")]
+        keys = ("diameter", "mass_per_length", "normal_drag", "tangential_drag", "normal_added_mass",
+                "tangential_added_mass")  # fmt: skip
+        out += [f"{k} = {_g(props[k])}" for k in keys]
     for cab in cables:
         out += [
             "",
@@ -237,9 +240,6 @@ def _types(md: _Input, problems: list[str], notes: list[str]) -> dict[str, dict[
             notes.append(f"line type {name}: BA/-zeta = {_g(props['ba'])} (internal damping of a rigid link)")
         if props["ei"]:
             notes.append(f"line type {name}: EI = {_g(props['ei'])} N m^2 (no bending stiffness in tocabs)")
-        for key, what in (("normal_added_mass", "Ca"), ("tangential_added_mass", "CaAx")):
-            if props[key]:
-                notes.append(f"line type {name}: {what} = {_g(props[key])} (the cable has no added mass in tocabs)")
         out[_name("", name) if re.match(r"[A-Za-z]", name) else _name("type_", name)] = props
     return out
 
