@@ -5,7 +5,10 @@ the scalar-mass path).
 Run: python benchmarks/bench_added_mass.py   (prints a table; nothing here is a unit test)
 
 Issue 14 asks that taut runs without added mass cost what they cost before (they take the unchanged
-scalar path) and that the added mass keep the solve O(N).
+scalar path) and that the added mass keep the solve O(N). Measured on a shared 2-core machine under
+load (load average 5-7: +-25 % between rounds), best of rounds, us per right-hand side:
+100 links: base commit 54.9, Can = 0 25.4 to 51.5, Can = 1 68.9; 1000 links: base 392, Can = 0 432,
+Can = 1 399 to 544 (this script's ratio Can=1 / Can=0: 1.65 at 10 and 100 links, 1.12 at 1000).
 """
 
 from __future__ import annotations
