@@ -100,11 +100,14 @@ def test_ship_track_in_a_steady_turn() -> None:
     assert x == pytest.approx(u / r * math.sin(r * t_end) + (250 - t_end) * u * math.cos(r * t_end), abs=1e-8)
 
 
+CAN = 1.0  # the cable's normal added-mass coefficient (the default, stated)
+
+
 def hanging(waves: Waves | None, *, depth: float | None = None, links: int = 1) -> System:
     """A 20 m cable hanging below a still tow point 5 m deep with a small sphere at its end."""
     return System(
         cables=[Cable("main", [Section("wire", 20.0, links)], body="ball")],
-        cable_types=[CableType("wire", 0.05, 2.0, normal_drag=1.2, tangential_drag=0.01)],
+        cable_types=[CableType("wire", 0.05, 2.0, normal_drag=1.2, tangential_drag=0.01, normal_added_mass=CAN)],
         bodies=[PointBody("ball", 80.0, volume=0.02, drag_area=0.03, added_mass_coefficient=0.5)],
         ship=Ship(speed=0.0, tow_point=(0.0, 0.0, 5.0)),
         environment=Environment(water_depth=depth),
@@ -124,7 +127,7 @@ def _evaluate(system: System, t: float, direction: np.ndarray):
 @pytest.mark.parametrize("depth", [None, 30.0])
 def test_morison_loads_on_a_hanging_link_and_sphere(depth: float | None) -> None:
     """A regular wave on a one-link cable at rest, tilted 20 deg, with a sphere: the loads at the sphere's node
-    are half the link's drag from the relative velocity at its midpoint plus rho A l a_n (no cable added mass),
+    are half the link's drag from the relative velocity at its midpoint plus rho A l (1 + Can) a_n,
     and the sphere's drag, weight, buoyancy and (1 + Ca) rho V a (hand-computed from V8)."""
     waves = Waves(spectrum="regular", height=3.0, period=7.0, direction=0.4, ramp=0.0, kinematics_interval=0.0)
     t, th = 5.3, math.radians(20.0)
@@ -140,7 +143,7 @@ def test_morison_loads_on_a_hanging_link_and_sphere(depth: float | None) -> None
     drag_n = -0.5 * RHO * 1.2 * d * length * np.linalg.norm(vn) * vn
     drag = drag_n - 0.5 * RHO * 0.01 * math.pi * d * length * abs(vt) * vt * u
     an = aw - (aw @ u) * u
-    link = drag + RHO * area * length * an + np.array([0, 0, (2.0 - RHO * area) * length * G])
+    link = drag + RHO * area * length * (1.0 + CAN) * an + np.array([0, 0, (2.0 - RHO * area) * length * G])
     _, vb, ab = airy(a, w, 0.0, 0.4, h, *end, t)
     ball = -0.5 * RHO * 0.03 * np.linalg.norm(vb) * -vb + 1.5 * RHO * 0.02 * ab
     ball[2] += (80.0 - RHO * 0.02) * G

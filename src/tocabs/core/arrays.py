@@ -11,6 +11,7 @@ from collections import namedtuple
 
 import numpy as np
 
+from tocabs.core.added_mass import added_mass_nodes
 from tocabs.core.layout import (
     ANC_SIZE,
     CMD_SIZE,
@@ -69,7 +70,7 @@ ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref"
+    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -79,7 +80,8 @@ Arrays.__doc__ = (
     "slack_idx (T,): the tension-only links (EA given, not pay-out links), in the order of the slack block. "
     "wave (M, WV_SIZE), sea (SEA_SIZE,), track (G, TRK_SIZE): the sea state's components, record and ship track "
     "(tocabs.core.waves; no rows without waves); rao (M, H + 1, 12), rao_hdg (H + 1,), rao_ref (3,): the vessel's "
-    "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without)."
+    "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without); "
+    "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -92,7 +94,7 @@ Drive.__doc__ = (
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
-    " sea_now sea_node sea_t sea_pts"
+    " sea_now sea_node sea_t sea_pts madd minv"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -102,7 +104,8 @@ Work.__doc__ = (
     "where the tension is known (a free tension-only link, tocabs.core.slack); slack_rec (T, SREC_SIZE) the "
     "tension-only links' slack record, accumulated over a run by the stepper. sea_now (P, SN_SIZE): the sea at the "
     "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
-    "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves)."
+    "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves); madd, minv "
+    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass)."
 )
 
 
@@ -123,7 +126,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
-        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 4)),
+        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 4)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
         **sea_work(m),
     )  # fmt: skip
 
@@ -202,7 +205,11 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         slack_idx=slack_idx,
         **contact_arrays(system, topo),
         **sea_arrays(system, steady=steady),
-    )
+        am_node=added_mass_nodes(
+            topo.link_props, env.density if env.fluid == "water" else 0.0, topo.n_links + 1,
+            np.concatenate([np.flatnonzero(topo.node_body >= 0), topo.rb_node]),
+        ),
+    )  # fmt: skip
     for value in arrays[1:]:
         value.flags.writeable = False
     return arrays

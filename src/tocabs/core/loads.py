@@ -29,6 +29,7 @@ from tocabs.core.layout import (
     ENV_RHO_AIR,
     ENV_Z_SURFACE,
     LP_AREA,
+    LP_CAN,
     LP_CL,
     LP_CN,
     LP_CT,
@@ -130,9 +131,9 @@ def node_loads(
             if has_sea:
                 cx, cy, cz = cx + sea[j, SN_VEL], cy + sea[j, SN_VEL + 1], cz + sea[j, SN_VEL + 2]
             fa0, fa1, fa2, fb0, fb1, fb2 = _half_link_forces(frac * rho, vel, a, b, cx, cy, cz, u, j, lj, d, cn, ct, cl)
-            if has_sea:  # no cable added mass yet: its normal coefficient Can enters here as the 0.0
+            if has_sea:  # Froude-Krylov and the cable's added mass (Can) on the water's acceleration
                 l0, ux, uy, uz = lj - stretch[j], u[j, 0], u[j, 1], u[j, 2]
-                gx, gy, gz = link_inertia(frac * rho, link_props, j, l0, 0.0, ux, uy, uz, sea, j)
+                gx, gy, gz = link_inertia(frac * rho, link_props, j, l0, link_props[j, LP_CAN], ux, uy, uz, sea, j)
                 fa0, fa1, fa2 = fa0 + 0.5 * gx, fa1 + 0.5 * gy, fa2 + 0.5 * gz
                 fb0, fb1, fb2 = fb0 + 0.5 * gx, fb1 + 0.5 * gy, fb2 + 0.5 * gz
         if has_surface and frac < 1.0 and rho_air > 0.0:
