@@ -268,9 +268,10 @@ def test_zigzag_mode_damped_as_the_continuum() -> None:
     """The least-damped oscillatory mode of the 100 m, 20-link tow at 3 m/s (tests/_support/moordyn_cases
     TOWED) is the node-to-node zig-zag out of the tow plane. With each half-link's drag from its own
     node's velocity (tocabs.core.loads) its decay rate sigma = zeta omega lies in the continuum's
-    linearised out-of-plane drag damping, sigma = 0.5 rho Cn d V |sin phi| / (2 m_l), over the cable's
-    steady angles phi to the flow (measured 5.80 1/s in 5.50..10.27 1/s; in-plane modes pair with it at
-    ~2x, as the continuum's in-plane damping is twice). With the link-centred drag it was 0.10 1/s
+    linearised out-of-plane drag damping, sigma = 0.5 rho Cn d V |sin phi| / (2 (m_l + m_a)), m_a the
+    cable's normal added mass, over the cable's steady angles phi to the flow (measured 4.68 1/s in
+    4.43..8.28 1/s with Can = 1; 5.80 in 5.50..10.27 without added mass; in-plane modes pair with it
+    at ~2x, as the continuum's in-plane damping is twice). With the link-centred drag it was 0.10 1/s
     (omega 22.0 rad/s, zeta 0.0045): nearly undamped."""
     case = dataclasses.replace(mc.TOWED, speed=3.0)
     system = mc.tocabs_system(case, motion=False)
@@ -278,7 +279,7 @@ def test_zigzag_mode_damped_as_the_continuum() -> None:
     u = np.diff(p, axis=0)
     u /= np.linalg.norm(u, axis=1, keepdims=True)
     sigma = 0.5 * mc.RHO * case.normal_drag * case.diameter * case.speed * np.sqrt(1.0 - u[:, 0] ** 2)
-    sigma /= 2.0 * case.mass_per_length
+    sigma /= 2.0 * (case.mass_per_length + case.normal_added_mass * mc.RHO * np.pi * case.diameter**2 / 4)
     modes = tocabs.linearize(system).modes()
     f, z = modes.natural_frequency.values, modes.damping_ratio.values
     osc = (f > 1e-6) & (z < 1.0)
