@@ -18,6 +18,7 @@ import xarray as xr
 
 import tocabs
 import tocabs.case
+from _support import moordyn_cases as mc
 from tocabs.cli.main import main
 
 ROOT = Path(__file__).parents[2]
@@ -135,6 +136,39 @@ def test_missing_output_folder_is_refused(capsys, tmp_path: Path) -> None:
         assert code == 2
         assert f"the folder {tmp_path / 'nowhere'} of the output" in _one_error(err)
         assert not (tmp_path / "nowhere").exists()
+
+
+def test_every_file_output_follows_the_overwrite_policy(capsys, tmp_path: Path) -> None:
+    """view, export (--csv and --vtk), import-moordyn and sweep refuse an existing output without --force
+    (leaving it as it was) and a missing folder, before any work; with --force they replace it."""
+    case = _case(tmp_path, "case")
+    result = tmp_path / "result.nc"
+    assert _tocabs(capsys, "run", case, "-o", result, "-q")[0] == 0
+    (tmp_path / "md").mkdir()
+    moordyn = mc.moordyn_input(mc.TOWED, tmp_path / "md")
+    vtk = tmp_path / "vtk"
+    vtk.mkdir()
+    (vtk / "cable.pvd").write_text("kept")
+    outputs = {
+        "view": (["view", result, "-o"], tmp_path / "r.html"),
+        "export --csv": (["export", result, "--csv"], tmp_path / "r.csv"),
+        "export --vtk": (["export", result, "--vtk"], vtk),
+        "sweep": (["sweep", case, "--set", "ship.speed=2,3kn", "--jobs", "1", "-o"], tmp_path / "s.nc"),
+        "import-moordyn": (["import-moordyn", moordyn, "-o"], tmp_path / "m.toml"),
+    }
+    for name, (args, out) in outputs.items():
+        if not out.exists():
+            out.write_text("kept")
+        code, err = _tocabs(capsys, *args, out, "-q")
+        assert code == 2, name
+        assert "give --force" in _one_error(err), name
+        assert (out / "cable.pvd" if out.is_dir() else out).read_text() == "kept", name
+        code, err = _tocabs(capsys, *args, out, "-q", "--force")
+        assert code == 0, (name, err)
+        missing = tmp_path / "nowhere" / out.name
+        code, err = _tocabs(capsys, *args, missing, "-q")
+        assert code == 2 and "does not exist (create it first)" in _one_error(err), name
+        assert not (tmp_path / "nowhere").exists(), name
 
 
 def test_python_api_overwrite_policy(tmp_path: Path) -> None:

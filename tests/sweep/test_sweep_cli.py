@@ -166,7 +166,7 @@ def test_sweep_table_of_the_case(tmp_path: Path) -> None:
     assert ds["status"].dims == ("ship.speed", "draw") and ds.sizes["draw"] == 3
     assert ds["bodies.fish.drag_area"].values.tolist() == np.random.default_rng(5).uniform(0.3, 0.5, 3).tolist()
     assert ds["bodies.fish.mass"].values.tolist() == [300.0, 350.0]
-    result = _run("sweep", case, "-o", out, "--set", "ship.speed=5,6kn", "--draws", "2")
+    result = _run("sweep", case, "-o", out, "--set", "ship.speed=5,6kn", "--draws", "2", "--force")
     assert result.exit_code == 0, result.output
     ds = _open(out)
     assert json.loads(ds["ship.speed"].attrs["given"]) == ["5 kn", "6 kn"] and ds.sizes["draw"] == 2

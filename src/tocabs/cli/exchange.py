@@ -14,7 +14,7 @@ import typer
 
 from tocabs.case import CaseError, load_case_text, to_si
 from tocabs.case.errors import show
-from tocabs.cli.errors import bad_input
+from tocabs.cli.errors import Force, bad_input, check_output
 from tocabs.cli.main import _open_results, _read_text
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 
@@ -28,6 +28,7 @@ def view(
     output: Annotated[Path, typer.Option("--output", "-o", help="HTML file to write", metavar="FILE.html")],
     frames: Annotated[int, typer.Option(min=2, help="at most this many frames (evenly spaced)", metavar="N")] = 1000,
     at: Annotated[str | None, typer.Option(help='time shown when the page opens, e.g. "30 s"', metavar="TIME")] = None,
+    force: Force = False,
     quiet: Quiet = False,
     verbose: Verbose = False,
 ) -> None:
@@ -47,6 +48,7 @@ def view(
     from tocabs.plot.view import frame_indices, write_view
 
     setup_logging(quiet, verbose)
+    check_output(output, force)
     start = None
     if at is not None:
         try:
@@ -55,7 +57,6 @@ def view(
             raise bad_input(f'--at: got {show(at)}, expected a time such as "30 s": {e}') from None
     ds = _open_results([result])[0][0]
     try:
-        output.parent.mkdir(parents=True, exist_ok=True)
         path = write_view(ds, output, max_frames=frames, start_time=start)
         shown = len(frame_indices(ds.sizes["time"], frames))
         log.info(f"{shown} frames of {ds.sizes['time']} output samples, {ds.sizes['link']} links")
@@ -75,6 +76,7 @@ def export(
         Path | None, typer.Option("--vtk", help="folder for cable.pvd, bodies.pvd and their .vtp files", metavar="DIR")
     ] = None,
     csv: Annotated[Path | None, typer.Option("--csv", help="CSV file of the time series", metavar="FILE.csv")] = None,
+    force: Force = False,
     quiet: Quiet = False,
     verbose: Verbose = False,
 ) -> None:
@@ -95,6 +97,10 @@ def export(
     setup_logging(quiet, verbose)
     if vtk is None and csv is None:
         raise bad_input("export: give --vtk DIR, --csv FILE or both")
+    if csv is not None:
+        check_output(csv, force)
+    if vtk is not None:
+        _check_folder(vtk, force)
     ds = _open_results([result])[0][0]
     written = []
     try:
@@ -115,6 +121,7 @@ def import_moordyn(
         Path, typer.Argument(help="MoorDyn v2 input file", exists=True, dir_okay=False, metavar="LINES.txt")
     ],
     output: Annotated[Path, typer.Option("--output", "-o", help="case file to write", metavar="CASE.toml")],
+    force: Force = False,
     quiet: Quiet = False,
     verbose: Verbose = False,
 ) -> None:
@@ -132,6 +139,7 @@ def import_moordyn(
     from tocabs.case.moordyn import MoorDynError, convert
 
     setup_logging(quiet, verbose)
+    check_output(output, force)
     text = _read_text(lines)
     try:
         case, notes = convert(text, source=str(lines), folder=lines.parent)
@@ -139,7 +147,6 @@ def import_moordyn(
     except (MoorDynError, CaseError) as e:
         raise bad_input(str(e)) from None
     try:
-        output.parent.mkdir(parents=True, exist_ok=True)
         output.write_text(case, encoding="utf-8")
     except OSError as e:
         raise bad_input(f"cannot write {output}: {e}") from None
@@ -149,6 +156,18 @@ def import_moordyn(
         typer.echo("note: not carried over from " + str(lines) + ": " + "; ".join(notes), err=True)
     if not quiet:
         typer.echo(f"wrote {output}")
+
+
+def _check_folder(folder: Path, force: bool) -> None:
+    """Exit 2 when the export folder's parent is missing, the folder is a file, or it already holds an
+    export (cable.pvd or bodies.pvd) and ``force`` is not given; the folder itself is created."""
+    if not folder.parent.is_dir():
+        raise bad_input(f"the folder {folder.parent} of the output {folder} does not exist (create it first)")
+    if folder.exists() and not folder.is_dir():
+        raise bad_input(f"the output {folder} is a file, expected a folder")
+    held = [name for name in ("cable.pvd", "bodies.pvd") if (folder / name).exists()]
+    if held and not force:
+        raise bad_input(f"the output folder {folder} holds an export ({', '.join(held)}); give --force to replace it")
 
 
 def register(app: typer.Typer) -> None:

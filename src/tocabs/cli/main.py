@@ -34,11 +34,11 @@ from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
 from tocabs.cli import sweep as sweep_command
-from tocabs.cli.errors import EXIT_BAD_INPUT, EXIT_FAILED, bad_input, failed
+from tocabs.cli.errors import EXIT_BAD_INPUT, EXIT_FAILED, Force, bad_input, check_output, failed
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
-from tocabs.results.ncfile import ResultReadError, check_output_path, open_result
+from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.summary import describe_last
 
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
@@ -58,7 +58,6 @@ app = typer.Typer(
 # help lists an argument by its metavar (RESULT.nc), as it does options, not by its Python type
 typer.core.TyperArgument.display_type_rich = lambda self, ctx: None  # type: ignore[method-assign]
 
-Force = Annotated[bool, typer.Option("--force", "-f", help="replace the output file if it exists")]
 
 
 def main() -> None:
@@ -177,15 +176,6 @@ def _with_overrides(system: System, given: dict[str, str | None]) -> System:
         raise bad_input(str(e)) from None
 
 
-def _check_output(output: Path, force: bool) -> None:
-    """Exit 2 when ``output`` exists (without ``force``), is a folder, or its folder is missing or
-    cannot be written: checked before any work."""
-    try:
-        check_output_path(output, force)
-    except OSError as e:
-        raise bad_input(str(e)) from None
-
-
 def _write_or_exit(write: Callable[[], Path], output: Path) -> Path:
     """``write()``; a refused write (permissions, disk full) exits 1 with the reason."""
     try:
@@ -205,7 +195,7 @@ def _simulate_and_save(
     """Run with ``controllers``, writing the netCDF file as the run goes (a killed run leaves every output
     so far), and report; exits 1 on failure, 2 on bad settings or an output that exists (without
     ``force``), is a folder, or whose folder is missing or not writable."""
-    _check_output(output, force)
+    check_output(output, force)
     try:
         with _ProgressBar(enabled=not quiet) as progress:
             result = simulate(
@@ -313,7 +303,7 @@ def run(
       tocabs run examples/ship_turn.toml -o turn.nc --duration "60 s" --output-interval "0.5 s"
     """
     setup_logging(quiet, verbose)
-    _check_output(output, force)
+    check_output(output, force)
     with Interrupts() as stop:  # from here on a signal is a flag that simulate reads: never lost
         text = _read_text(case)
         system = _load(text, str(case))
@@ -461,7 +451,7 @@ def steady(
       tocabs steady examples/towed_body.toml -o steady.nc
     """
     setup_logging(quiet, verbose)
-    _check_output(output, force)
+    check_output(output, force)
     system = _load(_read_text(case), str(case))
     try:
         state = steady_state(system)
@@ -547,7 +537,7 @@ def animate(
     if view not in ("side", "top"):
         raise bad_input(f'--view: got {show(view)}, expected "side" or "top"')
     setup_logging(quiet, verbose)
-    _check_output(output, force)
+    check_output(output, force)
     ds = _open_results([result_file])[0][0]
     path = _write_or_exit(lambda: animate_shapes(ds, output, view=view, fps=fps, max_frames=frames), output)
     if not quiet:

@@ -19,7 +19,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from tocabs.case import CaseError, to_si
 from tocabs.case.errors import show
-from tocabs.cli.errors import EXIT_FAILED, bad_input
+from tocabs.cli.errors import EXIT_FAILED, Force, bad_input, check_output
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.evaluate import COMPLETED, COMPUTES
@@ -128,6 +128,7 @@ def sweep(
     resume: Annotated[
         bool, typer.Option(help="keep the points finished by an interrupted sweep, compute the rest")
     ] = False,
+    force: Force = False,
     quiet: Annotated[bool, typer.Option("--quiet", "-q", help="no progress bar or summary; errors only")] = False,
     verbose: Verbose = False,
 ) -> None:
@@ -154,6 +155,7 @@ def sweep(
     from tocabs.sweeps.spec import read_table
 
     setup_logging(quiet, verbose)
+    check_output(output, force or resume)  # --resume finishes the sweep of an existing output
     sets: dict[str, object] = dict(_pairs(set_ or [], "--set", '"ship.speed=2,5,8kn"'))
     drawn = _pairs(draw or [], "--draw", '"bodies.fish.mass=normal(400,20) kg"')
     try:

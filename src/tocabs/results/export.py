@@ -80,7 +80,7 @@ def _pvd(path: Path, files: list[str], times: np.ndarray) -> None:
 def write_vtk(ds: xr.Dataset, folder: str | Path) -> list[Path]:
     """Write ``cable.pvd`` and ``bodies.pvd`` with their ``.vtp`` files into ``folder``; returns the two .pvd paths."""
     folder = Path(folder)
-    folder.mkdir(parents=True, exist_ok=True)
+    folder.mkdir(exist_ok=True)
     times = ds["time"].values
     pos = ds["node_position"].values
     ten = ds["link_tension"].values
@@ -155,7 +155,6 @@ def csv_columns(ds: xr.Dataset) -> list[tuple[str, np.ndarray]]:
 def write_csv(ds: xr.Dataset, path: str | Path) -> Path:
     """Write the per-sample time series of ``ds`` (see csv_columns) as one CSV table; returns the path."""
     path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
     cols = csv_columns(ds)
     with path.open("w", newline="") as f:
         w = csv.writer(f)

@@ -124,7 +124,6 @@ def execute(
 
 def _write(ds: xr.Dataset, path: Path) -> None:
     """Write the dataset whole or not at all (a temporary file renamed over the target)."""
-    path.parent.mkdir(parents=True, exist_ok=True)
     partial = path.with_name(path.name + ".partial")
     ds.to_netcdf(partial, engine="h5netcdf")
     partial.replace(path)

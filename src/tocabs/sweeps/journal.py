@@ -34,7 +34,6 @@ class Journal:
             self.done = done
             self._file: IO[str] = path.open("a", encoding="utf-8")
         else:
-            path.parent.mkdir(parents=True, exist_ok=True)
             self._file = path.open("w", encoding="utf-8")
             self._write({"format": FORMAT, **header})
 
