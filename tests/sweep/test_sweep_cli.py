@@ -171,10 +171,10 @@ def test_sweep_table_of_the_case(tmp_path: Path) -> None:
     ds = _open(out)
     assert json.loads(ds["ship.speed"].attrs["given"]) == ["5 kn", "6 kn"] and ds.sizes["draw"] == 2
     case.write_text(TOW + '\n[sweep.set]\n"ship.speed" = "3,4 furlongs"\n')
-    result = _run("sweep", case, "-o", out)
+    result = _run("sweep", case, "-o", tmp_path / "bad.nc")
     assert result.exit_code == 2 and 'ship.speed: the value "3 furlongs" makes the case invalid' in result.output
     case.write_text(TOW + '\n[sweep]\ndraws = -1\n[sweep.set]\n"ship.speed" = "3 kn"\n')
-    result = _run("sweep", case, "-o", out)
+    result = _run("sweep", case, "-o", tmp_path / "bad.nc")
     assert result.exit_code == 2 and "sweep.draws: got -1, expected at least 0" in result.output
 
 
