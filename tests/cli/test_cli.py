@@ -39,7 +39,8 @@ def test_example_runs_shortened(example: Path, tmp_path: Path) -> None:
     out = tmp_path / f"{example.stem}.nc"
     result = _run("run", example, "-o", out, "--duration", "2 s")
     assert result.exit_code == 0, result.output
-    assert result.output.startswith("completed: 2 s simulated")
+    lines = [line for line in result.output.splitlines() if not line.startswith("warning: compiling kernels")]
+    assert lines[0].startswith("completed: 2 s simulated")  # the first run in a cold cache also says it compiles
     assert f"results in {out}" in result.output
     ds = open_result(out)  # variables over an empty dimension (no surfaces) put back
     assert ds.attrs["status"] == "completed"

@@ -163,8 +163,9 @@ def test_heave_case_agrees_with_dopri5() -> None:
     """Self-consistency: the 200 m towed body in 1 m / 6 s heave, 40 links, 30 s from its steady state:
     ros34pw2 at rtol = atol = 1e-4 against dopri5 at 1e-9. Tow tension within 1.5 % of the peak at
     every output (measured 0.74 %), peak within 0.6 % (measured 0.30 %), body depth within 0.2 m of its
-    85 m (measured 9.5 cm), with fewer than half of dopri5's (rtol 1e-6) steps (measured 359 against
-    779)."""
+    85 m (measured 9.5 cm), in fewer steps than dopri5 at rtol 1e-6 (measured 314 against 601 with the
+    cable's default added mass Can = 1, which slows the fastest link modes and so helps dopri5 most; 359
+    against 779 without it): at most 0.6 of them."""
     system = heave_system(40)
     start = tocabs.steady_state(system).initial_state
     ref = tocabs.simulate(system, initial=start, rtol=1e-9, atol=1e-9).dataset
@@ -176,7 +177,7 @@ def test_heave_case_agrees_with_dopri5() -> None:
     assert np.max(np.abs(ds.tow_tension.values - ref.tow_tension.values)) < 0.015 * peak
     assert abs(float(ds.tow_tension.max()) - peak) < 0.006 * peak
     assert np.max(np.abs(ds.body_depth.values - ref.body_depth.values)) < 0.2
-    assert run.stats["n_steps"] < explicit.stats["n_steps"] / 2
+    assert run.stats["n_steps"] < 0.6 * explicit.stats["n_steps"]
 
 
 def test_paper_example_agrees_with_dopri5() -> None:

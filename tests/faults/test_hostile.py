@@ -152,3 +152,24 @@ def test_a_sweep_range_of_one_value_must_not_span(capsys, tmp_path: Path) -> Non
     assert code == 2
     assert "ship.speed: got '2:8:1 kn': one value cannot span 2 to 8" in err
     assert not (tmp_path / "s.nc").exists()
+
+
+def test_a_rao_file_that_is_not_utf8_is_bad_input(capsys, tmp_path: Path, no_run) -> None:
+    """A UTF-16 RAO table gave an internal error (UnicodeDecodeError); now the key is named."""
+    survey = ROOT / "examples" / "survey_tow_sea_state.toml"
+    (tmp_path / "rao16.csv").write_text((ROOT / "examples" / "survey_vessel_rao.csv").read_text(), encoding="utf-16")
+    case = tmp_path / "survey.toml"
+    case.write_text(survey.read_text().replace('rao = "survey_vessel_rao.csv"', 'rao = "rao16.csv"'))
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert 'ship.motion.rao: got "rao16.csv", expected a CSV text file in UTF-8' in err
+
+
+@pytest.mark.parametrize(("old", "new"), [('mass = "200 kg"', 'mass = "1e30 kg"')])
+def test_a_steady_state_that_cannot_be_computed_fails_honestly(capsys, tmp_path: Path, old: str, new: str) -> None:
+    """A 1e30 kg body divided by zero inside the steady solver (an internal error); now the steady
+    state fails with its reason, exit 1 (the case is valid; its balance is not computable)."""
+    case = _case(tmp_path, old, new)
+    code, err = _tocabs(capsys, "steady", case, "-o", tmp_path / "out.nc")
+    assert code == 1
+    assert "the balance cannot be computed" in err

@@ -358,6 +358,10 @@ class Run:
                 if status.ok or status.outcome is Outcome.INTERRUPTED:
                     status = Status.failed(self.t, Failure.OUTPUT, str(error))
                     ds.attrs["status"] = str(status)
+                try:
+                    writer.abandon(str(status), stats)  # the file says it failed, with its last commit's rows
+                except ResultFileError as again:
+                    log.error("%s (the file keeps the status of its last commit)", again)
         warn_above_surface(self.system, ds)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
 

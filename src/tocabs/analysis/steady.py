@@ -332,6 +332,20 @@ def _stiffening(pr: Prepared) -> list[Prepared]:
 def _newton(
     y: np.ndarray, psi: float, pr: Prepared, pb: Probe, tolerance: float, max_iterations: int
 ) -> tuple[int, float]:
+    """:func:`_newton_steps`, its arithmetic failures (a division by zero in the kernels, a factorisation
+    of non-finite numbers) reported as a SteadyStateError."""
+    try:
+        return _newton_steps(y, psi, pr, pb, tolerance, max_iterations)
+    except (ZeroDivisionError, FloatingPointError, np.linalg.LinAlgError) as error:
+        raise SteadyStateError(
+            f"the balance cannot be computed ({type(error).__name__}: {error}): the loads or masses are out of "
+            "range (check extreme masses, lengths, diameters and coefficients)"
+        ) from None
+
+
+def _newton_steps(
+    y: np.ndarray, psi: float, pr: Prepared, pb: Probe, tolerance: float, max_iterations: int
+) -> tuple[int, float]:
     """Newton iterations on the minimal coordinates, y updated in place; (iterations, max residual).
 
     The Jacobian is kept while the steps shrink at least tenfold per iteration (chord steps), and

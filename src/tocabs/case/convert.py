@@ -207,6 +207,8 @@ def read_rao(path: Path) -> list[list[float]]:
         lines = path.read_text(encoding="utf-8").splitlines()
     except OSError as e:
         raise ModelError(("ship", "motion", "rao"), path.name, f"a readable CSV file ({e.strerror}: {path})") from None
+    except UnicodeDecodeError:
+        raise ModelError(("ship", "motion", "rao"), path.name, f"a CSV text file in UTF-8 ({path} is not)") from None
     rows = []
     for n, line in enumerate(lines, 1):
         text = line.split("#", 1)[0].strip()

@@ -43,9 +43,16 @@ class IncrementalWriter:
     def finish(self, final: xr.Dataset, status: str, stats: dict[str, float]) -> None:
         """The final status, statistics and the time-independent values that changed during the run
         (feed-mode arc lengths, per-link slack summaries) from ``final``; closes the file."""
+        changing = [k for k in self.file.fixed if k in final.variables and final[k].dtype.kind == "f"]
+        self.file.set_fixed(final, changing)  # a refused write leaves the file open for abandon()
+        self.file.commit(status, {**stats, "slack_links": int((self.slack | went_slack(final)).sum())})
+        self.file.close()
+
+    def abandon(self, status: str, stats: dict[str, float]) -> None:
+        """After a refused write (a full disk): forget the records not committed and write only the status
+        and statistics, in place in the header (no new space needed); closes the file."""
         try:
-            changing = [k for k in self.file.fixed if k in final.variables and final[k].dtype.kind == "f"]
-            self.file.set_fixed(final, changing)
-            self.file.commit(status, {**stats, "slack_links": int((self.slack | went_slack(final)).sum())})
+            self.file.pending = 0
+            self.file.commit(status, {**stats, "slack_links": int(self.slack.sum())})
         finally:
             self.file.close()
