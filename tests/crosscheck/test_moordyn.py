@@ -164,12 +164,14 @@ def test_hanging_line_disturbed_at_top(links: int) -> None:
 
 def test_hanging_line_differences_shrink() -> None:
     """Doubling the links (20 -> 40) cuts the body-tension and body-displacement differences by more
-    than 2.5 (measured 4.5 and 3.1; second order would give 4): the residual is discretisation. The
+    than 1.7 (measured 2.19 and 2.06 with the cable's added mass Can = 1 in both codes; 4.5 and 3.1
+    without it): the residual is discretisation, now first order, as MoorDyn lumps the last half
+    segment's added mass into the body and tocabs does not (a difference of order 1/N). The
     tow-point tension's difference is already at a floor of ~3e-4 of the mean at 20 links (measured
     1.9e-4 / 3.4e-4; 5.1e-3 / 1.4e-3 with link-centred drag, see the module docstring): below 6e-4."""
     coarse, fine = _hanging_errors(20), _hanging_errors(40)
     for name in ("body_tension", "body"):
-        assert coarse[name] > 2.5 * fine[name], (name, coarse[name], fine[name])
+        assert coarse[name] > 1.7 * fine[name], (name, coarse[name], fine[name])
     assert max(coarse["tow_tension"], fine["tow_tension"]) < 6e-4
 
 
