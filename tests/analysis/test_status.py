@@ -20,7 +20,8 @@ def test_outcomes_are_the_words_of_the_status_text() -> None:
 def test_texts_are_those_of_the_results_files() -> None:
     """str(status) is exactly the ``status`` attribute tocabs has always written (README, DESIGN §3)."""
     assert str(Status.completed()) == "completed"
-    assert str(Status.interrupted(12.25)) == "interrupted at t=12.25 s: stopped by the user (Ctrl-C)"
+    stopped = "interrupted at t=12.25 s: stopped by a signal (Ctrl-C: SIGINT, or SIGTERM)"
+    assert str(Status.interrupted(12.25)) == stopped
     assert str(Status.from_code(stepper.NONFINITE, 3.0)) == (
         "failed at t=3 s: the state became non-finite (NaN or infinite); try a smaller step or tolerance"
     )

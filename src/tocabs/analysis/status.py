@@ -4,7 +4,8 @@ A dynamic run that cannot go on stops, keeps every output computed so far and sa
 status: ``result.status.outcome`` is an :class:`Outcome`; for a failure ``result.status.failure``
 is a :class:`Failure`, whose message says what to try. ``str(status)`` is the text written in the
 results file's ``status`` attribute: "completed", "failed at t=... s: reason", "interrupted at t=... s:
-stopped by the user (Ctrl-C)", or, in the file of a run still going (or killed), "incomplete: ...".
+stopped by a signal (Ctrl-C: SIGINT, or SIGTERM)", or, in the file of a run still going (or killed),
+"incomplete: ...".
 
 A failure with no results to keep is raised instead, as :class:`SimulationError` (for instance
 :class:`tocabs.SteadyStateError`, a subclass, when a run that starts from the steady state has none).
@@ -26,7 +27,7 @@ class Outcome(Enum):
 
     COMPLETED = "completed"  # every output step was computed
     FAILED = "failed"  # the run could not go on: the status's failure says why and what to try
-    INTERRUPTED = "interrupted"  # stopped by the user (Ctrl-C); simulate(system, initial=result.final_state) goes on
+    INTERRUPTED = "interrupted"  # stopped by SIGINT (Ctrl-C) or SIGTERM; simulate(system, initial=result.final_state) goes on
     INCOMPLETE = "incomplete"  # the file of a run still going, or of one killed or crashed: rerun to finish
 
 
@@ -50,7 +51,7 @@ FAILURE_BY_CODE = {
     STEP_TOO_SMALL: Failure.STEP_TOO_SMALL,
     CONSTRAINT_BLOWUP: Failure.CONSTRAINT_BLOWUP,
 }  # the stepper's integer status codes (tocabs.core.stepper) that end a run
-INTERRUPTED_REASON = "stopped by the user (Ctrl-C)"
+INTERRUPTED_REASON = "stopped by a signal (Ctrl-C: SIGINT, or SIGTERM)"
 INCOMPLETE_REASON = "the run stopped without finishing (killed or crashed)"
 
 
