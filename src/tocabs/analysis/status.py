@@ -27,7 +27,7 @@ class Outcome(Enum):
 
     COMPLETED = "completed"  # every output step was computed
     FAILED = "failed"  # the run could not go on: the status's failure says why and what to try
-    INTERRUPTED = "interrupted"  # stopped by SIGINT (Ctrl-C) or SIGTERM; simulate(system, initial=result.final_state) goes on
+    INTERRUPTED = "interrupted"  # by SIGINT (Ctrl-C) or SIGTERM; simulate(system, initial=result.final_state) goes on
     INCOMPLETE = "incomplete"  # the file of a run still going, or of one killed or crashed: rerun to finish
 
 
