@@ -173,3 +173,13 @@ def test_a_steady_state_that_cannot_be_computed_fails_honestly(capsys, tmp_path:
     code, err = _tocabs(capsys, "steady", case, "-o", tmp_path / "out.nc")
     assert code == 1
     assert "the balance cannot be computed" in err
+
+
+def test_an_interrupt_inside_a_command_before_the_time_loop_is_one_line(capsys, tmp_path: Path, monkeypatch) -> None:
+    """A KeyboardInterrupt raised inside a command before the time loop (the steady start, say) came out
+    as a silent exit 130 (typer's own mapping); now it is exit 1 with one line."""
+    monkeypatch.setattr(cli, "simulate", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt))
+    code, err = _tocabs(capsys, "run", TOWED, "-o", tmp_path / "out.nc")
+    assert code == 1
+    assert err == "error: interrupted while no time loop was running; nothing more was written"
+    assert not (tmp_path / "out.nc").exists()

@@ -42,6 +42,7 @@ from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.summary import describe_last
 
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
+TYPER_INTERRUPTED = 130  # the exit code typer gives a command that raised KeyboardInterrupt
 
 app = typer.Typer(
     name="tocabs",
@@ -67,10 +68,15 @@ def main() -> None:
     if debug:
         sys.argv.remove("--debug")
     signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM stops a command as Ctrl-C does
+    interrupted = "interrupted while no time loop was running; nothing more was written"
     try:
         app()
     except KeyboardInterrupt:
-        _fail(EXIT_FAILED, "interrupted while no time loop was running; nothing more was written", debug)
+        _fail(EXIT_FAILED, interrupted, debug)
+    except SystemExit as e:
+        if e.code == TYPER_INTERRUPTED:  # typer turns a KeyboardInterrupt inside a command into this, silently
+            _fail(EXIT_FAILED, interrupted, debug)
+        raise
     except MemoryError:
         _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
     except RecursionError:
