@@ -26,7 +26,8 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
    axial crossing time, coupled every step); real-time factor and MoorDyn ratio.
 3. The paper's example (examples/kamman_huston_fig6.toml), after compilation.
 4. Steady state and linearisation with eigen-analysis of a 100-link tow (if tocabs has them).
-5. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
+5. Sweeps (benchmarks/bench_sweep.py): 1000 steady points on 2 workers; 8 dynamic points, 2 workers against 1.
+6. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
 
 BLAS runs on one thread (unless OPENBLAS_NUM_THREADS etc. are set): on a shared machine threaded
 eigen-solvers time erratically.
@@ -56,6 +57,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 sys.path.insert(0, str(ROOT / "tests"))
 
 import bench_core  # noqa: E402
+import bench_sweep  # noqa: E402
 import tocabs  # noqa: E402
 from _support import moordyn_cases as mc  # noqa: E402
 
@@ -423,7 +425,29 @@ def crossover(duel: list[dict], target: float) -> tuple[float, bool] | None:
     return None
 
 
-def report(core, rtf, duel, paper, ana, start, host, slack=()) -> str:
+def sweep_figures(log) -> dict:
+    """benchmarks/bench_sweep.py: 1000 steady points on 2 workers, 8 dynamic points on 2 workers against 1."""
+    bench_sweep.warm()
+    steady = bench_sweep.steady_sweep(1000, 2)
+    log(f"  1000 steady points, 2 workers: {steady['wall']:.2f} s")
+    dynamic = bench_sweep.dynamic_speedup(8, 600.0)
+    log(f"  8 dynamic points: speed-up {dynamic['speedup']:.2f} on 2 workers")
+    return {"steady": steady, "dynamic": dynamic}
+
+
+def sweep_rows(sweeps: dict) -> list[str]:
+    s, d = sweeps["steady"], sweeps["dynamic"]
+    return [
+        f"| {s['points']} steady states of a 50-link tow (`benchmarks/bench_sweep.py`, 2 local workers) | "
+        f"{s['wall']:.1f} s wall, {s['completed']} completed ({1e3 * s['cpu'] / s['points']:.1f} ms of CPU a point) "
+        f"| < 10 s | {_yes(s['wall'] < 10)} |",
+        f"| dynamic sweep points, 2 workers against 1 ({d['points']} runs of {d['duration']:g} s, same bench) | "
+        f"{d['speedup']:.2f} ({d['one']:.1f} s and {d['two']:.1f} s wall; results identical: "
+        f"{'yes' if d['identical'] else 'NO'}) | >= 1.6 | {_yes(d['speedup'] >= 1.6 and d['identical'])} |",
+    ]
+
+
+def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> str:
     sizes, costs, p = core
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = [
@@ -519,6 +543,8 @@ def report(core, rtf, duel, paper, ana, start, host, slack=()) -> str:
             f"| linearisation + modes, 100 links | {both:.2f} s ({ana['linearize']:.2f} s linearize, "
             f"{ana['modes']:.2f} s modes) | < 2 s | {_yes(both < 2)} |"
         )
+    if sweeps:
+        lines += sweep_rows(sweeps)
     if start:
         total, loop = start["total"], start["loop"]
         lines.append(
@@ -635,9 +661,11 @@ def main() -> None:
     paper = paper_example(log)
     log("steady state and linearisation")
     ana = analyses(log)
+    log("sweeps (bench_sweep)")
+    sweeps = sweep_figures(log)
     log("second start of tocabs run")
     start = second_start(log)
-    table = report((sizes, costs, p), rtf, duel, paper, ana, start, machine(), slack)
+    table = report((sizes, costs, p), rtf, duel, paper, ana, start, machine(), slack, sweeps)
     print(table)
     if args.readme:
         write_readme(table)

@@ -1,12 +1,13 @@
 """Running a sweep's points: in this process, in local worker processes, or on a Dask cluster.
 
 Local (default): a concurrent.futures.ProcessPoolExecutor, which needs nothing beyond the standard
-library; where the platform can fork, the first point is computed here first, so that the workers
-start with tocabs imported and its compiled kernels loaded (numba's on-disk cache serves them
-otherwise). With a scheduler address (``--scheduler``, ``TOCABS_SCHEDULER``): an existing
-dask.distributed cluster (optional extra ``tocabs[sweep]``); its workers need tocabs installed. Every
-backend calls the same function (tocabs.sweeps.evaluate.evaluate_point) on the same plain data, so
-results do not depend on where points run.
+library; where the platform can fork, this process first loads the compiled kernels (it computes the
+first steady or modal point, or runs a dynamic point's case for 0.2 s) so that the workers start with
+tocabs imported and its kernels loaded (numba's on-disk cache serves them otherwise). With a scheduler
+address (``--scheduler``, ``TOCABS_SCHEDULER``): an existing dask.distributed cluster (optional extra
+``tocabs[sweep]``); its workers need tocabs installed. Every backend calls the same function
+(tocabs.sweeps.evaluate.evaluate_point) on the same plain data, so results do not depend on where points
+run.
 """
 
 from __future__ import annotations
@@ -19,7 +20,7 @@ from concurrent.futures import ProcessPoolExecutor, as_completed
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
-from tocabs.sweeps.evaluate import evaluate_point, evaluate_points
+from tocabs.sweeps.evaluate import Task, evaluate_point, evaluate_points
 from tocabs.sweeps.plan import Plan
 from tocabs.sweeps.spec import SweepError
 
@@ -27,6 +28,9 @@ SCHEDULER_ENV = "TOCABS_SCHEDULER"
 CONNECT_TIMEOUT = 20.0  # s to reach a Dask scheduler
 BATCHES_PER_WORKER = 8  # points go to workers in about this many batches each (fewer round trips)
 MAX_BATCH = 16  # points in one batch at most (each batch's results are recorded as it returns)
+# a dynamic sweep's warm-up before the workers fork: the first point's case run for 0.2 s (its result
+# is discarded), so a sweep of a few long runs does not compute its first run alone
+WARM_UP = Task(compute="run", outputs=(), duration=0.2, output_interval=0.1)
 
 
 class SweepInterrupted(RuntimeError):
@@ -80,8 +84,11 @@ def _local(plan: Plan, todo: Sequence[int], jobs: int) -> Results:
     fork = "fork" in multiprocessing.get_all_start_methods()
     rest = list(todo)
     if fork:  # warm this process before it forks: the workers inherit the loaded kernels
-        first = rest.pop(0)
-        yield first, evaluate_point(*_call(plan, first))
+        if plan.task.compute == "run":  # a short run loads the kernels; the point itself goes to a worker
+            evaluate_point(plan.base, plan.sweep.assignment(rest[0]), WARM_UP, plan.source)
+        else:  # a steady state or modes: the first point is as cheap as any warm-up
+            first = rest.pop(0)
+            yield first, evaluate_point(*_call(plan, first))
     context = multiprocessing.get_context("fork" if fork else None)
     workers = min(jobs, len(rest))
     pool = ProcessPoolExecutor(max_workers=workers, mp_context=context)
