@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 
 import tocabs
+import tocabs.analysis.slack as slack_run
 from tocabs import Cable, CableType, Environment, InitialState, PointBody, Section, System
 from tocabs.model import ModelError, SimulationSettings
+from tocabs.model.ship import Harmonic
 
 G = 9.81
 MASSLESS = 1e-9  # kg/m: the link's mass shifts the peak by ~1e-10 relative
@@ -138,6 +140,73 @@ def test_pendulum_above_horizontal_goes_slack_on_its_own() -> None:
     energy = (0.5 * np.sum(masses * np.sum(vel**2, axis=2), axis=1) - G * np.sum(masses * pos[:, :, 2], axis=1)
               + 0.5 * 2e4 * np.sum(stretch**2, axis=1))  # fmt: skip
     assert np.ptp(energy) / (G * masses.sum()) < 1e-6  # measured 2.9e-7 at rtol 1e-9
+
+
+def settling(ship: tocabs.Ship | None = None, duration: float = 2.0, dt: float = 0.01) -> tuple[System, InitialState]:
+    """A 4-link, 1 kg/m line with damping BA 600 N s (damping ratio 0.2 of the mass on the line) and the mass
+    dropped 0.1 m, every link free: it bounces three times and settles on its static stretch."""
+    rod = CableType("rod", diameter=1e-3, mass_per_length=1.0, normal_drag=0.0, tangential_drag=0.0,
+                    axial_stiffness=EA, axial_damping=600.0)  # fmt: skip
+    settings = SimulationSettings(duration=duration, output_interval=dt, start="straight", rtol=1e-8, atol=1e-8)
+    env = Environment(fluid="vacuum")
+    system = System((Cable("rod", (Section("rod", L, 4),), body="m"),), (rod,), (PointBody("m", M),),
+                    environment=env, simulation=settings, ship=ship or tocabs.Ship())  # fmt: skip
+    d = np.tile([0.0, 0.0, 1.0], (4, 1))
+    slack = np.zeros((4, 4))
+    slack[:, 0] = 1.0
+    slack[0, 1] = -0.1
+    return system, InitialState(d, np.zeros_like(d), slack=slack)
+
+
+def test_settled_line_relocks_on_its_static_stretch(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Once the bounces have died out the free links lock rigid again (docs/slack.md, re-locking): the
+    locked chords hold the analytic static stretch l (1 + g m_below / EA) and tensions g m_below (lumped
+    masses below each link; measured 6e-14 and 2e-15 relative); the snaps before are those of the run that
+    never re-locks, bit for bit; the two runs' tensions differ by at most 0.6 % of M g (locking changes no
+    tension by more than its 1 % tolerance) and the mass's position by 0.9 % of the static stretch;
+    the run takes 1938 steps instead of 4777 (the locked links' steps are not held by their axial modes)."""
+    system, initial = settling()
+    locked = tocabs.simulate(system, initial=initial)
+    monkeypatch.setattr(slack_run, "RELOCK_TOLERANCE", 0.0)
+    elastic = tocabs.simulate(system, initial=initial)
+    a, b = locked.dataset, elastic.dataset
+    assert a.slack_relocks.values.tolist() == [1, 1, 1, 1]
+    assert b.slack_relocks.values.tolist() == [0, 0, 0, 0]
+    np.testing.assert_array_equal(a.slack_episodes.values, b.slack_episodes.values)
+    np.testing.assert_array_equal(a.snap_tension.values, b.snap_tension.values)
+    link = L / 4
+    below = M + link * (3 - np.arange(4)) + 0.5 * link
+    np.testing.assert_allclose(a.link_tension.values[-1], G * below, rtol=1e-9)
+    stretch = link * G * below / EA
+    np.testing.assert_allclose(a.link_length.values[-1] - link, stretch, rtol=1e-6)
+    assert np.max(np.abs(a.link_tension.values - b.link_tension.values)) < 0.015 * M * G
+    z = a.node_position.values[:, -1, 2] - b.node_position.values[:, -1, 2]
+    assert np.max(np.abs(z)) < 0.02 * stretch.sum()
+    assert locked.stats["n_steps"] < 0.6 * elastic.stats["n_steps"]
+    assert float(a.link_tension.min()) >= 0.0
+
+
+def test_locked_line_goes_slack_again_at_the_next_slack(monkeypatch: pytest.MonkeyPatch) -> None:
+    """After the re-lock the tow point heaves (0.1 m at 0.5 s from t = 1.5 s: peak acceleration 1.6 g): the
+    locked links go free at the first negative tension and snap as the run that never re-locked does:
+    the same 8 / 8 / 8 / 7 slack episodes, slack fractions within 0.012 and peak tensions within 3.6 %
+    (measured), never in compression. The difference is the axial resonance a locked line leaves out: the
+    heave at 12.6 rad/s is 0.19 of the line's axial frequency 67 rad/s, whose dynamic amplification
+    1 / (1 - 0.19^2) - 1 = 3.6 % the locked line does not have (docs/slack.md). Tolerances: 1.5 times."""
+    ship = tocabs.Ship(tow_point_motion=(Harmonic("z", 0.1, 0.5, start=1.5, ramp=0.5),))
+    system, initial = settling(ship, duration=3.0, dt=0.005)
+    locked = tocabs.simulate(system, initial=initial)
+    monkeypatch.setattr(slack_run, "RELOCK_TOLERANCE", 0.0)
+    elastic = tocabs.simulate(system, initial=initial)
+    a, b = locked.dataset, elastic.dataset
+    assert a.slack_relocks.values.tolist() == [1, 1, 1, 1]
+    np.testing.assert_array_equal(a.slack_episodes.values, b.slack_episodes.values)
+    np.testing.assert_allclose(a.slack_fraction.values, b.slack_fraction.values, atol=0.018)
+    late = a.time.values >= 1.5
+    peak_a = a.link_tension.values[late].max(axis=0)
+    peak_b = b.link_tension.values[late].max(axis=0)
+    np.testing.assert_allclose(peak_a, peak_b, rtol=0.055)
+    assert float(a.link_tension.min()) >= 0.0
 
 
 def test_taut_run_is_the_rigid_run() -> None:

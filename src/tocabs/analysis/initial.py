@@ -74,7 +74,7 @@ class InitialState:
     rigid bodies are numbered as in the result (links: the ``link`` coordinate; bodies: the rigid
     ones in the order of ``system.bodies``). Omitted body arrays mean aligned with M, at rest in M.
     variable_lengths: (K,) lengths of the pay-out links, m (None: as the cable's sections give them).
-    slack: (T, 4) per tension-only link (tocabs.core.slack, layout SL_*): mode (0 taut, 1 free), chord
+    slack: (T, 4) per tension-only link (tocabs.core.slack, layout SL_*): mode (0 taut, 1 free, 2 locked), chord
     minus length m, its rate m/s, pre-stretch m (None: every tension-only link taut).
     """
 

@@ -15,7 +15,8 @@ q          4R        rigid-body attitude quaternions (body -> R, scalar first)
 omega      3R        rigid-body angular velocities, body axes, rad/s
 length     K         lengths of the variable (pay-out) links, m
 slack      4 T       per tension-only link (tocabs.core.slack): mode (0 taut and rigid, 1 free:
-                     elastic), chord - length (m), its rate (m/s), the stretch it had when freed (m)
+                     elastic, 2 re-locked: rigid again, tocabs.core.relock), chord - length (m), its
+                     rate (m/s), the stretch it had when first freed (m)
 =========  ========  ==========================================================
 
 New state (contact, ...) is added as further blocks at the end: a field in
@@ -40,10 +41,11 @@ StateLayout.__doc__ = (
 )
 
 LINK_COORDS = 2  # minimal coordinates per link (two angles)
-# slack block, per tension-only link: mode (SL_TAUT or SL_FREE), chord - length m, its rate m/s, and
-# the stretch the link had when it was freed m (its rigid tension l / EA; constant)
+# slack block, per tension-only link: mode (SL_TAUT, SL_FREE or SL_LOCKED), chord - length m, its rate
+# m/s, and the stretch the link had when it was first freed m (its rigid tension l / EA; constant)
 SL_MODE, SL_STRETCH, SL_RATE, SL_PRESTRETCH, SL_SIZE = 0, 1, 2, 3, 4
 SL_TAUT, SL_FREE = 0.0, 1.0
+SL_LOCKED = 2.0
 BODY_COORDS = 3  # minimal coordinates per rigid body (a rotation vector)
 
 
@@ -137,8 +139,11 @@ TP_PSI, TP_PSIDOT, TP_POS, TP_VEL, TP_ACC, TP_SPEED, TP_SIZE = 0, 1, 2, 5, 8, 11
 # solver statistics (STAT_SIZE,): accepted steps, rejected steps, right-hand sides, largest drift
 STAT_STEPS, STAT_REJECTED, STAT_RHS, STAT_DRIFT, STAT_SIZE = 0, 1, 2, 3, 4
 # per tension-only link, wk.slack_rec (T, SREC_SIZE), accumulated by the stepper over a run: time
-# slack s, slack episodes, peak tension while free N and its time s, 1 while slack now
-SREC_TIME, SREC_EPISODES, SREC_PEAK, SREC_PEAK_TIME, SREC_NOW, SREC_SIZE = 0, 1, 2, 3, 4, 5
+# slack s, slack episodes, peak tension while free N and its time s, 1 while slack now; then the
+# re-locks so far, and two settings written at the start of a run (tocabs.analysis.slack.start): the
+# re-lock tolerance (0: no re-locking) and the locked chord's time constant s (tocabs.core.relock)
+SREC_TIME, SREC_EPISODES, SREC_PEAK, SREC_PEAK_TIME, SREC_NOW = 0, 1, 2, 3, 4
+SREC_LOCKS, SREC_TOL, SREC_TAU, SREC_SIZE = 5, 6, 7, 8
 
 # ---------------------------------------------------------------------------- output records
 # per rigid body (RB_OUT,): mass centre in M (3) m, yaw pitch roll relative to M (3) rad, velocity

@@ -16,9 +16,11 @@ chord reaches l again. A known tension replaces its row of the symmetric tension
 ``t_j = T`` and moves its column to the right-hand side: the other rows keep their pattern and the
 leaf-to-root factorisation stays O(N). The free link's chord acceleration follows from the node
 accelerations, c'' = u . (a_b - a_a) + c |u'|^2 (the radial part of r'' for r = c u), which the
-direction equation u'' = (a_b - a_a - c'' u - 2 c' u') / c then uses. Free links stay free for the
-rest of the run (an elastic cable); until a link first goes slack they are rigid, at the cost of a
-rigid link, so a run in which no link goes slack is the rigid run, bit for bit.
+direction equation u'' = (a_b - a_a - c'' u - 2 c' u') / c then uses. Once the snap has died out the
+free links are *locked* (rigid again, their chord lagging behind its quasi-static stretch:
+tocabs.core.relock) and go free again at the next negative tension. Until a link first goes slack they
+are rigid, at the cost of a rigid link, so a run in which no link goes slack is the rigid run, bit for
+bit.
 
 The same row replacement holds a known impulse: an impulse-momentum step through the tension
 matrix (a genuine jump of the tow point's velocity, or an inelastic re-tightening) solves the same
@@ -32,17 +34,23 @@ from numba import njit
 from tocabs.core.layout import (
     LP_BA,
     LP_EA,
+    SL_FREE,
+    SL_LOCKED,
     SL_MODE,
     SL_PRESTRETCH,
     SL_RATE,
     SL_SIZE,
     SL_STRETCH,
     SREC_EPISODES,
+    SREC_LOCKS,
     SREC_NOW,
     SREC_PEAK,
     SREC_PEAK_TIME,
+    SREC_TAU,
     SREC_TIME,
+    SREC_TOL,
 )
+from tocabs.core.relock import locked_acceleration, locked_compliance, quiet
 
 
 @njit(cache=True, inline="always")
@@ -56,7 +64,9 @@ def free_tension(stretch, rate, ea, ba, length):
 @njit(cache=True, inline="always")
 def free_lengths(y, m, wk):
     """Chord lengths, stretches and rates of the tension-only links into wk.length, wk.stretch, wk.lrate
-    (taut: the link's own length, 0, 0); wk.known flags the free ones. Returns whether any link is free."""
+    (taut: the link's own length, 0, 0); wk.known is 1 for the free ones, -1 for the locked ones, whose
+    wk.lacc is the known part of the chord acceleration (tocabs.core.relock). Returns whether any link is
+    free or locked."""
     lay = m.lay
     any_free = False
     for i in range(lay.n_slack):
@@ -65,10 +75,17 @@ def free_lengths(y, m, wk):
         wk.stretch[j] = y[k + SL_STRETCH]
         wk.length[j] = m.length[j] + wk.stretch[j]
         wk.lrate[j] = y[k + SL_RATE]
-        wk.lacc[j] = 0.0
-        free = y[k + SL_MODE] > 0.5
-        wk.known[j] = 1.0 if free else 0.0
-        any_free = any_free or free
+        mode = y[k + SL_MODE]
+        if mode == SL_LOCKED:
+            tau = wk.slack_rec[i, SREC_TAU]
+            wk.lacc[j] = locked_acceleration(wk.stretch[j], wk.lrate[j], y[k + SL_PRESTRETCH], tau)
+            wk.known[j] = -1.0
+            any_free = True
+        else:
+            wk.lacc[j] = 0.0
+            free = mode > 0.5
+            wk.known[j] = 1.0 if free else 0.0
+            any_free = any_free or free
     return any_free
 
 
@@ -100,15 +117,21 @@ def known_rows(row_ptr, row_idx, known, diag, val, rhs, t):
 
 @njit(cache=True, inline="always")
 def release(y, m, wk):
-    """Set the free links' known tensions in the assembled tension system (wk.diag, wk.val, wk.rhs)."""
+    """Set the free links' known tensions, and the locked links' compliance (tocabs.core.relock), in the
+    assembled tension system (wk.diag, wk.val, wk.rhs)."""
     lay = m.lay
+    any_known = False
     for i in range(lay.n_slack):
         j = m.slack_idx[i]
+        k = lay.slack + SL_SIZE * i
+        ea, ba = m.link_props[j, LP_EA], m.link_props[j, LP_BA]
         if wk.known[j] > 0.0:
-            k = lay.slack + SL_SIZE * i
-            ea, ba = m.link_props[j, LP_EA], m.link_props[j, LP_BA]
             wk.t[j] = free_tension(y[k + SL_STRETCH] + y[k + SL_PRESTRETCH], y[k + SL_RATE], ea, ba, m.length[j])
-    known_rows(m.row_ptr, m.row_idx, wk.known, wk.diag, wk.val, wk.rhs, wk.t)
+            any_known = True
+        elif wk.known[j] < 0.0:
+            wk.diag[j] += locked_compliance(m.length[j], ea, wk.slack_rec[i, SREC_TAU])
+    if any_known:
+        known_rows(m.row_ptr, m.row_idx, wk.known, wk.diag, wk.val, wk.rhs, wk.t)
 
 
 @njit(cache=True, inline="always")
@@ -130,6 +153,10 @@ def stretch_rates(m, wk, w, dydt):
             wk.lacc[j] = r
             dydt[k + SL_STRETCH] = wk.lrate[j]
             dydt[k + SL_RATE] = r
+        elif wk.known[j] < 0.0:  # locked: the lag's tension term (tocabs.core.relock)
+            wk.lacc[j] += locked_compliance(m.length[j], m.link_props[j, LP_EA], wk.slack_rec[i, SREC_TAU]) * wk.t[j]
+            dydt[k + SL_STRETCH] = wk.lrate[j]
+            dydt[k + SL_RATE] = wk.lacc[j]
         else:
             dydt[k + SL_STRETCH] = 0.0
             dydt[k + SL_RATE] = 0.0
@@ -137,35 +164,48 @@ def stretch_rates(m, wk, w, dydt):
 
 @njit(cache=True)
 def after_step(t, h, y, m, wk):
-    """After an accepted step to time t of length h: when a taut tension-only link's tension (wk.t, from
-    the step's last stage, evaluated at t) turned negative, free every taut one (module docstring); then
-    update wk.slack_rec (layout SREC_*): slack time (a step that starts or ends slack counts half),
-    episodes, peak tension while free (after the first slack) and its time. Returns whether links were freed (the
-    derivative jumps)."""
+    """After an accepted step to time t of length h: when a taut or locked tension-only link's tension (wk.t,
+    from the step's last stage, evaluated at t) turned negative, free every one that is not free (module
+    docstring; a locked one keeps its chord, rate and natural length); else, when the free ones are taut and the
+    axial motion has settled (tocabs.core.relock.quiet), lock the free ones. Then update wk.slack_rec (layout
+    SREC_*): slack time (a step that starts or ends slack counts half), episodes, peak tension after the
+    first slack and its time, re-locks. Returns whether modes changed (the derivative jumps)."""
     lay = m.lay
     freed = False
     for i in range(lay.n_slack):
         k = lay.slack + SL_SIZE * i
-        if y[k + SL_MODE] < 0.5 and wk.t[m.slack_idx[i]] < 0.0:
+        if y[k + SL_MODE] != SL_FREE and wk.t[m.slack_idx[i]] < 0.0:
             freed = True
+    changed = freed
     if freed:
         for i in range(lay.n_slack):
             j = m.slack_idx[i]
             k = lay.slack + SL_SIZE * i
             if y[k + SL_MODE] < 0.5:
-                y[k + SL_MODE] = 1.0
                 y[k + SL_STRETCH] = 0.0
                 y[k + SL_RATE] = 0.0
                 y[k + SL_PRESTRETCH] = max(wk.t[j], 0.0) * m.length[j] / m.link_props[j, LP_EA]
+            y[k + SL_MODE] = SL_FREE
+    elif lay.n_slack > 0 and wk.slack_rec[0, SREC_TOL] > 0.0 and quiet(y, m, wk, wk.slack_rec[0, SREC_TOL]):
+        for i in range(lay.n_slack):
+            k = lay.slack + SL_SIZE * i
+            if y[k + SL_MODE] == SL_FREE:
+                y[k + SL_MODE] = SL_LOCKED
+                wk.slack_rec[i, SREC_LOCKS] += 1.0
+        changed = True
     for i in range(lay.n_slack):
         j = m.slack_idx[i]
         k = lay.slack + SL_SIZE * i
         rec = wk.slack_rec[i]
         slack = False
-        if y[k + SL_MODE] > 0.5:
-            ten = free_tension(y[k + SL_STRETCH] + y[k + SL_PRESTRETCH], y[k + SL_RATE], m.link_props[j, LP_EA],
-                               m.link_props[j, LP_BA], m.length[j])  # fmt: skip
-            slack = ten <= 0.0
+        mode = y[k + SL_MODE]
+        if mode != 0.0:
+            if mode == SL_FREE:
+                ten = free_tension(y[k + SL_STRETCH] + y[k + SL_PRESTRETCH], y[k + SL_RATE], m.link_props[j, LP_EA],
+                                   m.link_props[j, LP_BA], m.length[j])  # fmt: skip
+                slack = ten <= 0.0
+            else:
+                ten = wk.t[j]
             if ten > rec[SREC_PEAK]:
                 rec[SREC_PEAK] = ten
                 rec[SREC_PEAK_TIME] = t
@@ -177,4 +217,4 @@ def after_step(t, h, y, m, wk):
         if slack and not was:
             rec[SREC_EPISODES] += 1.0
         rec[SREC_NOW] = 1.0 if slack else 0.0
-    return freed
+    return changed

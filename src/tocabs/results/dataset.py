@@ -251,7 +251,7 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
 
 
 def slack_record(record: np.ndarray, times: np.ndarray) -> dict[str, tuple]:
-    """Per-link variables of the slack record (L, 4) of tension-only links (tocabs.analysis.slack.link_record);
+    """Per-link variables of the slack record (L, 5) of tension-only links (tocabs.analysis.slack.link_record);
     NaN for rigid links and, for the snap, links that never re-tightened."""
     span = times[-1] - times[0] if len(times) > 1 else np.nan
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -261,6 +261,7 @@ def slack_record(record: np.ndarray, times: np.ndarray) -> dict[str, tuple]:
         "slack_episodes": (("link",), record[:, 1], "1", "number of slack episodes (every step)"),
         "snap_tension": (("link",), record[:, 2], "N", "peak tension after the link first went slack (snap load)"),
         "snap_time": (("link",), record[:, 3], "s", "time of the peak snap tension"),
+        "slack_relocks": (("link",), record[:, 4], "1", "times the free link was locked rigid again (docs/slack.md)"),
     }
 
 
