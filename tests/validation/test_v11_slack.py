@@ -268,12 +268,62 @@ def test_steady_state_and_linearisation_of_tension_only_links_are_the_rigid_ones
     np.testing.assert_allclose(f_elastic, f_rigid, rtol=1e-12)
 
 
-def test_feed_mode_with_tension_only_links_is_refused_naming_the_key() -> None:
-    s = towed(2e7)
-    with pytest.raises(ModelError) as err:
-        System(s.cables, s.cable_types, s.bodies, ship=s.ship,
-               payout=tocabs.Payout("main", tocabs.Schedule.constant(0.0), 5.0, 25.0, mode="feed"))  # fmt: skip
-    assert str(err.value).startswith("payout.mode")
+def feed_lowering(rate: tocabs.Schedule, duration: float, ea: float | None) -> System:
+    """The V5 feed lowering (tests/validation/test_v5_feed.py): 95 m of 2 kg/m cable hanging in vacuum with a
+    100 kg body, its 5 m tow-point link fed between 2 and 12 m; ``ea``: the cable's EA (None: rigid)."""
+    wire = CableType("w", 0.02, 2.0, normal_drag=0.0, tangential_drag=0.0, axial_stiffness=ea)
+    return System(
+        cables=[Cable("c", [Section("w", 5.0, 1), Section("w", 90.0, 9)], body="b")], cable_types=[wire],
+        bodies=[PointBody("b", 100.0)], environment=Environment(fluid="vacuum"),
+        payout=tocabs.Payout("c", rate, min_length=2.0, max_length=12.0, mode="feed"),
+        simulation=SimulationSettings(duration=duration, output_interval=0.01, rtol=1e-8, atol=1e-8),
+    )  # fmt: skip
+
+
+HANGING = InitialState(np.tile([0.0, 0.0, 1.0], (10, 1)), np.zeros((10, 3)))
+
+
+def test_taut_feed_lowering_with_tension_only_links_is_the_rigid_one() -> None:
+    """Self-consistency: the V5 feed lowering (pay out 22 m, then reel in 22 m: two insertions, two
+    removals) with tension-only links that never go slack is the rigid run bit for bit: the slack states
+    carried across each remesh stay taut and add nothing."""
+    rate = tocabs.Schedule((0.0, 1.0, 11.0, 12.0, 13.0, 23.0, 24.0), (0.0, 2.0, 2.0, 0.0, -2.0, -2.0, 0.0))
+    a = tocabs.simulate(feed_lowering(rate, 25.0, 1e8), initial=HANGING)
+    b = tocabs.simulate(feed_lowering(rate, 25.0, None), initial=HANGING)
+    assert a.stats["n_remesh"] == b.stats["n_remesh"] == 4
+    assert a.stats["n_steps"] == b.stats["n_steps"]
+    np.testing.assert_array_equal(a.dataset.link_tension.values, b.dataset.link_tension.values)
+    np.testing.assert_array_equal(a.dataset.node_position.values, b.dataset.node_position.values)
+    assert a.dataset.attrs["slack_links"] == 0
+
+
+def test_feed_lowering_faster_than_free_fall_goes_slack_and_snaps() -> None:
+    """Feed-mode pay-out with tension-only links (docs/slack.md): the winch accelerates the pay-out at 20 m/s^2
+    > g to 4 m/s, so the cable goes slack and the body falls freely until it overtakes the paid-out cable and
+    snaps it tight; a link is inserted while the links are free. The tension-only links never carry
+    compression (the rigid tow-point link may: it is flagged, as in paper mode), the slack record is there for
+    every tension-only link, and while its link is slack the body falls at g (Newton; second differences of
+    its depth: measured 8e-11 relative, the round-off of the second difference is ~1e-9)."""
+    rate = tocabs.Schedule((0.0, 0.2, 3.0, 3.5), (0.0, 4.0, 4.0, 0.0))
+    result = tocabs.simulate(feed_lowering(rate, 4.0, 1e7), initial=HANGING)
+    assert result.ok, result.status
+    assert result.stats["n_remesh"] == 1
+    ds = result.dataset
+    ten = ds.link_tension.values
+    top = np.argmax(~np.isnan(ten), axis=1)  # the variable tow-point link: the first used slot
+    tension_only = ~np.isnan(ten)
+    tension_only[np.arange(len(top)), top] = False
+    assert np.min(ten[tension_only]) >= 0.0
+    used = np.isfinite(ds.slack_fraction.values)
+    assert used.sum() == 10 and np.all(ds.slack_episodes.values[used] >= 1)
+    assert np.nanmax(ds.snap_tension.values) > 5 * (100.0 + 2.0 * 95.0) * G
+    z = ds.node_position.values[:, -1, 2]
+    dt = float(ds.time[1] - ds.time[0])
+    slack = ten[:, -1] == 0.0
+    inner = np.flatnonzero(slack[1:-1] & slack[:-2] & slack[2:]) + 1
+    assert len(inner) > 20
+    acc = (z[inner + 1] - 2 * z[inner] + z[inner - 1]) / dt**2
+    np.testing.assert_allclose(acc, G, rtol=1e-8)
 
 
 def test_cli_summary_says_links_went_slack(tmp_path) -> None:

@@ -31,9 +31,20 @@ from tocabs.model import Section, System
 from tocabs.results.dataset import Layout
 
 
-def remesh(system: System, topo: Topology, lay: StateLayout, y: np.ndarray, t: float) -> tuple[System, np.ndarray]:
+def remesh(
+    system: System,
+    topo: Topology,
+    lay: StateLayout,
+    y: np.ndarray,
+    t: float,
+    *,
+    stretch: np.ndarray | None = None,
+    stretch_rate: np.ndarray | None = None,
+) -> tuple[System, np.ndarray]:
     """The system with its tow-point link split or merged, and the state ``y`` (layout ``lay``, its
-    variable length included) mapped onto it, at time ``t``."""
+    variable length included) mapped onto it, at time ``t``, up to its slack block (which
+    tocabs.analysis.slack.carry adds). stretch, stretch_rate: (N,) chord minus length of each link and its
+    rate (free or locked tension-only links, tocabs.core.slack; None: 0), so that a merge keeps the node."""
     po = system.payout
     assert po is not None
     ci = topo.cable_names.index(po.cable)
@@ -53,12 +64,14 @@ def remesh(system: System, topo: Topology, lay: StateLayout, y: np.ndarray, t: f
         if len(links) < 2 or (len(links) == 2 and cable.body is not None):
             message = f"payout.rate: reel-in at t={t:g} s with no cable left to reel in (the cable is at its shortest)"
             raise SimulationError(message, t)
-        l1 = links[1][1]
+        l1 = links[1][1] + (0.0 if stretch is None else float(stretch[j0 + 1]))  # its chord
         p = l0 * u[j0] + l1 * u[j0 + 1]
         lm = float(np.linalg.norm(p))
         um = p / lm
         speed = float(po.rate(t))
         rel = speed * u[j0] + l0 * w[j0] + l1 * w[j0 + 1] - speed * um  # lower node's velocity to explain
+        if stretch_rate is not None:
+            rel = rel + stretch_rate[j0 + 1] * u[j0 + 1]
         wm = rel / lm
         wm = wm - (wm @ um) * um
         links = [(links[0][0], lm), *links[2:]]

@@ -208,8 +208,12 @@ class Run:
     def remesh(self) -> None:
         """Split or merge the tow-point link (feed-mode pay-out); actuator commands carry over."""
         commands = self.pr.drive.srf_cmd.copy()
-        system, self.y = remesh(self.pr.system, self.pr.topology, self.pr.layout, self.y, self.t)
+        old, y = self.pr, self.y
+        stretch, rate = slack.stretches(old, y)  # tension-only links (docs/slack.md): their chords and records
+        system, y_new = remesh(old.system, old.topology, old.layout, y, self.t, stretch=stretch, stretch_rate=rate)
         self.pr = prepare(system)
+        self.y = slack.carry(old, y, self.pr, y_new, self.slots.link_slots(old.topology),
+                             self.slots.link_slots(self.pr.topology))  # fmt: skip
         self.pr.drive.srf_cmd[:] = commands
         self.remeshes += 1
 

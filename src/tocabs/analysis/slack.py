@@ -16,6 +16,12 @@ from tocabs.core.added_mass import along_inverse_mass
 from tocabs.core.layout import (
     LP_EA,
     RB_MASS,
+    SL_FREE,
+    SL_LOCKED,
+    SL_MODE,
+    SL_RATE,
+    SL_STRETCH,
+    SL_TAUT,
     SREC_EPISODES,
     SREC_LOCKS,
     SREC_PEAK,
@@ -23,6 +29,7 @@ from tocabs.core.layout import (
     SREC_TAU,
     SREC_TIME,
     SREC_TOL,
+    slack_states,
 )
 from tocabs.core.prepared import Prepared
 from tocabs.core.rhs import evaluate
@@ -99,6 +106,49 @@ def check_resolution(pr: Prepared, y: np.ndarray) -> None:
             "adaptive method, or a lower EA or more links.",
             cfg.step, STEPS_PER_AXIAL_PERIOD, period, period / STEPS_PER_AXIAL_PERIOD,
         )  # fmt: skip
+
+
+def stretches(pr: Prepared, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(N,) chord minus length of every link in the state y and its rate, m and m/s (0 but for the free and
+    locked tension-only links)."""
+    x, rate = np.zeros(pr.layout.n_links), np.zeros(pr.layout.n_links)
+    if pr.layout.n_slack:
+        st = slack_states(y, pr.layout)
+        x[pr.arrays.slack_idx] = st[:, SL_STRETCH]
+        rate[pr.arrays.slack_idx] = st[:, SL_RATE]
+    return x, rate
+
+
+def carry(old: Prepared, y_old: np.ndarray, new: Prepared, y_new: np.ndarray, old_slot: np.ndarray,
+          new_slot: np.ndarray) -> np.ndarray:  # fmt: skip
+    """The state of the remeshed tree ``new`` (feed-mode pay-out, tocabs.analysis.feed.remesh): ``y_new`` (its
+    blocks up to the slack block) with the slack block and the slack record of ``old`` (state y_old) carried
+    over link by link, matched by output slot (old_slot, new_slot: (N,) slot of each link). A tension-only link
+    new to the tree (split off the rigid tow-point link) takes the mode of the others: taut, or free or locked
+    with the stretch of the tow-point link's tension (nothing jumps). A link merged into the tow-point link
+    leaves the record."""
+    lay = new.layout
+    y = np.zeros(lay.size)
+    y[: lay.slack] = y_new[: lay.slack]
+    if lay.n_slack == 0:
+        return y
+    m = new.arrays
+    st_old = slack_states(y_old, old.layout)
+    row = {int(old_slot[j]): i for i, j in enumerate(old.arrays.slack_idx)}
+    modes = st_old[:, SL_MODE]
+    mode = SL_FREE if (modes == SL_FREE).any() else SL_LOCKED if (modes == SL_LOCKED).any() else SL_TAUT
+    tension = max(float(old.work.t[old.arrays.pay_idx[0]]), 0.0)
+    st, rec = slack_states(y, lay), new.work.slack_rec
+    for i, j in enumerate(m.slack_idx):
+        k = row.get(int(new_slot[j]))
+        if k is not None:
+            st[i] = st_old[k]
+            rec[i] = old.work.slack_rec[k]
+        elif mode != SL_TAUT:
+            st[i] = (mode, 0.0, 0.0, tension * m.length[j] / m.link_props[j, LP_EA])
+    rec[:, SREC_TOL] = RELOCK_TOLERANCE
+    rec[:, SREC_TAU] = lock_time(new, y)
+    return y
 
 
 def link_record(pr: Prepared, link_slot: np.ndarray, n_slots: int) -> np.ndarray | None:

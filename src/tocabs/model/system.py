@@ -131,10 +131,6 @@ def _check_payout(system: System) -> None:
     cable = names[po.cable]
     if cable.origin != "tow_point":
         raise ModelError(("payout", "cable"), po.cable, "a cable that starts at the tow point")
-    tension_only = [t.name for t in system.cable_types if t.tension_only]
-    if po.mode == "feed" and tension_only:
-        raise ModelError(("payout", "mode"), po.mode, f'"paper": cable types {tension_only} have an axial_stiffness, '
-                         "and tension-only links are not combined with feed-mode pay-out (docs/slack.md)")  # fmt: skip
     k = po.variable_links
     limit = cable.n_links - (1 if cable.body is not None else 0)
     if k > limit:
