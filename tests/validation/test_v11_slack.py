@@ -186,6 +186,22 @@ def test_settled_line_relocks_on_its_static_stretch(monkeypatch: pytest.MonkeyPa
     assert float(a.link_tension.min()) >= 0.0
 
 
+def test_settled_line_relocks_with_the_implicit_method(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same with ros34pw2 (rtol 1e-6), which treats the slack block explicitly: it locks once, holds the
+    static stretch and tensions (measured 6e-14 and 2e-15), and takes 2969 steps instead of 7621."""
+    system, initial = settling()
+    locked = tocabs.simulate(system, initial=initial, method="ros34pw2", rtol=1e-6, atol=1e-6)
+    monkeypatch.setattr(slack_run, "RELOCK_TOLERANCE", 0.0)
+    elastic = tocabs.simulate(system, initial=initial, method="ros34pw2", rtol=1e-6, atol=1e-6)
+    a = locked.dataset
+    assert a.slack_relocks.values.tolist() == [1, 1, 1, 1]
+    link = L / 4
+    below = M + link * (3 - np.arange(4)) + 0.5 * link
+    np.testing.assert_allclose(a.link_tension.values[-1], G * below, rtol=1e-9)
+    np.testing.assert_allclose(a.link_length.values[-1] - link, link * G * below / EA, rtol=1e-6)
+    assert locked.stats["n_steps"] < 0.6 * elastic.stats["n_steps"]
+
+
 def test_locked_line_goes_slack_again_at_the_next_slack(monkeypatch: pytest.MonkeyPatch) -> None:
     """After the re-lock the tow point heaves (0.1 m at 0.5 s from t = 1.5 s: peak acceleration 1.6 g): the
     locked links go free at the first negative tension and snap as the run that never re-locked does:
