@@ -186,6 +186,30 @@ def test_settled_line_relocks_on_its_static_stretch(monkeypatch: pytest.MonkeyPa
     assert float(a.link_tension.min()) >= 0.0
 
 
+def test_run_continued_from_a_locked_state_stays_locked() -> None:
+    """A run started from the final state of one that ended locked (mode 2 in InitialState.slack): the
+    links stay locked on the static stretch, tensions g m_below (self-consistency)."""
+    system, initial = settling()
+    first = tocabs.simulate(system, initial=initial)
+    assert first.final_state.slack[:, 0].tolist() == [2.0] * 4
+    again = tocabs.simulate(system, initial=first.final_state, duration=0.5)
+    assert again.ok, again.status
+    link = L / 4
+    below = M + link * (3 - np.arange(4)) + 0.5 * link
+    np.testing.assert_allclose(again.dataset.link_tension.values, np.tile(G * below, (51, 1)), rtol=1e-9)
+    assert again.final_state.slack[:, 0].tolist() == [2.0] * 4
+
+
+def test_unknown_slack_mode_in_the_initial_state_names_the_key() -> None:
+    system, initial = settling()
+    slack = np.array(initial.slack)
+    slack[1, 0] = 3.0
+    with pytest.raises(ModelError) as err:
+        tocabs.simulate(system, initial=InitialState(initial.directions, initial.rates, slack=slack))
+    assert str(err.value).startswith("initial.slack")
+    assert "modes 0 (taut), 1 (free) or 2 (locked)" in str(err.value)
+
+
 def test_settled_line_relocks_with_the_implicit_method(monkeypatch: pytest.MonkeyPatch) -> None:
     """The same with ros34pw2 (rtol 1e-6), which treats the slack block explicitly: it locks once, holds the
     static stretch and tensions (measured 6e-14 and 2e-15), and takes 2969 steps instead of 7621."""
@@ -340,6 +364,32 @@ def test_feed_lowering_faster_than_free_fall_goes_slack_and_snaps() -> None:
     assert len(inner) > 20
     acc = (z[inner + 1] - 2 * z[inner] + z[inner - 1]) / dt**2
     np.testing.assert_allclose(acc, G, rtol=1e-8)
+
+
+def test_link_split_off_while_locked_joins_locked() -> None:
+    """The lowering paid out fast, braked, held until the snap has died out (BA 2.4e5 N s: damping ratio 0.3),
+    then paid out 3.5 m more: the links locked while held, and the link split off the tow-point link joins
+    them locked (at the tow-point link's stretch), with an empty record; the body then hangs at its static
+    tension (100 kg + half its 10 m link) g, measured 2.5e-4 relative 0.5 s after the last brake."""
+    wire = CableType("w", 0.02, 2.0, normal_drag=0.0, tangential_drag=0.0, axial_stiffness=1e7, axial_damping=2.4e5)
+    rate = tocabs.Schedule((0.0, 0.2, 1.0, 1.5, 6.0, 6.5, 10.0, 10.5), (0.0, 4.0, 4.0, 0.0, 0.0, 1.0, 1.0, 0.0))
+    base = feed_lowering(rate, 11.0, None)
+    system = System(base.cables, (wire,), base.bodies, environment=base.environment, payout=base.payout,
+                    simulation=base.simulation)  # fmt: skip
+    result = tocabs.simulate(system, initial=HANGING)
+    assert result.ok, result.status
+    assert result.stats["n_remesh"] == 1
+    ds = result.dataset
+    used = np.isfinite(ds.slack_relocks.values)
+    assert ds.slack_relocks.values[used].tolist() == [0] + [1] * 9  # the split-off link first
+    assert ds.slack_episodes.values[used][0] == 0
+    assert result.final_state.slack[:, 0].tolist() == [2.0] * 10
+    ten = ds.link_tension.values
+    top = np.argmax(~np.isnan(ten), axis=1)
+    tension_only = ~np.isnan(ten)
+    tension_only[np.arange(len(top)), top] = False
+    assert np.min(ten[tension_only]) >= 0.0
+    assert ten[-1, -1] == pytest.approx((100.0 + 10.0) * G, rel=1e-3)
 
 
 def test_cli_summary_says_links_went_slack(tmp_path) -> None:

@@ -8,7 +8,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tocabs.core.layout import (
+    SL_FREE,
+    SL_LOCKED,
+    SL_MODE,
     SL_SIZE,
+    SL_TAUT,
     StateLayout,
     body_rates,
     directions,
@@ -142,6 +146,9 @@ class InitialState:
             if sl.shape != (lay.n_slack, SL_SIZE) or not np.all(np.isfinite(sl)):
                 raise ModelError(("initial", "slack"), f"array of shape {sl.shape}", f"a finite array of shape "
                                  f"{(lay.n_slack, SL_SIZE)}")  # fmt: skip
+            if not np.all(np.isin(sl[:, SL_MODE], (SL_TAUT, SL_FREE, SL_LOCKED))):
+                raise ModelError(("initial", "slack"), f"modes {sl[:, SL_MODE].tolist()}",
+                                 "modes 0 (taut), 1 (free) or 2 (locked) in column 0")  # fmt: skip
             slack_states(y, lay)[:] = sl
         directions(y, lay)[:] = d @ rot.T
         rates(y, lay)[:] = r @ rot.T

@@ -47,13 +47,11 @@ SLACK_COLUMNS = ("slack_time", "slack_episodes", "snap_tension", "snap_time", "r
 
 
 def start(pr: Prepared, y: np.ndarray, t: float) -> None:
-    """Set the re-locking's tolerance and time constant (tocabs.core.relock) and free, in y, the tension-only
-    links whose tension is negative in the state y at time t (repeated while freeing one makes another
-    negative), so that the first output is already tension-only."""
+    """Free, in y, the tension-only links whose tension is negative in the state y at time t (repeated
+    while freeing one makes another negative), so that the first output is already tension-only (after
+    :func:`configure`)."""
     if pr.layout.n_slack == 0:
         return
-    pr.work.slack_rec[:, SREC_TOL] = RELOCK_TOLERANCE
-    pr.work.slack_rec[:, SREC_TAU] = lock_time(pr, y)
     dydt = np.zeros_like(y)
     for _ in range(pr.layout.n_slack):
         evaluate(t, y, dydt, pr.arrays, pr.drive, pr.work)
@@ -77,6 +75,17 @@ def axial_period(pr: Prepared, y: np.ndarray) -> float:
         inv = 1.0 / wk.mass[j + 1] + np.where(a > 0, 1.0 / wk.mass[a], 0.0)
     omega = np.sqrt(m.link_props[j, LP_EA] / m.length[j] * inv)
     return float(2.0 * np.pi / omega.max())
+
+
+def configure(pr: Prepared, y: np.ndarray) -> None:
+    """Write the re-locking's tolerance and time constant (tocabs.core.relock) for the state y into the slack
+    record, before anything evaluates a locked link."""
+    if pr.layout.n_slack == 0:
+        return
+    rec = pr.work.slack_rec
+    rec[:, SREC_TOL] = RELOCK_TOLERANCE
+    rec[:, SREC_TAU] = 1.0  # provisional: lock_time evaluates y, whose locked links need one
+    rec[:, SREC_TAU] = lock_time(pr, y)
 
 
 def lock_time(pr: Prepared, y: np.ndarray) -> float:
@@ -146,8 +155,7 @@ def carry(old: Prepared, y_old: np.ndarray, new: Prepared, y_new: np.ndarray, ol
             rec[i] = old.work.slack_rec[k]
         elif mode != SL_TAUT:
             st[i] = (mode, 0.0, 0.0, tension * m.length[j] / m.link_props[j, LP_EA])
-    rec[:, SREC_TOL] = RELOCK_TOLERANCE
-    rec[:, SREC_TAU] = lock_time(new, y)
+    configure(new, y)
     return y
 
 
