@@ -16,8 +16,10 @@ import numpy as np
 import pytest
 
 import tocabs
+import tocabs.analysis.slack as slack_run
 from tocabs import Cable, CableType, Environment, InitialState, PointBody, Section, System
 from tocabs.model import ModelError, SimulationSettings
+from tocabs.model.ship import Harmonic
 
 G = 9.81
 MASSLESS = 1e-9  # kg/m: the link's mass shifts the peak by ~1e-10 relative
@@ -140,6 +142,113 @@ def test_pendulum_above_horizontal_goes_slack_on_its_own() -> None:
     assert np.ptp(energy) / (G * masses.sum()) < 1e-6  # measured 2.9e-7 at rtol 1e-9
 
 
+def settling(ship: tocabs.Ship | None = None, duration: float = 2.0, dt: float = 0.01) -> tuple[System, InitialState]:
+    """A 4-link, 1 kg/m line with damping BA 600 N s (damping ratio 0.2 of the mass on the line) and the mass
+    dropped 0.1 m, every link free: it bounces three times and settles on its static stretch."""
+    rod = CableType("rod", diameter=1e-3, mass_per_length=1.0, normal_drag=0.0, tangential_drag=0.0,
+                    axial_stiffness=EA, axial_damping=600.0)  # fmt: skip
+    settings = SimulationSettings(duration=duration, output_interval=dt, start="straight", rtol=1e-8, atol=1e-8)
+    env = Environment(fluid="vacuum")
+    system = System((Cable("rod", (Section("rod", L, 4),), body="m"),), (rod,), (PointBody("m", M),),
+                    environment=env, simulation=settings, ship=ship or tocabs.Ship())  # fmt: skip
+    d = np.tile([0.0, 0.0, 1.0], (4, 1))
+    slack = np.zeros((4, 4))
+    slack[:, 0] = 1.0
+    slack[0, 1] = -0.1
+    return system, InitialState(d, np.zeros_like(d), slack=slack)
+
+
+def test_settled_line_relocks_on_its_static_stretch(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Once the bounces have died out the free links lock rigid again (docs/slack.md, re-locking): the
+    locked chords hold the analytic static stretch l (1 + g m_below / EA) and tensions g m_below (lumped
+    masses below each link; measured 6e-14 and 2e-15 relative); the snaps before are those of the run that
+    never re-locks, bit for bit; the two runs' tensions differ by at most 0.6 % of M g (locking changes no
+    tension by more than its 1 % tolerance) and the mass's position by 0.9 % of the static stretch;
+    the run takes 1938 steps instead of 4777 (the locked links' steps are not held by their axial modes)."""
+    system, initial = settling()
+    locked = tocabs.simulate(system, initial=initial)
+    monkeypatch.setattr(slack_run, "RELOCK_TOLERANCE", 0.0)
+    elastic = tocabs.simulate(system, initial=initial)
+    a, b = locked.dataset, elastic.dataset
+    assert a.slack_relocks.values.tolist() == [1, 1, 1, 1]
+    assert b.slack_relocks.values.tolist() == [0, 0, 0, 0]
+    np.testing.assert_array_equal(a.slack_episodes.values, b.slack_episodes.values)
+    np.testing.assert_array_equal(a.snap_tension.values, b.snap_tension.values)
+    link = L / 4
+    below = M + link * (3 - np.arange(4)) + 0.5 * link
+    np.testing.assert_allclose(a.link_tension.values[-1], G * below, rtol=1e-9)
+    stretch = link * G * below / EA
+    np.testing.assert_allclose(a.link_length.values[-1] - link, stretch, rtol=1e-6)
+    assert np.max(np.abs(a.link_tension.values - b.link_tension.values)) < 0.015 * M * G
+    z = a.node_position.values[:, -1, 2] - b.node_position.values[:, -1, 2]
+    assert np.max(np.abs(z)) < 0.02 * stretch.sum()
+    assert locked.stats["n_steps"] < 0.6 * elastic.stats["n_steps"]
+    assert float(a.link_tension.min()) >= 0.0
+
+
+def test_run_continued_from_a_locked_state_stays_locked() -> None:
+    """A run started from the final state of one that ended locked (mode 2 in InitialState.slack): the
+    links stay locked on the static stretch, tensions g m_below (self-consistency)."""
+    system, initial = settling()
+    first = tocabs.simulate(system, initial=initial)
+    assert first.final_state.slack[:, 0].tolist() == [2.0] * 4
+    again = tocabs.simulate(system, initial=first.final_state, duration=0.5)
+    assert again.ok, again.status
+    link = L / 4
+    below = M + link * (3 - np.arange(4)) + 0.5 * link
+    np.testing.assert_allclose(again.dataset.link_tension.values, np.tile(G * below, (51, 1)), rtol=1e-9)
+    assert again.final_state.slack[:, 0].tolist() == [2.0] * 4
+
+
+def test_unknown_slack_mode_in_the_initial_state_names_the_key() -> None:
+    system, initial = settling()
+    slack = np.array(initial.slack)
+    slack[1, 0] = 3.0
+    with pytest.raises(ModelError) as err:
+        tocabs.simulate(system, initial=InitialState(initial.directions, initial.rates, slack=slack))
+    assert str(err.value).startswith("initial.slack")
+    assert "modes 0 (taut), 1 (free) or 2 (locked)" in str(err.value)
+
+
+def test_settled_line_relocks_with_the_implicit_method(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The same with ros34pw2 (rtol 1e-6), which treats the slack block explicitly: it locks once, holds the
+    static stretch and tensions (measured 6e-14 and 2e-15), and takes 2969 steps instead of 7621."""
+    system, initial = settling()
+    locked = tocabs.simulate(system, initial=initial, method="ros34pw2", rtol=1e-6, atol=1e-6)
+    monkeypatch.setattr(slack_run, "RELOCK_TOLERANCE", 0.0)
+    elastic = tocabs.simulate(system, initial=initial, method="ros34pw2", rtol=1e-6, atol=1e-6)
+    a = locked.dataset
+    assert a.slack_relocks.values.tolist() == [1, 1, 1, 1]
+    link = L / 4
+    below = M + link * (3 - np.arange(4)) + 0.5 * link
+    np.testing.assert_allclose(a.link_tension.values[-1], G * below, rtol=1e-9)
+    np.testing.assert_allclose(a.link_length.values[-1] - link, link * G * below / EA, rtol=1e-6)
+    assert locked.stats["n_steps"] < 0.6 * elastic.stats["n_steps"]
+
+
+def test_locked_line_goes_slack_again_at_the_next_slack(monkeypatch: pytest.MonkeyPatch) -> None:
+    """After the re-lock the tow point heaves (0.1 m at 0.5 s from t = 1.5 s: peak acceleration 1.6 g): the
+    locked links go free at the first negative tension and snap as the run that never re-locked does:
+    the same 8 / 8 / 8 / 7 slack episodes, slack fractions within 0.012 and peak tensions within 3.6 %
+    (measured), never in compression. The difference is the axial resonance a locked line leaves out: the
+    heave at 12.6 rad/s is 0.19 of the line's axial frequency 67 rad/s, whose dynamic amplification
+    1 / (1 - 0.19^2) - 1 = 3.6 % the locked line does not have (docs/slack.md). Tolerances: 1.5 times."""
+    ship = tocabs.Ship(tow_point_motion=(Harmonic("z", 0.1, 0.5, start=1.5, ramp=0.5),))
+    system, initial = settling(ship, duration=3.0, dt=0.005)
+    locked = tocabs.simulate(system, initial=initial)
+    monkeypatch.setattr(slack_run, "RELOCK_TOLERANCE", 0.0)
+    elastic = tocabs.simulate(system, initial=initial)
+    a, b = locked.dataset, elastic.dataset
+    assert a.slack_relocks.values.tolist() == [1, 1, 1, 1]
+    np.testing.assert_array_equal(a.slack_episodes.values, b.slack_episodes.values)
+    np.testing.assert_allclose(a.slack_fraction.values, b.slack_fraction.values, atol=0.018)
+    late = a.time.values >= 1.5
+    peak_a = a.link_tension.values[late].max(axis=0)
+    peak_b = b.link_tension.values[late].max(axis=0)
+    np.testing.assert_allclose(peak_a, peak_b, rtol=0.055)
+    assert float(a.link_tension.min()) >= 0.0
+
+
 def test_taut_run_is_the_rigid_run() -> None:
     """Self-consistency: a tension-only line that never goes slack gives the rigid line's results bit for
     bit (the slack block adds no error-norm weight and no arithmetic to taut links)."""
@@ -199,12 +308,88 @@ def test_steady_state_and_linearisation_of_tension_only_links_are_the_rigid_ones
     np.testing.assert_allclose(f_elastic, f_rigid, rtol=1e-12)
 
 
-def test_feed_mode_with_tension_only_links_is_refused_naming_the_key() -> None:
-    s = towed(2e7)
-    with pytest.raises(ModelError) as err:
-        System(s.cables, s.cable_types, s.bodies, ship=s.ship,
-               payout=tocabs.Payout("main", tocabs.Schedule.constant(0.0), 5.0, 25.0, mode="feed"))  # fmt: skip
-    assert str(err.value).startswith("payout.mode")
+def feed_lowering(rate: tocabs.Schedule, duration: float, ea: float | None) -> System:
+    """The V5 feed lowering (tests/validation/test_v5_feed.py): 95 m of 2 kg/m cable hanging in vacuum with a
+    100 kg body, its 5 m tow-point link fed between 2 and 12 m; ``ea``: the cable's EA (None: rigid)."""
+    wire = CableType("w", 0.02, 2.0, normal_drag=0.0, tangential_drag=0.0, axial_stiffness=ea)
+    return System(
+        cables=[Cable("c", [Section("w", 5.0, 1), Section("w", 90.0, 9)], body="b")], cable_types=[wire],
+        bodies=[PointBody("b", 100.0)], environment=Environment(fluid="vacuum"),
+        payout=tocabs.Payout("c", rate, min_length=2.0, max_length=12.0, mode="feed"),
+        simulation=SimulationSettings(duration=duration, output_interval=0.01, rtol=1e-8, atol=1e-8),
+    )  # fmt: skip
+
+
+HANGING = InitialState(np.tile([0.0, 0.0, 1.0], (10, 1)), np.zeros((10, 3)))
+
+
+def test_taut_feed_lowering_with_tension_only_links_is_the_rigid_one() -> None:
+    """Self-consistency: the V5 feed lowering (pay out 22 m, then reel in 22 m: two insertions, two
+    removals) with tension-only links that never go slack is the rigid run bit for bit: the slack states
+    carried across each remesh stay taut and add nothing."""
+    rate = tocabs.Schedule((0.0, 1.0, 11.0, 12.0, 13.0, 23.0, 24.0), (0.0, 2.0, 2.0, 0.0, -2.0, -2.0, 0.0))
+    a = tocabs.simulate(feed_lowering(rate, 25.0, 1e8), initial=HANGING)
+    b = tocabs.simulate(feed_lowering(rate, 25.0, None), initial=HANGING)
+    assert a.stats["n_remesh"] == b.stats["n_remesh"] == 4
+    assert a.stats["n_steps"] == b.stats["n_steps"]
+    np.testing.assert_array_equal(a.dataset.link_tension.values, b.dataset.link_tension.values)
+    np.testing.assert_array_equal(a.dataset.node_position.values, b.dataset.node_position.values)
+    assert a.dataset.attrs["slack_links"] == 0
+
+
+def test_feed_lowering_faster_than_free_fall_goes_slack_and_snaps() -> None:
+    """Feed-mode pay-out with tension-only links (docs/slack.md): the winch accelerates the pay-out at 20 m/s^2
+    > g to 4 m/s, so the cable goes slack and the body falls freely until it overtakes the paid-out cable and
+    snaps it tight; a link is inserted while the links are free. The tension-only links never carry
+    compression (the rigid tow-point link may: it is flagged, as in paper mode), the slack record is there for
+    every tension-only link, and while its link is slack the body falls at g (Newton; second differences of
+    its depth: measured 8e-11 relative, the round-off of the second difference is ~1e-9)."""
+    rate = tocabs.Schedule((0.0, 0.2, 3.0, 3.5), (0.0, 4.0, 4.0, 0.0))
+    result = tocabs.simulate(feed_lowering(rate, 4.0, 1e7), initial=HANGING)
+    assert result.ok, result.status
+    assert result.stats["n_remesh"] == 1
+    ds = result.dataset
+    ten = ds.link_tension.values
+    top = np.argmax(~np.isnan(ten), axis=1)  # the variable tow-point link: the first used slot
+    tension_only = ~np.isnan(ten)
+    tension_only[np.arange(len(top)), top] = False
+    assert np.min(ten[tension_only]) >= 0.0
+    used = np.isfinite(ds.slack_fraction.values)
+    assert used.sum() == 10 and np.all(ds.slack_episodes.values[used] >= 1)
+    assert np.nanmax(ds.snap_tension.values) > 5 * (100.0 + 2.0 * 95.0) * G
+    z = ds.node_position.values[:, -1, 2]
+    dt = float(ds.time[1] - ds.time[0])
+    slack = ten[:, -1] == 0.0
+    inner = np.flatnonzero(slack[1:-1] & slack[:-2] & slack[2:]) + 1
+    assert len(inner) > 20
+    acc = (z[inner + 1] - 2 * z[inner] + z[inner - 1]) / dt**2
+    np.testing.assert_allclose(acc, G, rtol=1e-8)
+
+
+def test_link_split_off_while_locked_joins_locked() -> None:
+    """The lowering paid out fast, braked, held until the snap has died out (BA 2.4e5 N s: damping ratio 0.3),
+    then paid out 3.5 m more: the links locked while held, and the link split off the tow-point link joins
+    them locked (at the tow-point link's stretch), with an empty record; the body then hangs at its static
+    tension (100 kg + half its 10 m link) g, measured 2.5e-4 relative 0.5 s after the last brake."""
+    wire = CableType("w", 0.02, 2.0, normal_drag=0.0, tangential_drag=0.0, axial_stiffness=1e7, axial_damping=2.4e5)
+    rate = tocabs.Schedule((0.0, 0.2, 1.0, 1.5, 6.0, 6.5, 10.0, 10.5), (0.0, 4.0, 4.0, 0.0, 0.0, 1.0, 1.0, 0.0))
+    base = feed_lowering(rate, 11.0, None)
+    system = System(base.cables, (wire,), base.bodies, environment=base.environment, payout=base.payout,
+                    simulation=base.simulation)  # fmt: skip
+    result = tocabs.simulate(system, initial=HANGING)
+    assert result.ok, result.status
+    assert result.stats["n_remesh"] == 1
+    ds = result.dataset
+    used = np.isfinite(ds.slack_relocks.values)
+    assert ds.slack_relocks.values[used].tolist() == [0] + [1] * 9  # the split-off link first
+    assert ds.slack_episodes.values[used][0] == 0
+    assert result.final_state.slack[:, 0].tolist() == [2.0] * 10
+    ten = ds.link_tension.values
+    top = np.argmax(~np.isnan(ten), axis=1)
+    tension_only = ~np.isnan(ten)
+    tension_only[np.arange(len(top)), top] = False
+    assert np.min(ten[tension_only]) >= 0.0
+    assert ten[-1, -1] == pytest.approx((100.0 + 10.0) * G, rel=1e-3)
 
 
 def test_cli_summary_says_links_went_slack(tmp_path) -> None:

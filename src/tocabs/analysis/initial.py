@@ -8,7 +8,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from tocabs.core.layout import (
+    SL_FREE,
+    SL_LOCKED,
+    SL_MODE,
     SL_SIZE,
+    SL_TAUT,
     StateLayout,
     body_rates,
     directions,
@@ -74,7 +78,7 @@ class InitialState:
     rigid bodies are numbered as in the result (links: the ``link`` coordinate; bodies: the rigid
     ones in the order of ``system.bodies``). Omitted body arrays mean aligned with M, at rest in M.
     variable_lengths: (K,) lengths of the pay-out links, m (None: as the cable's sections give them).
-    slack: (T, 4) per tension-only link (tocabs.core.slack, layout SL_*): mode (0 taut, 1 free), chord
+    slack: (T, 4) per tension-only link (tocabs.core.slack, layout SL_*): mode (0 taut, 1 free, 2 locked), chord
     minus length m, its rate m/s, pre-stretch m (None: every tension-only link taut).
     """
 
@@ -142,6 +146,9 @@ class InitialState:
             if sl.shape != (lay.n_slack, SL_SIZE) or not np.all(np.isfinite(sl)):
                 raise ModelError(("initial", "slack"), f"array of shape {sl.shape}", f"a finite array of shape "
                                  f"{(lay.n_slack, SL_SIZE)}")  # fmt: skip
+            if not np.all(np.isin(sl[:, SL_MODE], (SL_TAUT, SL_FREE, SL_LOCKED))):
+                raise ModelError(("initial", "slack"), f"modes {sl[:, SL_MODE].tolist()}",
+                                 "modes 0 (taut), 1 (free) or 2 (locked) in column 0")  # fmt: skip
             slack_states(y, lay)[:] = sl
         directions(y, lay)[:] = d @ rot.T
         rates(y, lay)[:] = r @ rot.T

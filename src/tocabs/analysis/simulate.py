@@ -184,6 +184,7 @@ class Run:
             initial = steady_state(self.system).initial_state if cfg.start == "steady" else InitialState.straight(n, nr)
         tp = self.frame(0.0)
         y = initial.state_vector(pr.layout, tp[TP_PSI], tp[TP_PSIDOT], pr.topology.length[pr.arrays.pay_idx])
+        slack.configure(pr, y)  # before the first evaluation: a locked link needs its time constant
         apply_jumps(0.0, y, pr.arrays, pr.drive, pr.work)  # ramp-0 harmonics at t = 0: y is the state just before
         return y
 
@@ -208,8 +209,12 @@ class Run:
     def remesh(self) -> None:
         """Split or merge the tow-point link (feed-mode pay-out); actuator commands carry over."""
         commands = self.pr.drive.srf_cmd.copy()
-        system, self.y = remesh(self.pr.system, self.pr.topology, self.pr.layout, self.y, self.t)
+        old, y = self.pr, self.y
+        stretch, rate = slack.stretches(old, y)  # tension-only links (docs/slack.md): their chords and records
+        system, y_new = remesh(old.system, old.topology, old.layout, y, self.t, stretch=stretch, stretch_rate=rate)
         self.pr = prepare(system)
+        self.y = slack.carry(old, y, self.pr, y_new, self.slots.link_slots(old.topology),
+                             self.slots.link_slots(self.pr.topology))  # fmt: skip
         self.pr.drive.srf_cmd[:] = commands
         self.remeshes += 1
 
