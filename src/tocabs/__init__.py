@@ -27,6 +27,7 @@ _HOMES = {
     "steady_state": "tocabs.analysis.steady",
     "load_case": "tocabs.case",
     "sweep": "tocabs.sweeps",
+    "spectral_response": "tocabs.sea.spectral",
     **dict.fromkeys(
         ["Anchor", "BranchPoint", "Cable", "CableType", "Environment", "Harmonic", "LiftingSurface", "ModelError",
          "Payout", "PointBody", "RigidBody", "Schedule", "Seabed", "Section", "Ship", "ShipMotion",
@@ -68,6 +69,7 @@ __all__ = [
     "linearize",
     "load_case",
     "simulate",
+    "spectral_response",
     "steady_state",
     "sweep",
 ]
@@ -113,4 +115,5 @@ if TYPE_CHECKING:
         System,
         Waves,
     )
+    from tocabs.sea.spectral import spectral_response
     from tocabs.sweeps import sweep
