@@ -3,6 +3,7 @@ translation plus rotation x offset, at the encounter frequency; RAO tables and t
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -11,7 +12,7 @@ import pytest
 
 from tocabs import Cable, CableType, ModelError, Section, Ship, ShipMotion, System, Waves
 from tocabs.case import CaseError, load_case, load_case_text
-from tocabs.core.layout import TP_POS, TP_SIZE, TP_VEL
+from tocabs.core.layout import TP_ACC, TP_POS, TP_SIZE, TP_VEL
 from tocabs.core.motion import frame_motion
 from tocabs.core.prepared import prepare
 from tocabs.sea import wavenumber
@@ -32,11 +33,12 @@ def rao_rows(headings_deg, motion: int, amplitude: float, phase: float = 0.0) ->
 
 
 def ship_in_waves(motion: ShipMotion, heading: float, direction: float, speed: float = 2.0) -> System:
+    """The vessel's RAO motion evaluated exactly at every call (kinematics_interval 0; its grid is tested apart)."""
     return System(
         cables=[Cable("main", [Section("wire", 10.0, 2)])],
         cable_types=[CableType("wire", 0.02, 1.0)],
         ship=Ship(speed=speed, heading=heading, tow_point=(-40.0, 0.0, 3.0), motion=motion),
-        waves=Waves(spectrum="regular", height=2.0, period=8.0, direction=direction, ramp=0.0),
+        waves=Waves(spectrum="regular", height=2.0, period=8.0, direction=direction, ramp=0.0, kinematics_interval=0.0),
     )
 
 
@@ -139,3 +141,27 @@ def test_the_example_survey_tow_enters_its_sea_smoothly() -> None:
     ramp, rest = ten[t <= 18.0], ten[t >= 36.0]
     assert np.abs(ramp - steady).max() <= np.abs(rest - steady).max()
     assert rest.std() > 0.02 * rest.mean()  # the sea state is felt: several per cent of the mean tension
+
+
+def test_the_vessel_motion_grid_follows_the_exact_motion() -> None:
+    """The tabulated RAO motion (default grid, cubic Hermite) against the exact evaluation over a run of the example
+    survey tow (200 components, bow-quartering head seas, the tow point 28 m aft): the largest difference of the
+    tow point's displacement, velocity and acceleration over 240 s, each relative to the largest excursion from
+    its mean, is below the grid's error bound 1e-3 of the acceleration scale (measured: 7.6e-5, 1.4e-4 and
+    3.2e-4 with the grid's 0.356 s)."""
+    system = load_case(EXAMPLES / "survey_tow_sea_state.toml")
+    exact = dataclasses.replace(system, waves=dataclasses.replace(system.waves, kinematics_interval=0.0))
+    grid, ref = prepare(system), prepare(exact)
+    assert grid.arrays.rao_grid.shape[0] > 100 and ref.arrays.rao_grid.shape[0] == 0
+    a, b = np.zeros(TP_SIZE), np.zeros(TP_SIZE)
+    got, want = [], []
+    for t in np.arange(0.0, 240.0, 0.0537):
+        frame_motion(t, grid.arrays, grid.drive, a)
+        frame_motion(t, ref.arrays, ref.drive, b)
+        got.append(a.copy())
+        want.append(b.copy())
+    got, want = np.array(got), np.array(want)
+    for k, name in ((TP_POS, "displacement"), (TP_VEL, "velocity"), (TP_ACC, "acceleration")):
+        block = want[:, k : k + 3]
+        err = np.abs(got[:, k : k + 3] - block).max() / np.abs(block - block.mean(axis=0)).max()
+        assert err < 1e-3, (name, err)

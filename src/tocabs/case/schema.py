@@ -353,7 +353,8 @@ class WavesCase(_Table):
         None, description="build-up time of the sea from t = 0 (default 2 peak periods)"
     )
     kinematics_interval: NonNegativeTime | None = Field(
-        None, description="time grid of the wave kinematics (default: interpolation error 1e-3; 0: every evaluation)"
+        None, description="time grid of the wave kinematics and the vessel's RAO motion (default: interpolation "
+        "error 1e-3; 0: every evaluation)"
     )
 
 

@@ -40,6 +40,7 @@ from tocabs.core.layout import (
     SEA_DEPTH,
     SEA_INTERVAL,
     SEA_RAMP,
+    SEA_RAO_DT,
     SEA_SIZE,
     SEA_TRACK_DT,
     SEA_Z,
@@ -58,11 +59,13 @@ from tocabs.core.layout import (
     state_layout,
 )
 from tocabs.core.topology import Topology
-from tocabs.core.waves import ship_track, wave_arrays
+from tocabs.core.vessel import VESSEL_COLUMNS, VESSEL_ROWS, vessel_interval
+from tocabs.core.waves import ship_track, vessel_grid, wave_arrays
 from tocabs.model import System
 from tocabs.model.rigid import FORCES, MOTIONS, RigidBody
 from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA, body_contact_law
 from tocabs.model.ship import AXES
+from tocabs.model.waves import INTERPOLATION_ERROR
 
 TRACK_DT = 0.5  # s: spacing of the ship-track grid (cubic Hermite in between: errors ~1e-9 m in a turn)
 
@@ -70,7 +73,7 @@ ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node"
+    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -81,7 +84,8 @@ Arrays.__doc__ = (
     "wave (M, WV_SIZE), sea (SEA_SIZE,), track (G, TRK_SIZE): the sea state's components, record and ship track "
     "(tocabs.core.waves; no rows without waves); rao (M, H + 1, 12), rao_hdg (H + 1,), rao_ref (3,): the vessel's "
     "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without); "
-    "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass)."
+    "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass); "
+    "rao_grid (G, 12): the tow point's RAO motion tabulated for the run (tocabs.core.vessel; no rows without)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -263,7 +267,8 @@ def sea_arrays(system: System, *, steady: bool = False) -> dict[str, np.ndarray]
     waves = system.waves
     sea = np.zeros(SEA_SIZE)
     sea[SEA_TRACK_DT] = TRACK_DT
-    none = {"rao": np.zeros((0, 2, 12)), "rao_hdg": np.zeros(2), "rao_ref": np.zeros(3)}
+    none = {"rao": np.zeros((0, 2, 12)), "rao_hdg": np.zeros(2), "rao_ref": np.zeros(3),
+            "rao_grid": np.zeros((0, VESSEL_COLUMNS))}  # fmt: skip
     if waves is None or steady:
         return {"wave": np.zeros((0, WV_SIZE)), "sea": sea, "track": np.zeros((1, TRK_SIZE)), **none}
     env = system.environment
@@ -285,7 +290,17 @@ def sea_arrays(system: System, *, steady: bool = False) -> dict[str, np.ndarray]
         heads, h = ship.motion.transfer(wave[:, WV_OMEGA])
         rao = np.zeros((len(wave), len(heads), 12))
         rao[:, :, 0::2], rao[:, :, 1::2] = h.real, h.imag
-        none = {"rao": rao, "rao_hdg": heads, "rao_ref": np.asarray(ship.motion.reference_point, dtype=np.float64)}
+        ref = np.asarray(ship.motion.reference_point, dtype=np.float64)
+        tp0 = np.asarray(ship.tow_point, dtype=np.float64)
+        given = waves.kinematics_interval
+        top = float(np.max(np.abs(speed_v)))
+        h_rao = vessel_interval(wave, rao, ref, tp0, top, INTERPOLATION_ERROR) if given is None else float(given)
+        sea[SEA_RAO_DT] = h_rao
+        rows = min(int(np.ceil(system.simulation.duration / h_rao)) + 2, VESSEL_ROWS) if h_rao > 0 else 0
+        grid = np.zeros((rows, VESSEL_COLUMNS))
+        vessel_grid(h_rao, speed_t, speed_v, speed_h, head_t, head_v, head_h, wave, sea, track, rao, heads, ref, tp0,
+                    grid)  # fmt: skip
+        none = {"rao": rao, "rao_hdg": heads, "rao_ref": ref, "rao_grid": grid}
     return {"wave": wave, "sea": sea, "track": track, **none}
 
 

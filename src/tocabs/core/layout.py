@@ -181,8 +181,9 @@ ANC_NODE, ANC_POS, ANC_K, ANC_C, ANC_SIZE = 0, 1, 4, 5, 6
 # phase rad, cosine and sine of the direction travelled to, exp(-2 k h) (0 in deep water), 1 / (1 - exp(-2 k h))
 WV_AMP, WV_OMEGA, WV_K, WV_PHASE, WV_COS, WV_SIN, WV_E2, WV_C, WV_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
 # sea record sea (SEA_SIZE,): ramp s, kinematics interval s (0: exact at every evaluation), water depth below the
-# mean surface m (0: deep water), z of the mean surface in R m, spacing of the ship-track grid s
-SEA_RAMP, SEA_INTERVAL, SEA_DEPTH, SEA_Z, SEA_TRACK_DT, SEA_SIZE = 0, 1, 2, 3, 4, 5
+# mean surface m (0: deep water), z of the mean surface in R m, spacing of the ship-track grid s, spacing of the
+# vessel-motion grid rao_grid s (0: exact at every evaluation; tocabs.core.vessel)
+SEA_RAMP, SEA_INTERVAL, SEA_DEPTH, SEA_Z, SEA_TRACK_DT, SEA_RAO_DT, SEA_SIZE = 0, 1, 2, 3, 4, 5, 6
 # ship track track (G, TRK_SIZE) on an even grid from t = 0: X, Y of M's origin in R m and their rates m/s
 TRK_POS, TRK_VEL, TRK_SIZE = 0, 2, 4
 # the sea at the kinematics points (link midpoints, then point bodies, then rigid-body mass centres),

@@ -134,7 +134,7 @@ def tow_point(t, speed_t, speed_v, speed_h, head_t, head_v, head_h, tp0, harm, o
 @njit(cache=True, inline="always")
 def frame_motion(t, m, dr, out):
     """Tow-point kinematics of the model m (tocabs.core.arrays.Arrays) at t with the drive's extra
-    tow-point motion dr.tow (in M), the vessel's RAO motion (tocabs.core.waves.vessel_motion) and extra
+    tow-point motion dr.tow (in M), the vessel's RAO motion (tocabs.core.vessel.vessel_motion) and extra
     speed dr.speed added, into out (layout TP_*)."""
     tow_point(t, m.speed_t, m.speed_v, m.speed_h, m.head_t, m.head_v, m.head_h, m.tp0, m.harm, out)
     psi, psid = out[TP_PSI], out[TP_PSIDOT]
@@ -145,7 +145,8 @@ def frame_motion(t, m, dr, out):
     a0, a1, a2 = dr.tow[TOW_ACC], dr.tow[TOW_ACC + 1], dr.tow[TOW_ACC + 2]
     du, dud = dr.speed[SPEED_VALUE], dr.speed[SPEED_RATE]
     if m.rao.shape[0] > 0:  # the vessel's motion in the sea from its RAOs (tocabs.core.vessel), ramped in
-        e = vessel_motion(t, psi, psid, out[TP_SPEED], m.wave, m.sea, m.track, m.rao, m.rao_hdg, m.rao_ref, m.tp0)
+        e = vessel_motion(t, psi, psid, out[TP_SPEED], m.wave, m.sea, m.track, m.rao, m.rao_hdg, m.rao_ref, m.tp0,
+                          m.rao_grid)
         r, rd, rdd = 1.0, 0.0, 0.0
         ramp = m.sea[SEA_RAMP]
         if ramp > 0.0 and t < ramp:

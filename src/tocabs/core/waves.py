@@ -54,7 +54,7 @@ from tocabs.core.layout import (
     WV_SIZE,
 )
 from tocabs.core.motion import blended, smootherstep
-from tocabs.core.vessel import _hermite, track_at
+from tocabs.core.vessel import VESSEL_COLUMNS, _hermite, track_at, vessel_exact
 from tocabs.sea.kinematics import wavenumber
 
 DECAY = 1e-6  # depth factor below which a component (and every shorter one) is left out at a point
@@ -278,3 +278,16 @@ def wave_arrays(components, depth: float | None, gravity: float) -> np.ndarray:
     out[:, WV_E2] = e2
     out[:, WV_C] = 1.0 if depth is None else 1.0 / -np.expm1(-2.0 * k * depth)
     return out
+
+
+@njit(cache=True)
+def vessel_grid(h, speed_t, speed_v, speed_h, head_t, head_v, head_h, wave, sea, track, rao, rao_hdg, ref, tp0, out):
+    """The tow point's RAO motion (tocabs.core.vessel.vessel_exact, unramped) at t = i h into the rows of out
+    (G, VESSEL_COLUMNS), with the blended speed and heading schedules at each t (as tocabs.core.motion.tow_point)."""
+    for i in range(out.shape[0]):
+        t = i * h
+        psi, psid, _ = blended(t, head_t, head_v, head_h)
+        u = blended(t, speed_t, speed_v, speed_h)[0]
+        e = vessel_exact(t, psi, psid, u, wave, sea, track, rao, rao_hdg, ref, tp0)
+        for q in range(VESSEL_COLUMNS):
+            out[i, q] = e[q]

@@ -31,9 +31,10 @@ class Waves:
     and period s. direction: where the waves travel to, rad from X towards Y of R; spreading: exponent
     n of a cos^n directional spreading about it (DNV-RP-C205 3.5.8), or None (long-crested).
     ramp: s, the build-up time of the kinematics from t = 0 (default two peak periods);
-    kinematics_interval: s, the time grid on which the kinematics are evaluated and interpolated
-    (default: cubic Hermite error of the wave acceleration below INTERPOLATION_ERROR of its scale, at most a
-    quarter of the shortest period; 0: evaluated at every right-hand side).
+    kinematics_interval: s, the time grid on which the kinematics, and the vessel's RAO motion, are evaluated and
+    interpolated (default: cubic Hermite error of the wave acceleration below INTERPOLATION_ERROR of its scale, at
+    most a quarter of the shortest period; the RAO motion by the same rule at its encounter frequencies,
+    tocabs.core.vessel.vessel_interval; 0: evaluated at every right-hand side).
     """
 
     spectrum: str | tuple[tuple[float, float], ...] = "jonswap"
