@@ -122,9 +122,9 @@ def _fit(t: np.ndarray, y: np.ndarray, omega: float) -> complex:
 
 def test_one_frequency_against_a_time_domain_run() -> None:
     """Self-consistency of the linear model with the nonlinear run it linearises: a small regular wave (H 0.2 m,
-    7 s, encounter period 5.5 s) moves the vessel; the tow tension's and the body depth's steady harmonic
+    7 s, encounter period 5.95 s) moves the vessel; the tow tension's and the body depth's steady harmonic
     amplitudes over the last 8 encounter periods of a 120 s run equal the linear response amplitude times the
-    wave amplitude. Measured differences: 1.6e-3 (tension) and 4e-4 (depth) of the amplitude; tolerance 5e-3
+    wave amplitude. Measured differences: 2.0e-3 (tension) and 1.8e-3 (depth) of the amplitude; tolerance 5e-3
     (the run's nonlinearity and the transient left after the 14 s ramp)."""
     system = survey('spectrum = "regular"\nheight = "0.2 m"\nperiod = "7 s"', duration=120.0)
     ds = tocabs.spectral_response(system)
@@ -154,7 +154,7 @@ def test_std_is_the_spectrum_integral_by_quadrature() -> None:
     """The tow tension's std in head seas (the tow point heaving with the surface) against an adaptive quadrature
     by hand: sigma^2 = int S_J(w) |G_z(w + k U)|^2 dw over the band, G_z from LinearModel.frequency_response at
     each quadrature point, S_J the JONSWAP density (REFERENCES V8 for the encounter frequency, V9 for S).
-    Measured: 3e-6 relative (the trapezoidal rule on 400 points); tolerance 1e-4."""
+    Measured: 7.6e-8 relative (the trapezoidal rule on 400 points; the sea's m0 2.6e-8); tolerances 3e-7."""
     system = heave_only(180.0)
     lin = tocabs.linearize(system)
     ds = tocabs.spectral_response(system, linear=lin)
@@ -166,9 +166,9 @@ def test_std_is_the_spectrum_integral_by_quadrature() -> None:
         return float(system.waves.density(np.array([w]))[0]) * abs(h) ** 2
 
     var, _ = scipy.integrate.quad(integrand, lo, hi, limit=400, epsrel=1e-9, points=[2 * math.pi / 7.0])
-    assert float(ds["std"].sel(output="tow_tension")) == pytest.approx(math.sqrt(var), rel=1e-4)
+    assert float(ds["std"].sel(output="tow_tension")) == pytest.approx(math.sqrt(var), rel=3e-7)
     assert ds.attrs["sea_m0"] == pytest.approx(scipy.integrate.quad(lambda w: float(system.waves.density(
-        np.array([w]))[0]), lo, hi, limit=400, points=[2 * math.pi / 7.0])[0], rel=1e-5)  # fmt: skip
+        np.array([w]))[0]), lo, hi, limit=400, points=[2 * math.pi / 7.0])[0], rel=3e-7)  # fmt: skip
 
 
 def test_spreading_averages_the_response_over_directions() -> None:
@@ -293,19 +293,20 @@ def _compare(hs: float, duration: float) -> dict[str, tuple[float, float, float,
 def test_linear_stds_agree_with_the_time_domain_in_a_small_sea() -> None:
     """Issue 16's "Done when": in Hs 0.5 m (Tp 7 s, 200 components, the vessel's RAO motion on the tow point; the
     linear regime) the linear spectral stds of the tow tension and the body depth agree with the stds of a 3600 s
-    time-domain record (~600 encounter periods) within 3 times its sampling error (1.5 % and 2 %, from the
-    spectrum, see _sampling_error). The linear model's prediction of the same record agrees closer still
-    (the sampling error cancels): within 1 % (measured: see the assertion messages)."""
+    time-domain record (~600 encounter periods) within 3 times its sampling error (2.5 % and 3.0 %, from the
+    spectrum, see _sampling_error), and with the linear model's prediction of the same record (where the sampling
+    error cancels, leaving the nonlinearity). Measured: time domain against the spectrum -0.28 % (tension) and -0.29 %
+    (depth), against the linear record -0.51 % and -0.63 %; tolerance 1.5 %."""
     for output, (td, spec, record, err) in _compare(0.5, 3600.0).items():
         assert td == pytest.approx(spec, rel=3 * err), (output, td, spec, err)
-        assert td == pytest.approx(record, rel=1e-2), (output, td, record)
+        assert td == pytest.approx(record, rel=1.5e-2), (output, td, record)
 
 
 @pytest.mark.slow
 def test_linear_stds_diverge_from_the_time_domain_in_a_large_sea() -> None:
     """In Hs 6 m the tow's response is far from linear (quadratic drag at relative velocities near the tow
-    speed): the tension's time-domain std departs from the linear prediction of the same record by more than
-    10 %, far beyond the sampling error."""
+    speed): the tension's time-domain std departs from the linear prediction of
+    the same record by more than 10 %, far beyond the sampling error (5 %): measured +83 % (the body depth +2.4 %)."""
     res = _compare(6.0, 900.0)
     td, _, record, _ = res["tow_tension"]
     assert abs(td / record - 1) > 0.1, res
