@@ -703,3 +703,43 @@ def harmonic_fit(t: np.ndarray, y: np.ndarray, period: float, harmonics: int = 2
 def wrap(angle: float) -> float:
     """Angle wrapped into (-pi, pi]."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+# -- a sea state's vessel motion on the tow point (issue 16) ----------------------------------------------
+
+
+@dataclass(frozen=True)
+class RampedCase(CrossCase):
+    """A CrossCase whose tow-point harmonics ramp in as tocabs ramps them: r((t - start) / ramp) times each
+    harmonic, r the smootherstep 10 s^3 - 15 s^4 + 6 s^5 (tocabs.model.ship.Harmonic), so that MoorDyn's coupled
+    point follows the tocabs tow point exactly at every coupling time."""
+
+    def tow_point(self, t: np.ndarray | float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        t = np.asarray(t, dtype=np.float64)
+        pos = np.zeros((*t.shape, 3))
+        vel = np.zeros_like(pos)
+        acc = np.zeros_like(pos)
+        pos[..., 2] = self.tow_depth
+        for h in self.motion:
+            k = "xyz".index(h.axis)
+            w = 2.0 * math.pi / h.period
+            tau = np.maximum(t - h.start, 0.0)
+            arg = w * tau + h.phase
+            b, bd, bdd = h.amplitude * np.sin(arg), h.amplitude * w * np.cos(arg), -h.amplitude * w * w * np.sin(arg)
+            s = np.clip(tau / h.ramp, 0.0, 1.0) if h.ramp > 0 else np.ones_like(tau)
+            r = s**3 * (10.0 - 15.0 * s + 6.0 * s * s)
+            rd = np.where(s < 1.0, 30.0 * s * s * (1.0 - s) ** 2 / h.ramp, 0.0) if h.ramp > 0 else 0.0 * s
+            rdd = np.where(s < 1.0, 60.0 * s * (1.0 - s) * (1.0 - 2.0 * s) / h.ramp**2, 0.0) if h.ramp > 0 else 0.0 * s
+            on = t >= h.start
+            pos[..., k] += np.where(on, r * b, 0.0)
+            vel[..., k] += np.where(on, rd * b + r * bd, 0.0)
+            acc[..., k] += np.where(on, rdd * b + 2.0 * rd * bd + r * bdd, 0.0)
+        return pos, vel, acc
+
+
+def sea_state_tow(links: int, motion: tuple[Harmonic, ...]) -> RampedCase:
+    """The towed line of TOWED (100 m, 2 m/s, 200 kg body, tow point 20 m deep) with its tow point moved by
+    ``motion``: the harmonics of a sea state's vessel motion (tocabs.sea.spectral.tow_point_harmonics)."""
+    fields = {f: getattr(TOWED, f) for f in TOWED.__dataclass_fields__}
+    fields.update(name=f"towed line in a sea state, {links} links", links=links, motion=motion)
+    return RampedCase(**fields)
