@@ -1,19 +1,23 @@
-"""Sea-state benchmarks: the cost of wave kinematics on a 50-link tow in a 200-component sea.
+"""Sea-state benchmarks: the cost of wave kinematics and of the vessel's RAO motion on a 50-link tow in a
+200-component sea.
 
-Run: python benchmarks/bench_sea.py          (prints a table; nothing here is a unit test)
+Run: python benchmarks/bench_sea.py          (prints tables; nothing here is a unit test)
 
 1. Right-hand-side cost of a 50-link, 500 m tow with a point body in still water, in a JONSWAP sea
    (Hs 2.5 m, Tp 9 s, 200 components) with the kinematics evaluated exactly at every right-hand side
-   (kinematics_interval = 0), and with the default time grid; timed inside a compiled loop whose time
-   advances 1 ms per evaluation, as an explicit run's stages do.
+   (kinematics_interval = 0) and with the default time grid, and with the vessel moving in that sea from the
+   example RAO table (examples/survey_vessel_rao.csv, tow point 28 m aft) with its motion evaluated exactly
+   and from its tabulated grid; timed inside a compiled loop whose time advances 1 ms per evaluation, as an
+   explicit run's stages do.
 2. 120 s of the tow from its steady state (3 m/s, tow point 5 m deep): wall time and real-time factor
-   in still water and in the sea (default grid, and exact), and the tow tension's difference between
-   the grid and the exact kinematics (std of the difference over the std of the tension).
+   in still water and in the sea (default grids, and exact), and the tow tension's difference between
+   the grids and the exact evaluation (std of the difference over the std of the tension).
 """
 
 from __future__ import annotations
 
 import time
+from pathlib import Path
 
 import numpy as np
 from numba import njit
@@ -21,17 +25,19 @@ from numba import njit
 import tocabs
 from tocabs import Cable, CableType, PointBody, Section, Ship, SimulationSettings, System, Waves
 from tocabs.analysis.initial import InitialState
-from tocabs.core.layout import ST_EVALS
+from tocabs.core.layout import SEA_RAO_DT, ST_EVALS
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import evaluate
 
+MOTION = tocabs.load_case(Path(__file__).parents[1] / "examples" / "survey_tow_sea_state.toml").ship.motion
 
-def tow(waves: Waves | None, duration: float = 120.0) -> System:
+
+def tow(waves: Waves | None, duration: float = 120.0, *, rao: bool = False) -> System:
     return System(
         cables=[Cable("main", [Section("armored", 500.0, 50)], body="fish")],
         cable_types=[CableType("armored", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
         bodies=[PointBody("fish", 500.0, volume=0.1, drag_area=0.5)],
-        ship=Ship(speed=3.0, tow_point=(0.0, 0.0, 5.0)),
+        ship=Ship(speed=3.0, tow_point=(-28.0 if rao else 0.0, 0.0, 5.0), motion=MOTION if rao else None),
         simulation=SimulationSettings(duration=duration, output_interval=0.5),
         waves=waves,
     )
@@ -50,10 +56,16 @@ def _rhs_loop(count, y, dydt, m, dr, wk):
     return acc
 
 
-def rhs_cost(system: System) -> tuple[float, float]:
-    """Seconds per right-hand side, and wave-field evaluations per right-hand side."""
+def rhs_cost(system: System, *, exact_vessel: bool = False) -> tuple[float, float]:
+    """Seconds per right-hand side, and wave-field evaluations per right-hand side (exact_vessel: the RAO motion
+    evaluated at every right-hand side instead of from its grid)."""
     pr = prepare(system)
     m, dr, wk = pr.arrays, pr.drive, pr.work
+    if exact_vessel:
+        record = m.sea.copy()
+        record[SEA_RAO_DT] = 0.0
+        record.flags.writeable = False  # as the prepared arrays: the same compiled types
+        m = m._replace(sea=record)
     n = pr.layout.n_links
     d = np.tile([-np.cos(0.5), 0.0, np.sin(0.5)], (n, 1))
     y = InitialState(d, np.zeros((n, 3))).state_vector(pr.layout, 0.0, 0.0)
@@ -72,20 +84,26 @@ def rhs_cost(system: System) -> tuple[float, float]:
 
 
 def runs() -> list[tuple[str, float, float, int, float]]:
-    """(setting, wall s, x real time, rhs, tension difference to exact / tension std) per setting."""
+    """(setting, wall s, x real time, rhs, tension difference to its exact setting / tension std) per setting."""
     settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
     rows = []
-    exact = None
-    for name, waves in (("exact kinematics (interval 0)", sea(0.0)), ("default grid", sea()), ("still water", None)):
+    exact = {}
+    settings = (
+        ("sea, exact kinematics (interval 0)", sea(0.0), False),
+        ("sea, default grid", sea(), False),
+        ("sea + RAO vessel motion, exact (interval 0)", sea(0.0), True),
+        ("sea + RAO vessel motion, default grids", sea(), True),
+        ("still water", None, False),
+    )
+    for name, waves, rao in settings:
         wall = np.inf
         run = None
         for _ in range(2):
-            run = tocabs.simulate(tow(waves), initial=settle)
+            run = tocabs.simulate(tow(waves, rao=rao), initial=settle)
             wall = min(wall, run.stats["wall_time"])
         ten = run.dataset.tow_tension.values
-        if exact is None:
-            exact = ten
-        err = np.std(ten - exact) / np.std(exact)
+        ref = exact.setdefault(rao, ten)
+        err = np.std(ten - ref) / np.std(ref)
         rows.append((name, wall, 120.0 / wall, run.stats["n_rhs"], err))
     return rows
 
@@ -94,8 +112,15 @@ def main() -> None:
     print("right-hand side of a 50-link tow, 200 components")
     print("| sea | us per rhs | field evaluations per rhs |")
     print("| --- | ---: | ---: |")
-    for name, system in (("still water", tow(None)), ("sea, exact", tow(sea(0.0))), ("sea, default grid", tow(sea()))):
-        cost, evals = rhs_cost(system)
+    cases = (
+        ("still water", tow(None), False),
+        ("sea, exact kinematics", tow(sea(0.0)), False),
+        ("sea, default grid", tow(sea()), False),
+        ("sea + RAO vessel motion, exact vessel motion, default kinematics grid", tow(sea(), rao=True), True),
+        ("sea + RAO vessel motion, default grids", tow(sea(), rao=True), False),
+    )
+    for name, system, exact_vessel in cases:
+        cost, evals = rhs_cost(system, exact_vessel=exact_vessel)
         print(f"| {name} | {cost * 1e6:.2f} | {evals:.4f} |")
     print()
     print("120 s from the steady tow (dopri5, rtol 1e-6)")
