@@ -172,21 +172,31 @@ def tow_transfer(lin: LinearModel, omega: np.ndarray, outputs: Sequence[int]) ->
     of M at frequencies omega (F,) rad/s: the tow_x, tow_y, tow_z columns of lin.frequency_response, for many
     frequencies at once.
 
-    On the complex Schur form A = Z T Z^H of the cable block (unitary: as stable as the Hessenberg solve), each
-    frequency's (i w I - T) is triangular, so one back substitution over the states serves every frequency.
+    On the real Schur form A = Z T Z^T of the cable block (orthogonal: as stable as the Hessenberg solve), each
+    frequency's (i w I - T) is block upper triangular (1 x 1 and 2 x 2 diagonal blocks), so one back substitution
+    over the states serves every frequency.
     """
     nx = 2 * lin.n_coordinates
     outs = list(outputs)
-    t, z = scipy.linalg.schur(lin.A[:nx, :nx], output="complex")
+    t, z = scipy.linalg.schur(lin.A[:nx, :nx], output="real")
     s = 1j * np.asarray(omega, dtype=np.float64)
     a, b, c, d = lin.A, lin.B, lin.C[outs], lin.D[outs]
     # a displacement d_k moves the frame states tow_k (d_k) and tow_k_rate (s d_k) and drives the input (s^2 d_k)
-    f = [z.conj().T @ m for m in (a[:nx, nx : nx + 3], a[:nx, nx + 3 : nx + 6], b[:nx, :INPUTS])]
+    f = [z.T @ m for m in (a[:nx, nx : nx + 3], a[:nx, nx + 3 : nx + 6], b[:nx, :INPUTS])]
     x = f[0][:, None, :] + s[None, :, None] * f[1][:, None, :] + (s * s)[None, :, None] * f[2][:, None, :]
-    for i in range(nx - 1, -1, -1):
-        if i < nx - 1:
-            x[i] += np.tensordot(t[i, i + 1 :], x[i + 1 :], axes=1)
-        x[i] /= (s - t[i, i])[:, None]
+    i = nx - 1
+    while i >= 0:
+        j = i - 1 if i > 0 and t[i, i - 1] != 0.0 else i  # the diagonal block is rows j..i
+        rhs = x[j : i + 1] + np.tensordot(t[j : i + 1, i + 1 :], x[i + 1 :], axes=1)
+        if j == i:
+            x[i] = rhs[0] / (s - t[i, i])[:, None]
+        else:  # (s I - T_jj) x = rhs for the 2 x 2 block of a complex pair, by Cramer's rule
+            a11, a22 = (s - t[j, j])[:, None], (s - t[i, i])[:, None]
+            a12, a21 = -t[j, i], -t[i, j]
+            det = a11 * a22 - a12 * a21
+            x[j] = (a22 * rhs[0] - a12 * rhs[1]) / det
+            x[i] = (a11 * rhs[1] - a21 * rhs[0]) / det
+        i = j - 1
     y = np.einsum("oi,ifk->fok", c[:, :nx] @ z, x)
     y += c[None, :, nx : nx + 3] + s[:, None, None] * c[None, :, nx + 3 : nx + 6]
     y += (s * s)[:, None, None] * d[None, :, :INPUTS]
