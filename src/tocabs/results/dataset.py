@@ -20,6 +20,7 @@ from tocabs.core.layout import (
 from tocabs.model import System
 from tocabs.results.contact import contact_variables
 from tocabs.results.samples import Samples
+from tocabs.results.sea_outputs import add_sea
 
 CONVENTIONS = (
     "Frames: R inertial, Z down; M the mean ship frame, x forward, y starboard, z down (depth). "
@@ -204,7 +205,9 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
     ``body_diameter`` (m; a rigid body's spheroid, its diameter from ``spheroid_diameter`` or else from
     its volume; a point body's sphere of its volume, 0 without one) and ``body_attachment`` (body,
     axis; the cable joint from the mass centre in body axes, m); the coordinate ``link_body`` (link;
-    the body at the link's lower end, or ""). Coordinates get no fill value, and
+    the body at the link's lower end, or ""); the coordinate ``body_shape`` (body; spheroid, sphere or
+    vertical_cylinder: a cylinder's length is its height); the sea state (tocabs.results.sea_outputs).
+    Coordinates get no fill value, and
     ``time`` the CF attributes of a time axis.
     """
     env = system.environment
@@ -220,6 +223,7 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
     bodies = {b.name: b for b in system.bodies}
     names = [str(n) for n in ds["body"].values]
     length, diameter, attach = np.zeros(len(names)), np.zeros(len(names)), np.zeros((len(names), 3))
+    shapes = ["sphere"] * len(names)
     for k, name in enumerate(names):
         b = bodies[name]
         sphere = (6.0 * b.volume / np.pi) ** (1.0 / 3.0)
@@ -227,6 +231,10 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
             length[k] = b.length
             diameter[k] = b.spheroid_diameter or np.sqrt(6.0 * b.volume / (np.pi * b.length))
             attach[k] = b.attachment
+            shapes[k] = "spheroid"
+        elif getattr(b, "shape", None) == "vertical_cylinder":  # a floating point body: its own geometry
+            length[k], diameter[k] = b.height, b.diameter
+            shapes[k] = b.shape
         else:
             length[k] = diameter[k] = sphere
     ds["body_length"] = ("body", length, {"units": "m", "long_name": "body length (drawn as a spheroid)"})
@@ -236,6 +244,8 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
         attach,
         {"units": "m", "long_name": "cable joint from the mass centre, body axes"},
     )
+    ds.coords["body_shape"] = ("body", shapes, {"long_name": "what views draw: spheroid, sphere or vertical_cylinder"})
+    add_sea(ds, system)
     link_body = np.full(ds.sizes["link"], "", dtype=object)
     arc = np.nan_to_num(ds["link_arc"].values, nan=-1.0)
     link_cable = ds["link_cable"].values
