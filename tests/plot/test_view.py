@@ -16,7 +16,12 @@ import pytest
 import xarray as xr
 
 import tocabs
-from tocabs.plot.view import DATA_MARK, frame_indices, scene_data, write_view
+from tocabs.case import load_case_text
+from tocabs.core.arrays import sea_arrays
+from tocabs.core.layout import SC_SIZE, SEA_TRACK_DT, SN_ETA
+from tocabs.core.motion import smootherstep
+from tocabs.core.waves import track_at, wave_field
+from tocabs.plot.view import DATA_MARK, SEA_POINTS, SEA_VALUES, frame_indices, scene_data, write_view
 
 ROOT = Path(__file__).parents[2]
 CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
@@ -38,6 +43,47 @@ SIGNATURE = """(() => {
 SHOTS = Path(__file__).parent / "screenshots"  # written by the browser test, for a person to look at
 
 
+# a tow in a sea state through a turn (the waves' phases follow the ship's track), small enough to run in the test
+SEA_CASE = """title = "tow in a sea state, turning"
+[simulation]
+duration = "40 s"
+output_interval = "0.5 s"
+[ship]
+speed = "4 kn"
+heading = [["0 s", "0 deg"], ["10 s", "0 deg"], ["30 s", "40 deg"]]
+tow_point = ["-20 m", "0 m", "0.5 m"]
+[waves]
+spectrum = "jonswap"
+significant_height = "2.5 m"
+peak_period = "8 s"
+direction = "165 deg"
+components = 60
+seed = 3
+[cable_types.armored]
+diameter = "17.3 mm"
+mass_per_length = "1.1 kg/m"
+normal_drag = 1.5
+tangential_drag = 0.01
+[[cables]]
+name = "main"
+sections = [{ type = "armored", length = "300 m", links = 20 }]
+to = "fish"
+[bodies.fish]
+kind = "point"
+mass = "400 kg"
+volume = "0.08 m^3"
+drag_area = "0.6 m^2"
+"""
+# the moored buoy of the examples (a vertical cylinder at the surface, a seabed) in regular waves
+BUOY_WAVES = """
+[waves]
+spectrum = "regular"
+height = "1.5 m"
+period = "7 s"
+direction = "30 deg"
+"""
+
+
 def _f32(b64: str) -> np.ndarray:
     return np.frombuffer(base64.b64decode(b64), dtype="<f4")
 
@@ -46,6 +92,72 @@ def _f32(b64: str) -> np.ndarray:
 def paper() -> xr.Dataset:
     """The paper's example (two branches, two rigid bodies, pay-out), 40 s."""
     return tocabs.simulate(tocabs.load_case(ROOT / "examples" / "kamman_huston_fig6.toml"), duration=40.0).dataset
+
+
+@pytest.fixture(scope="module")
+def sea_system() -> tocabs.System:
+    return load_case_text(SEA_CASE)
+
+
+@pytest.fixture(scope="module")
+def sea(sea_system: tocabs.System) -> xr.Dataset:
+    return tocabs.simulate(sea_system).dataset
+
+
+@pytest.fixture(scope="module")
+def buoy() -> xr.Dataset:
+    text = (ROOT / "examples" / "moored_buoy.toml").read_text().replace('duration = "60 s"', 'duration = "20 s"')
+    # from the still-water equilibrium (the steady solver finds none for the buoy with [waves])
+    calm = tocabs.simulate(load_case_text(text), duration=0.5).final_state
+    return tocabs.simulate(load_case_text(text + BUOY_WAVES), initial=calm).dataset
+
+
+def model_elevation(system: tocabs.System, x: float, y: float, t: float) -> float:
+    """The simulation's surface elevation at (x, y) of R at time t: its kernel wave_field on its own
+    packed components and ship track (tocabs.core.arrays.sea_arrays), times its ramp."""
+    arrays = sea_arrays(system)
+    out = np.zeros(SC_SIZE)
+    wave_field(arrays["wave"], 0.0, 0.0, t, x, y, 0.0, 0.0, 0.0, 0.0, out)
+    return out[SN_ETA] * smootherstep(min(t / system.waves.ramp_time, 1.0))[0]
+
+
+def test_the_page_gets_the_models_surface_elevation(sea: xr.Dataset, sea_system: tocabs.System) -> None:
+    """At grid points of several frames (in the ramp, in the turn, after it) the elevation sent to the
+    page equals the simulation's (float32 rounding: 1e-6 of Hs), with the grid on the axes of R from
+    the ship's position on the model's track; the patch covers the cable at every frame."""
+    data = scene_data(sea, max_frames=60)
+    s, k = data["sea"], data["frames"]
+    gx, gy = np.array(s["x"]), np.array(s["y"])
+    eta = _f32(s["elevation"]).reshape(k, len(gy), len(gx))
+    assert len(gx) * len(gy) <= min(SEA_POINTS, SEA_VALUES // k) and len(gx) > 5 and len(gy) > 5
+    assert s["components"] == 60 and s["z"] == 0.0
+    arrays = sea_arrays(sea_system)
+    times = np.array(data["times"])
+    checked = 0
+    for f in (3, k // 2, k - 1):
+        t = times[f]
+        ox, oy = track_at(t, arrays["track"], arrays["sea"][SEA_TRACK_DT])
+        for i, j in ((0, 0), (len(gy) // 2, len(gx) // 3), (len(gy) - 1, len(gx) - 1)):
+            assert eta[f, i, j] == pytest.approx(model_elevation(sea_system, ox + gx[j], oy + gy[i], t), abs=2.5e-6)
+            checked += 1
+    assert checked == 9 and np.ptp(eta[-1]) > 2.0  # a 2.5 m sea: crests and troughs on the patch
+    assert abs(eta[0]).max() < 1e-9  # t = 0: the ramp starts from a calm surface
+    psi = np.radians(sea["ship_heading"].values[frame_indices(sea.sizes["time"], 60)])[:, None]
+    pos = sea["node_position"].values[frame_indices(sea.sizes["time"], 60)]
+    x = np.cos(psi) * pos[..., 0] - np.sin(psi) * pos[..., 1]
+    y = np.sin(psi) * pos[..., 0] + np.cos(psi) * pos[..., 1]
+    assert gx[0] < x.min() and x.max() < gx[-1] and gy[0] < y.min() and y.max() < gy[-1]
+    assert sea["ship_heading"].values[-1] == pytest.approx(40.0)  # the turn happened
+
+
+def test_a_floating_cylinder_and_the_seabed_reach_the_page(buoy: xr.Dataset) -> None:
+    data = scene_data(buoy, max_frames=50)
+    assert data["body_shape"] == ["vertical_cylinder"]
+    assert (data["body_length"], data["body_diameter"]) == ([3.0], [2.5])  # height, diameter
+    assert data["seabed"] == 50.0 and data["sea"]["components"] == 1
+    ds = buoy.copy()
+    ds.attrs.update(free_surface=2.0)  # the seabed is water_depth below the mean surface
+    assert scene_data(ds, max_frames=5)["seabed"] == 52.0
 
 
 def test_frames_are_evenly_spaced_and_end_at_the_last_sample() -> None:
@@ -140,3 +252,61 @@ def test_replay_in_headless_chromium(paper: xr.Dataset, tmp_path: Path) -> None:
     assert first["drawn"] > 0.005 * first["pixels"], first  # the scene is more than its backdrop
     assert first["hash"] != last["hash"]  # scrubbing changed the scene
     assert "tow tension" in hud and "depressor depth" in hud and "free surface" in hud
+
+
+def _open(pw, page_path: Path, errors: list[str]):
+    browser = pw.chromium.launch(executable_path=CHROMIUM, args=CHROMIUM_ARGS)
+    page = browser.new_page(viewport={"width": 1100, "height": 750})
+    page.on("console", lambda m: errors.append(m.text) if m.type == "error" else None)
+    page.on("pageerror", lambda e: errors.append(str(e)))
+    page.goto(page_path.resolve().as_uri())
+    page.wait_for_function("window.tocabsView && window.tocabsView.ready", timeout=15000)
+    return browser, page
+
+
+def test_sea_state_replay_in_headless_chromium(
+    sea: xr.Dataset, sea_system: tocabs.System, buoy: xr.Dataset, tmp_path: Path
+) -> None:
+    """A sea-state result: no console errors; the page's elevations (read back from its arrays) are the
+    model's; scrubbing changes the surface and the scene; screenshots of two frames and of the moored
+    buoy (a cylinder at the surface, the seabed) go to tests/plot/screenshots/."""
+    sync_playwright = _browser()
+    data = scene_data(sea, max_frames=200)
+    page_path = write_view(sea, tmp_path / "sea.html", max_frames=200)
+    SHOTS.mkdir(exist_ok=True)
+    errors: list[str] = []
+    with sync_playwright() as pw:
+        browser, page = _open(pw, page_path, errors)
+        try:
+            frames = page.evaluate("tocabsView.frames")
+            f = frames - 1
+            ny, nx = page.evaluate("[tocabsView.sea.ny, tocabsView.sea.nx]")
+            i, j = ny // 3, nx // 2
+            got = page.evaluate(f"tocabsView.sea.elevation({f}, {i}, {j})")
+            page.evaluate(f"tocabsView.setFrame({frames // 2})")
+            middle = page.evaluate(SIGNATURE)
+            surface_middle = page.evaluate(f"tocabsView.sea.elevation({frames // 2}, {i}, {j})")
+            page.screenshot(path=str(SHOTS / "replay_sea_middle.png"))
+            page.evaluate(f"tocabsView.setFrame({f})")
+            last = page.evaluate(SIGNATURE)
+            page.screenshot(path=str(SHOTS / "replay_sea_last.png"))
+            hud = page.inner_text("#hud")
+        finally:
+            browser.close()
+        buoy_page = write_view(buoy, tmp_path / "buoy.html")
+        browser, page = _open(pw, buoy_page, errors)
+        try:
+            page.evaluate("tocabsView.setFrame(tocabsView.frames - 1)")
+            buoy_shot = page.evaluate(SIGNATURE)
+            page.screenshot(path=str(SHOTS / "replay_buoy.png"))
+        finally:
+            browser.close()
+    assert errors == []
+    t = data["times"][f]
+    arrays = sea_arrays(sea_system)
+    ox, oy = track_at(t, arrays["track"], arrays["sea"][SEA_TRACK_DT])
+    expected = model_elevation(sea_system, ox + data["sea"]["x"][j], oy + data["sea"]["y"][i], t)
+    assert got == pytest.approx(expected, abs=2.5e-6)  # what the page holds (float32) is the model's elevation
+    assert surface_middle != got and middle["hash"] != last["hash"]  # scrubbing moved the surface and the scene
+    assert middle["drawn"] > 0.01 * middle["pixels"] and buoy_shot["drawn"] > 0.01 * buoy_shot["pixels"]
+    assert "sea surface" in hud and "60 wave components" in hud

@@ -35,9 +35,10 @@ def view(
     """Write an interactive 3D replay of a result: one self-contained HTML file (works offline).
 
     The cable tree coloured by link tension, the bodies with their attitude, the tow point and ship
-    heading, the free surface and seabed when the case has them; play, pause and scrub; drag to orbit;
-    a time-series panel (tow tension, body depth) with a cursor at the frame shown. Frames are every
-    k-th output sample so that at most --frames remain; the time series keep every sample.
+    heading, the free surface (with the waves of a sea state) and seabed when the case has them; play,
+    pause and scrub; drag to orbit; a time-series panel (tow tension, body depth) with a cursor at the
+    frame shown. Frames are every k-th output sample so that at most --frames remain; the time series
+    keep every sample.
 
     Examples:
 

@@ -9,6 +9,14 @@ Data sent to the page: node positions, link tensions, body positions and attitud
 ``max_frames`` frames (every k-th output sample, k the smallest stride that fits, so frames stay
 evenly spaced), as little-endian float32 in base64; the time-series panel (tow tension, body depth)
 keeps every output sample. 200 links x 1000 frames is about 4.3 MB of HTML.
+
+With a sea state (tocabs.results.sea_outputs) the page also gets the free surface's elevation on a grid
+fixed to the scene (axes of R, origin at M's origin: the patch moves with the ship), at every frame:
+the cable's horizontal reach over the run, padded by a tenth of its size and at least 0.4 of it wide,
+in square cells, at most SEA_POINTS points and SEA_VALUES points x frames (float32). 1000 frames get
+400 points (a 600 m tow: 32 x 13, cells of 23 m), 2.1 MB of base64 beside the cable's 4.3 MB at 200
+links; fewer frames (``max_frames``) get a finer grid. The elevation at each grid point is the model's
+(:func:`tocabs.results.sea_outputs.surface_elevation`: the same components, ship track and ramp).
 """
 
 from __future__ import annotations
@@ -23,8 +31,12 @@ import numpy as np
 import xarray as xr
 
 from tocabs.plot.style import force_scale, payout_periods
+from tocabs.results.sea_outputs import has_sea, surface_elevation
 
 MAX_FRAMES = 1000
+SEA_POINTS = 2500  # most grid points of the sea surface
+SEA_VALUES = 400_000  # most grid points x frames of the sea surface (float32: 1.6 MB, 2.1 MB in base64)
+SEA_MARGIN, SEA_WIDTH = 0.1, 0.4  # the patch's padding and least width, in units of the cable's reach
 DATA_MARK = "/*TOCABS_DATA*/null"
 
 
@@ -84,14 +96,58 @@ def scene_data(ds: xr.Dataset, *, max_frames: int = MAX_FRAMES, start_time: floa
         "body_position": _b64(body_pos),
         "body_euler": _b64(np.radians(euler)),
         "heading": _b64(np.radians(heading)) if heading is not None else None,
+        "body_shape": [str(s) for s in ds["body_shape"].values] if "body_shape" in ds.coords else [],
         "free_surface": ds.attrs.get("free_surface"),
         "water_depth": ds.attrs.get("water_depth"),
+        "seabed": _seabed(ds),
+        "sea": sea_surface(ds, idx) if has_sea(ds) else None,
         "series_time": _b64(times),
         "tow_tension": _b64(ds["tow_tension"].values * factor),
         "force_unit": unit,
         "body_depth": _b64(depth),
         "payout": payout_periods(ds),
         "start_frame": start,
+    }
+
+
+def _seabed(ds: xr.Dataset) -> float | None:
+    """z of the seabed (m, down): water_depth below the mean surface (free_surface, or z = 0)."""
+    depth = ds.attrs.get("water_depth")
+    return None if depth is None else float(depth) + float(ds.attrs.get("free_surface") or 0.0)
+
+
+def sea_grid(ds: xr.Dataset, idx: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The sea patch's grid lines (x (nx,), y (ny,)), m, on the axes of R from M's origin, for the frames
+    ``idx``: the nodes' horizontal reach over those frames, padded (see the module docstring)."""
+    pos = ds["node_position"].values[idx]
+    psi = np.radians(ds["ship_heading"].values[idx])[:, None]
+    x = np.cos(psi) * pos[..., 0] - np.sin(psi) * pos[..., 1]
+    y = np.sin(psi) * pos[..., 0] + np.cos(psi) * pos[..., 1]
+    lo, hi = np.array([np.nanmin(x), np.nanmin(y)]), np.array([np.nanmax(x), np.nanmax(y)])
+    reach = max(float(np.max(hi - lo)), 1.0)
+    half = 0.5 * np.maximum(hi - lo, SEA_WIDTH * reach) + SEA_MARGIN * reach
+    mid = 0.5 * (lo + hi)
+    points = min(SEA_POINTS, max(4, SEA_VALUES // len(idx)))
+    cell = math.sqrt(4.0 * half[0] * half[1] / points)
+    n = np.maximum(2, np.floor(2.0 * half / cell).astype(int))  # nx ny <= points
+    return tuple(np.linspace(m - h, m + h, k) for m, h, k in zip(mid, half, n, strict=True))
+
+
+def sea_surface(ds: xr.Dataset, idx: np.ndarray) -> dict:
+    """The page's sea: grid lines (sea_grid), the mean surface's z (m, down) and the elevation (m, up) at
+    every grid point of every frame ``idx`` (frames, ny, nx), float32 in base64, and its range."""
+    gx, gy = sea_grid(ds, idx)
+    times = ds["time"].values[idx]
+    ship = ds["ship_position"].values[idx]
+    xx, yy = np.meshgrid(gx, gy)
+    eta = np.stack([surface_elevation(ds, s[0] + xx, s[1] + yy, float(t)) for s, t in zip(ship, times, strict=True)])
+    return {
+        "x": [float(v) for v in gx],
+        "y": [float(v) for v in gy],
+        "z": float(ds.attrs.get("free_surface") or 0.0),
+        "elevation": _b64(eta),
+        "range": [float(eta.min()), float(eta.max())],
+        "components": int(ds.sizes["wave_component"]),
     }
 
 
