@@ -152,6 +152,7 @@ def sweep(
     from tocabs.sweeps import execute as run_plan
     from tocabs.sweeps.evaluate import Task
     from tocabs.sweeps.plan import read_case
+    from tocabs.sweeps.report import draw_summary
     from tocabs.sweeps.spec import read_table
 
     setup_logging(quiet, verbose)
@@ -213,6 +214,8 @@ def sweep(
             f"{ds.attrs['points']} points ({shape}): {ds.attrs['completed']} completed, {ds.attrs['failed']} failed, "
             f"in {wall:.3g} s ({ds.attrs['kept']} kept from before); results in {output}"
         )
+        for line in draw_summary(ds):
+            typer.echo(line)
     if failed:
         for i, status in failed[:MAX_REASONS]:
             typer.echo(f"error: point {_where(plan, i)}: {status}", err=True)
