@@ -12,7 +12,7 @@ import pytest
 import tocabs
 from tocabs.case import load_case_text
 from tocabs.results import open_result
-from tocabs.results.sea_outputs import has_sea, surface_elevation
+from tocabs.results.sea_outputs import has_sea, surface_elevation, surface_grid
 from tocabs.sea import airy_kinematics
 
 KN = 1852.0 / 3600.0
@@ -93,6 +93,18 @@ def test_surface_elevation_is_the_airy_sum_of_the_components(system: tocabs.Syst
         airy = airy_kinematics(comp.amplitude, comp.omega, comp.phase, comp.direction, points, t, depth=60.0,
                                gravity=system.environment.gravity)  # fmt: skip
         np.testing.assert_allclose(surface_elevation(ds, x, y, t), ramp * airy["elevation"], rtol=1e-12, atol=1e-13)
+    # the grid form (two matrix products) is the same sum at every point and time
+    gx, gy, origins, times = (
+        np.array([-30.0, 0.0, 25.0]),
+        np.array([-5.0, 8.0]),
+        ds["ship_position"].values[:, :2],
+        ds["time"].values,
+    )
+    grid = surface_grid(ds, gx, gy, origins, times)
+    assert grid.shape == (len(times), 2, 3)
+    for f in (0, 3, len(times) - 1):
+        xx, yy = np.meshgrid(gx + origins[f, 0], gy + origins[f, 1])
+        np.testing.assert_allclose(grid[f], surface_elevation(ds, xx, yy, times[f]), rtol=1e-12, atol=1e-12)
 
 
 def test_still_water_results_have_no_sea() -> None:

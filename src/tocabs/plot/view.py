@@ -16,7 +16,7 @@ the cable's horizontal reach over the run, padded by a tenth of its size and at 
 in square cells, at most SEA_POINTS points and SEA_VALUES points x frames (float32). 1000 frames get
 400 points (a 600 m tow: 32 x 13, cells of 23 m), 2.1 MB of base64 beside the cable's 4.3 MB at 200
 links; fewer frames (``max_frames``) get a finer grid. The elevation at each grid point is the model's
-(:func:`tocabs.results.sea_outputs.surface_elevation`: the same components, ship track and ramp).
+(:func:`tocabs.results.sea_outputs.surface_grid`: the same components, ship track and ramp).
 """
 
 from __future__ import annotations
@@ -31,7 +31,7 @@ import numpy as np
 import xarray as xr
 
 from tocabs.plot.style import force_scale, payout_periods
-from tocabs.results.sea_outputs import has_sea, surface_elevation
+from tocabs.results.sea_outputs import has_sea, surface_grid
 
 MAX_FRAMES = 1000
 SEA_POINTS = 2500  # most grid points of the sea surface
@@ -137,10 +137,7 @@ def sea_surface(ds: xr.Dataset, idx: np.ndarray) -> dict:
     """The page's sea: grid lines (sea_grid), the mean surface's z (m, down) and the elevation (m, up) at
     every grid point of every frame ``idx`` (frames, ny, nx), float32 in base64, and its range."""
     gx, gy = sea_grid(ds, idx)
-    times = ds["time"].values[idx]
-    ship = ds["ship_position"].values[idx]
-    xx, yy = np.meshgrid(gx, gy)
-    eta = np.stack([surface_elevation(ds, s[0] + xx, s[1] + yy, float(t)) for s, t in zip(ship, times, strict=True)])
+    eta = surface_grid(ds, gx, gy, ds["ship_position"].values[idx, :2], ds["time"].values[idx])
     return {
         "x": [float(v) for v in gx],
         "y": [float(v) for v in gy],

@@ -61,17 +61,38 @@ def has_sea(ds: xr.Dataset) -> bool:
 def surface_elevation(ds: xr.Dataset, x: np.ndarray, y: np.ndarray, t: float) -> np.ndarray:
     """Elevation (m, upwards from the mean surface) of the sea of result ``ds`` at time ``t`` (s) at the
     points (x, y) of R (arrays of one shape, m); raises KeyError without a sea state."""
+    a, k, w, phase, cb, sb = _components(ds)
+    xx, yy = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+    arg = k * (xx[..., None] * cb + yy[..., None] * sb) - w * t + phase
+    return (np.cos(arg) @ a) * _ramp(ds, np.array([t]))[0]
+
+
+def surface_grid(ds: xr.Dataset, x: np.ndarray, y: np.ndarray, origins: np.ndarray, times: np.ndarray) -> np.ndarray:
+    """Elevation (F, ny, nx), m, of :func:`surface_elevation` at the points (origins[f] + (x[j], y[i])) of R at
+    times[f]: x (nx,), y (ny,), origins (F, 2) m, times (F,) s. The same sum, split as cos(g + c) = cos g cos c -
+    sin g sin c (g = k (x cos b + y sin b) on the grid, c the rest per frame): two matrix products."""
+    a, k, w, phase, cb, sb = _components(ds)
+    xx, yy = np.meshgrid(np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64))
+    g = k * (xx.reshape(-1, 1) * cb + yy.reshape(-1, 1) * sb)  # (P, M)
+    o = np.asarray(origins, dtype=np.float64)
+    t = np.asarray(times, dtype=np.float64)
+    c = k * (o[:, :1] * cb + o[:, 1:2] * sb) - np.outer(t, w) + phase  # (F, M)
+    eta = (a * np.cos(c)) @ np.cos(g).T - (a * np.sin(c)) @ np.sin(g).T
+    return (eta * _ramp(ds, t)[:, None]).reshape(len(t), *xx.shape)
+
+
+def _components(ds: xr.Dataset) -> tuple[np.ndarray, ...]:
+    """amplitude, wavenumber, frequency, phase (rad), cos and sin of the direction of the stored components."""
     if not has_sea(ds):
         raise KeyError("the result has no sea state (no [waves] in its case)")
-    a = ds["wave_amplitude"].values
-    k = ds["wave_number"].values
-    w = ds["wave_frequency"].values
-    phase = np.radians(ds["wave_phase"].values)
     b = np.radians(ds["wave_direction"].values)
-    xx, yy = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
-    arg = k * (xx[..., None] * np.cos(b) + yy[..., None] * np.sin(b)) - w * t + phase
-    eta = np.cos(arg) @ a
+    return (ds["wave_amplitude"].values, ds["wave_number"].values, ds["wave_frequency"].values,
+            np.radians(ds["wave_phase"].values), np.cos(b), np.sin(b))  # fmt: skip
+
+
+def _ramp(ds: xr.Dataset, times: np.ndarray) -> np.ndarray:
+    """The build-up factor r(t / wave_ramp) at each time (the kernels' smootherstep; 1 after the ramp)."""
     ramp = float(ds.attrs["wave_ramp"])
-    if ramp > 0.0 and t < ramp:
-        eta *= smootherstep(max(t, 0.0) / ramp)[0]
-    return eta
+    if ramp <= 0.0:
+        return np.ones(len(times))
+    return np.array([smootherstep(max(float(t), 0.0) / ramp)[0] if t < ramp else 1.0 for t in times])
