@@ -15,8 +15,9 @@ fixed to the scene (axes of R, origin at M's origin: the patch moves with the sh
 the cable's horizontal reach over the run, padded by a tenth of its size and at least 0.4 of it wide,
 in square cells, at most SEA_POINTS points and SEA_VALUES points x frames (float32). 1000 frames get
 400 points, 2.1 MB of base64 beside the cable's 4.3 MB at 200 links (benchmarks/bench_view.py: 6.5 MB);
-fewer frames (``max_frames``) get a finer grid (the 600 m survey tow at 301 frames: 51 x 25). The elevation at each grid point is the model's
-(:func:`tocabs.results.sea_outputs.surface_grid`: the same components, ship track and ramp).
+fewer frames (``max_frames``) get a finer grid (the 600 m survey tow at 301 frames: 51 x 25). The
+elevation at each grid point is the model's (:func:`tocabs.results.sea_outputs.surface_grid`: the
+same components, ship track and ramp).
 """
 
 from __future__ import annotations
