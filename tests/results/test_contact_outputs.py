@@ -18,7 +18,7 @@ LENGTHS = np.full((1, 3), 2.0)
 
 
 def _bed(penetration: list[float], force: list[float]) -> np.ndarray:
-    bed = np.zeros((1, 4, 4))
+    bed = np.zeros((1, 4, 5))
     bed[0, :, 0] = force
     bed[0, :, 3] = penetration
     return bed

@@ -153,7 +153,12 @@ def anchored_guess(system: System, topo: Topology, start: InitialState) -> Initi
         h, x = float(delta[2]), math.hypot(delta[0], delta[1])
         along = delta[:2] / x if x > 0 else np.array([1.0, 0.0])
         mids = topo.link_arc[links] - 0.5 * topo.length[links]  # link mid-points from the tow point
-        slopes = _grounded_catenary(length, h, x, wet, mids)
+        slopes = None
+        if env.seabed is not None and env.seabed.shaped:  # the mean slope from the anchor up to below the tow point
+            rise = anchors[cable.body].position[2] - float(env.seabed_z(tow_r[0], tow_r[1]))
+            slopes = _sloped_catenary(length, h, x, wet, math.atan2(rise, x), mids)
+        if slopes is None:
+            slopes = _grounded_catenary(length, h, x, wet, mids)
         for j, sl in zip(links, slopes, strict=True):
             d = np.array([*(along * math.cos(sl)), math.sin(sl)])
             directions[j] = [c * d[0] + s * d[1], -s * d[0] + c * d[1], d[2]]  # R -> M
@@ -181,6 +186,41 @@ def _grounded_catenary(length: float, h: float, x: float, wet: float, mids: np.n
         return np.full(mids.shape, math.atan2(h, x))
     foot = min(x, max(0.0, (h * h - (length - x) ** 2) / (2 * (length - x))))  # hypot(h, foot) + x - foot = length
     return np.where(mids < math.hypot(h, foot), math.atan2(h, foot), 0.0)
+
+
+def _sloped_catenary(length: float, h: float, x: float, wet: float, tilt: float, mids: np.ndarray) -> np.ndarray | None:
+    """Angles below the horizontal (rad) at arc lengths ``mids`` from the top of a line of ``length`` m
+    whose top is h m above and x m across from its anchor on a seabed rising at ``tilt`` rad towards
+    the top: the grounded part straight up the slope, then the catenary of a = H / w leaving it
+    tangentially (its slope tan(tilt) + (Ls - s) / a at arc length s from the top, Ls suspended);
+    None where no such shape fits (or for no tilt)."""
+    if wet <= 0 or h <= 0 or tilt == 0.0:
+        return None
+    tb, sb, cb = math.tan(tilt), math.sin(tilt), math.cos(tilt)
+
+    def rise(a: float, ls: float) -> float:
+        return a * (math.hypot(1.0, tb + ls / a) - math.hypot(1.0, tb)) + (length - ls) * sb - h
+
+    def suspended(a: float) -> float:
+        return scipy.optimize.brentq(lambda ls: rise(a, ls), 0.0, length, xtol=1e-12 * length)
+
+    def miss(a: float) -> float:
+        ls = suspended(a)
+        return a * (math.asinh(tb + ls / a) - math.asinh(tb)) + (length - ls) * cb - x
+
+    lo, hi = 1e-6 * length, 1e3 * length
+    if rise(lo, 0.0) >= 0 or rise(lo, length) <= 0:
+        return None
+    try:  # a_max: the whole line suspended; below it a grounded part
+        if rise(hi, length) < 0:
+            hi = scipy.optimize.brentq(lambda a: rise(a, length), lo, hi, xtol=1e-12 * length) * (1 - 1e-9)
+        if miss(lo) * miss(hi) > 0:
+            return None
+        a = scipy.optimize.brentq(miss, lo, hi, xtol=1e-12 * length)
+    except ValueError:
+        return None
+    ls = suspended(a)
+    return np.where(mids < ls, np.arctan(tb + np.maximum(ls - mids, 0.0) / a), tilt)
 
 
 class Equilibrium(NamedTuple):

@@ -87,7 +87,7 @@ def to_system(case: CaseModel, source: str = "case") -> System:
             cables=tuple(_cable(i, c) for i, c in enumerate(case.cables)),
             cable_types=tuple(CableType(name, **t.model_dump()) for name, t in case.cable_types.items()),
             bodies=tuple(_body(name, b) for name, b in case.bodies.items()),
-            environment=_environment(case),
+            environment=_environment(case, source),
             anchors=tuple(Anchor(name, **a.model_dump()) for name, a in case.anchors.items()),
             ship=_ship(case, source),
             simulation=SimulationSettings(**case.simulation.model_dump(exclude_none=True)),
@@ -125,9 +125,17 @@ def case_location(
     return location
 
 
-def _environment(case: CaseModel) -> Environment:
+def _environment(case: CaseModel, source: str) -> Environment:
     env = case.environment
-    seabed = Seabed(**env.seabed.model_dump()) if env.seabed is not None else None
+    seabed = None
+    if env.seabed is not None:
+        rows = env.seabed.bathymetry
+        if isinstance(rows, str):  # a CSV file read as the RAO table is (the same format)
+            try:
+                rows = read_rao(Path(source).parent / rows if source != "case" else Path(rows))
+            except ModelError as e:
+                raise ModelError(("environment", "seabed", "bathymetry"), e.value, e.expected) from None
+        seabed = Seabed(**env.seabed.model_dump(exclude={"bathymetry"}), bathymetry=rows)
     return Environment(**env.model_dump(exclude={"seabed"}), seabed=seabed)
 
 

@@ -204,7 +204,7 @@ class SimulationCase(_Table):
 
 
 class SeabedCase(_Table):
-    """[environment.seabed]: the contact law of the flat seabed at water_depth (docs/seabed.md)."""
+    """[environment.seabed]: the contact law and shape of the seabed at water_depth (docs/seabed.md)."""
 
     stiffness: PositiveStiffnessPerLength | None = Field(
         None, description="vertical stiffness per unit length of cable in contact (default 3e6 Pa/m times d)"
@@ -222,6 +222,18 @@ class SeabedCase(_Table):
         _default(Seabed, "regularisation_speed"), description="sliding speed below which friction grows linearly"
     )
     contact: bool = Field(True, description="false: the seabed is only a depth (warnings), no contact force")
+    slope: NonNegativeAngle = Field(
+        _default(Seabed, "slope"), description="angle of a plane seabed through water_depth below the origin of R"
+    )
+    slope_direction: Angle = Field(
+        _default(Seabed, "slope_direction"),
+        description="horizontal direction in R the sloped seabed descends towards (0: along x, 90 deg: along y)",
+    )
+    bathymetry: str | list[list[float]] | None = Field(
+        None,
+        description="a CSV file (relative to the case file) or rows [x, y, depth] of numbers in m: depths below the "
+        "mean surface on a full grid in R, x increasing and y increasing within each x; bilinear; replaces water_depth",
+    )
 
 
 class AnchorCase(_Table):

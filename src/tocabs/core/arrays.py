@@ -27,10 +27,17 @@ from tocabs.core.layout import (
     LP_EA,
     LP_MASS,
     SB_DEPTH,
+    SB_FLAT,
+    SB_GRID,
+    SB_GX,
+    SB_GY,
     SB_MU_AXIAL,
     SB_MU_LATERAL,
     SB_ON,
+    SB_PLANE,
+    SB_SHAPE,
     SB_SIZE,
+    SB_TRACK_DT,
     SB_VREG,
     SBB_SIZE,
     SBL_C,
@@ -62,7 +69,7 @@ from tocabs.core.waves import ship_track, wave_arrays
 from tocabs.model import System
 from tocabs.model.rigid import FORCES, MOTIONS, RigidBody
 from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA, body_contact_law
-from tocabs.model.ship import AXES
+from tocabs.model.ship import AXES, Ship
 
 TRACK_DT = 0.5  # s: spacing of the ship-track grid (cubic Hermite in between: errors ~1e-9 m in a turn)
 
@@ -70,7 +77,7 @@ ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node"
+    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node sb_grid_x sb_grid_y sb_grid_z sb_track"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -81,7 +88,10 @@ Arrays.__doc__ = (
     "wave (M, WV_SIZE), sea (SEA_SIZE,), track (G, TRK_SIZE): the sea state's components, record and ship track "
     "(tocabs.core.waves; no rows without waves); rao (M, H + 1, 12), rao_hdg (H + 1,), rao_ref (3,): the vessel's "
     "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without); "
-    "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass)."
+    "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass). "
+    "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_z (X, Y): a bathymetry grid in R, m (z of the seabed; a 2 x 2 placeholder "
+    "without); sb_track (G, TRK_SIZE): the ship's track the seabed is seen from (one row of zeros where the "
+    "seabed is flat, the ship still or the frame steady; tocabs.core.contact)."
 )
 
 Drive = namedtuple("Drive", "srf_cmd tow speed")
@@ -126,7 +136,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
-        bed=np.zeros((nn, 4)), bed_lump=np.zeros((nn, 4)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
+        bed=np.zeros((nn, 5)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
         **sea_work(m),
     )  # fmt: skip
 
@@ -203,7 +213,7 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
         **rigid,
         **pay,
         slack_idx=slack_idx,
-        **contact_arrays(system, topo),
+        **contact_arrays(system, topo, steady=steady),
         **sea_arrays(system, steady=steady),
         am_node=added_mass_nodes(
             topo.link_props, env.density if env.fluid == "water" else 0.0, topo.n_links + 1,
@@ -215,8 +225,10 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
     return arrays
 
 
-def contact_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
-    """Seabed record (SB_*), per-link contact stiffness and damping per length (SBL_*), anchors (ANC_*).
+def contact_arrays(system: System, topo: Topology, *, steady: bool = False) -> dict[str, np.ndarray]:
+    """Seabed record (SB_*), per-link contact stiffness and damping per length (SBL_*), anchors (ANC_*),
+    the bathymetry grid and the ship's track under a shaped seabed (none in the steady frame: the seabed
+    there is the one under the ship at t = 0).
 
     Defaults (tocabs.model.seabed): stiffness STIFFNESS_PER_AREA d and damping DAMPING_PER_AREA d per
     unit length of a link of diameter d; an anchor's pin critically damped for the end node's mass
@@ -233,6 +245,9 @@ def contact_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
         seabed[SB_MU_AXIAL] = law.friction_axial
         seabed[SB_MU_LATERAL] = law.friction_lateral
         seabed[SB_VREG] = law.regularisation_speed
+        seabed[SB_SHAPE] = SB_GRID if law.bathymetry is not None else SB_PLANE if law.slope > 0.0 else SB_FLAT
+        seabed[SB_GX], seabed[SB_GY] = law.gradient()
+        seabed[SB_TRACK_DT] = TRACK_DT
         d = topo.link_props[:, LP_D]
         sb_link[:, SBL_K] = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
         sb_link[:, SBL_C] = law.damping if law.damping is not None else DAMPING_PER_AREA * d
@@ -245,7 +260,18 @@ def contact_arrays(system: System, topo: Topology) -> dict[str, np.ndarray]:
             m_end = 0.5 * topo.link_props[last, LP_MASS] * topo.length[last]
             c = a.damping if a.damping is not None else 2.0 * np.sqrt(a.stiffness * m_end)
             rows.append([last + 1, *a.position, a.stiffness, c])
+    grid = np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.zeros((2, 2))
+    track = np.zeros((1, TRK_SIZE))
+    if seabed[SB_SHAPE] == SB_GRID:
+        xs, ys, depth = law.grid()
+        grid = xs, ys, depth + (env.free_surface or 0.0)
+    if seabed[SB_SHAPE] != SB_FLAT and not steady:
+        track = _track(system.ship)
     return {
+        "sb_grid_x": grid[0],
+        "sb_grid_y": grid[1],
+        "sb_grid_z": grid[2],
+        "sb_track": track,
         "seabed": seabed,
         "sb_link": sb_link,
         "anchor": np.asarray(rows, dtype=np.float64).reshape(len(rows), ANC_SIZE),
@@ -296,6 +322,19 @@ def sea_work(m: Arrays) -> dict[str, np.ndarray]:
     t[ST_EVALS] = 0.0
     return {"sea_now": np.zeros((npts, SN_SIZE)), "sea_node": np.zeros((2, npts, SC_SIZE)), "sea_t": t,
             "sea_pts": np.zeros((npts, 6))}  # fmt: skip
+
+
+def _track(ship: Ship) -> np.ndarray:
+    """The ship's track (G, TRK_SIZE) on the TRACK_DT grid to the end of its schedules' last blend window."""
+    end = max([0.0, *ship.breakpoints()])
+    count = int(np.ceil(end / TRACK_DT)) + 2
+    track = np.zeros((count, TRK_SIZE))
+    speed_t, speed_v = ship.speed.arrays()
+    head_t, head_v = ship.heading.arrays()
+    speed_h = np.asarray(ship.speed.blend_half_widths(ship.blend), dtype=np.float64)
+    head_h = np.asarray(ship.heading.blend_half_widths(ship.blend), dtype=np.float64)
+    ship_track(TRACK_DT, count, speed_t, speed_v, speed_h, head_t, head_v, head_h, track)
+    return track
 
 
 def body_contact(system: System, topo: Topology) -> np.ndarray:

@@ -1,17 +1,22 @@
 """Seabed contact with friction, and anchored ends (compiled).
 
-Seabed (flat, at z = D in R, Z down). Each node carries the lumped length of cable around it (half of
-every link meeting there) and, with it, a contact stiffness and damping: k_n = sum of k_j l_j / 2,
-c_n likewise (k_j, c_j per unit length of link j: MoorDyn's kBot d, cBot d). A node at depth z > D
-is pushed up by f_n = k_n (z - D) + c_n z', never pulled down (f_n >= 0). Friction acts along the
-seabed: the node's horizontal velocity splits into an axial part (along the horizontal projection of
-the cable's tangent at the node: the sum of the unit vectors of the links meeting there) and a
-lateral part, and each is resisted by the regularised Coulomb law
+Seabed: z = z_b(X, Y) in R (Z down): flat at z = D, a plane D + g . (X, Y), or bilinear on a bathymetry
+grid (:func:`seabed_at`), at the node's horizontal position in R (the ship's track, the tow point turned
+by the heading, the node's offset; the frame's t = 0 position in the steady frame). Each node carries
+the lumped length of cable around it (half of every link meeting there) and, with it, a contact
+stiffness and damping: k_n = sum of k_j l_j / 2, c_n likewise (k_j, c_j per unit length of link j:
+MoorDyn's kBot d, cBot d). With n the seabed's unit normal out of it (up; (g_x, g_y, -1) / s,
+s = sqrt(1 + |g|^2)) and p = (z - z_b) / s the penetration along it (exact for a plane), a node with
+p > 0 is pushed along n by f_n = k_n p + c_n v_in (v_in = -v . n, the speed into the seabed), never
+pulled (f_n >= 0). Friction acts in the seabed's tangent plane: the sliding velocity v - (v . n) n
+splits into an axial part (along the cable's tangent at the node, the sum of the unit vectors of the
+links meeting there, projected on the plane) and a lateral part (axial x n), and each is resisted by
+the regularised Coulomb law
     f = -mu f_n v / max(|v|, v_reg),
 proportional to the sliding speed below v_reg (a viscous creep at v_reg F / (mu f_n) under a load F
 below mu f_n), mu f_n in magnitude above it.
 
-Point bodies touch with their lowest point (SBB_EXTENT below their node) by the same law, with
+Point bodies touch with their lowest point (SBB_EXTENT from their node along -n) by the same law, with
 their own stiffness and damping (tocabs.model.seabed.body_contact_law) and the lateral friction
 coefficient in every direction (a point body has no axis); their force adds to the node's record.
 
@@ -26,6 +31,7 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from tocabs.core.layout import (
@@ -34,9 +40,15 @@ from tocabs.core.layout import (
     ANC_NODE,
     ANC_POS,
     SB_DEPTH,
+    SB_FLAT,
+    SB_GX,
+    SB_GY,
     SB_MU_AXIAL,
     SB_MU_LATERAL,
     SB_ON,
+    SB_PLANE,
+    SB_SHAPE,
+    SB_TRACK_DT,
     SB_VREG,
     SBB_C,
     SBB_EXTENT,
@@ -46,13 +58,14 @@ from tocabs.core.layout import (
     TP_POS,
     TP_PSI,
 )
+from tocabs.core.vessel import track_at
 
 
 @njit(cache=True, inline="always")
-def contact_loads(m, wk, u):
-    """Add the seabed's and the anchors' forces to wk.q (N+1, 3); per-node seabed normal force and
-    friction into wk.bed (N+1, 4: vertical force up N, friction x, y N in R, penetration z - D m,
-    negative above the seabed; all 0 without seabed contact).
+def contact_loads(t, m, wk, u):
+    """Add the seabed's and the anchors' forces to wk.q (N+1, 3) at time t, s; per-node seabed normal force
+    and friction into wk.bed (N+1, 5: normal force N, friction x, y N in R, penetration m along the
+    normal, negative above the seabed, friction z N; all 0 without seabed contact).
 
     Needs wk.pos, wk.vel (node positions relative to the tow point and velocities, R axes), wk.tp and
     the link unit vectors u (N, 3).
@@ -61,13 +74,42 @@ def contact_loads(m, wk, u):
     bed = wk.bed
     bed[:, :] = 0.0
     if m.seabed[SB_ON] > 0.0:
-        _seabed(m, wk, u, n, bed)
+        _seabed(t, m, wk, u, n, bed)
     if m.anchor.shape[0] > 0:
         _anchors(m, wk)
 
 
+@njit(cache=True, inline="always")
+def seabed_at(m, x, y):
+    """z of the seabed in R, m, and its gradient dz/dx, dz/dy at (x, y) in R, m (flat, plane or grid)."""
+    sb = m.seabed
+    shape = sb[SB_SHAPE]
+    if shape == SB_FLAT:
+        return sb[SB_DEPTH], 0.0, 0.0
+    if shape == SB_PLANE:
+        return sb[SB_DEPTH] + sb[SB_GX] * x + sb[SB_GY] * y, sb[SB_GX], sb[SB_GY]
+    return bilinear(m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, x, y)
+
+
 @njit(cache=True)
-def _seabed(m, wk, u, n, bed):
+def bilinear(gx, gy, gz, x, y):
+    """Bilinear interpolation of gz (X, Y) on the increasing axes gx (X,), gy (Y,) at (x, y), with its
+    gradient (d/dx, d/dy); beyond the grid the edge values (gradient 0 across that edge)."""
+    i = min(max(np.searchsorted(gx, x) - 1, 0), gx.shape[0] - 2)
+    j = min(max(np.searchsorted(gy, y) - 1, 0), gy.shape[0] - 2)
+    hx, hy = gx[i + 1] - gx[i], gy[j + 1] - gy[j]
+    tx, ty = (x - gx[i]) / hx, (y - gy[j]) / hy
+    inx, iny = (tx >= 0.0) and (tx <= 1.0), (ty >= 0.0) and (ty <= 1.0)
+    tx, ty = min(max(tx, 0.0), 1.0), min(max(ty, 0.0), 1.0)
+    z00, z10, z01, z11 = gz[i, j], gz[i + 1, j], gz[i, j + 1], gz[i + 1, j + 1]
+    z = (1.0 - tx) * ((1.0 - ty) * z00 + ty * z01) + tx * ((1.0 - ty) * z10 + ty * z11)
+    dx = ((1.0 - ty) * (z10 - z00) + ty * (z11 - z01)) / hx if inx else 0.0
+    dy = ((1.0 - tx) * (z01 - z00) + tx * (z11 - z10)) / hy if iny else 0.0
+    return z, dx, dy
+
+
+@njit(cache=True)
+def _seabed(t, m, wk, u, n, bed):
     sb = m.seabed
     lump = wk.bed_lump
     lump[:, :] = 0.0
@@ -81,54 +123,75 @@ def _seabed(m, wk, u, n, bed):
             lump[node, 1] += ch
             lump[node, 2] += u[j, 0]
             lump[node, 3] += u[j, 1]
-    depth = sb[SB_DEPTH] - wk.tp[TP_POS + 2]  # seabed depth below the tow point
-    bed[0, 3] = -depth
+            lump[node, 4] += u[j, 2]
+    # the nodes' horizontal positions in R: the ship's track, the tow point turned by the heading, the offset
+    psi = wk.tp[TP_PSI]
+    ox, oy = track_at(t, m.sb_track, sb[SB_TRACK_DT])
+    ox += math.cos(psi) * wk.tp[TP_POS] - math.sin(psi) * wk.tp[TP_POS + 1]
+    oy += math.sin(psi) * wk.tp[TP_POS] + math.cos(psi) * wk.tp[TP_POS + 1]
+    ztow = wk.tp[TP_POS + 2]
+    bed[0, 3] = ztow - seabed_at(m, ox, oy)[0]
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
-        pen = wk.pos[node, 2] - depth
+        zb, gx, gy = seabed_at(m, ox + wk.pos[node, 0], oy + wk.pos[node, 1])
+        sn = math.sqrt(1.0 + gx * gx + gy * gy)
+        nx, ny, nz = gx / sn, gy / sn, -1.0 / sn  # the seabed's normal, out of it (up, into the water)
+        pen = (ztow + wk.pos[node, 2] - zb) / sn  # along the normal (exact for a plane)
         bed[node, 3] = pen
         if pen <= 0.0:
             continue
-        fn = lump[node, 0] * pen + lump[node, 1] * wk.vel[node, 2]
+        vx, vy, vz = wk.vel[node, 0], wk.vel[node, 1], wk.vel[node, 2]
+        vn = vx * nx + vy * ny + vz * nz
+        fn = lump[node, 0] * pen - lump[node, 1] * vn
         if fn <= 0.0:
             continue
-        vx, vy = wk.vel[node, 0], wk.vel[node, 1]
-        tx, ty = lump[node, 2], lump[node, 3]
-        tn = math.sqrt(tx * tx + ty * ty)
-        if tn > 1e-6:
-            ex, ey = tx / tn, ty / tn
-            va = vx * ex + vy * ey
-            vl = vy * ex - vx * ey
+        tx, ty, tz = lump[node, 2], lump[node, 3], lump[node, 4]
+        tn = tx * nx + ty * ny + tz * nz
+        tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz  # the cable's tangent in the seabed's plane
+        tl = math.sqrt(tx * tx + ty * ty + tz * tz)
+        wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
+        if tl > 1e-6:
+            ax, ay, az = tx / tl, ty / tl, tz / tl  # axial, then lateral = axial x normal
+            lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+            va = wx * ax + wy * ay + wz * az
+            vl = wx * lx + wy * ly + wz * lz
             fa = -mu_a * fn * va / max(abs(va), vreg)
             fl = -mu_l * fn * vl / max(abs(vl), vreg)
-            fx, fy = fa * ex - fl * ey, fa * ey + fl * ex
-        else:  # a vertical cable at the node: no axis, lateral friction in every direction
-            f = -mu_l * fn / max(math.sqrt(vx * vx + vy * vy), vreg)
-            fx, fy = f * vx, f * vy
-        wk.q[node, 0] += fx
-        wk.q[node, 1] += fy
-        wk.q[node, 2] -= fn
+            fx, fy, fz = fa * ax + fl * lx, fa * ay + fl * ly, fa * az + fl * lz
+        else:  # the cable normal to the seabed at the node: no axis, lateral friction in every direction
+            f = -mu_l * fn / max(math.sqrt(wx * wx + wy * wy + wz * wz), vreg)
+            fx, fy, fz = f * wx, f * wy, f * wz
+        wk.q[node, 0] += fn * nx + fx
+        wk.q[node, 1] += fn * ny + fy
+        wk.q[node, 2] += fn * nz + fz
         bed[node, 0] = fn
         bed[node, 1] = fx
         bed[node, 2] = fy
-    for node in range(1, n + 1):  # point bodies: their lowest point, SBB_EXTENT below the node
+        bed[node, 4] = fz
+    for node in range(1, n + 1):  # point bodies: their lowest point, SBB_EXTENT below the node (along the normal)
         k = m.node_body[node]
         if k < 0 or m.sb_body[k, SBB_K] == 0.0:
             continue
-        pen = wk.pos[node, 2] + m.sb_body[k, SBB_EXTENT] - depth
+        zb, gx, gy = seabed_at(m, ox + wk.pos[node, 0], oy + wk.pos[node, 1])
+        sn = math.sqrt(1.0 + gx * gx + gy * gy)
+        nx, ny, nz = gx / sn, gy / sn, -1.0 / sn
+        pen = (ztow + wk.pos[node, 2] - zb) / sn + m.sb_body[k, SBB_EXTENT]
         if pen <= 0.0:
             continue
-        fn = m.sb_body[k, SBB_K] * pen + m.sb_body[k, SBB_C] * wk.vel[node, 2]
+        vx, vy, vz = wk.vel[node, 0], wk.vel[node, 1], wk.vel[node, 2]
+        vn = vx * nx + vy * ny + vz * nz
+        fn = m.sb_body[k, SBB_K] * pen - m.sb_body[k, SBB_C] * vn
         if fn <= 0.0:
             continue
-        vx, vy = wk.vel[node, 0], wk.vel[node, 1]
-        f = -mu_l * fn / max(math.sqrt(vx * vx + vy * vy), vreg)  # no axis: lateral friction every way
-        wk.q[node, 0] += f * vx
-        wk.q[node, 1] += f * vy
-        wk.q[node, 2] -= fn
+        wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz
+        f = -mu_l * fn / max(math.sqrt(wx * wx + wy * wy + wz * wz), vreg)  # no axis: lateral friction every way
+        wk.q[node, 0] += fn * nx + f * wx
+        wk.q[node, 1] += fn * ny + f * wy
+        wk.q[node, 2] += fn * nz + f * wz
         bed[node, 0] += fn
-        bed[node, 1] += f * vx
-        bed[node, 2] += f * vy
+        bed[node, 1] += f * wx
+        bed[node, 2] += f * wy
+        bed[node, 4] += f * wz
 
 
 @njit(cache=True)

@@ -363,7 +363,7 @@ def sweep(t, y, m, dr, wk, max_sweeps, tol):
         kinematics(m.up, wk.length, wk.lrate, u, w, vel_tow, wk.pos, wk.vel)
         node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current, zoff,
                    wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
-        contact_loads(m, wk, u)  # seabed and anchors at the previous sweep's positions
+        contact_loads(t, m, wk, u)  # seabed and anchors at the previous sweep's positions
         carried[:, :] = wk.q
         for r in range(nr):
             change = max(change, _trim(t, m, dr, wk, y, r))

@@ -168,9 +168,11 @@ def response_layout(n_links: int, n_rigid: int) -> ResponseLayout:
     return ResponseLayout(tow_force, tow_tension, tension, position, body, size)
 
 # --------------------------------------------------- seabed and anchors (tocabs.core.contact)
-# seabed record seabed (SB_SIZE,): 1 where contact is on, z of the flat seabed in R m, axial and
-# lateral friction coefficients, regularisation speed m/s
-SB_ON, SB_DEPTH, SB_MU_AXIAL, SB_MU_LATERAL, SB_VREG, SB_SIZE = 0, 1, 2, 3, 4, 5
+# seabed record seabed (SB_SIZE,): 1 where contact is on, z of the flat seabed in R m (of a plane: at the
+# origin of R), axial and lateral friction coefficients, regularisation speed m/s; its shape (SB_FLAT,
+# SB_PLANE, SB_GRID: z from the sb_grid_* arrays), the plane's gradient dz/dx, dz/dy, the sb_track spacing s
+SB_ON, SB_DEPTH, SB_MU_AXIAL, SB_MU_LATERAL, SB_VREG, SB_SHAPE, SB_GX, SB_GY, SB_TRACK_DT, SB_SIZE = range(10)
+SB_FLAT, SB_PLANE, SB_GRID = 0.0, 1.0, 2.0
 # per link sb_link (N, SBL_SIZE): contact stiffness N/m per m and damping N s/m per m of cable
 SBL_K, SBL_C, SBL_SIZE = 0, 1, 2
 # anchors anchor (A, ANC_SIZE): end node (as float), position in R (3) m, pin stiffness N/m, damping N s/m

@@ -49,8 +49,9 @@ Outputs.__doc__ = (
     "Sampled outputs, K rows (one per output time): pos, vel (K, N+1, 3) node positions and velocities in M "
     "(velocity in R, components on M's axes), ten, len (K, N) link tensions and lengths, tow (K, 3) force of the "
     "cable on the tow point in M, body (K, R, RB_OUT) rigid-body records, defl (K, S) surface deflections, "
-    "ship (K, SHIP_SIZE) heading and speed (tocabs.core.layout), bed (K, N+1, 4) per node the seabed's normal "
-    "force N, its friction x, y N in M and the penetration below the seabed m (tocabs.core.contact)."
+    "ship (K, SHIP_SIZE) heading and speed (tocabs.core.layout), bed (K, N+1, 5) per node the seabed's normal "
+    "force N, its friction x, y N in M, the penetration below the seabed m and the friction's z N "
+    "(tocabs.core.contact)."
 )
 
 
@@ -61,7 +62,7 @@ def make_outputs(rows: int, n_links: int, n_rigid: int = 0, n_surfaces: int = 0,
         pos=np.full((rows, n + 1, 3), fill), vel=np.full((rows, n + 1, 3), fill), ten=np.full((rows, n), fill),
         len=np.full((rows, n), fill), tow=np.full((rows, 3), fill), body=np.full((rows, n_rigid, RB_OUT), fill),
         defl=np.full((rows, n_surfaces), fill), ship=np.full((rows, SHIP_SIZE), fill),
-        bed=np.full((rows, n + 1, 4), fill),
+        bed=np.full((rows, n + 1, 5), fill),
     )  # fmt: skip
 
 
@@ -114,7 +115,7 @@ def evaluate(t, y, dydt, m, dr, wk):
         sea_state(t, y, m, wk)  # wave kinematics at the links and bodies (tocabs.core.waves)
     node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
                wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
-    contact_loads(m, wk, u)  # seabed and anchors (tocabs.core.contact)
+    contact_loads(t, m, wk, u)  # seabed and anchors (tocabs.core.contact)
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
     added = m.am_node.shape[0] > 0
     if added:  # 3x3 node masses with the cable's added mass (tocabs.core.added_mass)
@@ -194,6 +195,7 @@ def sample(t, y, dydt, m, dr, wk, out, i):
         out.bed[i, k, 1] = c * fx + s * fy
         out.bed[i, k, 2] = -s * fx + c * fy
         out.bed[i, k, 3] = wk.bed[k, 3]
+        out.bed[i, k, 4] = wk.bed[k, 4]
     out.ship[i, SHIP_HEADING] = psi
     out.ship[i, SHIP_SPEED] = wk.tp[TP_SPEED]
     f0 = wk.q[0, 0] - wk.mass[0] * wk.acc[0, 0]

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
 from tocabs.model.seabed import Seabed
 
@@ -20,8 +22,9 @@ class Environment:
     depth increasing; linear in between, constant beyond the ends. Depth z is positive down.
     free_surface: z of a free surface in m (fluid below, air of ``air_density`` above), or None.
     water_depth: depth of a flat seabed below the mean surface (z = 0, or free_surface), m, or None
-    (no seabed); seabed: its contact law (:class:`tocabs.model.seabed.Seabed`, default contact,
-    no friction) where water_depth is given.
+    (no seabed); with a slope the depth below the origin of R, with a bathymetry grid the greatest
+    depth it may have (the grid replaces it); seabed: its contact law and shape
+    (:class:`tocabs.model.seabed.Seabed`, default contact, no friction) where water_depth is given.
     """
 
     fluid: str = "water"
@@ -73,6 +76,13 @@ class Environment:
             )
             if self.seabed is None:
                 object.__setattr__(self, "seabed", Seabed())
+            if self.seabed.bathymetry is not None:
+                deepest = max(self.seabed.bathymetry, key=lambda r: r[2])
+                if deepest[2] > self.water_depth:
+                    raise ModelError(
+                        ("environment", "seabed", "bathymetry", self.seabed.bathymetry.index(deepest), 2),
+                        deepest[2], f"a depth of at most water_depth = {self.water_depth:g} m (the deepest water)",
+                    )  # fmt: skip
         elif self.seabed is not None:
             raise ModelError(("environment", "seabed"), "a table", "water_depth given with [environment.seabed]")
 
@@ -82,3 +92,7 @@ class Environment:
         if self.water_depth is None:
             return None
         return self.water_depth + (self.free_surface or 0.0)
+
+    def seabed_z(self, x: np.ndarray | float, y: np.ndarray | float) -> np.ndarray:
+        """z of the seabed in R at (x, y) in R, m (flat, sloped or from the bathymetry grid); needs water_depth."""
+        return self.seabed.depth_at(x, y, self.water_depth) + (self.free_surface or 0.0)

@@ -1,10 +1,13 @@
-"""The sea floor: a flat seabed at the water depth with a spring-damper contact law and regularised
-Coulomb friction, and anchors (fixed points a cable may end at). docs/seabed.md gives the physics."""
+"""The sea floor: a seabed at the water depth (flat, a plane slope, or a bathymetry grid) with a
+spring-damper contact law and regularised Coulomb friction, and anchors (fixed points a cable may end
+at). docs/seabed.md gives the physics."""
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+import numpy as np
 
 from tocabs.model.body import PointBody
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
@@ -14,6 +17,7 @@ from tocabs.model.errors import ModelError, check_finite, check_nonnegative, che
 STIFFNESS_PER_AREA = 3.0e6
 DAMPING_PER_AREA = 3.0e5
 REGULARISATION_SPEED = 0.01  # m/s: friction grows linearly with sliding speed up to this speed
+STEEPEST = math.radians(60.0)  # rad: the steepest slope accepted
 ANCHOR_STIFFNESS = 1.0e7  # N/m: default stiffness of the elastic pin holding an anchored end
 
 
@@ -26,6 +30,11 @@ class Seabed:
     contact: False switches the contact off (the seabed is then only a depth, for warnings).
     friction_axial, friction_lateral: Coulomb coefficients along and across the cable;
     regularisation_speed: m/s, the sliding speed below which friction is proportional to speed.
+    slope: rad (0 to 60 deg), the angle of a plane seabed through the water depth below the origin of R;
+    slope_direction: rad, the horizontal direction in R it descends towards (0 along X, 90 deg along Y).
+    bathymetry: rows (x, y, depth) in m, x and y in R, depth below the mean surface, on a full grid in
+    grid order (x increasing, and y increasing within each x); bilinear in between, the edge values
+    beyond. Where given it replaces the flat depth (and a slope is refused).
     """
 
     stiffness: float | None = None
@@ -34,6 +43,9 @@ class Seabed:
     friction_lateral: float = 0.0
     regularisation_speed: float = REGULARISATION_SPEED
     contact: bool = True
+    slope: float = 0.0
+    slope_direction: float = 0.0
+    bathymetry: tuple[tuple[float, float, float], ...] | None = None
 
     def __post_init__(self) -> None:
         p = ("environment", "seabed")
@@ -51,6 +63,74 @@ class Seabed:
         )
         if not isinstance(self.contact, bool):
             raise ModelError((*p, "contact"), self.contact, "true or false")
+        slope = check_nonnegative((*p, "slope"), self.slope, "rad")
+        if slope > STEEPEST:
+            raise ModelError((*p, "slope"), self.slope, f"an angle from 0 to {math.degrees(STEEPEST):g} deg")
+        object.__setattr__(self, "slope", slope)
+        object.__setattr__(
+            self, "slope_direction", check_finite((*p, "slope_direction"), self.slope_direction, "an angle")
+        )
+        if self.bathymetry is not None:
+            if slope > 0.0:
+                raise ModelError((*p, "slope"), self.slope, "no slope with a bathymetry grid (it gives the shape)")
+            object.__setattr__(self, "bathymetry", _grid_rows(self.bathymetry))
+
+    @property
+    def shaped(self) -> bool:
+        """True where the seabed is not flat (a slope or a bathymetry grid)."""
+        return self.slope > 0.0 or self.bathymetry is not None
+
+    def gradient(self) -> tuple[float, float]:
+        """(dz/dx, dz/dy) of the plane seabed in R (z down): tan(slope) along slope_direction."""
+        t = math.tan(self.slope)
+        return t * math.cos(self.slope_direction), t * math.sin(self.slope_direction)
+
+    def grid(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The bathymetry grid: x (nx,), y (ny,) in R, m, increasing, and depths (nx, ny), m."""
+        rows = np.asarray(self.bathymetry, dtype=np.float64)
+        xs, ys = np.unique(rows[:, 0]), np.unique(rows[:, 1])
+        return xs, ys, rows[:, 2].reshape(len(xs), len(ys))
+
+    def depth_at(self, x: np.ndarray | float, y: np.ndarray | float, water_depth: float) -> np.ndarray:
+        """Seabed depth below the mean surface at (x, y) in R, m (the kernel's law, tocabs.core.contact)."""
+        x, y = np.asarray(x, dtype=np.float64), np.asarray(y, dtype=np.float64)
+        if self.bathymetry is None:
+            gx, gy = self.gradient()
+            return water_depth + gx * x + gy * y
+        xs, ys, d = self.grid()
+        i = np.clip(np.searchsorted(xs, x) - 1, 0, len(xs) - 2)
+        j = np.clip(np.searchsorted(ys, y) - 1, 0, len(ys) - 2)
+        tx = np.clip((x - xs[i]) / (xs[i + 1] - xs[i]), 0.0, 1.0)
+        ty = np.clip((y - ys[j]) / (ys[j + 1] - ys[j]), 0.0, 1.0)
+        return ((1 - tx) * (1 - ty) * d[i, j] + tx * (1 - ty) * d[i + 1, j] + (1 - tx) * ty * d[i, j + 1]
+                + tx * ty * d[i + 1, j + 1])  # fmt: skip
+
+
+def _grid_rows(rows: object) -> tuple[tuple[float, float, float], ...]:
+    """Bathymetry rows (x, y, depth) checked: numbers, depths positive, a full grid in grid order."""
+    p = ("environment", "seabed", "bathymetry")
+    out: list[tuple[float, float, float]] = []
+    for i, row in enumerate(rows):  # type: ignore[attr-defined]
+        if len(row) != 3:
+            raise ModelError((*p, i), list(row), "[x, y, depth] in m")
+        x, y = (check_finite((*p, i), v, "[x, y, depth]: numbers in m") for v in row[:2])
+        d = check_positive((*p, i, 2), row[2], "m (a depth below the mean surface)")
+        if out:
+            px, py, _ = out[-1]
+            if x < px or (x == px and y <= py):
+                raise ModelError(
+                    (*p, i), list(row), f"grid order: x increasing, y increasing within each x (after {[px, py]})"
+                )
+        out.append((x, y, d))
+    xs = sorted({r[0] for r in out})
+    ys = [r[1] for r in out if r[0] == out[0][0]] if out else []
+    if len(xs) < 2 or len(ys) < 2:
+        raise ModelError(p, f"{len(out)} rows", "a grid of at least 2 x 2 points")
+    for x in xs:
+        have = [r[1] for r in out if r[0] == x]
+        if have != ys:
+            raise ModelError(p, f"x = {x:g}: y = {have}", f"a full grid: every x with the same y values {ys}")
+    return tuple(out)
 
 
 @dataclass(frozen=True)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field, replace
 
 import numpy as np
@@ -203,28 +204,76 @@ def _check_speed(system: System) -> None:
 
 
 def _check_boundaries(system: System, anchored: set[str]) -> None:
-    """The tow point above the seabed, anchors in the water and on the seabed, a still ship when anchored."""
+    """The tow point above the seabed, anchors in the water and on the seabed, a still ship when anchored;
+    a sloped or gridded seabed below the surface (and a grid covering) wherever the cable can reach."""
     env = system.environment
     bed = env.seabed_depth
-    z_tow = system.ship.tow_point[2]
+    psi = float(system.ship.heading(0.0))
+    tow = system.ship.tow_point
+    tow_x, tow_y = math.cos(psi) * tow[0] - math.sin(psi) * tow[1], math.sin(psi) * tow[0] + math.cos(psi) * tow[1]
+    z_tow = tow[2]
+    if bed is not None:
+        bed = float(env.seabed_z(tow_x, tow_y))
     if bed is not None and z_tow > bed:
         raise ModelError(("ship", "tow_point"), list(system.ship.tow_point), f"a point above the seabed z = {bed:g} m")
+    if bed is not None and env.seabed.shaped:
+        _check_seabed_reach(system)
     top = env.free_surface if env.free_surface is not None else -np.inf
     for a in system.anchors:
         z = a.position[2]
         if z < top:
             where = ("anchors", a.name, "position")
             raise ModelError(where, list(a.position), f"a point in the water (z >= {top:g} m)")
-        if bed is not None and abs(z - bed) > ANCHOR_TOLERANCE:
-            raise ModelError(
-                ("anchors", a.name, "position"), list(a.position), f"a point on the seabed (z = {bed:g} m)"
-            )
+        if bed is not None:
+            local = float(env.seabed_z(a.position[0], a.position[1]))
+            if abs(z - local) > ANCHOR_TOLERANCE:
+                where = ("anchors", a.name, "position")
+                raise ModelError(where, list(a.position), f"a point on the seabed (z = {local:.6g} m there)")
     if anchored:
         speed = system.ship.speed
         if np.any(np.asarray(speed.values) != 0.0):
             raise ModelError(
                 ("ship", "speed"), list(speed.values), f"0 m/s: cables end at anchors {', '.join(sorted(anchored))}"
             )
+
+
+def _check_seabed_reach(system: System) -> None:
+    """A sloped seabed stays below the surface, and a bathymetry grid covers the horizontal reach of the
+    cable (its longest path from the tow point) around the tow point along the ship's track over the run."""
+    env, ship = system.environment, system.ship
+    start: dict[str, float] = {}
+    reach = 0.0
+    for c in system.cables:
+        top = start[c.origin.cable] + c.origin.arc_length if isinstance(c.origin, BranchPoint) else 0.0
+        start[c.name] = top
+        reach = max(reach, top + c.length)
+    t = np.linspace(0.0, system.simulation.duration, int(system.simulation.duration) + 2)
+    speed, psi = np.asarray(ship.speed(t), dtype=float), np.asarray(ship.heading(t), dtype=float)
+    dt = np.diff(t)
+    ox = np.concatenate([[0.0], np.cumsum(0.5 * dt * (speed[1:] * np.cos(psi[1:]) + speed[:-1] * np.cos(psi[:-1])))])
+    oy = np.concatenate([[0.0], np.cumsum(0.5 * dt * (speed[1:] * np.sin(psi[1:]) + speed[:-1] * np.sin(psi[:-1])))])
+    p = ship.tow_point
+    x = ox + np.cos(psi) * p[0] - np.sin(psi) * p[1]
+    y = oy + np.sin(psi) * p[0] + np.cos(psi) * p[1]
+    law = env.seabed
+    if law.bathymetry is not None:
+        xs, ys, _ = law.grid()
+        box = [x.min() - reach, x.max() + reach, y.min() - reach, y.max() + reach]
+        if box[0] < xs[0] or box[1] > xs[-1] or box[2] < ys[0] or box[3] > ys[-1]:
+            raise ModelError(
+                ("environment", "seabed", "bathymetry"),
+                f"a grid over x {xs[0]:g} to {xs[-1]:g} m, y {ys[0]:g} to {ys[-1]:g} m",
+                f"a grid covering the cable's reach, x {box[0]:.6g} to {box[1]:.6g} m and y {box[2]:.6g} to "
+                f"{box[3]:.6g} m in R (the tow point's path over the run, plus {reach:g} m of cable)",
+            )
+        return
+    shallowest = float(np.min(law.depth_at(x, y, env.water_depth))) - math.tan(law.slope) * reach
+    if shallowest <= 0.0:
+        raise ModelError(
+            ("environment", "seabed", "slope"), f"{math.degrees(law.slope):g} deg",
+            f"a slope that keeps the seabed below the surface within the cable's reach ({reach:g} m from the tow "
+            f"point's path, where its depth comes to {shallowest:.4g} m)",
+        )  # fmt: skip
 
 
 def _check_body_mass(body: RigidBody, rho: float) -> None:

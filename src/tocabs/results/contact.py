@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import numpy as np
 
-BED_NORMAL, BED_FRICTION, BED_PENETRATION = 0, 1, 3  # columns of Outputs.bed (tocabs.core.rhs)
+BED_NORMAL, BED_FRICTION, BED_PENETRATION, BED_FRICTION_Z = 0, 1, 3, 4  # columns of Outputs.bed (tocabs.core.rhs)
 
 
 def cable_contact(bed: np.ndarray) -> np.ndarray:
@@ -26,7 +26,7 @@ def cable_contact(bed: np.ndarray) -> np.ndarray:
 
 
 def link_contact_fraction(bed: np.ndarray, up: np.ndarray) -> np.ndarray:
-    """Fraction (K, N) of each link's length lying on the seabed, from the sampled bed record (K, N+1, 4)
+    """Fraction (K, N) of each link's length lying on the seabed, from the sampled bed record (K, N+1, 5)
     and the upper node of each link up (N,); 0 for unused slots (NaN records)."""
     pen = np.nan_to_num(bed[..., BED_PENETRATION])
     on = cable_contact(bed)
@@ -45,7 +45,7 @@ def contact_variables(
 ) -> dict[str, tuple]:
     """Dataset variables (name: (dims, values, units, long name)) of the seabed contact.
 
-    bed (K, N+1, 4): Outputs.bed; pos (K, N+1, 3): node positions in M, m; lengths (K, N): link lengths,
+    bed (K, N+1, 5): Outputs.bed; pos (K, N+1, 3): node positions in M, m; lengths (K, N): link lengths,
     m (NaN: unused slot); up (N,): upper node of each link; cable_links: the links of each cable, top to
     bottom. Arc lengths are summed from the sampled link lengths (pay-out changes them).
     """
@@ -67,11 +67,11 @@ def contact_variables(
         where[rows, c] = pos[rows, a] + s[rows, None] * (pos[rows, b] - pos[rows, a])
     return {
         "seabed_contact_force": (
-            ("time", "node"), bed[..., BED_NORMAL], "N", "seabed contact force on the node (normal, pushing up)"
+            ("time", "node"), bed[..., BED_NORMAL], "N", "seabed contact force on the node (normal, pushing out)"
         ),
         "seabed_friction_force": (
             ("time", "node", "axis"),
-            np.concatenate([bed[..., BED_FRICTION : BED_FRICTION + 2], np.zeros_like(bed[..., :1])], axis=2),
+            np.concatenate([bed[..., BED_FRICTION : BED_FRICTION + 2], bed[..., BED_FRICTION_Z :]], axis=2),
             "N",
             "seabed friction force on the node, components in M",
         ),
