@@ -703,3 +703,217 @@ def harmonic_fit(t: np.ndarray, y: np.ndarray, period: float, harmonics: int = 2
 def wrap(angle: float) -> float:
     """Angle wrapped into (-pi, pi]."""
     return (angle + math.pi) % (2.0 * math.pi) - math.pi
+
+
+# -- a mooring line with a grounded part on MoorDyn's seabed (issue 15) ---------------------------------
+
+
+@dataclass(frozen=True)
+class MooringCase:
+    """A chain from a fairlead (the tow point, MoorDyn's coupled point 1) to an anchor on a flat seabed
+    (MoorDyn's fixed point 2), described once for both codes. Lengths m, N/m, kg/m; ``anchor_x``: the
+    anchor's x in M (aft: negative); ``heave``: the fairlead's vertical motion amplitude m, period s
+    (smooth_harmonics); seabed stiffness and damping per unit contact area (MoorDyn's kBot, cBot; tocabs
+    per length kBot d, cBot d, its default law); friction: MoorDyn v2's mu_kT, mu_kA with its cv, tocabs'
+    friction_lateral, friction_axial with v_reg = mu w l / cv (see mooring_moordyn_input)."""
+
+    length: float = 600.0
+    links: int = 50
+    diameter: float = 0.1
+    wet_weight: float = 200.0
+    normal_drag: float = 1.2
+    depth: float = 150.0
+    fairlead_depth: float = 50.0
+    anchor_x: float = -568.8779
+    heave: tuple[float, float] = (0.0, 10.0)
+    k_bot: float = 3.0e6
+    c_bot: float = 3.0e5
+    friction: tuple[float, float] = (0.0, 0.0)  # transverse (lateral), axial
+    cv: float = 200.0  # N s/m: MoorDyn's friction damping per node below its Coulomb limit
+
+    @property
+    def mass_per_length(self) -> float:
+        return (self.wet_weight + RHO * G * math.pi * self.diameter**2 / 4) / G
+
+    @property
+    def link_length(self) -> float:
+        return self.length / self.links
+
+    @property
+    def regularisation_speed(self) -> float:
+        """tocabs' v_reg matching MoorDyn's cv at an interior grounded node (friction mu w l below
+        the speed mu w l / cv; at the transverse coefficient)."""
+        mu = self.friction[0] or self.friction[1] or 1.0
+        return mu * self.wet_weight * self.link_length / self.cv
+
+    def motion(self) -> tuple[Harmonic, ...]:
+        amplitude, period = self.heave
+        return smooth_harmonics("z", amplitude, period) if amplitude else ()
+
+
+def mooring_system(case: MooringCase, duration: float = 60.0, output_interval: float = 0.5) -> System:
+    """The tocabs model of ``case``."""
+    from tocabs import Anchor, Seabed
+
+    mu_l, mu_a = case.friction
+    seabed = Seabed(friction_axial=mu_a, friction_lateral=mu_l, regularisation_speed=case.regularisation_speed)
+    return System(
+        cables=[Cable("line", [Section("chain", case.length, case.links)], body="anchor")],
+        cable_types=[
+            CableType("chain", case.diameter, case.mass_per_length, normal_drag=case.normal_drag, tangential_drag=0.0)
+        ],
+        anchors=[Anchor("anchor", (case.anchor_x, 0.0, case.depth))],
+        environment=Environment(fluid="water", density=RHO, gravity=G, water_depth=case.depth, seabed=seabed),
+        ship=Ship(tow_point=(0.0, 0.0, case.fairlead_depth), tow_point_motion=case.motion()),
+        simulation=SimulationSettings(duration=duration, output_interval=output_interval),
+    )
+
+
+def mooring_moordyn_input(case: MooringCase, folder: Path, *, ea: float, dtm: float) -> Path:
+    """``lines.txt`` for ``case``: point 1 the coupled fairlead, point 2 the fixed anchor, line 1 from 1
+    to 2 (MoorDyn node i is tocabs node i); seabed at WtrDpth with kBot, cBot; friction mu_kT, mu_kA,
+    cv (mc = 1: no separate static coefficient, as tocabs' regularised law)."""
+    c = case
+    ba = 0.8 * c.link_length * math.sqrt(ea * c.mass_per_length)
+    top = FLIP * np.array([0.0, 0.0, c.fairlead_depth])
+    anchor = FLIP * np.array([c.anchor_x, 0.0, c.depth])
+    line_type = "  ".join(["chain", *(_f(v) for v in (c.diameter, c.mass_per_length, ea, ba, 0.0, c.normal_drag,
+                                                       1.0, 0.0, 0.0))])  # fmt: skip
+    mu_t, mu_a = c.friction
+    friction = ""
+    if mu_t or mu_a:
+        friction = f"{_f(mu_t)}  mu_kT\n{_f(mu_a)}  mu_kA\n1.0  mc\n{_f(c.cv)}  cv\n"
+    text = f"""--------------------- MoorDyn Input File ------------------------------------
+tocabs cross-check: a mooring line on the seabed
+---------------------- LINE TYPES ----------------------------------------------------
+TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca     CdAx    CaAx
+(name)     (m)     (kg/m)     (N)    (N-s/-)     (N-m^2)    (-)    (-)    (-)     (-)
+{line_type}
+---------------------- POINTS ---------------------------------------
+ID   Attachment  X       Y     Z      Mass   Volume  CdA    Ca
+(#)   (word/ID) (m)     (m)   (m)    (kg)   (m^3)   (m^2)  (-)
+1  Coupled  {_f(top[0])}  {_f(top[1])}  {_f(top[2])}  0.0  0.0  0.0  0.0
+2  Fixed  {_f(anchor[0])}  {_f(anchor[1])}  {_f(anchor[2])}  0.0  0.0  0.0  0.0
+---------------------- LINES ----------------------------------------
+ID   LineType   AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
+(#)   (name)     (ID)     (ID)      (m)       (-)      (-)
+1  chain  1  2  {_f(c.length)}  {c.links}  -
+---------------------- OPTIONS -----------------------------------------
+{_f(dtm)}  dtM
+RK2  tScheme
+{_f(G)}  g
+{_f(RHO)}  rho
+{_f(c.depth)}  WtrDpth
+{_f(c.k_bot)}  kBot
+{_f(c.c_bot)}  cBot
+{friction}0  writeLog
+1  disableOutput
+1  disableOutTime
+--------------------- need this line ------------------
+"""
+    (folder / "lines.txt").write_text(text)
+    return folder / "lines.txt"
+
+
+def run_mooring_moordyn(
+    case: MooringCase, nodes: np.ndarray, duration: float, output_interval: float, *, ea: float = 1e9,
+    settle: float = 0.0, coupling: float = 2e-3,
+) -> dict[str, np.ndarray]:  # fmt: skip
+    """Run ``case`` in MoorDyn from the node positions ``nodes`` (M, (N+1, 3); at rest, the segments
+    pre-stretched by nothing: MoorDyn settles ``settle`` s with the fairlead held first). Returns time
+    (K,), the force of the line on the fairlead (K, 3) in M less the inertia of its lumped half segment,
+    the node positions (K, N+1, 3) in M and the status."""
+    import moordyn
+
+    n = case.links
+    dtm = 0.6 * case.link_length * math.sqrt(case.mass_per_length / ea)
+    mend = 0.5 * case.mass_per_length * case.link_length
+    aend = 0.5 * RHO * math.pi * case.diameter**2 / 4 * case.link_length
+    with tempfile.TemporaryDirectory(prefix="tocabs-moordyn-") as tmp:
+        folder = Path(tmp)
+        path = mooring_moordyn_input(case, folder, ea=ea, dtm=dtm)
+        x0 = FLIP * np.array([0.0, 0.0, case.fairlead_depth])
+        cwd = os.getcwd()
+        os.chdir(folder)
+        try:
+            with _quiet():
+                system = moordyn.Create(str(path))
+                err = moordyn.Init_NoIC(system, list(x0), [0.0, 0.0, 0.0])
+                if err != 0:
+                    raise RuntimeError(f"moordyn.Init_NoIC failed with code {err}")
+                moordyn.SaveState(system, str(folder / "ic.bin"))
+            head, blocks = _read_state(folder / "ic.bin")
+            line_block = next(i for i, b in enumerate(blocks) if b.shape[0] == n - 1)
+            blocks[line_block][:, :3], blocks[line_block][:, 3:] = FLIP * nodes[1:n], 0.0  # the points stay put
+            _write_state(folder / "start.bin", head, blocks)
+            with _quiet():
+                moordyn.LoadState(system, str(folder / "start.bin"))
+            line = moordyn.GetLine(system, 1)
+            hold = [0.0, 0.0, 0.0]
+            t = 0.0
+            status = "completed"
+            per = max(1, round(output_interval / coupling))
+            dt_c = output_interval / per
+            n_out = round(duration / output_interval)
+            times = np.arange(n_out + 1) * output_interval
+            tc = np.arange(n_out * per + 1) * dt_c
+            pos_c = np.tile([0.0, 0.0, case.fairlead_depth], (len(tc), 1))
+            acc_c = np.zeros_like(pos_c)
+            for h in case.motion():
+                w = 2 * math.pi / h.period
+                pos_c[:, 2] += h.amplitude * np.sin(w * tc + h.phase)
+                acc_c[:, 2] += -h.amplitude * w * w * np.sin(w * tc + h.phase)
+            xs = (FLIP * pos_c).tolist()
+            vs = (FLIP * np.diff(pos_c, axis=0) / dt_c).tolist()
+            force = np.full((n_out + 1, 3), np.nan)
+            where = np.full((n_out + 1, n + 1, 3), np.nan)
+            j = 0
+            with _quiet():
+                try:
+                    if settle > 0.0:
+                        k_settle = max(1, round(settle / output_interval))
+                        for _ in range(k_settle):
+                            moordyn.Step(system, xs[0], hold, t, settle / k_settle)
+                            t += settle / k_settle
+                    where[0] = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
+                    for k in range(1, n_out + 1):
+                        for _ in range(per):
+                            f = moordyn.Step(system, xs[j], vs[j], t, dt_c)
+                            t += dt_c
+                            j += 1
+                        # the force of the line on the fairlead less the lumped inertia (its added mass normal
+                        # to the top segment, Ca = 1)
+                        d = where[k - 1, 1] - where[k - 1, 0]
+                        d /= np.linalg.norm(d)
+                        a = acc_c[j]
+                        inertia = mend * a + aend * (a - np.dot(d, a) * d)
+                        force[k] = FLIP * np.asarray(f) - inertia
+                        where[k] = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
+                except RuntimeError as exc:
+                    status = f"failed at t={t:.6g} s: {exc}"
+                moordyn.Close(system)
+        finally:
+            os.chdir(cwd)
+    return {"time": times, "force": force, "nodes": where, "status": status}
+
+
+def touchdown(nodes: np.ndarray, depth: float, link: float) -> np.ndarray:
+    """Arc length from the top (K,) m where a line whose nodes (K, N+1, 3) are in M first reaches the
+    seabed at z = depth: the first node below it, interpolated back to zero penetration along the link
+    above it (tocabs' touchdown_arc, applied to either code's nodes alike)."""
+    pen = nodes[..., 2] - depth
+    first = np.argmax(pen > 0.0, axis=-1)
+    rows = np.arange(nodes.shape[0])
+    p_in, p_out = pen[rows, first], pen[rows, first - 1]
+    return (first - p_in / (p_in - p_out)) * link
+
+
+def lift_point(nodes: np.ndarray, depth: float, link: float, height: float) -> np.ndarray:
+    """Arc length from the top (K,) m of the first point within ``height`` m of the seabed at z = depth
+    (node heights interpolated linearly between nodes): a measure of the touchdown that moves smoothly
+    with the line, where the touchdown itself jumps from node to node (sub-millimetre penetrations)."""
+    above = depth - nodes[..., 2]
+    first = np.argmax(above <= height, axis=-1)
+    rows = np.arange(nodes.shape[0])
+    h_in, h_out = above[rows, first], above[rows, first - 1]
+    return (first - (height - h_in) / (h_out - h_in)) * link

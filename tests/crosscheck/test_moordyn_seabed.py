@@ -1,0 +1,97 @@
+"""tocabs against MoorDyn v2's seabed (REFERENCES V12's peer): a catenary mooring line with a grounded
+part, the same kBot and cBot (tocabs per length kBot d, cBot d: its default law), steady and with the
+fairlead heaving.
+
+The case (tests/_support/moordyn_cases.py, MooringCase): V12's 600 m chain of wet weight 200 N/m from a
+fairlead 100 m above a flat seabed to an anchor 568.88 m aft, Cn 1.2, Can 1, 50 links. MoorDyn's line
+is elastic (EA = 1e9 N: 36 mm of stretch at these tensions) and its anchor a fixed point; tocabs' links
+are rigid and its anchor an elastic pin (4 mm). MoorDyn starts from the tocabs steady state and
+settles with the fairlead held. The touchdown point is computed from either code's nodes by the same
+rule (the first node below the seabed, interpolated back to zero penetration along the link above it).
+
+Where the codes differ: the lumping of drag and added mass (second order in the link length, as in
+tests/crosscheck/test_moordyn.py), the elastic stretch, and the touchdown link, which cannot bend in
+either code.
+"""
+
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+import pytest
+
+moordyn = pytest.importorskip("moordyn")
+
+import tocabs  # noqa: E402
+from _support.moordyn_cases import (  # noqa: E402
+    MooringCase,
+    harmonic_fit,
+    lift_point,
+    mooring_system,
+    run_mooring_moordyn,
+    touchdown,
+)
+
+pytestmark = pytest.mark.moordyn
+
+STEADY = MooringCase()
+HEAVE = MooringCase(heave=(2.0, 12.0))
+DURATION, INTERVAL, SETTLE = 48.0, 0.25, 60.0
+LIFT = 0.2  # m: the touchdown excursion is that of the point this high above the seabed
+
+
+@functools.cache
+def _runs(case: MooringCase) -> tuple[dict, dict]:
+    """(tocabs, MoorDyn) records: time, force of the line on the fairlead in M (K, 3), nodes (K, N+1, 3)."""
+    system = mooring_system(case, DURATION, INTERVAL)
+    steady = tocabs.steady_state(system)
+    result = tocabs.simulate(system, rtol=1e-8, atol=1e-8)
+    assert result.ok, result.status
+    ds = result.dataset
+    a = {"time": ds.time.values, "force": ds["tow_force"].values, "nodes": ds["node_position"].values}
+    b = run_mooring_moordyn(case, steady.dataset["node_position"].values[0], DURATION, INTERVAL, settle=SETTLE)
+    assert b["status"] == "completed", b["status"]
+    return a, b
+
+
+def test_steady_mooring_agrees_with_moordyn() -> None:
+    """With the fairlead held, after MoorDyn settles for 60 s: fairlead tension, its horizontal part and
+    the touchdown arc length of both codes. Measured (MoorDyn - tocabs): tension -3.9e-4 relative
+    (60.0 kN), H -8.3e-4 (40.0 kN), touchdown -7 mm (the same node in both: 227.9 m); held to 1e-3,
+    2e-3 and 2 cm (V12's own touchdown lies within half a link of either)."""
+    a, b = _runs(STEADY)
+    link = STEADY.link_length
+    ta, tb = np.linalg.norm(a["force"][-1]), np.linalg.norm(b["force"][-1])
+    ha, hb = abs(a["force"][-1, 0]), abs(b["force"][-1, 0])
+    tda = touchdown(a["nodes"][-1:], STEADY.depth, link)[0]
+    tdb = touchdown(b["nodes"][-1:], STEADY.depth, link)[0]
+    assert abs(tb - ta) < 1e-3 * ta
+    assert abs(hb - ha) < 2e-3 * ha
+    assert abs(tdb - tda) < 0.02
+
+
+def test_heaving_fairlead_tension_range_and_touchdown_excursion_agree() -> None:
+    """The fairlead heaving 2 m (sin wt - sin 2wt / 2) at 12 s for four periods from the steady state:
+    the fairlead tension range and the touchdown's excursion over the last two periods within 5 %
+    (issue 15). The touchdown itself jumps from node to node in both codes (its penetrations are
+    below a millimetre: 48.0 m, four links, in both), so its excursion is measured at the point LIFT
+    above the seabed (interpolated between nodes), which moves smoothly with it.
+    Measured (MoorDyn against tocabs): tension range 90.9 against 89.8 kN (+1.2 %), its first and
+    second harmonics within 0.03 % and 1.5 % in amplitude and 1.5 and 1.7 deg in phase, the mean
+    63.85 against 64.23 kN (-0.6 %); the excursion 44.30 against 44.07 m (+0.5 %). Held to 5 % (the
+    issue's figure), 2 % and 1 % for the mean. Instantaneous tensions differ by up to 15 kN in the
+    short dip after each peak (higher harmonics): lumping, as at 100 links (measured once, not run
+    here: 3 to 6 min) it falls to 3.2 kN, the mean to -0.09 %, the harmonics to 0.4 % and 0.3 %, the
+    range +2.7 % and the excursion +0.4 %."""
+    a, b = _runs(HEAVE)
+    link = HEAVE.link_length
+    late = a["time"] >= DURATION - 2 * HEAVE.heave[1]
+    ta, tb = np.linalg.norm(a["force"], axis=1)[late], np.linalg.norm(b["force"], axis=1)[late]
+    da = lift_point(a["nodes"][late], HEAVE.depth, link, LIFT)
+    db = lift_point(b["nodes"][late], HEAVE.depth, link, LIFT)
+    assert np.ptp(tb) == pytest.approx(np.ptp(ta), rel=0.05)
+    assert np.ptp(db) == pytest.approx(np.ptp(da), rel=0.05)
+    assert tb.mean() == pytest.approx(ta.mean(), rel=0.01)
+    fa, fb = (harmonic_fit(a["time"][late], x, HEAVE.heave[1]) for x in (ta, tb))
+    np.testing.assert_allclose(fb[1:, 0], fa[1:, 0], rtol=0.02)
