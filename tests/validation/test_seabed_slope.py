@@ -215,3 +215,32 @@ def test_a_tabulated_slope_moors_as_the_slope_does() -> None:
     a, b = (tocabs.steady_state(sloped_mooring(50, grid=g)).dataset for g in (False, True))
     np.testing.assert_allclose(a["tow_force"].values, b["tow_force"].values, rtol=1e-9, atol=1e-6)
     np.testing.assert_allclose(a["node_position"].values, b["node_position"].values, atol=1e-9)
+
+
+def test_a_towed_sphere_meets_a_rising_seabed_when_the_ship_has_carried_it_there() -> None:
+    """A moving ship sees the sloped seabed pass beneath it (the nodes' R positions include the ship's
+    track). A 1 m sphere of 2 t on 20 m of rope, towed at 0.5 m/s from 100 m depth towards a seabed
+    rising at 20 deg (150 m deep below R's origin): in steady tow the sphere's centre is at (x_s, z_s)
+    in M, so its lowest point along the normal touches when U t + x_s = (150 - z_s - r / cos a) / tan a.
+    The first sample with a contact force is within one output interval (0.1 s) of that time (measured
+    with 0.01 s samples: the first at 162.31 s, predicted 162.300 s); none before. With the seabed
+    seen from a fixed point (no track) it would never touch."""
+    angle, speed, r = math.radians(20.0), 0.5, 0.5
+    rope = CableType("rope", 0.02, 0.5, normal_drag=1.2, tangential_drag=0.01)
+    sphere = tocabs.PointBody("sphere", 2000.0, shape="sphere", diameter=2 * r, drag_area=0.8)
+    system = System(
+        cables=(Cable("tow", (Section("rope", 20.0, 4),), body="sphere"),),
+        cable_types=(rope,),
+        bodies=(sphere,),
+        environment=Environment(water_depth=DEPTH, seabed=Seabed(slope=angle, slope_direction=math.pi)),
+        ship=Ship(speed=speed, tow_point=(0.0, 0.0, 100.0)),
+    )
+    steady = tocabs.steady_state(system).dataset["node_position"].values[0, -1]
+    hit = ((DEPTH - steady[2] - r / math.cos(angle)) / math.tan(angle) - steady[0]) / speed
+    result = tocabs.simulate(system, duration=math.ceil(hit) + 1.0, output_interval=0.1)
+    assert result.ok, result.status
+    ds = result.dataset
+    touching = ds.time.values[ds["seabed_contact_force"].values[:, -1] > 0.0]
+    assert touching.size > 0
+    assert touching[0] == pytest.approx(hit, abs=0.1)
+    assert (ds["seabed_contact_force"].values[ds.time.values < hit - 0.1] == 0.0).all()
