@@ -5,8 +5,11 @@ Run: python benchmarks/bench_contact.py   (prints a table; nothing here is a uni
 
 Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches;
 measured on a loaded 2-core machine: +3.0 % (10 links), +3.2 % (100), +9.7 % (1000). The same chain
-on a 2 deg slope (lying along its contour) and on that slope written as a 5 x 5 bathymetry grid
-(each node's depth and normal interpolated, a cell found by bisection): see the last two columns.
+on a 1 deg slope (lying along its contour) and on that slope written as a 5 x 5 bathymetry grid
+(each node's depth and normal interpolated, a cell found by bisection): the last two columns. One run
+at load ~6 on 2 cores (the ratios are noisy there: the flat column gave +6.8 %, +38 %, -10 % at 10,
+100, 1000 links in it): slope +39 %, +37 %, +52 %, grid +50 %, +95 %, +53 % over no seabed; to be
+measured on an idle machine before any claim.
 """
 
 from __future__ import annotations
@@ -23,10 +26,10 @@ DEPTH = 150.0
 
 def grounded_chain(n_links: int, seabed: bool, shape: str = "flat") -> System:
     """5 m links of chain trailing from a tow point on the seabed, dragged at 0.5 m/s; shape "flat",
-    "slope" (2 deg, descending towards +y: the chain lies along its contour) or "grid" (that slope as a
+    "slope" (1 deg, descending towards +y: the chain lies along its contour) or "grid" (that slope as a
     5 x 5 bathymetry table covering the run)."""
     law = dict(friction_axial=0.5, friction_lateral=1.0)
-    slope = math.radians(2.0)
+    slope = math.radians(1.0)
     if shape == "slope":
         law.update(slope=slope, slope_direction=math.pi / 2)
     reach = 5.0 * n_links + 100.0
