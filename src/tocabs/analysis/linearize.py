@@ -37,6 +37,7 @@ import scipy.linalg
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
+from tocabs.analysis.resources import check_model_memory
 from tocabs.analysis.steady import SteadyState, solve_steady, tangent_basis
 from tocabs.core.equilibrium import jacobian, make_probe, respond
 from tocabs.core.layout import (
@@ -239,6 +240,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     check_system("linearize", system)
     check_instance("linearize", "steady", steady, SteadyState, "a tocabs.SteadyState (tocabs.steady_state(system))")
     check_number("linearize", "step", step, "", positive=True)
+    check_model_memory(system, waves=False)
     pr = prepare(system, steady=True)
     st = steady if steady is not None else solve_steady(pr)
     topo, arrays, drive, work, lay = pr.topology, pr.arrays, pr.drive, pr.work, pr.layout

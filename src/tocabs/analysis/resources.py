@@ -1,18 +1,31 @@
-"""Resource guards, checked before the work starts: memory of a run's samples, size of the steady
-solver's dense Jacobian. A refusal raises :class:`ResourceError` (a SimulationError: exit 1)."""
+"""Resource guards, checked before the work starts: memory of the model's arrays (links, wave
+components, the ship's track), of a run's samples, size of the steady solver's dense Jacobian. A
+refusal raises :class:`ResourceError` (a SimulationError: exit 1) naming the key path, its value and
+what the machine allows. The byte counts of each size are written here, and only here."""
 
 from __future__ import annotations
 
 import logging
+import math
 import os
+from typing import NamedTuple
 
 from tocabs.analysis.status import SimulationError
+from tocabs.core.arrays import TRACK_DT
+from tocabs.core.layout import TRK_SIZE, WV_SIZE
+from tocabs.model import System
+from tocabs.model.errors import key_path
 
 log = logging.getLogger("tocabs")
 
 MAX_OUTPUTS = 1e6  # output samples in one run above which a warning says what they cost (as case/checks.py)
 MAX_DENSE_UNKNOWNS = 8000  # Newton's dense finite-difference Jacobian of the steady state: 512 MB, O(n^2) work
 GIB = 2.0**30
+LINK_BYTES = 20e3  # per link: the prepared model, the state, the stepper's stages, the tension solve (measured
+# as the peak resident memory of runs of 2e4 to 1e5 links: 13-16 kB a link, rounded up)
+COMPONENT_BYTES = 8.0 * (WV_SIZE + 24)  # per wave component: its packed row and the realisation's temporaries
+RAO_BYTES = 8.0 * 12  # per wave component and RAO heading: the vessel's transfer functions
+TRACK_BYTES = 8.0 * TRK_SIZE  # per row of that grid
 
 
 class ResourceError(SimulationError):
@@ -66,3 +79,67 @@ def check_dense_jacobian(n_unknowns: int, n_links: int) -> None:
             f"it for at most {MAX_DENSE_UNKNOWNS} unknowns (about {MAX_DENSE_UNKNOWNS // 2} links): use fewer links, "
             'or start = "straight"'
         )
+
+
+class Size(NamedTuple):
+    """A size of the model: its key path, what it was given (text), how many units it makes, their name,
+    and the bytes per unit."""
+
+    key: str
+    got: str
+    units: float
+    unit: str
+    each: float
+
+    @property
+    def bytes(self) -> float:
+        return self.units * self.each
+
+
+def model_sizes(system: System, *, waves: bool = True) -> list[Size]:
+    """The memory of the arrays the model's sizes make before any work: the links (named by their
+    largest section), the wave components (``waves``: not for the steady state, which has none) and the
+    ship's track grid under waves (named by the input with the latest breakpoint)."""
+    sections = [s for c in system.cables for s in c.sections]
+    largest = max(sections, key=lambda s: s.links)
+    links = sum(s.links for s in sections)
+    key = key_path((*largest.location, "links"))
+    sizes = [Size(key, f"{largest.links} ({links} links in all)", links, "links in all", LINK_BYTES)]
+    sea = system.waves
+    if not waves or sea is None:
+        return sizes
+    if not sea.regular:
+        motion = system.ship.motion
+        heads = 0 if motion is None else len(motion.grid()[1])
+        each = COMPONENT_BYTES + heads * RAO_BYTES
+        sizes.append(Size("waves.components", f"{sea.components}", sea.components, "components", each))
+    ship = system.ship
+    ends = [(max(ship.speed.times), "ship.speed"), (max(ship.heading.times), "ship.heading")]
+    ends += [(h.start + h.ramp, f"ship.tow_point_motion[{i}]") for i, h in enumerate(ship.tow_point_motion)]
+    end, key = max(ends)
+    rows = math.ceil(max([0.0, *ship.breakpoints()]) / TRACK_DT) + 2
+    got = f"a last breakpoint at t={end:g} s (the ship's track under waves is kept every {TRACK_DT:g} s)"
+    sizes.append(Size(key, got, rows * TRACK_DT, "s of track (a last breakpoint that early)", TRACK_BYTES / TRACK_DT))
+    return sizes
+
+
+def check_model_memory(system: System, *, waves: bool = True) -> None:
+    """Refuse a model whose arrays (:func:`model_sizes`) would need more memory than is available,
+    before any of them is made: ResourceError naming the largest size's key path and value and how
+    much of it the machine allows."""
+    sizes = model_sizes(system, waves=waves)
+    need = sum(s.bytes for s in sizes)
+    have = available_memory()
+    if need <= have:
+        return
+    worst = max(sizes, key=lambda s: s.bytes)
+    fits = max(0.0, have - (need - worst.bytes)) / worst.each
+    raise ResourceError(
+        f"{worst.key}: got {worst.got}, which needs about {worst.bytes / GIB:.3g} GiB of memory, more than the "
+        f"{have / GIB:.3g} GiB available: expected at most about {fits:.3g} {worst.unit} on this machine"
+    )
+
+
+def model_fits(system: System) -> bool:
+    """Whether :func:`check_model_memory` accepts ``system`` (for checks that realise its sea at load)."""
+    return sum(s.bytes for s in model_sizes(system)) <= available_memory()

@@ -36,7 +36,7 @@ from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_guess, relax
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import raise_if_interrupted
-from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian
+from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian, check_model_memory
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
 from tocabs.core.layout import (
@@ -223,6 +223,7 @@ def steady_state(
     check_instance("steady_state", "guess", guess, InitialState, "a tocabs.InitialState")
     check_number("steady_state", "tolerance", tolerance, "rad", positive=True)
     check_count("steady_state", "max_iterations", max_iterations, 1)
+    check_model_memory(system, waves=False)
     return solve_steady(prepare(system, steady=True), guess=guess, tolerance=tolerance, max_iterations=max_iterations)
 
 

@@ -206,8 +206,10 @@ def _angle_or_schedule(path: str, value: object) -> list[tuple[str, object, str]
 
 def warn_sea(system: System) -> None:
     """Warn where the RAO table's frequencies leave out more than RAO_OUTSIDE of the sea's m0."""
+    from tocabs.analysis.resources import model_fits
+
     motion = system.ship.motion
-    if motion is None or system.waves is None:
+    if motion is None or system.waves is None or not model_fits(system):  # too large: simulate refuses it
         return
     comp = system.waves.realise()
     frac = motion.outside(comp.omega, comp.amplitude)
