@@ -128,11 +128,16 @@ def check_simulate(
 
 
 def check_targets(function: str, system: System, controllers: Sequence[Controller]) -> None:
-    """The body and surface of each autopilot (tocabs.control.pid) exist, the surface controlled (other
-    laws name their surfaces only when called: tocabs.control.ControllerError at that time)."""
+    """The body and surface of each autopilot (tocabs.control.pid) exist, the surface controlled, and so
+    does each surface another law declares (``Controller.surfaces``; a law that declares none names its
+    surfaces only when called: tocabs.control.ControllerError at that time)."""
     rigid = {b.name: b for b in system.bodies if isinstance(b, RigidBody)}
     controlled = [f"{b}.{sf.name}" for b, body in rigid.items() for sf in body.surfaces if sf.controlled]
     for i, c in enumerate(controllers):
+        for j, surface in enumerate(c.surfaces):
+            if surface not in controlled:
+                expected = "one of the controlled surfaces: " + (", ".join(controlled) or "(none: set controlled=True)")
+                raise refuse(ValueError, function, f"controllers[{i}] ({c.name!r}) surfaces[{j}]", surface, expected)
         found = targets(c)
         if found is None:
             continue

@@ -13,7 +13,7 @@ run; its status names the controller, the time and the original message, and the
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from numbers import Integral, Real
 
@@ -67,6 +67,8 @@ class Controller:
 
     noise: standard deviation of Gaussian noise added to the sensed quantities named in NOISY
     (m, rad, N); delay: the law sees the snapshot of ``delay`` periods earlier; seed: noise seed.
+    surfaces: the surfaces ("body.surface") the law commands, checked against the system before a run
+    starts (a command for another one then stops the run); empty: checked only when commanded.
     """
 
     name: str
@@ -75,6 +77,7 @@ class Controller:
     noise: Mapping[str, float] = field(default_factory=dict)
     delay: int = 0
     seed: int = 0
+    surfaces: Sequence[str] = ()
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -95,6 +98,12 @@ class Controller:
         for key, sd in self.noise.items():
             if isinstance(sd, bool) or not isinstance(sd, Real) or not (math.isfinite(sd) and sd >= 0):
                 raise self._refuse(ValueError, f"noise[{key!r}]", sd, "a standard deviation >= 0 (m, rad or N)")
+        if isinstance(self.surfaces, str) or not isinstance(self.surfaces, Sequence):
+            raise self._refuse(TypeError, "surfaces", self.surfaces, 'a list of surface names ("body.surface")')
+        for i, surface in enumerate(self.surfaces):
+            if not isinstance(surface, str) or "." not in surface:
+                raise self._refuse(TypeError, f"surfaces[{i}]", surface, 'a surface name "body.surface"')
+        self.surfaces = tuple(self.surfaces)
         for key in ("delay", "seed"):
             value = getattr(self, key)
             if isinstance(value, bool) or not isinstance(value, Integral):

@@ -60,6 +60,9 @@ class ControlRuntime:
         return out
 
     def _surface(self, c: Controller, name: str, t: float) -> int:
+        if c.surfaces and name not in c.surfaces:
+            declared = ", ".join(c.surfaces)
+            raise ControllerError(c.name, t, KeyError(f"surface {name!r} is not among its surfaces ({declared})"))
         if name not in self.names:
             raise ControllerError(c.name, t, KeyError(f"unknown surface {name!r}; surfaces: {', '.join(self.names)}"))
         k = self.names.index(name)
