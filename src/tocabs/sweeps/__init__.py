@@ -15,6 +15,7 @@ from typing import Any
 
 import xarray as xr
 
+from tocabs.results.ncfile import check_output_path
 from tocabs.sweeps.dataset import make_sweep_dataset
 from tocabs.sweeps.evaluate import COMPUTES, Task, evaluate_point
 from tocabs.sweeps.execute import SCHEDULER_ENV, SweepInterrupted, run_points
@@ -43,6 +44,7 @@ def sweep(
     scheduler: str | None = None,
     output: str | Path | None = None,
     resume: bool = False,
+    overwrite: bool = False,
     progress: Progress | None = None,
 ) -> xr.Dataset:
     """Evaluate ``case`` (a case file's path, its TOML text or its parsed tables) at every point of a grid.
@@ -55,13 +57,16 @@ def sweep(
     the case's) or "modes" (the lowest ``modes``). jobs: local worker processes (default: the usable
     cores; 1 runs here); scheduler: a dask.distributed scheduler address (default: $TOCABS_SCHEDULER).
     output: a netCDF file, written at the end, with the finished points recorded beside it as they
-    finish (``OUTPUT.points``); resume: keep the points recorded there and compute the rest.
-    progress(finished, total) is called as points finish.
+    finish (``OUTPUT.points``); resume: keep the points recorded there and compute the rest. An
+    existing output is refused unless ``overwrite`` (or ``resume``, which finishes it), and its folder
+    must exist: checked before anything runs. progress(finished, total) is called as points finish.
 
     Returns the Dataset of tocabs.sweeps.dataset. Raises :class:`SweepError` or tocabs.case.CaseError
     for a bad sweep or case (before anything runs), :class:`SweepInterrupted` when points are left
     undone (the file then holds the finished ones, with status "not computed" for the rest).
     """
+    if output is not None:
+        check_output_path(Path(output), overwrite or resume)
     if values is None and not draws:
         table = read_table(read_case(case)[0])
         values, draws = table.sets, table.draws
@@ -74,7 +79,9 @@ def sweep(
     except ValueError as e:
         raise SweepError("task", str(e)) from None
     plan = make_plan(case, description, task)
-    return execute(plan, jobs=jobs, scheduler=scheduler, output=output, resume=resume, progress=progress)
+    return execute(
+        plan, jobs=jobs, scheduler=scheduler, output=output, resume=resume, overwrite=overwrite, progress=progress
+    )
 
 
 def execute(
@@ -84,9 +91,12 @@ def execute(
     scheduler: str | None = None,
     output: str | Path | None = None,
     resume: bool = False,
+    overwrite: bool = False,
     progress: Progress | None = None,
 ) -> xr.Dataset:
     """Run a checked plan (see :func:`sweep` for the arguments) and return its Dataset."""
+    if output is not None:
+        check_output_path(Path(output), overwrite or resume)
     scheduler = scheduler or os.environ.get(SCHEDULER_ENV) or None
     header = {"case": plan.base, "sweep": plan.sweep.describe(), "task": plan.task.describe()}
     journal = Journal(journal_path(Path(output)), header, resume) if output is not None else None
