@@ -23,7 +23,7 @@ from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.feed import Slots, remesh
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import Interrupts
-from tocabs.analysis.resources import check_run_memory
+from tocabs.analysis.resources import check_model_memory, check_run_memory
 from tocabs.analysis.status import Failure, Outcome, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
@@ -117,7 +117,9 @@ def simulate(
     status then reads "incomplete ..."); a write that fails (disk full) ends the run as failed.
     Ctrl-C or SIGTERM during the time loop stops it within one integration step (result status
     "interrupted"); before the loop (steady start, compilation) it raises KeyboardInterrupt, leaving
-    no file. From the call on, signals only set a flag (tocabs.analysis.interrupt), so none is lost.
+    no file; after the last output (the final write) it changes nothing: the run and its file are
+    complete, status "completed" (``tocabs run`` then exits 1 saying so). From the call on, signals
+    only set a flag (tocabs.analysis.interrupt), so none is lost.
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
@@ -156,6 +158,7 @@ class Run:
         cfg = system.simulation
         self.system = system
         self.case_text = case_text
+        check_model_memory(system)
         self.pr = prepare(system)
         lay = self.pr.layout
         n_out = round(cfg.duration / cfg.output_interval)
@@ -319,7 +322,7 @@ class Run:
             chunk = max(1, min(MAX_CHUNK, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
             if progress is not None:
                 progress(self.t, cfg.duration)
-        if stop.stopped:
+        if samples.done < len(self.times):  # a signal ended the loop (one after the last output leaves it complete)
             return Status.interrupted(self.t), saved
         return Status.completed(), saved
 

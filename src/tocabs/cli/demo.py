@@ -29,6 +29,17 @@ FT = 0.3048  # m
 LBF = 4.4482216152605  # N
 BODY = "depressor"  # the paper's towed body 1
 PAPER_NAMES = {"depressor": "body 1 (depressor)", "sensor": "body 2"}
+FIGURES = ("fig7_tow_tension", "fig8_body1_pitch", "fig9_body1_depth", "fig6_side_view")  # by :func:`figures`
+
+
+def run_file(rate: float) -> str:
+    """The file of the run at pay-out speed ``rate`` ft/s."""
+    return f"payout_{rate:g}ftps.nc"
+
+
+def output_files(rates_ft_s: tuple[float, ...] = RATES) -> list[str]:
+    """The files the demo writes: a run per pay-out speed, then each figure as PNG."""
+    return [run_file(r) for r in rates_ft_s] + [f"{name}.png" for name in FIGURES]
 
 
 def paper_case() -> tuple[System, str]:
@@ -66,9 +77,9 @@ def figures(runs: Mapping[float, Result], stop: float) -> dict[str, Figure]:
     labels = [f"{rate:g} ft/s ({paid_out(r.dataset) / FT:.0f} ft)" for rate, r in runs.items()]
     body, pitch = {"body": BODY}, {"body": BODY, "angle": "pitch"}
     specs = [  # file, variable, selection, title, axis label, paper unit and factor from SI
-        ("fig7_tow_tension", "tow_tension", {}, "Tension at the ship (paper Fig. 7)", "tension", ("lbf", 1 / LBF)),
-        ("fig8_body1_pitch", "body_euler", pitch, "Pitch of towed body 1 (paper Fig. 8)", "pitch, nose up", None),
-        ("fig9_body1_depth", "body_depth", body, "Depth of towed body 1 (paper Fig. 9)", "depth", ("ft", 1 / FT)),
+        (FIGURES[0], "tow_tension", {}, "Tension at the ship (paper Fig. 7)", "tension", ("lbf", 1 / LBF)),
+        (FIGURES[1], "body_euler", pitch, "Pitch of towed body 1 (paper Fig. 8)", "pitch, nose up", None),
+        (FIGURES[2], "body_depth", body, "Depth of towed body 1 (paper Fig. 9)", "depth", ("ft", 1 / FT)),
     ]
     out = {}
     for name, var, select, title, what, paper in specs:
@@ -86,7 +97,7 @@ def figures(runs: Mapping[float, Result], stop: float) -> dict[str, Figure]:
                 f"{what} ({unit})"
             )
         out[name] = fig
-    out["fig6_side_view"] = _side_view(runs, labels)
+    out[FIGURES[3]] = _side_view(runs, labels)
     return out
 
 

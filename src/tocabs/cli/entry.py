@@ -1,28 +1,47 @@
-"""The console entry point: an interrupt while tocabs starts (importing numba, scipy, xarray) exits 1
-with one line instead of a traceback; then tocabs.cli.main.main runs the command.
+"""The console entry point and the command line's handling of Ctrl-C (SIGINT) and SIGTERM.
 
-While the imports run, Ctrl-C and SIGTERM only record that they came: raised as KeyboardInterrupt
-they could land in a finaliser or an import hook, where Python prints "Exception ignored" and goes
-on as if nothing had happened.
+From the first line of :func:`run` to the process's end, both signals go to :data:`SIGNALS`, never to
+Python's defaults (a KeyboardInterrupt raised into an import, a finaliser or the interpreter's
+shutdown prints a traceback or "Exception ignored" and exits 130 or goes on; SIGTERM's default kills
+the process without a word). :data:`SIGNALS` records each signal; while a command runs
+(tocabs.cli.main.main arms it) it also raises KeyboardInterrupt, which the commands and main turn
+into exit 1 with one line. Inside ``tocabs run`` the run's own handler (tocabs.analysis.interrupt)
+takes over and only sets a flag. A signal recorded while tocabs imports its libraries ends the
+command as soon as it is armed; one recorded after the command had completed makes the exit 1
+with a line saying so (tocabs.cli.main).
 """
 
 from __future__ import annotations
 
 import signal
-import sys
+from types import FrameType
 
-SIGNALS = (signal.SIGINT, signal.SIGTERM)
+SIGNAL_NUMBERS = (signal.SIGINT, signal.SIGTERM)
+
+
+class CommandSignals:
+    """The handler of both signals: ``came`` lists the signals received; while ``armed`` each also
+    raises KeyboardInterrupt."""
+
+    def __init__(self) -> None:
+        self.came: list[int] = []
+        self.armed = False
+
+    def __call__(self, signum: int, frame: FrameType | None) -> None:
+        self.came.append(signum)
+        if self.armed:
+            raise KeyboardInterrupt
+
+    def install(self) -> dict[int, object]:
+        """Handle both signals here; the handlers they had."""
+        return {s: signal.signal(s, self) for s in SIGNAL_NUMBERS}
+
+
+SIGNALS = CommandSignals()
 
 
 def run() -> None:
-    came: list[int] = []
-    old = {s: signal.signal(s, lambda signum, frame: came.append(signum)) for s in SIGNALS}
-    try:
-        from tocabs.cli.main import main
-    finally:
-        for s, handler in old.items():
-            signal.signal(s, handler)
-    if came:
-        sys.stderr.write("error: interrupted while tocabs was starting; nothing was written\n")
-        sys.exit(1)
+    SIGNALS.install()
+    from tocabs.cli.main import main  # numba, scipy, xarray...: seconds, during which a signal is recorded
+
     main()

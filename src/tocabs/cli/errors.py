@@ -3,6 +3,9 @@
 
 from __future__ import annotations
 
+import os
+import re
+from collections.abc import Iterable
 from pathlib import Path
 from typing import Annotated
 
@@ -35,3 +38,33 @@ def check_output(output: Path, force: bool) -> None:
         check_output_path(output, force)
     except OSError as e:
         raise bad_input(str(e)) from None
+
+
+def check_folder(folder: Path, force: bool, names: Iterable[str] = ()) -> None:
+    """Exit 2 when an output folder's own folder is missing, the folder is a file or cannot be written,
+    or it holds one of the files ``names`` the command writes (without ``force``): the overwrite policy
+    of folder outputs, checked before any work. :func:`make_folder` then creates the folder alone."""
+    if not folder.parent.is_dir():
+        raise bad_input(f"the folder {folder.parent} of the output {folder} does not exist (create it first)")
+    if folder.exists() and not folder.is_dir():
+        raise bad_input(f"the output {folder} is a file, expected a folder")
+    where = folder if folder.is_dir() else folder.parent
+    if not os.access(where, os.W_OK | os.X_OK):
+        raise bad_input(f"the folder {where} of the output {folder} cannot be written (permission denied)")
+    held = sorted(n for n in set(names) if (folder / n).exists())
+    if held and not force:
+        shown = ", ".join(held[:3]) + (f" and {len(held) - 3} more" if len(held) > 3 else "")
+        raise bad_input(f"the output folder {folder} holds {shown}; give --force to replace them")
+
+
+def file_name(text: str) -> str:
+    """``text`` as the name of a file in an output folder (no folders, no odd characters)."""
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", text)
+
+
+def make_folder(folder: Path) -> None:
+    """Create the output folder checked by :func:`check_folder` (never its parents)."""
+    try:
+        folder.mkdir(exist_ok=True)
+    except OSError as e:
+        raise failed(f"cannot create the folder {folder}: {e.strerror or e}") from None

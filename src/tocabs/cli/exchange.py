@@ -14,7 +14,7 @@ import typer
 
 from tocabs.case import CaseError, load_case_text, to_si
 from tocabs.case.errors import show
-from tocabs.cli.errors import Force, bad_input, check_output
+from tocabs.cli.errors import Force, bad_input, check_folder, check_output
 from tocabs.cli.main import _open_results, _read_text
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 
@@ -100,7 +100,7 @@ def export(
     if csv is not None:
         check_output(csv, force)
     if vtk is not None:
-        _check_folder(vtk, force)
+        check_folder(vtk, force, ("cable.pvd", "bodies.pvd"))
     ds = _open_results([result])[0][0]
     written = []
     try:
@@ -156,18 +156,6 @@ def import_moordyn(
         typer.echo("note: not carried over from " + str(lines) + ": " + "; ".join(notes), err=True)
     if not quiet:
         typer.echo(f"wrote {output}")
-
-
-def _check_folder(folder: Path, force: bool) -> None:
-    """Exit 2 when the export folder's parent is missing, the folder is a file, or it already holds an
-    export (cable.pvd or bodies.pvd) and ``force`` is not given; the folder itself is created."""
-    if not folder.parent.is_dir():
-        raise bad_input(f"the folder {folder.parent} of the output {folder} does not exist (create it first)")
-    if folder.exists() and not folder.is_dir():
-        raise bad_input(f"the output {folder} is a file, expected a folder")
-    held = [name for name in ("cable.pvd", "bodies.pvd") if (folder / name).exists()]
-    if held and not force:
-        raise bad_input(f"the output folder {folder} holds an export ({', '.join(held)}); give --force to replace it")
 
 
 def register(app: typer.Typer) -> None:

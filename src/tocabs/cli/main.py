@@ -14,6 +14,7 @@ import signal
 import sys
 import time
 from collections.abc import Callable
+from functools import partial
 from pathlib import Path
 from typing import Annotated
 
@@ -34,7 +35,18 @@ from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
 from tocabs.cli import sweep as sweep_command
-from tocabs.cli.errors import EXIT_BAD_INPUT, EXIT_FAILED, Force, bad_input, check_output, failed
+from tocabs.cli.entry import SIGNALS
+from tocabs.cli.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_FAILED,
+    Force,
+    bad_input,
+    check_folder,
+    check_output,
+    failed,
+    file_name,
+    make_folder,
+)
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.control import Controller
 from tocabs.model import ModelError, System
@@ -43,6 +55,8 @@ from tocabs.sweeps.summary import describe_last
 
 PROGRESS_AFTER = 3.0  # s of wall time before a progress bar appears
 TYPER_INTERRUPTED = 130  # the exit code typer gives a command that raised KeyboardInterrupt
+INTERRUPTED = "interrupted while no time loop was running; nothing more was written"
+INTERRUPTED_AFTER = "interrupted as the command finished: it had completed, and its outputs are complete"
 
 app = typer.Typer(
     name="tocabs",
@@ -63,37 +77,66 @@ typer.core.TyperArgument.display_type_rich = lambda self, ctx: None  # type: ign
 
 def main() -> None:
     """The console entry point: every failure ends as one paragraph on stderr and exit 1 (the run or
-    the machine failed) or 2 (bad input), never a traceback (``--debug``: the traceback as well)."""
+    the machine failed) or 2 (bad input), never a traceback (``--debug``: the traceback as well).
+
+    SIGINT and SIGTERM raise KeyboardInterrupt while the command runs (tocabs.cli.entry): exit 1 with
+    one line; one that comes after the command had completed (or was swallowed on the way) still
+    makes the exit 1, with a line saying the outputs are complete."""
     debug = "--debug" in sys.argv[1:]
     if debug:
         sys.argv.remove("--debug")
-    signal.signal(signal.SIGTERM, signal.default_int_handler)  # SIGTERM stops a command as Ctrl-C does
-    interrupted = "interrupted while no time loop was running; nothing more was written"
+    old = SIGNALS.install()
+    in_process = any(h is not SIGNALS for h in old.values())  # called in a process that did not start with run()
+    if in_process:
+        SIGNALS.came.clear()
     try:
-        app()
+        code = _command(debug)
+    finally:
+        if in_process:
+            for s, handler in old.items():
+                signal.signal(s, handler)
+    sys.exit(code)
+
+
+def _command(debug: bool) -> int:
+    """Run the command with the signals armed; its exit code."""
+    try:
+        try:
+            SIGNALS.armed = True
+            if SIGNALS.came:  # while tocabs was starting
+                raise KeyboardInterrupt
+            app()
+            code = 0
+        finally:
+            SIGNALS.armed = False
     except KeyboardInterrupt:
-        _fail(EXIT_FAILED, interrupted, debug)
+        return _fail(EXIT_FAILED, INTERRUPTED, debug)
     except SystemExit as e:
         if e.code == TYPER_INTERRUPTED:  # typer turns a KeyboardInterrupt inside a command into this, silently
-            _fail(EXIT_FAILED, interrupted, debug)
-        raise
+            return _fail(EXIT_FAILED, INTERRUPTED, debug)
+        code = e.code if isinstance(e.code, int) else 0 if e.code is None else 1
     except MemoryError:
-        _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
+        return _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
     except RecursionError:
-        _fail(EXIT_BAD_INPUT, "the input is nested too deeply to read", debug)
+        return _fail(EXIT_BAD_INPUT, "the input is nested too deeply to read", debug)
     except OSError as e:
-        _fail(EXIT_FAILED, f"{e}", debug)
+        return _fail(EXIT_FAILED, f"{e}", debug)
     except Exception as e:  # a defect of tocabs: say so in one paragraph
-        _fail(EXIT_FAILED, f"internal error ({type(e).__name__}: {e}); run again with --debug for the traceback", debug)
+        return _fail(EXIT_FAILED, f"internal error ({type(e).__name__}: {e}); run again with --debug for the traceback",
+                     debug)  # fmt: skip
+    if code == 0 and SIGNALS.came:
+        return _fail(EXIT_FAILED, INTERRUPTED_AFTER, False)
+    return code
 
 
-def _fail(code: int, message: str, debug: bool) -> None:
+def _fail(code: int, message: str, debug: bool) -> int:
+    """Print ``message`` as the error (and the traceback with ``debug``); returns ``code``."""
     if debug:
         import traceback
 
         traceback.print_exc()
     typer.echo(f"error: {message}", err=True)
-    sys.exit(code)
+    return code
 
 
 def _print_version(value: bool) -> None:
@@ -260,23 +303,37 @@ def _parse_var(spec: str) -> tuple[str, dict[str, int | str]]:
     return name.strip(), select
 
 
+def _timed(sources: list[xr.Dataset]) -> bool:
+    """Whether some result has time series (a steady state, one instant, is drawn as its shape only)."""
+    return any(ds.sizes["time"] > 1 for ds in sources)
+
+
+def _figure_files(sources: list[xr.Dataset], labels: list[str], specs: list[str]) -> list[str]:
+    """The files of :func:`_save_figures`: a time series per spec (when :func:`_timed`), side and top
+    shape views per result."""
+    series = [file_name(spec) + ".png" for spec in specs] if _timed(sources) else []
+    return series + [file_name(f"{label}_shape_{view}") + ".png" for label in labels for view in ("side", "top")]
+
+
 def _save_figures(sources: list[xr.Dataset], labels: list[str], specs: list[str], out_dir: Path) -> list[Path]:
     """Time series of each variable spec (results overlaid) and side and top shape views of each result
-    (only the shapes when every result is a single instant, such as a steady state)."""
+    (only the shapes when every result is a single instant, such as a steady state), into the files
+    :func:`_figure_files` names."""
     from tocabs.plot import plot_shapes, plot_timeseries  # matplotlib only when drawing
 
-    out_dir.mkdir(parents=True, exist_ok=True)
+    timed = _timed(sources)
+    names = iter(_figure_files(sources, labels, specs))
     written = []
-    timed = any(ds.sizes["time"] > 1 for ds in sources)  # a steady state (one instant) is drawn as its shape
+    make_folder(out_dir)
     try:
         for spec in specs if timed else []:
             var, select = _parse_var(spec)
             fig = plot_timeseries(sources, var, select=select, labels=labels)
-            written.append(out_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", spec) + ".png"))
+            written.append(out_dir / next(names))
             fig.savefig(written[-1], dpi=120)
-        for ds, label in zip(sources, labels, strict=True):
+        for ds in sources:
             for view in ("side", "top"):
-                written.append(out_dir / f"{label}_shape_{view}.png")
+                written.append(out_dir / next(names))
                 plot_shapes(ds, view=view).savefig(written[-1], dpi=120)
     except ValueError as e:
         raise bad_input(str(e)) from None
@@ -315,8 +372,19 @@ def run(
         system = _load(text, str(case))
         controllers = load_controllers(text, str(case))  # the case is valid: _load checked it
         system = _with_overrides(system, {"duration": duration, "output_interval": output_interval})
-        stop.raise_if_stopped()
-        _simulate_and_save(system, text, output, quiet, controllers, force)
+        try:
+            stop.raise_if_stopped()
+            _simulate_and_save(system, text, output, quiet, controllers, force)
+        except KeyboardInterrupt:  # simulate raises it only before the time loop, before the file exists
+            raise failed(
+                "interrupted before the time loop (while loading, compiling or finding the steady start); no results "
+                f"were written to {output}"
+            ) from None
+        SIGNALS.armed = False  # the work is done: a signal from here on is one after it (main says so)
+    if stop.stopped:  # after the time loop had ended: the run and its file are complete
+        raise failed(
+            f'interrupted after the run had completed; its results in {output} are complete (status "completed")'
+        )
 
 
 def _read_text(path: Path) -> str:
@@ -357,8 +425,11 @@ def plot(
     ] = None,
     quiet: Quiet = False,
     verbose: Verbose = False,
+    force: Force = False,
 ) -> None:
     """Plot time series of result variables (files overlaid) and side and top views of the cable shape.
+
+    The folder is created (its parent must exist); figures it holds already are replaced only with --force.
 
     Examples:
 
@@ -369,12 +440,16 @@ def plot(
       tocabs plot towed.nc -o figures --var "node_position:node=-1,axis=z"
     """
     setup_logging(quiet, verbose)
+    check_folder(output_dir, force)
     opened = _open_results(results)
     datasets = [ds for ds, _ in opened]
     labels = [name for _, name in opened]
     if len(set(labels)) < len(labels):
         labels = [str(p.with_suffix("")) for p in results]
     specs = var or ["tow_tension", *(["body_depth"] if datasets[0].sizes.get("body", 0) else [])]
+    for spec in specs:
+        _parse_var(spec)  # a bad spec is refused before any figure is drawn
+    check_folder(output_dir, force, _figure_files(datasets, labels, specs))
     for path in _save_figures(datasets, labels, specs, output_dir):
         if not quiet:
             typer.echo(f"wrote {path}")
@@ -399,6 +474,7 @@ def demo(
     ] = Path("tocabs-demo"),
     quiet: Quiet = False,
     verbose: Verbose = False,
+    force: Force = False,
 ) -> None:
     """Run the paper's example (Kamman & Huston, Figs. 6-9) and write its results and figures.
 
@@ -413,18 +489,20 @@ def demo(
 
       tocabs demo -o /tmp/demo
     """
-    from tocabs.cli.demo import figures, paper_case, run_rates
+    from tocabs.cli.demo import figures, output_files, paper_case, run_file, run_rates
 
     setup_logging(quiet, verbose)
+    check_folder(output_dir, force, output_files())
     system, text = paper_case()
     started = time.perf_counter()
     try:
         runs = run_rates(system, text)
     except SteadyStateError as e:
         raise failed(f"no steady state to start from: {e}") from None
-    output_dir.mkdir(parents=True, exist_ok=True)
+    make_folder(output_dir)
     for rate, result in runs.items():
-        output = result.to_netcdf(output_dir / f"payout_{rate:g}ftps.nc", overwrite=True)  # the demo's own files
+        path = output_dir / run_file(rate)
+        output = _write_or_exit(partial(result.to_netcdf, path, overwrite=force), path)
         if not result.ok:
             raise failed(f"the {rate:g} ft/s run {result.status}; its results are in {output}")
         if not quiet:
@@ -478,6 +556,9 @@ def modes(
     plot: Annotated[Path | None, typer.Option("--plot", help="folder for mode-shape figures", metavar="DIR")] = None,
     quiet: Quiet = False,
     verbose: Verbose = False,
+    force: Annotated[
+        bool, typer.Option("--force", "-f", help="replace mode-shape figures in the --plot folder")
+    ] = False,
 ) -> None:
     """Natural frequencies, damping ratios and shapes of the linearised system about its steady tow.
 
@@ -491,6 +572,8 @@ def modes(
     from tocabs.plot import plot_mode_shape
 
     setup_logging(True, verbose)
+    if plot is not None:
+        check_folder(plot, force, [_mode_file(k) for k in range(count)])
     system = _load(_read_text(case), str(case))
     try:
         lin = linearize(system)
@@ -506,15 +589,19 @@ def modes(
         zeta = float(m["damping_ratio"][k])
         console.print(f"{k:4d} {omega:14.5g} {omega / (2 * math.pi):10.4g} {period} {zeta:9.4f}")
     if plot is not None:
-        plot.mkdir(parents=True, exist_ok=True)
+        make_folder(plot)
         steady_ds = lin.steady.dataset
         scale = 0.1 * float(abs(steady_ds["node_position"].values).max() or 1.0)
         for k in range(m.sizes["mode"]):
             shape = m["node_shape"].isel(mode=k).real.values
             fig = plot_mode_shape(steady_ds, shape, scale, f"mode {k}: {float(m['natural_frequency'][k]):.4g} rad/s")
-            fig.savefig(plot / f"mode_{k}.png", dpi=120)
+            fig.savefig(plot / _mode_file(k), dpi=120)
         if not quiet:
             typer.echo(f"mode shapes written to {plot}")
+
+
+def _mode_file(k: int) -> str:
+    return f"mode_{k}.png"
 
 
 @app.command()

@@ -19,7 +19,7 @@ from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, T
 
 from tocabs.case import CaseError, to_si
 from tocabs.case.errors import show
-from tocabs.cli.errors import EXIT_FAILED, Force, bad_input, check_output
+from tocabs.cli.errors import EXIT_FAILED, Force, bad_input, check_folder, check_output, file_name, make_folder
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.evaluate import COMPLETED, COMPUTES
@@ -195,7 +195,9 @@ def sweep(
     started = time.perf_counter()
     progress = _PointProgress(enabled=not quiet)
     try:
-        ds = run_plan(plan, jobs=jobs, scheduler=scheduler, output=output, resume=resume, progress=progress)
+        ds = run_plan(
+            plan, jobs=jobs, scheduler=scheduler, output=output, resume=resume, overwrite=force, progress=progress
+        )
     except SweepError as e:
         raise bad_input(f"sweep: {e}") from None
     except SweepInterrupted as e:
@@ -250,6 +252,7 @@ def chart(
     contour: Annotated[bool, typer.Option(help="draw two-dimensional summaries as contours, not lines")] = False,
     quiet: Quiet = False,
     verbose: Verbose = False,
+    force: Force = False,
 ) -> None:
     """Draw a sweep: the tow chart (depth, tension and layback against ship speed, one line per scope)
     when the sweep has ship.speed, and line or contour plots of each --var.
@@ -263,6 +266,7 @@ def chart(
     from tocabs.plot.chart import SPEED, plot_contour, plot_lines, tow_chart
 
     setup_logging(quiet, verbose)
+    check_folder(output_dir, force)
     try:
         ds = open_result(sweep_file)
     except ResultReadError as e:
@@ -291,9 +295,11 @@ def chart(
                 out[name] = plot_lines(ds, name, first, lines=other)
     except ValueError as e:
         raise bad_input(str(e)) from None
-    output_dir.mkdir(parents=True, exist_ok=True)
+    files = {name: file_name(name) + ".png" for name in out}
+    check_folder(output_dir, force, files.values())
+    make_folder(output_dir)
     for name, fig in out.items():
-        path = output_dir / (re.sub(r"[^A-Za-z0-9_.-]+", "_", name) + ".png")
+        path = output_dir / files[name]
         fig.savefig(path, dpi=120)
         if not quiet:
             typer.echo(f"wrote {path}")
