@@ -399,3 +399,90 @@ def test_ctrl_c_while_starting_exits_1_with_one_line(tmp_path: Path, delay: floa
     assert "Traceback" not in err
     assert len(err.strip().splitlines()) == 1 and err.startswith("error: interrupted"), err
     assert not out.exists()
+
+
+def test_every_folder_output_follows_the_overwrite_policy(capsys, tmp_path: Path) -> None:
+    """plot, modes --plot, demo and chart create their folder but never its parents (exit 2 naming the
+    missing folder), and refuse a folder holding one of the files they write without --force (leaving it
+    as it was); with --force they replace it."""
+    case = _case(tmp_path, "case")
+    result = tmp_path / "result.nc"
+    sweep = tmp_path / "s.nc"
+    assert _tocabs(capsys, "run", case, "-o", result, "-q")[0] == 0
+    assert _tocabs(capsys, "sweep", case, "--set", "ship.speed=2,3kn", "--jobs", "1", "-o", sweep, "-q")[0] == 0
+    outputs = {  # command line before the folder, a file it writes there
+        "plot": (["plot", result, "-o"], "tow_tension.png"),
+        "modes --plot": (["modes", case, "-n", "2", "--plot"], "mode_1.png"),
+        "demo": (["demo", "-o"], "fig7_tow_tension.png"),
+        "chart": (["chart", sweep, "-o"], "tow_chart.png"),
+    }
+    for name, (args, held) in outputs.items():
+        folder = tmp_path / name.replace(" ", "_")
+        missing = tmp_path / "nowhere" / "figures"
+        code, err = _tocabs(capsys, *args, missing, "-q")
+        assert code == 2 and f"the folder {missing.parent} of the output {missing} does not exist" in _one_error(err)
+        assert not missing.parent.exists(), name
+        code, err = _tocabs(capsys, *args, folder, "-q")
+        assert code == 0, (name, err)
+        assert (folder / held).stat().st_size > 0, name
+        (folder / held).write_text("kept")
+        code, err = _tocabs(capsys, *args, folder, "-q")
+        assert code == 2 and f"the output folder {folder} holds" in _one_error(err), (name, err)
+        assert "give --force" in _one_error(err) and (folder / held).read_text() == "kept", name
+        code, err = _tocabs(capsys, *args, folder, "-q", "--force")
+        assert code == 0, (name, err)
+        assert (folder / held).read_bytes()[:4] == b"\x89PNG", name
+
+
+def test_plot_of_two_results_with_one_name_writes_into_the_folder(capsys, tmp_path: Path) -> None:
+    """Two results named r.nc in different folders were labelled by their paths, and their shape
+    figures written into sub-folders that did not exist (an OSError, exit 1)."""
+    case = _case(tmp_path, "case")
+    for sub in ("a", "b"):
+        (tmp_path / sub).mkdir()
+        assert _tocabs(capsys, "run", case, "-o", tmp_path / sub / "r.nc", "-q")[0] == 0
+    figures = tmp_path / "figures"
+    code, err = _tocabs(capsys, "plot", tmp_path / "a" / "r.nc", tmp_path / "b" / "r.nc", "-o", figures, "-q")
+    assert code == 0, err
+    assert all(p.parent == figures for p in figures.rglob("*.png")) and len(list(figures.glob("*shape_side.png"))) == 2
+
+
+def test_python_sweep_overwrite_policy(tmp_path: Path) -> None:
+    """tocabs.sweep(output=...) replaced an existing file silently (the command line refused it): it
+    refuses it unless overwrite=True (or resume), and a missing folder, before any point runs."""
+    case = _case(tmp_path, "case")
+    out = tmp_path / "s.nc"
+    out.write_text("old")
+    with pytest.raises(FileExistsError, match="overwrite=True"):
+        tocabs.sweep(case, {"ship.speed": "2,3kn"}, output=out, jobs=1)
+    assert out.read_text() == "old"
+    with pytest.raises(FileNotFoundError, match="does not exist"):
+        tocabs.sweep(case, {"ship.speed": "2,3kn"}, output=tmp_path / "nowhere" / "s.nc", jobs=1)
+    ds = tocabs.sweep(case, {"ship.speed": "2,3kn"}, output=out, jobs=1, overwrite=True)
+    assert ds.attrs["completed"] == 2
+    assert tocabs.results.open_result(out)["status"].values.tolist() == ds["status"].values.tolist()
+
+
+def test_an_interrupt_during_the_final_write_leaves_a_complete_run(capsys, tmp_path: Path, monkeypatch) -> None:
+    """SIGINT sent (a real signal) as the run's last commit begins: the time loop had ended, so the run
+    and its file are complete (status completed, every sample); the command exits 1 saying so, and
+    simulate in Python returns the completed result."""
+    from tocabs.results.writer import IncrementalWriter
+
+    finish = IncrementalWriter.finish
+
+    def struck(self, *args, **kwargs):
+        os.kill(os.getpid(), signal.SIGINT)
+        return finish(self, *args, **kwargs)
+
+    monkeypatch.setattr(IncrementalWriter, "finish", struck)
+    case = _case(tmp_path, "case")
+    out = tmp_path / "out.nc"
+    code, err = _tocabs(capsys, "run", case, "-o", out, "-q")
+    assert code == 1
+    assert _one_error(err) == f'error: interrupted after the run had completed; its results in {out} are complete ' \
+                              '(status "completed")'  # fmt: skip
+    ds = tocabs.results.open_result(out)
+    assert ds.attrs["status"] == "completed" and float(ds.time[-1]) == 2.0 and ds.sizes["time"] == 5
+    result = tocabs.simulate(tocabs.load_case(case), output=tmp_path / "api.nc")
+    assert result.ok and tocabs.results.open_result(tmp_path / "api.nc").attrs["status"] == "completed"

@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import os
 import sys
+from dataclasses import replace
 from pathlib import Path
 
 import pytest
@@ -179,7 +180,120 @@ def test_an_interrupt_inside_a_command_before_the_time_loop_is_one_line(capsys, 
     """A KeyboardInterrupt raised inside a command before the time loop (the steady start, say) came out
     as a silent exit 130 (typer's own mapping); now it is exit 1 with one line."""
     monkeypatch.setattr(cli, "simulate", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt))
-    code, err = _tocabs(capsys, "run", TOWED, "-o", tmp_path / "out.nc")
+    out = tmp_path / "out.nc"
+    code, err = _tocabs(capsys, "run", TOWED, "-o", out)
+    assert code == 1
+    assert err == ("error: interrupted before the time loop (while loading, compiling or finding the steady start); "
+                   f"no results were written to {out}")  # fmt: skip
+    assert not out.exists()
+    monkeypatch.setattr(cli, "steady_state", lambda *a, **k: (_ for _ in ()).throw(KeyboardInterrupt))
+    code, err = _tocabs(capsys, "steady", TOWED, "-o", out)  # any other command: typer's silent 130 is mapped
     assert code == 1
     assert err == "error: interrupted while no time loop was running; nothing more was written"
+    assert not out.exists()
+
+
+SURVEY = ROOT / "examples" / "survey_tow_sea_state.toml"
+
+
+def _survey(tmp_path: Path, old: str, new: str) -> Path:
+    text = SURVEY.read_text()
+    assert old in text
+    path = tmp_path / "survey.toml"
+    path.write_text(text.replace(old, new))
+    (tmp_path / "survey_vessel_rao.csv").write_text((ROOT / "examples" / "survey_vessel_rao.csv").read_text())
+    return path
+
+
+@pytest.fixture
+def no_work(monkeypatch):
+    """Fail the test if a run or a steady state gets as far as preparing its arrays."""
+    import tocabs.analysis.linearize as lz
+    import tocabs.analysis.simulate as sm
+    import tocabs.analysis.steady as st
+
+    for module in (sm, st, lz):
+        monkeypatch.setattr(module, "prepare", lambda *a, **k: pytest.fail("the work started"))
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "message"),
+    [
+        ("components = 200", "components = 100000000000",
+         "error: waves.components: got 100000000000, which needs about "),
+        ('speed = "4 kn"', 'speed = [["0 s", "4 kn"], ["1e12 s", "4 kn"]]',
+         "error: ship.speed: got a last breakpoint at t=1e+12 s (the ship's track under waves is kept every 0.5 s), "
+         "which needs about "),
+    ],
+)  # fmt: skip
+def test_sea_sizes_beyond_the_memory_are_refused_before_work(
+    capsys, tmp_path: Path, no_work, old: str, new: str, message: str
+) -> None:
+    """components = 1e11 (and a ship track to t = 1e12 s under waves) ended as "out of memory" after the
+    work had started (or at the case's loading, realising the sea for its RAO check); now the run is
+    refused before any array is made, naming the key, the value and what the machine allows."""
+    code, err = _tocabs(capsys, "run", _survey(tmp_path, old, new), "-o", tmp_path / "out.nc")
+    assert code == 1
+    assert err.startswith(message), err
+    assert "GiB available: expected at most about " in err and err.endswith("on this machine")
     assert not (tmp_path / "out.nc").exists()
+
+
+@pytest.mark.parametrize("command", ["run", "steady", "modes"])
+def test_links_beyond_the_memory_are_refused_before_work(capsys, tmp_path: Path, no_work, command: str) -> None:
+    case = _case(tmp_path, "links = 50", "links = 1000000000")
+    out = ["-o", tmp_path / "out.nc"] if command != "modes" else []
+    code, err = _tocabs(capsys, command, case, *out)
+    assert code == 1
+    assert err.startswith("error: cables[0].sections[0].links: got 1000000000 (1000000000 links in all), which needs "
+                          "about "), err  # fmt: skip
+    assert "links in all on this machine" in err
+
+
+def test_the_memory_refusal_in_python_names_the_key(no_work) -> None:
+    from tocabs.analysis.resources import ResourceError
+
+    system = tocabs.load_case(SURVEY)
+    big = replace(system, waves=replace(system.waves, components=10**11))
+    with pytest.raises(ResourceError, match=r"^waves\.components: got 100000000000, "):
+        tocabs.simulate(big)
+
+
+def test_a_controller_declaring_a_missing_surface_is_refused_before_the_run(monkeypatch) -> None:
+    """A law other than the autopilots named its surfaces only when called, at t = 0 of the run (after
+    the steady start); the surfaces it declares are checked by simulate at once."""
+    import tocabs.analysis.simulate as sm
+    from tocabs.control import Controller
+
+    monkeypatch.setattr(sm, "Run", lambda *a, **k: pytest.fail("the run started"))
+    mine = Controller("mine", 0.1, lambda s: {"fish.rudder": 0.0}, surfaces=["fish.wing", "fish.rudder"])
+    with pytest.raises(ValueError) as info:
+        tocabs.simulate(_winged(), controllers=[mine])
+    assert str(info.value) == ("simulate(): controllers[0] ('mine') surfaces[1]: got 'fish.rudder' (a str), expected "
+                               "one of the controlled surfaces: fish.wing")  # fmt: skip
+    with pytest.raises(TypeError, match=r"Controller 'mine': surfaces: got 'fish.wing', expected a list"):
+        Controller("mine", 0.1, lambda s: {}, surfaces="fish.wing")
+
+
+def test_a_controller_commanding_an_undeclared_surface_stops_the_run() -> None:
+    from tocabs.control import Controller
+
+    mine = Controller("mine", 0.1, lambda s: {"fish.wing": 0.0, "fish.other": 0.1}, surfaces=["fish.wing"])
+    result = tocabs.simulate(_winged(), controllers=[mine], start="straight")
+    assert result.status.outcome is tocabs.Outcome.FAILED
+    assert "surface 'fish.other' is not among its surfaces (fish.wing)" in str(result.status)
+
+
+def test_a_linear_model_beyond_the_memory_is_refused_before_the_steady_state(
+    capsys, tmp_path: Path, monkeypatch
+) -> None:
+    """modes of 2e5 links passed the arrays' guard and built a dense Jacobian of 1.6e6 x 8e5 numbers
+    (out of memory, after the steady state); the dense matrices are estimated first."""
+    import tocabs.analysis.linearize as lz
+
+    monkeypatch.setattr(lz, "solve_steady", lambda *a, **k: pytest.fail("the steady state started"))
+    code, err = _tocabs(capsys, "modes", _case(tmp_path, "links = 50", "links = 200000"))
+    assert code == 1
+    assert err.startswith("error: cables[0].sections[0].links: got 200000 (200000 links in all), whose linear model "
+                          "(dense matrices of 800000 states) needs about "), err  # fmt: skip
+    assert "links in all on this machine" in err

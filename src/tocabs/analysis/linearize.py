@@ -37,7 +37,7 @@ import scipy.linalg
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
-from tocabs.analysis.resources import check_model_memory
+from tocabs.analysis.resources import check_linear_memory, check_model_memory
 from tocabs.analysis.steady import SteadyState, solve_steady, tangent_basis
 from tocabs.core.equilibrium import jacobian, make_probe, respond
 from tocabs.core.layout import (
@@ -242,6 +242,8 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     check_number("linearize", "step", step, "", positive=True)
     check_model_memory(system, waves=False)
     pr = prepare(system, steady=True)
+    check_linear_memory(system, pr.layout.nq + response_layout(pr.layout.n_links, pr.layout.n_rigid).size,
+                        2 * pr.layout.nq)  # fmt: skip
     st = steady if steady is not None else solve_steady(pr)
     topo, arrays, drive, work, lay = pr.topology, pr.arrays, pr.drive, pr.work, pr.layout
     psi = float(system.ship.heading(0.0))

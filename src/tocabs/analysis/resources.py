@@ -21,8 +21,8 @@ log = logging.getLogger("tocabs")
 MAX_OUTPUTS = 1e6  # output samples in one run above which a warning says what they cost (as case/checks.py)
 MAX_DENSE_UNKNOWNS = 8000  # Newton's dense finite-difference Jacobian of the steady state: 512 MB, O(n^2) work
 GIB = 2.0**30
-LINK_BYTES = 20e3  # per link: the prepared model, the state, the stepper's stages, the tension solve (measured
-# as the peak resident memory of runs of 2e4 to 1e5 links: 13-16 kB a link, rounded up)
+LINK_BYTES = 4e3  # per link: the prepared model, the state, the stepper's stages, the tension solve, the steady
+# state's sweeps (measured: the peak resident memory grows by 1.7 kB a link from 2e4 to 1e5 links; doubled)
 COMPONENT_BYTES = 8.0 * (WV_SIZE + 24)  # per wave component: its packed row and the realisation's temporaries
 RAO_BYTES = 8.0 * 12  # per wave component and RAO heading: the vessel's transfer functions
 TRACK_BYTES = 8.0 * TRK_SIZE  # per row of that grid
@@ -143,3 +143,19 @@ def check_model_memory(system: System, *, waves: bool = True) -> None:
 def model_fits(system: System) -> bool:
     """Whether :func:`check_model_memory` accepts ``system`` (for checks that realise its sea at load)."""
     return sum(s.bytes for s in model_sizes(system)) <= available_memory()
+
+
+def check_linear_memory(system: System, rows: int, states: int) -> None:
+    """Refuse a linearisation whose dense matrices (the (rows, states) Jacobian, A and its complex
+    eigenvectors, (states, states)) exceed the memory available, before the steady state is solved:
+    ResourceError naming the links' key path and how many links the machine allows (they grow as N^2)."""
+    need = 8.0 * rows * states + 24.0 * states**2
+    have = available_memory()
+    if need <= have:
+        return
+    links = model_sizes(system, waves=False)[0]
+    raise ResourceError(
+        f"{links.key}: got {links.got}, whose linear model (dense matrices of {states} states) needs about "
+        f"{need / GIB:.3g} GiB of memory, more than the {have / GIB:.3g} GiB available: expected at most about "
+        f"{links.units * math.sqrt(have / need):.3g} links in all on this machine"
+    )
