@@ -297,3 +297,22 @@ def test_a_linear_model_beyond_the_memory_is_refused_before_the_steady_state(
     assert err.startswith("error: cables[0].sections[0].links: got 200000 (200000 links in all), whose linear model "
                           "(dense matrices of 800000 states) needs about "), err  # fmt: skip
     assert "links in all on this machine" in err
+
+
+@pytest.mark.parametrize(
+    ("shape", "message"),
+    [('shape = "sphere"\ndiameter = "1e200 m"', "bodies.fish.diameter: got 1e+200, expected a diameter in m whose "
+                                                 "sphere's volume is finite"),
+     ('shape = "vertical_cylinder"\ndiameter = "1e200 m"\nheight = "1e200 m"',
+      "bodies.fish.diameter: got 1e+200, expected a diameter in m whose vertical_cylinder's volume is finite")],
+)  # fmt: skip
+def test_a_floating_body_whose_volume_overflows_is_bad_input(
+    capsys, tmp_path: Path, no_run, shape: str, message: str
+) -> None:
+    """A sphere of 1e200 m gave an internal error (OverflowError of d**3); now the diameter is refused."""
+    case = _case(tmp_path, "added_mass_coefficient = 0.5    # added mass = 0.5 * density * volume",
+                 f"added_mass_coefficient = 0.5\n{shape}")  # fmt: skip
+    case.write_text(case.read_text().replace('volume = "0.05 m^3"\n', ""))
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert message in err, err

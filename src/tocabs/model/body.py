@@ -59,12 +59,14 @@ class PointBody:
         if self.shape == "sphere":
             if self.height is not None:
                 raise ModelError((*p, "height"), self.height, 'no height for shape = "sphere" (its diameter sets it)')
-            volume = math.pi * self.diameter**3 / 6.0
+            volume = math.pi / 6.0 * self.diameter * self.diameter * self.diameter  # inf, never OverflowError
         else:
             if self.height is None:
                 raise ModelError((*p, "height"), None, 'a height in m (shape = "vertical_cylinder")')
             object.__setattr__(self, "height", check_positive((*p, "height"), self.height, "m"))
-            volume = math.pi * self.diameter**2 / 4.0 * self.height
+            volume = math.pi * self.diameter / 4.0 * self.diameter * self.height  # inf, never OverflowError
+        if not math.isfinite(volume):
+            raise ModelError((*p, "diameter"), self.diameter, f"a diameter in m whose {self.shape}'s volume is finite")
         if self.volume == 0.0:
             object.__setattr__(self, "volume", volume)
         elif abs(self.volume - volume) > VOLUME_TOLERANCE * volume:
