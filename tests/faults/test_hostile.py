@@ -316,3 +316,17 @@ def test_a_floating_body_whose_volume_overflows_is_bad_input(
     code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
     assert code == 2
     assert message in err, err
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "key"),
+    [('peak_period = "9 s"', 'peak_period = "1e-300 s"', "waves.peak_period: got 1e-300"),
+     ('significant_height = "2.5 m"', 'significant_height = "1e200 m"', "waves.significant_height: got 1e+200")],
+)  # fmt: skip
+def test_a_spectrum_whose_scale_overflows_is_bad_input(
+    capsys, tmp_path: Path, no_run, old: str, new: str, key: str
+) -> None:
+    """Tp = 1e-300 s gave an internal error (OverflowError of (2 pi / Tp)^4 in the spectrum); refused."""
+    code, err = _tocabs(capsys, "run", _survey(tmp_path, old, new), "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert f"{key}, expected a " in err and "spectrum's scale Hs^2 (2 pi / Tp)^4 is a finite number" in err, err

@@ -69,6 +69,8 @@ class Waves:
             if value is not None:
                 unit = "s" if "period" in key else "m"
                 object.__setattr__(self, key, check_positive((*W, key), value, unit))
+        if named:
+            _check_scale(self.significant_height, self.peak_period)
         gamma = check_finite((*W, "gamma"), self.gamma, "a number >= 1")
         if gamma < 1.0:
             raise ModelError((*W, "gamma"), self.gamma, "a number >= 1 (1 is Pierson-Moskowitz)")
@@ -177,6 +179,14 @@ def _table(rows: object) -> tuple[tuple[float, float], ...]:
     if not any(s > 0 for _, s in out):
         raise ModelError(where, rows, "a density > 0 somewhere")
     return tuple(out)
+
+
+def _check_scale(hs: float, tp: float) -> None:
+    """The named spectra's scale Hs^2 (2 pi / Tp)^4 is finite (1e-300 s gave an OverflowError)."""
+    for key, value, power in (("peak_period", 2.0 * math.pi / tp, 4), ("significant_height", hs, 2)):
+        if not math.isfinite(value) or abs(value) > 1e300 ** (1.0 / power) / 1e10:
+            raise ModelError((*W, key), tp if key == "peak_period" else hs, f"a {key.replace('_', ' ')} whose "
+                             "spectrum's scale Hs^2 (2 pi / Tp)^4 is a finite number")  # fmt: skip
 
 
 def _name(spectrum: object) -> str:
