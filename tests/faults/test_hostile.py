@@ -330,3 +330,15 @@ def test_a_spectrum_whose_scale_overflows_is_bad_input(
     code, err = _tocabs(capsys, "run", _survey(tmp_path, old, new), "-o", tmp_path / "out.nc")
     assert code == 2
     assert f"{key}, expected a " in err and "spectrum's scale Hs^2 (2 pi / Tp)^4 is a finite number" in err, err
+
+
+def test_an_anchored_line_as_long_as_its_height_fails_honestly(capsys, tmp_path: Path) -> None:
+    """A 100 m line from 50 m down to an anchor 150 m down and 569 m away gave an internal error (a
+    division by zero in the steady start's catenary guess, a_max = 0); now the guess is the straight line
+    and the run goes on (the anchor is an elastic pin, which holds the line at its stretch)."""
+    text = (ROOT / "examples" / "mooring_catenary.toml").read_text()
+    assert 'length = "600 m"' in text
+    case = tmp_path / "short.toml"
+    case.write_text(text.replace('length = "600 m"', 'length = "100 m"'))
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc", "--duration", "3 s")
+    assert code == 0 and "internal error" not in err, err

@@ -165,7 +165,7 @@ def _grounded_catenary(length: float, h: float, x: float, wet: float, mids: np.n
     m whose top is h m above and x m across from its anchor: the grounded catenary of wet weight
     ``wet`` N/m where one fits, else a straight slope and a straight grounded part (or one straight
     line where the line is too short to touch down)."""
-    if wet > 0 and h > 0 and length - h < x:
+    if wet > 0 and 0 < h < length and length - h < x:  # (a line no longer than h: a_max = 0, no catenary)
         a_max = 0.5 * (length**2 / h - h)  # a = H / w where the suspended length is the whole line
 
         def reach(a: float) -> float:
