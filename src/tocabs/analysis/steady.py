@@ -36,7 +36,7 @@ from tocabs.analysis.checks import warn_above_surface
 from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_guess, relax
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import raise_if_interrupted
-from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian
+from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian, check_model_memory
 from tocabs.analysis.status import SimulationError, Status
 from tocabs.core.equilibrium import Probe, embed, jacobian, make_probe, respond, sweep
 from tocabs.core.layout import (
@@ -170,7 +170,7 @@ def _grounded_catenary(length: float, h: float, x: float, wet: float, mids: np.n
     m whose top is h m above and x m across from its anchor: the grounded catenary of wet weight
     ``wet`` N/m where one fits, else a straight slope and a straight grounded part (or one straight
     line where the line is too short to touch down)."""
-    if wet > 0 and h > 0 and length - h < x:
+    if wet > 0 and 0 < h < length and length - h < x:  # (a line no longer than h: a_max = 0, no catenary)
         a_max = 0.5 * (length**2 / h - h)  # a = H / w where the suspended length is the whole line
 
         def reach(a: float) -> float:
@@ -263,6 +263,7 @@ def steady_state(
     check_instance("steady_state", "guess", guess, InitialState, "a tocabs.InitialState")
     check_number("steady_state", "tolerance", tolerance, "rad", positive=True)
     check_count("steady_state", "max_iterations", max_iterations, 1)
+    check_model_memory(system, waves=False)
     return solve_steady(prepare(system, steady=True), guess=guess, tolerance=tolerance, max_iterations=max_iterations)
 
 
