@@ -36,10 +36,12 @@ def line(ea: float = EA, ba: float = 0.0, links: int = 1, duration: float = 1.0,
 
 
 def dropped(drop: float, links: int = 1) -> InitialState:
-    """Links hanging straight down, the first one free and shortened by ``drop`` m, at rest."""
+    """Links hanging straight down, all free (they go free together), the first one shortened by ``drop`` m,
+    at rest."""
     d = np.tile([0.0, 0.0, 1.0], (links, 1))
     slack = np.zeros((links, 4))
-    slack[0] = (1.0, -drop, 0.0, 0.0)
+    slack[:, 0] = 1.0
+    slack[0, 1] = -drop
     return InitialState(d, np.zeros_like(d), slack=slack)
 
 
@@ -208,6 +210,26 @@ def test_unknown_slack_mode_in_the_initial_state_names_the_key() -> None:
         tocabs.simulate(system, initial=InitialState(initial.directions, initial.rates, slack=slack))
     assert str(err.value).startswith("initial.slack")
     assert "modes 0 (taut), 1 (free) or 2 (locked)" in str(err.value)
+
+
+def test_initial_slack_states_no_run_reaches_are_refused() -> None:
+    """Tension-only links go free and lock together (a snap loads the whole line in series): an initial
+    state with one link free and the others taut would snap through one link's compliance (a peak about
+    twice V11's), so it is refused; so is a chord l + x <= 0 (a division by zero, or a negative length)."""
+    system, initial = settling()
+    mixed = np.array(initial.slack)
+    mixed[1:, 0] = 0.0
+    with pytest.raises(ModelError) as err:
+        tocabs.simulate(system, initial=InitialState(initial.directions, initial.rates, slack=mixed))
+    assert str(err.value).startswith("initial.slack: got 'modes [1.0, 0.0, 0.0, 0.0]'")
+    assert "one mode for every tension-only link" in str(err.value)
+    for excess in (-L / 4, -0.6):  # the chord exactly 0, and negative
+        short = np.array(initial.slack)
+        short[2, 1] = excess
+        with pytest.raises(ModelError) as err:
+            tocabs.simulate(system, initial=InitialState(initial.directions, initial.rates, slack=short))
+        assert str(err.value).startswith("initial.slack[2][1]: got")
+        assert "l + x > 0" in str(err.value)
 
 
 def test_settled_line_relocks_with_the_implicit_method(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -187,6 +187,8 @@ class Run:
             initial = steady_state(self.system).initial_state if cfg.start == "steady" else InitialState.straight(n, nr)
         tp = self.frame(0.0)
         y = initial.state_vector(pr.layout, tp[TP_PSI], tp[TP_PSIDOT], pr.topology.length[pr.arrays.pay_idx])
+        if initial.slack is not None:
+            slack.check_initial(pr, y)
         slack.configure(pr, y)  # before the first evaluation: a locked link needs its time constant
         apply_jumps(0.0, y, pr.arrays, pr.drive, pr.work)  # ramp-0 harmonics at t = 0: y is the state just before
         return y

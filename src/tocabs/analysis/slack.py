@@ -34,6 +34,7 @@ from tocabs.core.layout import (
 from tocabs.core.prepared import Prepared
 from tocabs.core.rhs import evaluate
 from tocabs.core.slack import after_step
+from tocabs.model.errors import ModelError
 
 log = logging.getLogger("tocabs")
 
@@ -75,6 +76,24 @@ def axial_period(pr: Prepared, y: np.ndarray) -> float:
         inv = 1.0 / wk.mass[j + 1] + np.where(a > 0, 1.0 / wk.mass[a], 0.0)
     omega = np.sqrt(m.link_props[j, LP_EA] / m.length[j] * inv)
     return float(2.0 * np.pi / omega.max())
+
+
+def check_initial(pr: Prepared, y: np.ndarray) -> None:
+    """Refuse a given initial slack state (``initial.slack``) that no run reaches: tension-only links in
+    different modes (a snap loads the whole line in series, so they go free and lock together: docs/slack.md),
+    or a chord l + x that is not positive."""
+    if pr.layout.n_slack == 0:
+        return
+    sl = slack_states(y, pr.layout)
+    modes = np.unique(sl[:, SL_MODE])
+    if modes.size > 1:
+        raise ModelError(("initial", "slack"), f"modes {sl[:, SL_MODE].tolist()}",
+                         "one mode for every tension-only link (all taut, all free or all locked)")  # fmt: skip
+    chord = pr.arrays.length[pr.arrays.slack_idx] + sl[:, SL_STRETCH]
+    if np.any(chord <= 0.0):
+        bad = int(np.argmin(chord))
+        raise ModelError(("initial", "slack", bad, SL_STRETCH), f"{sl[bad, SL_STRETCH]:g} m (chord {chord[bad]:g} m)",
+                         "a chord excess x with l + x > 0 (l the link's length)")  # fmt: skip
 
 
 def configure(pr: Prepared, y: np.ndarray) -> None:
