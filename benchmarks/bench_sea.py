@@ -12,6 +12,8 @@ Run: python benchmarks/bench_sea.py          (prints tables; nothing here is a u
 2. 120 s of the tow from its steady state (3 m/s, tow point 5 m deep): wall time and real-time factor
    in still water and in the sea (default grids, and exact), and the tow tension's difference between
    the grids and the exact evaluation (std of the difference over the std of the tension).
+3. The same 120 s in the sea (default grid) by integrator and tolerance, with the tow tension's error
+   against dopri5 at rtol 1e-9: the real-time factor at 1 % accuracy (issue 16's target, >= 300x).
 """
 
 from __future__ import annotations
@@ -108,6 +110,23 @@ def runs() -> list[tuple[str, float, float, int, float]]:
     return rows
 
 
+def cheapest_at_one_percent() -> list[tuple[str, float, float, float, int]]:
+    """(setting, tension error, wall s, x real time, rhs) of the sea with the default grid over integrators and
+    tolerances; the error is max |T - T_ref| / mean T_ref of the tow tension against dopri5 at rtol 1e-9 (the
+    1 % accuracy of bench_core's tow in waves)."""
+    settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
+    ref = tocabs.simulate(tow(sea()), initial=settle, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
+    rows = []
+    for method, tol in (("dopri5", 1e-6), ("dopri5", 1e-4), ("bs32", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-3)):
+        wall, run = np.inf, None
+        for _ in range(3):
+            run = tocabs.simulate(tow(sea()), initial=settle, method=method, rtol=tol, atol=tol)
+            wall = min(wall, run.stats["wall_time"])
+        err = float(np.max(np.abs(run.dataset.tow_tension.values - ref)) / ref.mean())
+        rows.append((f"{method} rtol={tol:g}", err, wall, 120.0 / wall, run.stats["n_rhs"]))
+    return rows
+
+
 def main() -> None:
     print("right-hand side of a 50-link tow, 200 components")
     print("| sea | us per rhs | field evaluations per rhs |")
@@ -128,6 +147,12 @@ def main() -> None:
     print("| --- | ---: | ---: | ---: | ---: |")
     for name, wall, factor, nrhs, err in runs():
         print(f"| {name} | {wall:.3f} | {factor:.0f} | {nrhs} | {err:.2e} |")
+    print()
+    print("120 s in the sea (default grid) by integrator, tension error against dopri5 rtol 1e-9 (>= 300x at 1%?)")
+    print("| setting | tension error | wall s | x real time | rhs |")
+    print("| --- | ---: | ---: | ---: | ---: |")
+    for name, err, wall, factor, nrhs in cheapest_at_one_percent():
+        print(f"| {name} | {err * 100:.3f}% | {wall:.3f} | {factor:.0f} | {nrhs} |")
 
 
 if __name__ == "__main__":
