@@ -149,6 +149,9 @@ class InitialState:
             if not np.all(np.isin(sl[:, SL_MODE], (SL_TAUT, SL_FREE, SL_LOCKED))):
                 raise ModelError(("initial", "slack"), f"modes {sl[:, SL_MODE].tolist()}",
                                  "modes 0 (taut), 1 (free) or 2 (locked) in column 0")  # fmt: skip
+            if np.unique(sl[:, SL_MODE]).size > 1:  # a snap loads the whole line: its links go free and lock together
+                raise ModelError(("initial", "slack"), f"modes {sl[:, SL_MODE].tolist()}",
+                                 "one mode for every tension-only link (all taut, all free or all locked)")  # fmt: skip
             slack_states(y, lay)[:] = sl
         directions(y, lay)[:] = d @ rot.T
         rates(y, lay)[:] = r @ rot.T

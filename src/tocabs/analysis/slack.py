@@ -79,16 +79,11 @@ def axial_period(pr: Prepared, y: np.ndarray) -> float:
 
 
 def check_initial(pr: Prepared, y: np.ndarray) -> None:
-    """Refuse a given initial slack state (``initial.slack``) that no run reaches: tension-only links in
-    different modes (a snap loads the whole line in series, so they go free and lock together: docs/slack.md),
-    or a chord l + x that is not positive."""
+    """Refuse a given initial slack state (``initial.slack``) whose chord l + x is not positive (its modes are
+    checked by tocabs.analysis.initial.InitialState.state_vector, which does not know the link lengths)."""
     if pr.layout.n_slack == 0:
         return
     sl = slack_states(y, pr.layout)
-    modes = np.unique(sl[:, SL_MODE])
-    if modes.size > 1:
-        raise ModelError(("initial", "slack"), f"modes {sl[:, SL_MODE].tolist()}",
-                         "one mode for every tension-only link (all taut, all free or all locked)")  # fmt: skip
     chord = pr.arrays.length[pr.arrays.slack_idx] + sl[:, SL_STRETCH]
     if np.any(chord <= 0.0):
         bad = int(np.argmin(chord))
