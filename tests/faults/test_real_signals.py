@@ -10,8 +10,10 @@ A hostile test of the merged main found signals 5-6.5 s into such a run (the ste
 60-link case on a loaded machine) ending with exit 130 and no message (typer's own mapping of a
 KeyboardInterrupt). The instants are wall-clock times after the start, so on a fast machine more of
 them fall in the time loop and on a loaded one more before it; each phase is reached by some at any
-load. The fast variant strikes 6 times (CI); the slow one every 0.25 s from 0.3 s to 7 s, the two
-signals in turn. A signal in the first instants of the process (about 0.05-0.12 s on a loaded 2-core machine),
+load. The fast variant strikes 6 times (CI); the slow one 27 times, the two signals in turn, evenly
+from 0.3 s to 1.3 times the instant at which a probe run of the same case on the same machine wrote
+its file (its time loop began) plus 1 s: on a CI machine slower than this one the time loop began
+after 7 s, so fixed instants can all fall before it. A signal in the first instants of the process (about 0.05-0.12 s on a loaded 2-core machine),
 while Python itself starts (runpy, site, importlib) and before the first line of tocabs runs, meets the
 interpreter's default handler (a traceback of those frames): no tocabs code can run before it, so it
 is counted apart ("python start") and must not be the only outcome.
@@ -36,7 +38,7 @@ TOWED = ROOT / "examples" / "towed_body.toml"
 DURATION = 20000.0  # s simulated: far longer than any strike (the towed body runs ~200x real time)
 FAST = [(0.3, signal.SIGINT), (1.0, signal.SIGTERM), (1.8, signal.SIGINT), (2.7, signal.SIGTERM),
         (4.0, signal.SIGINT), (6.0, signal.SIGTERM)]  # fmt: skip
-SLOW = [(float(t), [signal.SIGINT, signal.SIGTERM][k % 2]) for k, t in enumerate(np.arange(0.3, 7.01, 0.25))]
+SLOW_STRIKES = 27
 
 
 def _case(tmp_path: Path, duration: float) -> Path:
@@ -87,10 +89,29 @@ def _check(proc: subprocess.Popen, out: Path, err: str, ended_first: bool, where
     return "in the time loop"
 
 
+def _warm(tmp_path: Path) -> None:
+    """Kernels compiled (cached) before the clock matters."""
+    warm = _start(_case(tmp_path, 1.0), tmp_path / "warm.nc")
+    assert warm.wait(timeout=600) == 0, warm.communicate()[1]
+
+
+def _time_loop_start(tmp_path: Path) -> float:
+    """Seconds from the start of a warm `tocabs run` of the hunted case to its file's appearing."""
+    out = tmp_path / "probe.nc"
+    proc = _start(_case(tmp_path, DURATION), out)
+    start = time.monotonic()
+    try:
+        while not out.exists():
+            assert proc.poll() is None and time.monotonic() - start < 300, "the probe run reached no time loop"
+            time.sleep(0.05)
+        return time.monotonic() - start
+    finally:
+        proc.kill()
+        proc.communicate()
+
+
 def _hunt(tmp_path: Path, strikes: list[tuple[float, int]]) -> dict[str, int]:
     case = _case(tmp_path, DURATION)
-    warm = _start(_case(tmp_path, 1.0), tmp_path / "warm.nc")  # kernels compiled (cached) before the clock matters
-    assert warm.wait(timeout=600) == 0, warm.communicate()[1]
     reached: dict[str, int] = {}
     for n, (delay, sig) in enumerate(strikes):
         out = tmp_path / f"strike_{n}.nc"
@@ -110,13 +131,17 @@ def _hunt(tmp_path: Path, strikes: list[tuple[float, int]]) -> dict[str, int]:
 
 
 def test_signals_spread_over_the_start_of_a_run(tmp_path: Path) -> None:
+    _warm(tmp_path)
     reached = _hunt(tmp_path, FAST)
     assert reached.get("no file", 0) >= 1, reached  # the 0.3 s strike lands while Python imports: never a file
 
 
 @pytest.mark.slow
 def test_signals_every_quarter_second(tmp_path: Path) -> None:
-    reached = _hunt(tmp_path, SLOW)
+    _warm(tmp_path)
+    last = 1.3 * _time_loop_start(tmp_path) + 1.0
+    signals = [signal.SIGINT, signal.SIGTERM]
+    reached = _hunt(tmp_path, [(float(t), signals[k % 2]) for k, t in enumerate(np.linspace(0.3, last, SLOW_STRIKES))])
     assert reached.get("no file", 0) >= 1 and reached.get("in the time loop", 0) >= 1, reached
     assert reached.get("python start", 0) <= 2, reached  # at most the first strikes (0.3 s, either signal)
 
