@@ -13,10 +13,11 @@ them fall in the time loop and on a loaded one more before it; each phase is rea
 load. The fast variant strikes 6 times (CI); the slow one 27 times, the two signals in turn, evenly
 from 0.3 s to 1.3 times the instant at which a probe run of the same case on the same machine wrote
 its file (its time loop began) plus 1 s: on a CI machine slower than this one the time loop began
-after 7 s, so fixed instants can all fall before it. A signal in the first instants of the process (about 0.05-0.12 s on a loaded 2-core machine),
-while Python itself starts (runpy, site, importlib) and before the first line of tocabs runs, meets the
-interpreter's default handler (a traceback of those frames): no tocabs code can run before it, so it
-is counted apart ("python start") and must not be the only outcome.
+after 7 s, so fixed instants can all fall before it. A signal in the first instants of the process
+(about 0.05-0.12 s on a loaded 2-core machine), while Python itself starts (runpy, site, importlib)
+and before the first line of tocabs runs, meets the interpreter's default handler (a traceback of
+those frames): no tocabs code can run before it, so it is counted apart ("python start") and must
+not be the only outcome.
 """
 
 from __future__ import annotations
