@@ -2,7 +2,10 @@
 
 A run advances the compiled stepper (tocabs.core.stepper.advance) chunk by chunk of output times,
 returning to Python between chunks to store the samples, remesh the tree (feed-mode pay-out), call
-the controllers, append to the results file and report progress.
+the controllers, append to the results file and report progress. The chunks are sized by wall time,
+but their ends end no step: the stepper keeps its step size and last step (tocabs.core.stepper.Memory)
+from chunk to chunk, and only events end steps (breakpoints, control times, remeshing, the run's
+end), so a run's steps and outputs are the same however it is chunked.
 """
 
 from __future__ import annotations
@@ -47,7 +50,7 @@ from tocabs.core.layout import (
 from tocabs.core.motion import frame_motion
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import Outputs, make_outputs
-from tocabs.core.stepper import INTERRUPTED, OK, REMESH
+from tocabs.core.stepper import INTERRUPTED, MEM_ROWS, MEM_T, OK, REMESH, make_memory
 from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
@@ -174,6 +177,7 @@ class Run:
         self.samples = Samples.empty(self.times, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces)
         self.stats = np.zeros(STAT_SIZE)
         self.t, self.h = 0.0, cfg.step
+        self.memory = make_memory(lay.size, lay.n_links)
         self.remeshes = 0
         self.controls = (
             ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
@@ -199,17 +203,34 @@ class Run:
         frame_motion(t, self.pr.arrays, self.pr.drive, tp)
         return tp
 
-    def advance_chunk(self, t_list: np.ndarray, stop: np.ndarray | None = None) -> tuple[int, int, Outputs]:
+    def advance_chunk(
+        self, t_list: np.ndarray, stop: np.ndarray | None = None, t_event: float | None = None
+    ) -> tuple[int, int, Outputs]:
         """Integrate through the times t_list, sampling there, until the flag stop (1,) int64 is set
-        (tocabs.analysis.interrupt): (stepper status, outputs written, outputs)."""
+        (tocabs.analysis.interrupt): (stepper status, outputs written, outputs). A step ends at t_event
+        (default: the last of t_list); the last step may end past the last of t_list otherwise
+        (ros34pw2), and the next call goes on from there. A division by zero in the kernels raises
+        :class:`KernelError` with the outputs written before it."""
         pr = self.pr
         lay = pr.layout
         out = make_outputs(len(t_list), lay.n_links, lay.n_rigid, pr.n_surfaces)
         stop = np.zeros(1, np.int64) if stop is None else stop
-        code, self.t, self.h, k = self.stepper(
-            self.t, self.y, self.h, t_list, self.stops, self.method, pr.arrays, pr.drive, pr.work, out, self.stats, stop
-        )
+        t_event = float(t_list[-1]) if t_event is None and len(t_list) else t_event
+        try:
+            code, self.t, self.h, k = self.stepper(self.t, self.y, self.h, t_list, self.stops, self.method, pr.arrays,
+                                                   pr.drive, pr.work, out, self.stats, stop,
+                                                   np.inf if t_event is None else t_event, self.memory)  # fmt: skip
+        except ArithmeticError as error:
+            raise KernelError(float(self.memory.sc[MEM_T]), int(self.memory.sc[MEM_ROWS]), out) from error
         return code, k, out
+
+    def event_time(self, t_ctrl: float) -> float:
+        """The next time a step must end at: the control time t_ctrl (the output time within 1e-9 of it,
+        where there is one, as :meth:`next_times` cuts there) or the run's end."""
+        i = int(np.searchsorted(self.times, t_ctrl - 1e-9))
+        if i < len(self.times) and abs(self.times[i] - t_ctrl) <= 1e-9:
+            return float(self.times[i])
+        return min(t_ctrl, float(self.times[-1]))
 
     def remesh(self) -> None:
         """Split or merge the tow-point link (feed-mode pay-out); actuator commands carry over."""
@@ -218,6 +239,7 @@ class Run:
         stretch, rate = slack.stretches(old, y)  # tension-only links (docs/slack.md): their chords and records
         system, y_new = remesh(old.system, old.topology, old.layout, y, self.t, stretch=stretch, stretch_rate=rate)
         self.pr = prepare(system)
+        self.memory = make_memory(self.pr.layout.size, self.pr.layout.n_links)
         self.y = slack.carry(old, y, self.pr, y_new, self.slots.link_slots(old.topology),
                              self.slots.link_slots(self.pr.topology))  # fmt: skip
         self.pr.drive.srf_cmd[:] = commands
@@ -293,16 +315,19 @@ class Run:
         while samples.done < len(self.times) and not stop.stopped:
             t_list, rows, t_ctrl = self.next_times(chunk)
             c0 = wallclock.perf_counter()
+            failed = None
             try:
-                code, k, out = self.advance_chunk(t_list, stop.flag)
-            except ArithmeticError:  # a division by zero in the kernels: the chunk's outputs are lost
-                return self._nonfinite(self.t), saved
+                code, k, out = self.advance_chunk(t_list, stop.flag, self.event_time(t_ctrl))
+            except KernelError as error:  # a division by zero in the kernels: keep the outputs before it
+                failed, k, out = error.time, error.rows, error.out
             commands = self.controls.command if self.controls is not None else None
             samples.store(out, min(k, rows), self.slots.link_slots(self.pr.topology), commands)
             bad = _first_nonfinite(out, min(k, rows))
             if bad is not None:
                 samples.done -= min(k, rows) - bad
                 return self._nonfinite(float(t_list[bad])), saved
+            if failed is not None:
+                return self._nonfinite(failed), saved
             if writer is not None and wallclock.perf_counter() - last_write >= CHUNK_WALL_TARGET_WRITING:
                 try:
                     saved = _later(self._commit(writer), saved)
@@ -318,7 +343,8 @@ class Run:
                 status = Status.from_code(code, self.t)
                 log.error("simulation %s", status)
                 return status, saved
-            if self.controls is not None and k == len(t_list) and abs(self.t - t_ctrl) <= 1e-9:
+            at_control = k == len(t_list) and abs(t_list[-1] - t_ctrl) <= 1e-9 and abs(self.t - t_ctrl) <= 1e-9
+            if self.controls is not None and at_control:  # (a step may end at t_ctrl in an earlier chunk)
                 try:
                     self.control(t_ctrl, Outputs(*(a[k - 1 : k] for a in out)))
                 except ControllerError as error:
@@ -374,6 +400,15 @@ class Run:
                     log.error("%s (the file keeps the status of its last commit)", again)
         warn_above_surface(self.system, ds)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
+
+
+class KernelError(ArithmeticError):
+    """A division by zero inside the compiled kernels at ``time`` (s; the step or sample under way), after
+    ``rows`` of the chunk's outputs ``out`` were written."""
+
+    def __init__(self, time: float, rows: int, out: Outputs) -> None:
+        super().__init__(f"division by zero in the kernels at t={time:g} s")
+        self.time, self.rows, self.out = time, rows, out
 
 
 def _first_nonfinite(out: Outputs, rows: int) -> int | None:

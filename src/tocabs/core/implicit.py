@@ -22,7 +22,9 @@ matrix's tree pattern, so it is factored leaf to root in O(N) (no dense Jacobian
 attitudes, pay-out lengths and free (slack) links' stretches are treated explicitly (J_W = 0 there).
 Steps cross output times: outputs come from the cubic Hermite interpolant of the step's end states
 and derivatives (3rd order, as the method), then :func:`tocabs.core.rhs.sample`. Steps end at the
-breakpoints of the prescribed motion and at the chunk's last output time; link directions are
+breakpoints of the prescribed motion, at feed-mode remeshing and at events the caller names (control
+times, the run's end), never at the end of a chunk of output times: the last step of a chunk runs on
+and is kept for the next call, so the steps do not depend on the chunking. Link directions are
 projected after each step, as in the explicit stepper.
 """
 
@@ -43,27 +45,32 @@ from tocabs.core.layout import (
     LP_CN,
     LP_CT,
     LP_D,
-    STAT_DRIFT,
     STAT_REJECTED,
     STAT_RHS,
-    STAT_STEPS,
     TP_POS,
 )
 from tocabs.core.motion import current_at
-from tocabs.core.rhs import evaluate, sample
+from tocabs.core.rhs import evaluate
 from tocabs.core.slack import after_step
 from tocabs.core.stepper import (
-    CONSTRAINT_BLOWUP,
-    DRIFT_LIMIT,
     INTERRUPTED,
+    MEM_F,
+    MEM_H,
+    MEM_ROWS,
+    MEM_STEP,
+    MEM_T,
+    MEM_T0,
     NONFINITE,
     OK,
     REMESH,
     STEP_TOO_SMALL,
     TABLEAUS,
     Method,
+    accept,
     advance,
     project,
+    sample_checked,
+    step_factor,
 )
 
 
@@ -262,78 +269,103 @@ def _hermite(t0, h, y0, f0, y1, f1, tau, yout):
         yout[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
 
 
+@njit(cache=True)
+def _remesh_due(y, m):
+    """Whether the tow-point link of a feed-mode pay-out has left its length range (Python remeshes)."""
+    lv = y[m.lay.length]
+    return lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]
+
+
+@njit(cache=True)
+def _records(m, wk, mem, kappa, vf):
+    """Keep the W matrix's inputs from the evaluation just made (wk) in mem (:data:`Memory`)."""
+    mem.mass[:] = wk.mass
+    mem.length[:] = wk.length
+    mem.ten[:] = wk.t[: m.lay.n_links]
+    drag_rates(m, wk, kappa, mem.damp, vf)
+
+
 @njit(cache=True, nogil=True)
-def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
+def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, mem):
     """Integrate y from t through every time of t_out with ROS34PW2, sampling outputs there.
 
     The contract of :func:`tocabs.core.stepper.advance` (arguments, returns, statuses); meth supplies
     rtol, atol and max_step; stop (1,) int64 is read before every step (nonzero: INTERRUPTED). Steps
-    cross output times but end at the last of t_out and at stops.
+    cross output times and end only at stops, at a feed-mode remesh and at t_event (the next control
+    time or the run's end). The step that crosses the last of t_out runs on: the call returns at its end
+    (t beyond the last output) and keeps it in mem (:data:`tocabs.core.stepper.Memory`), with the step
+    size and the derivative at its end, so that the next call first samples that step's interpolant
+    and then goes on as one call would have: the steps, and so the outputs, do not depend on how the
+    output times are split into calls. Call with a fresh mem after anything that changes the state or
+    the model between calls (remeshing); reaching t_event leaves the derivative to be evaluated again
+    (controllers act there, between calls).
     """
     ny = y.shape[0]
     lay = m.lay
-    n = lay.n_links
     n_norm = lay.slack
     feed = lay.n_variable > 0 and m.pay_lim[LIM_FEED] > 0.0
     rtol, atol = meth.rtol, meth.atol
+    sc = mem.sc
+    sc[MEM_ROWS] = 0.0
     stage = np.zeros((4, ny))
-    f0 = np.empty(ny)
+    f0 = mem.f
     f1 = np.empty(ny)
     r = np.empty(ny)
     ytmp = np.empty(ny)
     ynew = np.empty(ny)
-    mass = np.empty(n + 1)
-    length = np.empty(n)
-    ten = np.empty(n)
-    damp = np.empty(n)
-    kappa = np.empty(n + 1)
+    kappa = np.empty(lay.n_links + 1)
     vf = np.empty(3)
-    mu = np.empty(n + 1)
-    dten = np.empty(n)
-    diag = np.empty(n)
+    mu = np.empty(lay.n_links + 1)
+    dten = np.empty(lay.n_links)
+    diag = np.empty(lay.n_links)
     val = np.empty(wk.val.shape[0])
-    fnode = np.empty((n + 1, 3))
-    z = np.empty((n, 3))
+    fnode = np.empty((lay.n_links + 1, 3))
+    z = np.empty((lay.n_links, 3))
     n_out = t_out.shape[0]
     i_out = 0
+    if sc[MEM_STEP] > 0.0:  # outputs inside the step the last call ended with
+        while i_out < n_out and t_out[i_out] < t:
+            _hermite(sc[MEM_T0], sc[MEM_H], mem.ya, mem.fa, mem.yb, mem.fb, t_out[i_out], ytmp)
+            project(ytmp, lay)
+            if not sample_checked(t_out[i_out], ytmp, r, m, dr, wk, out, i_out, stats, sc):
+                return NONFINITE, t, h, i_out
+            i_out += 1
     while i_out < n_out and t_out[i_out] <= t:
-        sample(t_out[i_out], y, ytmp, m, dr, wk, out, i_out)
-        stats[STAT_RHS] += 1
+        if not sample_checked(t_out[i_out], y, r, m, dr, wk, out, i_out, stats, sc):
+            return NONFINITE, t, h, i_out
         i_out += 1
     if i_out == n_out:
         return OK, t, h, n_out
-    t_final = t_out[n_out - 1]
+    if feed and _remesh_due(y, m):  # the step that ran past the last call's outputs left the link's range
+        return REMESH, t, h, i_out
     ist = 0
     nan_seen = False
-    have_f0 = False
-    while t < t_final:
+    have_f0 = sc[MEM_F] > 0.0
+    while i_out < n_out:
         if stop[0] != 0:
             return INTERRUPTED, t, h, i_out
+        sc[MEM_T] = t
         if not have_f0:
             evaluate(t, y, f0, m, dr, wk)
             stats[STAT_RHS] += 1
-            mass[:] = wk.mass
-            length[:] = wk.length
-            ten[:] = wk.t[:n]
-            drag_rates(m, wk, kappa, damp, vf)
+            _records(m, wk, mem, kappa, vf)
             have_f0 = True
         while ist < stops.shape[0] and stops[ist] <= t:
             ist += 1
-        t_end = t_final
-        if ist < stops.shape[0] and stops[ist] < t_final:
+        t_end = t_event
+        if ist < stops.shape[0] and stops[ist] < t_end:
             t_end = stops[ist]
-        span = t_end - t
         hs = min(h, meth.max_step)
         if feed:  # end the step soon after the tow-point link leaves its range
             hs = min(hs, _feed_limit(y[lay.length], f0[lay.length], m.pay_lim[LIM_MIN], m.pay_lim[LIM_MAX]))
-        last = hs * 1.01 >= span
+        last = hs * 1.01 >= t_end - t
         if last:
-            hs = span
+            hs = t_end - t
         if hs < 1e-10 * max(1.0, abs(t)):
             return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
-        t_lim = t_end - 1e-12 * max(1.0, abs(t_end))
+        t_lim = t_end - 1e-12 * max(1.0, abs(t_end)) if t_end < math.inf else math.inf
         g = 1.0 / (hs * GAMMA)
-        w_matrix(m, mass, length, ten, damp, g, mu, dten, diag, val)
+        w_matrix(m, mem.mass, mem.length, mem.ten, mem.damp, g, mu, dten, diag, val)
         for st in range(4):
             if st == 0:
                 r[:] = f0
@@ -349,7 +381,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
                     for q in range(st):
                         acc += W_C[st, q] / hs * stage[q, i]
                     r[i] = acc
-            w_solve(m, g, length, mu, dten, diag, val, r, stage[st], fnode, z)
+            w_solve(m, g, mem.length, mu, dten, diag, val, r, stage[st], fnode, z)
         stats[STAT_RHS] += 3
         err = 0.0
         for i in range(ny):
@@ -359,41 +391,35 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
                 acc += W_M[q] * stage[q, i]
                 e += W_E[q] * stage[q, i]
             ynew[i] = acc
-            sc = atol + rtol * max(abs(y[i]), abs(acc))
-            err += (e / sc) ** 2
+            sc_i = atol + rtol * max(abs(y[i]), abs(acc))
+            err += (e / sc_i) ** 2
         err = math.sqrt(err / n_norm)
+        fac = step_factor(err, W_ORDER)
         if not (err <= 1.0):
             stats[STAT_REJECTED] += 1
             nan_seen = err != err
-            h = 0.2 * hs if nan_seen else hs * max(0.2, 0.9 * err ** (-1.0 / W_ORDER))
+            h = hs * fac
             continue
         nan_seen = False
-        fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-1.0 / W_ORDER)))
         h = max(h, hs * fac) if last else hs * fac
-        for i in range(ny):
-            if not math.isfinite(ynew[i]):
-                return NONFINITE, t, h, i_out
-        drift = project(ynew, lay)
-        stats[STAT_DRIFT] = max(stats[STAT_DRIFT], drift)
-        if drift > DRIFT_LIMIT:
-            return CONSTRAINT_BLOWUP, t, h, i_out
-        stats[STAT_STEPS] += 1
+        code = accept(ynew, lay, stats)
+        if code != OK:
+            return code, t, h, i_out
         t_new = t_end if last else t + hs
         evaluate(t_new, ynew, f1, m, dr, wk)  # the next step's first stage, and the interpolant's end slope
         stats[STAT_RHS] += 1
-        mass[:] = wk.mass
-        length[:] = wk.length
-        ten[:] = wk.t[:n]
-        drag_rates(m, wk, kappa, damp, vf)
+        _records(m, wk, mem, kappa, vf)
         changed = lay.n_slack > 0 and after_step(t_new, hs, ynew, m, wk)
+        mem.ya[:] = y  # the step, for outputs inside it (this call's, or the next call's)
+        mem.fa[:] = f0
+        mem.yb[:] = ynew
+        mem.fb[:] = f1
+        sc[MEM_T0], sc[MEM_H], sc[MEM_STEP] = t, hs, 1.0
         while i_out < n_out and t_out[i_out] < t_new:  # outputs inside the step, from the interpolant
-            _hermite(t, hs, y, f0, ynew, f1, t_out[i_out], ytmp)
+            _hermite(t, hs, mem.ya, mem.fa, ynew, f1, t_out[i_out], ytmp)
             project(ytmp, lay)
-            sample(t_out[i_out], ytmp, r, m, dr, wk, out, i_out)
-            stats[STAT_RHS] += 1
-            for j in range(n):
-                if not math.isfinite(out.ten[i_out, j]):
-                    return NONFINITE, t, h, i_out
+            if not sample_checked(t_out[i_out], ytmp, r, m, dr, wk, out, i_out, stats, sc):
+                return NONFINITE, t, h, i_out
             i_out += 1
         y[:] = ynew
         f0[:] = f1
@@ -402,14 +428,10 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
             changed = True
         have_f0 = not changed
         while i_out < n_out and t_out[i_out] <= t:
-            sample(t_out[i_out], y, r, m, dr, wk, out, i_out)
-            stats[STAT_RHS] += 1
-            for j in range(n):
-                if not math.isfinite(out.ten[i_out, j]):
-                    return NONFINITE, t, h, i_out
+            if not sample_checked(t_out[i_out], y, r, m, dr, wk, out, i_out, stats, sc):
+                return NONFINITE, t, h, i_out
             i_out += 1
-        if feed:
-            lv = y[lay.length]
-            if lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]:
-                return REMESH, t, h, i_out
+        if feed and _remesh_due(y, m) and t_out[n_out - 1] >= t:  # else: after the next call's first outputs
+            return REMESH, t, h, i_out
+    sc[MEM_F] = 1.0 if have_f0 and t < t_event else 0.0
     return OK, t, h, i_out

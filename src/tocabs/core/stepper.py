@@ -6,7 +6,9 @@ controller. After every accepted step each link direction is renormalised and it
 orthogonal to it, so link lengths stay exact to round-off. Steps never cross an output time or a
 breakpoint of the prescribed motion; at the start of a harmonic with ramp = 0 the state takes the
 velocity jump by impulse (:mod:`tocabs.core.impulse`). The whole loop runs compiled; it returns to
-Python after a chunk of output times.
+Python after a chunk of output times. Every output time ends a step, so a run takes the same steps
+however its output times are split into chunks. The checks of an accepted step and the step-size
+factors (:func:`accept`, :func:`step_factor`) serve the linearly implicit stepper too.
 """
 
 from __future__ import annotations
@@ -28,6 +30,25 @@ DRIFT_LIMIT = 0.05
 
 Method = namedtuple("Method", "a b c e adaptive fsal order rtol atol max_step")
 Method.__doc__ = "An integration method for :func:`advance`: a tableau's arrays and flags, tolerances, max step."
+
+Memory = namedtuple("Memory", "ya fa yb fb f mass length ten damp sc")
+Memory.__doc__ = (
+    "What a stepper keeps from one call to the next (:func:`make_memory`). ya, fa, yb, fb (lay.size,): the last "
+    "accepted step's start and end states and derivatives (its interpolant; ros34pw2's steps cross output times "
+    "and chunk ends); f (lay.size,) the derivative at the current state and mass (N+1,), length, ten, damp (N,) "
+    "its node masses, link lengths, tensions and drag rates (tocabs.core.implicit.w_matrix's inputs); sc (MEM_SIZE,) "
+    "scalars: MEM_T0, MEM_H the last step's start and length, MEM_STEP 1 when that step is kept, MEM_F 1 when f "
+    "and its records are valid, MEM_ROWS the outputs written by the current call and MEM_T the time of the step "
+    "or sample under way (what a failure inside the kernels reports)."
+)
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6
+
+
+def make_memory(ny: int, n_links: int) -> Memory:
+    """An empty :data:`Memory` for a state of ny entries and a tree of n_links links."""
+    n = n_links
+    return Memory(np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(n + 1),
+                  np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(MEM_SIZE))  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -118,8 +139,49 @@ def project(y, lay):
     return drift
 
 
+@njit(cache=True)
+def step_factor(err, order):
+    """Factor on the step size after a step of error norm err (accepted when err <= 1) of a method of this
+    order: 0.9 err^(-1/order) within [0.2, 5]; 5 when err = 0, 0.2 when err is NaN."""
+    if err != err:
+        return 0.2
+    if err == 0.0:
+        return 5.0
+    return min(5.0, max(0.2, 0.9 * err ** (-1.0 / order)))
+
+
+@njit(cache=True)
+def accept(ynew, lay, stats):
+    """The checks of an accepted step's new state ynew (lay.size,): finite, then projected onto the
+    constraints in place (:func:`project`) with a drift within DRIFT_LIMIT. Records the drift and counts
+    the step in stats. Returns OK, NONFINITE or CONSTRAINT_BLOWUP."""
+    for i in range(ynew.shape[0]):
+        if not math.isfinite(ynew[i]):
+            return NONFINITE
+    drift = project(ynew, lay)
+    stats[STAT_DRIFT] = max(stats[STAT_DRIFT], drift)
+    if drift > DRIFT_LIMIT:
+        return CONSTRAINT_BLOWUP
+    stats[STAT_STEPS] += 1
+    return OK
+
+
+@njit(cache=True)
+def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc):
+    """:func:`tocabs.core.rhs.sample` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
+    and i + 1 rows after. Returns False when a tension came out non-finite."""
+    sc[MEM_T] = t
+    sample(t, y, dydt, m, dr, wk, out, i)
+    stats[STAT_RHS] += 1
+    for j in range(m.lay.n_links):
+        if not math.isfinite(out.ten[i, j]):
+            return False
+    sc[MEM_ROWS] = i + 1
+    return True
+
+
 @njit(cache=True, nogil=True)
-def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
+def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, mem):
     """Integrate y from t through every time of t_out, sampling outputs there.
 
     y (lay.size,) is advanced in place. h: current (fixed or proposed adaptive) step. stops: sorted
@@ -127,7 +189,10 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
     (tocabs.core.arrays). out: tocabs.core.rhs.Outputs with at least len(t_out) rows, receiving the
     samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
-    INTERRUPTED at once. Runs without the interpreter lock.
+    INTERRUPTED at once. t_event: a time a step must end at (the next control time, the run's end),
+    always an output time or the last of t_out, which end every explicit step anyway. mem: the
+    :data:`Memory` (here only its progress record sc: the rows written, the time under way). Runs
+    without the interpreter lock.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
@@ -142,7 +207,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
     k = np.zeros((s, ny))
     ytmp = np.empty(ny)
     ynew = np.empty(ny)
-    expo = 1.0 / meth.order
+    rec = mem.sc
+    rec[MEM_ROWS] = 0.0
     ist = 0
     nan_seen = False
     have_k0 = False
@@ -151,6 +217,7 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
         while t < target:
             if stop[0] != 0:
                 return INTERRUPTED, t, h, i_out
+            rec[MEM_T] = t
             while ist < stops.shape[0] and stops[ist] <= t:
                 ist += 1
             t_end = target
@@ -189,27 +256,19 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
                     sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
                     err += (hs * e / sc) ** 2
                 err = math.sqrt(err / n_norm)
+                fac = step_factor(err, meth.order)
                 if not (err <= 1.0):  # rejected, or NaN
                     stats[STAT_REJECTED] += 1
                     have_k0 = True
                     nan_seen = err != err
-                    if nan_seen:
-                        h = 0.2 * hs
-                    else:
-                        h = hs * max(0.2, 0.9 * err ** (-expo))
+                    h = hs * fac
                     continue
                 nan_seen = False
-                fac = 5.0 if err == 0.0 else min(5.0, max(0.2, 0.9 * err ** (-expo)))
                 h = max(h, hs * fac) if last else hs * fac
-            for i in range(ny):
-                if not math.isfinite(ynew[i]):
-                    return NONFINITE, t, h, i_out
-            drift = project(ynew, lay)
-            stats[STAT_DRIFT] = max(stats[STAT_DRIFT], drift)
-            if drift > DRIFT_LIMIT:
-                return CONSTRAINT_BLOWUP, t, h, i_out
+            code = accept(ynew, lay, stats)
+            if code != OK:
+                return code, t, h, i_out
             y[:] = ynew
-            stats[STAT_STEPS] += 1
             t = t_end if last else t + hs
             if last:  # a ramp-0 harmonic starting here: its velocity jump by impulse (k[0] is re-evaluated)
                 apply_jumps(t, y, m, dr, wk)
@@ -224,9 +283,6 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop):
                 lv = y[lay.length]
                 if lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]:
                     return REMESH, t, h, i_out
-        sample(t, y, ytmp, m, dr, wk, out, i_out)
-        stats[STAT_RHS] += 1
-        for j in range(lay.n_links):
-            if not math.isfinite(out.ten[i_out, j]):
-                return NONFINITE, t, h, i_out
+        if not sample_checked(t, y, ytmp, m, dr, wk, out, i_out, stats, rec):
+            return NONFINITE, t, h, i_out
     return OK, t, h, t_out.shape[0]
