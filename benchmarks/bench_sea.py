@@ -13,11 +13,22 @@ Run: python benchmarks/bench_sea.py          (prints tables; nothing here is a u
    in still water and in the sea (default grids, and exact), and the tow tension's difference between
    the grids and the exact evaluation (std of the difference over the std of the tension).
 3. The same 120 s in the sea (default grid) by integrator and tolerance, with the tow tension's error
-   against dopri5 at rtol 1e-9: the real-time factor at 1 % accuracy (issue 16's target, >= 300x).
+   against dopri5 at rtol 1e-9: the real-time factor at 1 % accuracy (issue 16's target, >= 300x), from the
+   run's wall time and from the process's CPU time around it (the machine may be shared: compare the ratio
+   to dopri5 rtol 1e-6 of the same run).
+4. Screening sea states with the linear analysis: tocabs.spectral_response of the example survey tow
+   (examples/survey_tow_sea_state.toml, 50 links) in 100 JONSWAP sea states (Hs, Tp, direction) with the
+   linear model given: CPU ms per sea state with the model's modal decomposition (made once, its cost shown
+   apart) and with the direct Schur solve at every frequency (the decomposition refused).
+
+Run one part: python benchmarks/bench_sea.py [rhs|runs|integrators|spectral]
 """
 
 from __future__ import annotations
 
+import dataclasses
+import math
+import sys
 import time
 from pathlib import Path
 
@@ -25,6 +36,7 @@ import numpy as np
 from numba import njit
 
 import tocabs
+import tocabs.analysis.modal
 from tocabs import Cable, CableType, PointBody, Section, Ship, SimulationSettings, System, Waves
 from tocabs.analysis.initial import InitialState
 from tocabs.core.layout import SEA_RAO_DT, ST_EVALS
@@ -110,24 +122,70 @@ def runs() -> list[tuple[str, float, float, int, float]]:
     return rows
 
 
-def cheapest_at_one_percent() -> list[tuple[str, float, float, float, int]]:
-    """(setting, tension error, wall s, x real time, rhs) of the sea with the default grid over integrators and
-    tolerances; the error is max |T - T_ref| / mean T_ref of the tow tension against dopri5 at rtol 1e-9 (the
-    1 % accuracy of bench_core's tow in waves)."""
+def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int, bool]]:
+    """(setting, tension error, wall s, x real time, CPU x real time, rhs, repeatable) of the sea with the default
+    grid over integrators and tolerances; the error is max |T - T_ref| / mean T_ref of the tow tension against
+    dopri5 at rtol 1e-9 (the 1 % accuracy of bench_core's tow in waves); repeatable: the three runs' tensions
+    are bit-identical."""
     settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
     ref = tocabs.simulate(tow(sea()), initial=settle, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
     rows = []
     for method, tol in (("dopri5", 1e-6), ("dopri5", 1e-4), ("bs32", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-3)):
-        wall, run = np.inf, None
+        wall, cpu, tensions, run = np.inf, np.inf, [], None
         for _ in range(3):
+            c0 = time.process_time()
             run = tocabs.simulate(tow(sea()), initial=settle, method=method, rtol=tol, atol=tol)
+            cpu = min(cpu, time.process_time() - c0)
             wall = min(wall, run.stats["wall_time"])
+            tensions.append(run.dataset.tow_tension.values)
         err = float(np.max(np.abs(run.dataset.tow_tension.values - ref)) / ref.mean())
-        rows.append((f"{method} rtol={tol:g}", err, wall, 120.0 / wall, run.stats["n_rhs"]))
+        same = all(np.array_equal(t, tensions[0]) for t in tensions)
+        rows.append((f"{method} rtol={tol:g}", err, wall, 120.0 / wall, 120.0 / cpu, run.stats["n_rhs"], same))
     return rows
 
 
-def main() -> None:
+def screening(count: int = 100) -> tuple[float, float, float, float]:
+    """(decomposition CPU ms, CPU ms per sea state with it, CPU ms per sea state by the direct solve, largest
+    relative difference of the stds) for ``count`` sea states of the example survey tow, the linear model given."""
+    system = tocabs.load_case(Path(__file__).parents[1] / "examples" / "survey_tow_sea_state.toml")
+    heights, periods = (1.0, 2.5, 4.0, 5.5), (6.0, 8.0, 10.0, 12.0, 14.0)
+    grid = [(hs, tp, d) for hs in heights for tp in periods for d in range(0, 360, 72)]
+    seas = [dataclasses.replace(system, waves=dataclasses.replace(system.waves, significant_height=hs, peak_period=tp,
+                                direction=math.radians(d))) for hs, tp, d in grid[:count]]  # fmt: skip
+    lin = tocabs.linearize(system)
+    c0 = time.process_time()
+    _ = lin.tow_response
+    decompose = time.process_time() - c0
+    c0 = time.process_time()
+    fast = [tocabs.spectral_response(s, linear=lin)["std"].values for s in seas]
+    modal = (time.process_time() - c0) / len(seas)
+    limit = tocabs.analysis.modal.MAX_CONDITION
+    tocabs.analysis.modal.MAX_CONDITION = 0.0  # refuse the decomposition: the direct solve for every sea state
+    try:
+        direct_lin = tocabs.linearize(system)
+        few = seas[:: max(1, len(seas) // 10)]
+        c0 = time.process_time()
+        slow = [tocabs.spectral_response(s, linear=direct_lin)["std"].values for s in few]
+        direct = (time.process_time() - c0) / len(few)
+    finally:
+        tocabs.analysis.modal.MAX_CONDITION = limit
+    diff = max(float(np.max(np.abs(b / a - 1))) for a, b in zip(fast[:: max(1, len(seas) // 10)], slow, strict=True))
+    return decompose * 1e3, modal * 1e3, direct * 1e3, diff
+
+
+def main(parts: list[str]) -> None:
+    parts = parts or ["rhs", "runs", "integrators", "spectral"]
+    if "rhs" in parts:
+        rhs_table()
+    if "runs" in parts:
+        runs_table()
+    if "integrators" in parts:
+        integrators_table()
+    if "spectral" in parts:
+        spectral_table()
+
+
+def rhs_table() -> None:
     print("right-hand side of a 50-link tow, 200 components")
     print("| sea | us per rhs | field evaluations per rhs |")
     print("| --- | ---: | ---: |")
@@ -142,18 +200,39 @@ def main() -> None:
         cost, evals = rhs_cost(system, exact_vessel=exact_vessel)
         print(f"| {name} | {cost * 1e6:.2f} | {evals:.4f} |")
     print()
+
+
+def runs_table() -> None:
     print("120 s from the steady tow (dopri5, rtol 1e-6)")
     print("| sea | wall s | x real time | rhs | tension difference / tension std |")
     print("| --- | ---: | ---: | ---: | ---: |")
     for name, wall, factor, nrhs, err in runs():
         print(f"| {name} | {wall:.3f} | {factor:.0f} | {nrhs} | {err:.2e} |")
     print()
+
+
+def integrators_table() -> None:
     print("120 s in the sea (default grid) by integrator, tension error against dopri5 rtol 1e-9 (>= 300x at 1%?)")
-    print("| setting | tension error | wall s | x real time | rhs |")
-    print("| --- | ---: | ---: | ---: | ---: |")
-    for name, err, wall, factor, nrhs in cheapest_at_one_percent():
-        print(f"| {name} | {err * 100:.3f}% | {wall:.3f} | {factor:.0f} | {nrhs} |")
+    print("| setting | tension error | wall s | x real time | x real time (CPU) | CPU ratio to dopri5 1e-6 | rhs "
+          "| 3 runs identical |")  # fmt: skip
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+    rows = cheapest_at_one_percent()
+    base = rows[0][4]
+    for name, err, wall, factor, cpu_factor, nrhs, same in rows:
+        print(f"| {name} | {err * 100:.3f}% | {wall:.3f} | {factor:.0f} | {cpu_factor:.0f} | {cpu_factor / base:.2f} "
+              f"| {nrhs} | {same} |")  # fmt: skip
+    print()
+
+
+def spectral_table() -> None:
+    decompose, modal, direct, diff = screening()
+    print("spectral_response of the 50-link example survey tow, 100 sea states, linear model given (CPU time)")
+    print("| method | ms per sea state |")
+    print("| --- | ---: |")
+    print(f"| modal decomposition (made once: {decompose:.0f} ms) | {modal:.1f} |")
+    print(f"| direct Schur solve at every frequency | {direct:.1f} |")
+    print(f"largest relative difference of the stds: {diff:.1e}")
 
 
 if __name__ == "__main__":
-    main()
+    main(sys.argv[1:])

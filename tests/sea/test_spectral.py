@@ -16,6 +16,7 @@ import scipy.integrate
 from typer.testing import CliRunner
 
 import tocabs
+import tocabs.analysis.modal
 from tocabs import ShipMotion
 from tocabs.case import load_case_text
 from tocabs.cli.main import app
@@ -111,6 +112,34 @@ def test_the_fast_transfer_is_the_linear_models_frequency_response() -> None:
     ref = lin.frequency_response(["tow_x", "tow_y", "tow_z"], outs, w).values
     fast = tow_transfer(lin, w, [lin.output_names.index(o) for o in outs])
     np.testing.assert_allclose(fast, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+
+
+def test_the_modal_transfer_is_the_direct_solve() -> None:
+    """Self-consistency, two solvers of the same linear model: the modal sum over the cable block's eigenvalues
+    (tocabs.analysis.modal, decomposed once per model) equals the back substitution on the Schur form at 400
+    frequencies over 0.02-4 rad/s to round-off (eigenvector condition number measured 6.4e3 for this 30-link tow;
+    the modal sum's error is about that times the round-off, ~1e-12)."""
+    system = survey('spectrum = "regular"\nheight = "0.2 m"\nperiod = "7 s"', links=30)
+    lin = tocabs.linearize(system)
+    outs = [lin.output_names.index(o) for o in ("tow_tension", "fish.depth", "link_tension.7", "fish.x")]
+    w = np.linspace(0.02, 4.0, 400)
+    response = lin.tow_response
+    assert response.modal and lin.tow_response is response  # made once, then kept by the model
+    ref = tow_transfer(lin, w, outs)
+    np.testing.assert_allclose(response.transfer(w, outs), ref, rtol=1e-9, atol=1e-10 * np.abs(ref).max())
+
+
+def test_spectral_response_is_the_same_with_the_direct_solve(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Self-consistency: spectral_response with the model's modal decomposition (the default) and with the direct
+    Schur solve at every frequency (the decomposition refused: MAX_CONDITION 0) give the same spectra and
+    statistics to round-off, in a short-crested JONSWAP sea."""
+    system = survey('significant_height = "2 m"\npeak_period = "8 s"\nspreading = 2')
+    lin = tocabs.linearize(system)
+    fast = tocabs.spectral_response(system, linear=lin)
+    monkeypatch.setattr(tocabs.analysis.modal, "MAX_CONDITION", 0.0)
+    slow = tocabs.spectral_response(system, linear=tocabs.linearize(system))
+    for name in ("std", "mpm", "zero_upcrossing_period", "response_spectrum", "response_amplitude"):
+        np.testing.assert_allclose(fast[name].values, slow[name].values, rtol=1e-9, err_msg=name)
 
 
 def _fit(t: np.ndarray, y: np.ndarray, omega: float) -> complex:

@@ -31,12 +31,14 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from functools import cached_property
 
 import numpy as np
 import scipy.linalg
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
+from tocabs.analysis.modal import TowResponse
 from tocabs.analysis.resources import check_linear_memory, check_model_memory
 from tocabs.analysis.steady import SteadyState, solve_steady, tangent_basis
 from tocabs.core.equilibrium import jacobian, make_probe, respond
@@ -96,6 +98,12 @@ class LinearModel:
     def n_coordinates(self) -> int:
         """nq: minimal coordinates (2 per link, 3 per rigid body)."""
         return self.mass_matrix.shape[0]
+
+    @cached_property
+    def tow_response(self) -> TowResponse:
+        """The cable block's eigen-decomposition for tow-point inputs (tocabs.analysis.modal), made once per
+        model: tocabs.spectral_response reuses it for every sea state."""
+        return TowResponse(self.A, self.B, self.C, self.D, 2 * self.n_coordinates)
 
     def modes(self, count: int | None = None) -> xr.Dataset:
         """Eigen-modes of the cable and bodies (the frame states' zero eigenvalues left out).

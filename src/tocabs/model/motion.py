@@ -93,9 +93,13 @@ class ShipMotion:
         at each frequency omega (M,): linear in frequency, held at the table's ends."""
         freqs, heads, h = self.grid()
         out = np.zeros((len(omega), len(heads) + 1, len(MOTIONS6)), dtype=complex)
-        for j in range(len(heads)):
-            for m in range(len(MOTIONS6)):
-                out[:, j, m] = np.interp(omega, freqs, h[:, j, m].real) + 1j * np.interp(omega, freqs, h[:, j, m].imag)
+        if len(freqs) == 1:
+            out[:, :-1] = h[0]
+        else:  # np.interp's rule, on every heading and motion at once
+            x = np.clip(np.asarray(omega, dtype=np.float64), freqs[0], freqs[-1])
+            i = np.clip(np.searchsorted(freqs, x, side="right") - 1, 0, len(freqs) - 2)
+            f = ((x - freqs[i]) / (freqs[i + 1] - freqs[i]))[:, None, None]
+            out[:, :-1] = h[i] + f * (h[i + 1] - h[i])
         out[:, -1] = out[:, 0]
         return np.append(heads, heads[0] + 2 * math.pi), out
 

@@ -90,7 +90,9 @@ def spectral_response(
     beta = waves.direction + theta[:, None] - psi  # (D, 1) relative headings
     enc = omega - k * speed * np.cos(beta)  # (D, F) encounter frequencies
     x = tow_point_rao(motion, system.ship.tow_point, omega, beta)  # (D, F, 3)
-    g = tow_transfer(lin, np.abs(enc).ravel(), outs)  # (D F, O, 3)
+    g = lin.tow_response.transfer(np.abs(enc).ravel(), outs)  # (D F, O, 3), from the model's decomposition
+    if g is None:  # its eigenvectors are too ill-conditioned: the direct solve
+        g = tow_transfer(lin, np.abs(enc).ravel(), outs)
     x = np.where(enc[..., None] > 0, np.conj(x), x).reshape(-1, INPUTS)
     y = np.einsum("nok,nk->no", g, x).reshape(len(theta), len(omega), len(outs))
     power = np.einsum("d,dfo->fo", weight, np.abs(y) ** 2)  # |Y|^2 over the directions, (F, O)
