@@ -9,6 +9,7 @@ feed-mode remeshing and a controller whose period is not a multiple of the outpu
 
 from __future__ import annotations
 
+import dataclasses
 from pathlib import Path
 
 import numpy as np
@@ -21,6 +22,7 @@ from tocabs import (
     Cable,
     CableType,
     Environment,
+    Harmonic,
     InitialState,
     LiftingSurface,
     Payout,
@@ -31,6 +33,7 @@ from tocabs import (
     Ship,
     SimulationSettings,
     System,
+    Waves,
 )
 from tocabs.control import Controller
 
@@ -69,6 +72,23 @@ def test_heave_run_is_the_same_however_chunked(monkeypatch: pytest.MonkeyPatch, 
     start = tocabs.steady_state(system).initial_state
     settings = {"method": method, "rtol": 1e-4, "atol": 1e-4} if method != "rk4" else {"method": "rk4", "step": 0.01}
     results = chunked_runs(monkeypatch, lambda: tocabs.simulate(system, initial=start, duration=6.0, **settings))
+    assert_identical(results)
+
+
+@pytest.mark.parametrize("method", ["ros34pw2", "dopri5"])
+def test_sea_state_with_an_impulse_is_the_same_however_chunked(monkeypatch: pytest.MonkeyPatch, method: str) -> None:
+    """The heave tow in an irregular sea (wave kinematics on every link, from a time grid each evaluation fills
+    on demand) with a second heave harmonic starting at full amplitude at 2.05 s, between output times: its
+    velocity jump by impulse ends a step, and the outputs inside that step are sampled before the impulse
+    whichever call they fall in."""
+    system = heave_tow(20)
+    kick = Harmonic("z", 0.5, 5.0, start=2.05, ramp=0.0)
+    ship = dataclasses.replace(system.ship, tow_point_motion=(*system.ship.tow_point_motion, kick))
+    system = dataclasses.replace(system, ship=ship, waves=Waves(significant_height=1.0, peak_period=7.0,
+                                                                components=50, seed=3))  # fmt: skip
+    start = tocabs.steady_state(system).initial_state
+    results = chunked_runs(monkeypatch, lambda: tocabs.simulate(system, initial=start, duration=4.0, method=method,
+                                                                rtol=1e-4, atol=1e-4))  # fmt: skip
     assert_identical(results)
 
 
@@ -118,7 +138,7 @@ def controlled_tow() -> System:
         (Cable("tow", (Section("wire", 30.0, 10),), body="fish"),),
         (CableType("wire", diameter=0.01, mass_per_length=0.2, normal_drag=1.2, tangential_drag=0.01),),
         (body,),
-        ship=Ship(speed=3.0, tow_point_motion=(tocabs.Harmonic("z", 1.0, 8.0),)),
+        ship=Ship(speed=3.0, tow_point_motion=(Harmonic("z", 1.0, 8.0),)),
         simulation=SimulationSettings(duration=6.0, output_interval=0.1),
     )
 

@@ -56,6 +56,7 @@ from tocabs.core.stepper import (
     INTERRUPTED,
     MEM_F,
     MEM_H,
+    MEM_JUMP,
     MEM_ROWS,
     MEM_STEP,
     MEM_T,
@@ -330,6 +331,10 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             if not sample_checked(t_out[i_out], ytmp, r, m, dr, wk, out, i_out, stats, sc):
                 return NONFINITE, t, h, i_out
             i_out += 1
+    if sc[MEM_JUMP] > 0.0 and i_out < n_out:  # the kept step's outputs are sampled: its end's impulses
+        sc[MEM_JUMP] = 0.0
+        if apply_jumps(t, y, m, dr, wk):
+            sc[MEM_F] = 0.0
     while i_out < n_out and t_out[i_out] <= t:
         if not sample_checked(t_out[i_out], y, r, m, dr, wk, out, i_out, stats, sc):
             return NONFINITE, t, h, i_out
@@ -424,7 +429,9 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         y[:] = ynew
         f0[:] = f1
         t = t_new
-        if last and apply_jumps(t, y, m, dr, wk):  # a ramp-0 harmonic starting here: its velocity jump
+        if last and t_out[n_out - 1] < t:  # outputs of the next call lie inside the step: jumps after them
+            sc[MEM_JUMP] = 1.0
+        elif last and apply_jumps(t, y, m, dr, wk):  # a ramp-0 harmonic starting here: its velocity jump
             changed = True
         have_f0 = not changed
         while i_out < n_out and t_out[i_out] <= t:

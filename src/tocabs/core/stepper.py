@@ -39,9 +39,10 @@ Memory.__doc__ = (
     "its node masses, link lengths, tensions and drag rates (tocabs.core.implicit.w_matrix's inputs); sc (MEM_SIZE,) "
     "scalars: MEM_T0, MEM_H the last step's start and length, MEM_STEP 1 when that step is kept, MEM_F 1 when f "
     "and its records are valid, MEM_ROWS the outputs written by the current call and MEM_T the time of the step "
-    "or sample under way (what a failure inside the kernels reports)."
+    "or sample under way (what a failure inside the kernels reports), MEM_JUMP 1 when the impulses of ramp-0 "
+    "harmonics at the current time wait for the kept step's outputs to be sampled."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7
 
 
 def make_memory(ny: int, n_links: int) -> Memory:
