@@ -14,8 +14,8 @@ Run: python benchmarks/bench_sea.py          (prints tables; nothing here is a u
    the grids and the exact evaluation (std of the difference over the std of the tension).
 3. The same 120 s in the sea (default grid) by integrator and tolerance, with the tow tension's error
    against dopri5 at rtol 1e-9: the real-time factor at 1 % accuracy (issue 16's target, >= 300x), from the
-   run's wall time and from the process's CPU time around it (the machine may be shared: compare the ratio
-   to dopri5 rtol 1e-6 of the same run).
+   run's wall time and from the process's CPU time around it less that of a one-output run (set-up and
+   results; the machine may be shared: compare the ratio to dopri5 rtol 1e-6 of the same run).
 4. Screening sea states with the linear analysis: tocabs.spectral_response of the example survey tow
    (examples/survey_tow_sea_state.toml, 50 links) in 100 JONSWAP sea states (Hs, Tp, direction) with the
    linear model given: CPU ms per sea state with the model's modal decomposition (made once, its cost shown
@@ -124,18 +124,22 @@ def runs() -> list[tuple[str, float, float, int, float]]:
 
 def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int, bool]]:
     """(setting, tension error, wall s, x real time, CPU x real time, rhs, repeatable) of the sea with the default
-    grid over integrators and tolerances; the error is max |T - T_ref| / mean T_ref of the tow tension against
+    grid over integrators and tolerances (CPU: the process's CPU time of the run less that of a run of one
+    output interval, its set-up and results); the error is max |T - T_ref| / mean T_ref of the tow tension against
     dopri5 at rtol 1e-9 (the 1 % accuracy of bench_core's tow in waves); repeatable: the three runs' tensions
     are bit-identical."""
     settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
     ref = tocabs.simulate(tow(sea()), initial=settle, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
     rows = []
     for method, tol in (("dopri5", 1e-6), ("dopri5", 1e-4), ("bs32", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-3)):
-        wall, cpu, tensions, run = np.inf, np.inf, [], None
+        wall, cpu, setup, tensions, run = np.inf, np.inf, np.inf, [], None
         for _ in range(3):
             c0 = time.process_time()
+            tocabs.simulate(tow(sea(), 0.5), initial=settle, method=method, rtol=tol, atol=tol)  # one output
+            setup = min(setup, time.process_time() - c0)
+            c0 = time.process_time()
             run = tocabs.simulate(tow(sea()), initial=settle, method=method, rtol=tol, atol=tol)
-            cpu = min(cpu, time.process_time() - c0)
+            cpu = min(cpu, time.process_time() - c0 - setup)
             wall = min(wall, run.stats["wall_time"])
             tensions.append(run.dataset.tow_tension.values)
         err = float(np.max(np.abs(run.dataset.tow_tension.values - ref)) / ref.mean())
