@@ -21,7 +21,6 @@ import math
 from dataclasses import replace
 
 import numpy as np
-import scipy.optimize
 
 from tocabs.analysis.initial import InitialState
 from tocabs.core.floating import submerged_fraction_of_body
@@ -98,6 +97,8 @@ def _floating_depth(system: System, topo: Topology, body: str, zs: float) -> flo
     top, bottom = zs - b.extent, zs + b.extent
     if need >= 1.0:
         return bottom
+    import scipy.optimize  # (0.4 s of imports: only for floating bodies)
+
     return scipy.optimize.brentq(lambda z: submerged_fraction_of_body(props, z, zs) - need, top, bottom, xtol=1e-9)
 
 

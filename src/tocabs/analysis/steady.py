@@ -28,7 +28,6 @@ from typing import NamedTuple
 
 import numpy as np
 import scipy.linalg
-import scipy.optimize
 import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
@@ -170,6 +169,8 @@ def _grounded_catenary(length: float, h: float, x: float, wet: float, mids: np.n
     m whose top is h m above and x m across from its anchor: the grounded catenary of wet weight
     ``wet`` N/m where one fits, else a straight slope and a straight grounded part (or one straight
     line where the line is too short to touch down)."""
+    import scipy.optimize  # (0.4 s of imports: only for anchored lines)
+
     if wet > 0 and 0 < h < length and length - h < x:  # (a line no longer than h: a_max = 0, no catenary)
         a_max = 0.5 * (length**2 / h - h)  # a = H / w where the suspended length is the whole line
 
@@ -194,6 +195,8 @@ def _sloped_catenary(length: float, h: float, x: float, wet: float, tilt: float,
     the top: the grounded part straight up the slope, then the catenary of a = H / w leaving it
     tangentially (its slope tan(tilt) + (Ls - s) / a at arc length s from the top, Ls suspended);
     None where no such shape fits (or for no tilt)."""
+    import scipy.optimize  # (0.4 s of imports: only for anchored lines)
+
     if wet <= 0 or h <= 0 or tilt == 0.0:
         return None
     tb, sb, cb = math.tan(tilt), math.sin(tilt), math.cos(tilt)

@@ -47,7 +47,13 @@ _QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})\s*(?P<unit>{_WORD}(?:\s*[*/]?
 
 @cache
 def _registry() -> pint.UnitRegistry:
-    return pint.UnitRegistry()
+    """pint's default units, read from its on-disk cache of the parsed definitions where it can (0.06 s
+    instead of 0.7 s; ``cache_folder=":auto:"``, pint's user cache folder); a cache that cannot be read or
+    written (no home, a file another process is writing) costs only the parsing."""
+    try:
+        return pint.UnitRegistry(cache_folder=":auto:")
+    except Exception:  # pint's cache raises assorted OSError and unpickling errors
+        return pint.UnitRegistry()
 
 
 def to_si(value: object, unit: str) -> float:

@@ -13,7 +13,6 @@ from __future__ import annotations
 import math
 
 import numpy as np
-import scipy.signal
 import xarray as xr
 
 STATISTICS = ("mean", "std", "min", "max", "significant_amplitude", "mpm")
@@ -46,6 +45,8 @@ def series_statistics(values: np.ndarray, dt: float, duration: float | None = No
 
 def spectrum(x: np.ndarray, dt: float, segments: int = 8) -> tuple[np.ndarray, np.ndarray]:
     """One-sided spectral density of x: (omega (F,) rad/s, density (F,) units^2 s/rad), Welch with Hann windows."""
+    import scipy.signal  # a second of imports (scipy.stats): only where a spectrum is asked for
+
     x = np.asarray(x, dtype=np.float64)
     nper = max(8, x.size // max(1, segments))
     f, p = scipy.signal.welch(x, fs=1.0 / dt, nperseg=min(nper, x.size), detrend="constant")
