@@ -28,6 +28,14 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
 4. Steady state and linearisation with eigen-analysis of a 100-link tow (if tocabs has them).
 5. Sweeps (benchmarks/bench_sweep.py): 1000 steady points on 2 workers; 8 dynamic points, 2 workers against 1.
 6. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
+7. Whole-run cost versus links (issue 17): the 200 m towed body in heave (tests/_support/systems.py
+   ``heave_tow``), 20 to 640 links, 30 s from the steady state: the cheapest of SCALING_SETTINGS whose
+   tow tension series is within 1% (as in 2.) of dopri5 at rtol 1e-9 with the same links, wall time
+   per simulated second (best of 3) and the fitted exponent of wall ~ N^p.
+8. The 6000 m deep tow (:func:`deep_tow`, 600 links of 10 m) in heave, 60 s from the steady state:
+   real-time factor of the cheapest of SCALING_SETTINGS within 1% of dopri5 at rtol 1e-8.
+
+``--only core,duel,...`` runs only the named sections (SECTIONS), e.g. the cheap ones on a loaded machine.
 
 BLAS runs on one thread (unless OPENBLAS_NUM_THREADS etc. are set): on a shared machine threaded
 eigen-solvers time erratically.
@@ -88,6 +96,11 @@ MOORDYN_EA = (1e8, 1e7)
 MOORDYN_SCHEMES = ("LEuler", "Euler", "RK2", "RK4")  # Heun and AB2-AB4 diverged at once from a loaded state
 MOORDYN_FACTORS = (1.2, 1.0, 0.8, 0.6, 0.4)  # time step / axial crossing time of a segment
 MOORDYN_COUPLING = (5e-3, 1e-3)
+SCALING_LINKS = (20, 40, 80, 160, 320, 640)
+SCALING_SETTINGS = (("ros34pw2", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-5), ("dopri5", 1e-6))
+SECTIONS = ("slack", "core", "duel", "paper", "analyses", "sweeps", "start", "scaling", "deep")
+DUEL_TARGET = {20: 50.0}  # issue 17: >= 50x MoorDyn at 20 links, >= 100x at 40 and 80
+DUEL_TARGET_DEFAULT = 100.0
 
 
 def machine() -> str:
@@ -447,8 +460,102 @@ def sweep_rows(sweeps: dict) -> list[str]:
     ]
 
 
-def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> str:
-    sizes, costs, p = core
+def deep_tow(n_links: int = 600) -> tocabs.System:
+    """A 6000 m deep tow: 17.3 mm, 1 kg/m cable (Cn 1.5, Ct 0.01) in ``n_links`` links at 1 m/s with a
+    2000 kg body (0.5 m^3, CdA 1 m^2), the tow point heaving 1 m at 8 s (ramped in over one period), 60 s
+    sampled every 0.1 s."""
+    from tocabs import Cable, CableType, Harmonic, PointBody, Section, Ship, SimulationSettings, System
+
+    return System(
+        cables=[Cable("main", [Section("armored", 6000.0, n_links)], body="fish")],
+        cable_types=[CableType("armored", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
+        bodies=[PointBody("fish", 2000.0, volume=0.5, drag_area=1.0)],
+        ship=Ship(speed=1.0, tow_point_motion=(Harmonic("z", 1.0, 8.0),)),
+        simulation=SimulationSettings(duration=60.0, output_interval=0.1),
+    )
+
+
+def cheapest_within(system: tocabs.System, ref_rtol: float, log, repeat: int = 3) -> dict:
+    """The cheapest of SCALING_SETTINGS whose tow tension (every output) is within ACCURACY of the mean
+    tension of dopri5 at ``ref_rtol`` from the same steady start: setting, error, best wall of ``repeat``
+    runs, steps; with every setting tried."""
+    start = tocabs.steady_state(system).initial_state
+    ref = tocabs.simulate(system, initial=start, method="dopri5", rtol=ref_rtol, atol=ref_rtol)
+    t_ref = ref.dataset.tow_tension.values
+    tried, best = {}, None
+    for method, tol in SCALING_SETTINGS:
+        wall, res = np.inf, None
+        for _ in range(repeat):
+            res = tocabs.simulate(system, initial=start, method=method, rtol=tol, atol=tol)
+            wall = min(wall, res.stats["wall_time"])
+        t = res.dataset.tow_tension.values
+        err = float(np.max(np.abs(t[1:] - t_ref[1:])) / np.mean(t_ref[1:])) if res.ok else np.inf
+        row = dict(setting=f"{method} rtol {tol:g}", err=err, wall=wall, steps=res.stats["n_steps"])
+        tried[row["setting"]] = row
+        if err <= ACCURACY and (best is None or wall < best["wall"]):
+            best = row
+    duration = system.simulation.duration
+    log(f"  {system.cables[0].sections[0].links} links: " + "; ".join(
+        f"{k} {r['err'] * 100:.2f}% {r['wall']:.4f} s" for k, r in tried.items()))
+    return dict(best=best, tried=tried, duration=duration, links=system.cables[0].sections[0].links)
+
+
+def scaling(log) -> list[dict]:
+    """Section 7: :func:`cheapest_within` of the heave tow at SCALING_LINKS links."""
+    from _support.systems import heave_tow
+
+    return [cheapest_within(heave_tow(n), 1e-9, log) for n in SCALING_LINKS]
+
+
+def deep(log) -> dict:
+    """Section 8: :func:`cheapest_within` of the 6000 m deep tow (reference rtol 1e-8)."""
+    return cheapest_within(deep_tow(), 1e-8, log, repeat=1)
+
+
+def scaling_rows(rows: list[dict], deep_row: dict | None) -> tuple[list[str], list[str]]:
+    """Table rows (the summary's) and the detailed table of sections 7 and 8."""
+    lines, detail = [], []
+    good = [r for r in rows if r["best"] is not None]
+    if len(good) > 1:
+        n = np.array([r["links"] for r in good], dtype=float)
+        w = np.array([r["best"]["wall"] / r["duration"] for r in good])
+        p = float(np.polyfit(np.log(n), np.log(w), 1)[0])
+        lines.append(
+            f"| whole run vs links, 200 m heave tow, {int(n[0])}-{int(n[-1])} links at 1% | exponent {p:.2f} "
+            f"({w[0] * 1e3:.1f} to {w[-1] * 1e3:.0f} ms per simulated s) | <= 1.1 | {_yes(p <= 1.1)} |"
+        )
+    if deep_row is not None:
+        b, what = deep_row["best"], f"6000 m deep tow, {deep_row['links']} links, in heave"
+        if b is None:
+            lines.append(f"| {what} | no setting within 1% | >= 50x | **no** |")
+        else:
+            factor = deep_row["duration"] / b["wall"]
+            lines.append(
+                f"| {what} | {factor:.0f}x real time ({b['setting']}, error "
+                f"{b['err'] * 100:.2f}%) | >= 50x | {_yes(factor >= 50)} |"
+            )
+    if rows:
+        detail += [
+            "",
+            "Whole run versus links: the 200 m towed body in 1 m / 6 s heave, 30 s from the steady state "
+            "(tests/_support/systems.py `heave_tow`); each setting's tow tension error against dopri5 at rtol "
+            "1e-9, wall time best of 3 (the cheapest within 1% in bold):",
+            "",
+            "| links | " + " | ".join(f"{m} {t:g}" for m, t in SCALING_SETTINGS) + " |",
+            "| ---: |" + " ---: |" * len(SCALING_SETTINGS),
+        ]
+        for r in rows:
+            cells = []
+            for m, t in SCALING_SETTINGS:
+                x = r["tried"][f"{m} rtol {t:g}"]
+                cell = f"{x['wall'] * 1e3:.1f} ms, {x['err'] * 100:.2f}%"
+                cells.append(f"**{cell}**" if r["best"] is x else cell)
+            detail.append(f"| {r['links']} | " + " | ".join(cells) + " |")
+    return lines, detail
+
+
+def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scale=(), deep_row=None) -> str:
+    sizes, costs, p = core or ([], [], np.nan)
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = [
         f"`python benchmarks/bench_all.py --readme` on {host}, BLAS on one thread (load average {load} at "
@@ -459,11 +566,12 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> s
         "| --- | --- | --- | --- |",
     ]
     notes = []
-    per_link = costs[-1] / sizes[-1] * 1e6
-    lines.append(
-        f"| right-hand side, {sizes[0]}-{sizes[-1]} links | exponent {p:.2f}, {per_link:.2f} us/link "
-        f"at {sizes[-1]} | exponent <= 1.1, ~0.1 us/link | {_yes(p <= 1.1)} |"
-    )
+    if sizes:
+        per_link = costs[-1] / sizes[-1] * 1e6
+        lines.append(
+            f"| right-hand side, {sizes[0]}-{sizes[-1]} links | exponent {p:.2f}, {per_link:.2f} us/link "
+            f"at {sizes[-1]} | exponent <= 1.1, ~0.1 us/link | {_yes(p <= 1.1)} |"
+        )
     ok = [r for r in rtf if r[1] <= ACCURACY]
     if ok:
         name, err, _wall, factor, _ = max(ok, key=lambda r: r[3])
@@ -474,13 +582,14 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> s
     for d in duel:
         t, m = d["tocabs"], d["moordyn"]
         what = f"vs MoorDyn, {d['cable']} tow, {d['links']} links ({d['segment']:.3g} m segments)"
+        target = DUEL_TARGET.get(d["links"], DUEL_TARGET_DEFAULT)
         if t is None or m is None:
-            lines.append(f"| {what} | no setting within 1% | >= 50x | **no** |")
+            lines.append(f"| {what} | no setting within 1% | >= {target:.0f}x | **no** |")
             continue
         ratio = m["wall"] / t["wall"]
         lines.append(
             f"| {what}, 60 s at 1% | tocabs {t['wall'] * 1e3:.0f} ms, MoorDyn {m['wall']:.2f} s: "
-            f"{fmt_ratio(ratio)} | >= 50x | {_yes(ratio >= 50)} |"
+            f"{fmt_ratio(ratio)} | >= {target:.0f}x | {_yes(ratio >= target)} |"
         )
     missed = [d for d in duel if d["tocabs"] and d["moordyn"] and d["moordyn"]["wall"] / d["tocabs"]["wall"] < 50]
     if missed:
@@ -545,6 +654,8 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> s
         )
     if sweeps:
         lines += sweep_rows(sweeps)
+    scale_lines, scale_detail = scaling_rows(list(scale), deep_row)
+    lines += scale_lines
     if start:
         total, loop = start["total"], start["loop"]
         lines.append(
@@ -560,22 +671,24 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> s
                 f"the cached kernels, building the dataset) and {start['part_write']:.2f} s writing the netCDF "
                 "file; the CLI adds typer and rich."
             )
-    lines += [
-        "",
-        "Right-hand side (towed cable, compiled loop):",
-        "",
-        "| links | us per right-hand side | us per link |",
-        "| ---: | ---: | ---: |",
-    ]
-    lines += [f"| {n} | {c * 1e6:.3g} | {c * 1e6 / n:.3f} |" for n, c in zip(sizes, costs, strict=True)]
-    lines += [
-        "",
-        "50-link tow in 1.5 m, 8 s waves, 60 s (benchmarks/bench_core.py; error against rtol 1e-9):",
-        "",
-        "| setting | tension error | wall s | x real time | rhs |",
-        "| --- | ---: | ---: | ---: | ---: |",
-    ]
-    lines += [f"| {n} | {e * 100:.3f}% | {w:.4f} | {f:.0f} | {k} |" for n, e, w, f, k in rtf]
+    if sizes:
+        lines += [
+            "",
+            "Right-hand side (towed cable, compiled loop):",
+            "",
+            "| links | us per right-hand side | us per link |",
+            "| ---: | ---: | ---: |",
+        ]
+        lines += [f"| {n} | {c * 1e6:.3g} | {c * 1e6 / n:.3f} |" for n, c in zip(sizes, costs, strict=True)]
+    if rtf:
+        lines += [
+            "",
+            "50-link tow in 1.5 m, 8 s waves, 60 s (benchmarks/bench_core.py; error against rtol 1e-9):",
+            "",
+            "| setting | tension error | wall s | x real time | rhs |",
+            "| --- | ---: | ---: | ---: | ---: |",
+        ]
+        lines += [f"| {n} | {e * 100:.3f}% | {w:.4f} | {f:.0f} | {k} |" for n, e, w, f, k in rtf]
     if duel:
         lines += [
             "",
@@ -610,8 +723,9 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None) -> s
             ratio = fmt_ratio(m["wall"] / t["wall"]) if t and m else "-"
             m0s = f"{m0['setting']}: {m0['err'] * 100:.2f}%, {m0['wall']:.2f} s"
             lines.append(f"| {d['cable']} | {d['links']} | {ts} | {ms} | {ratio} | {d['gap'] * 100:.2f}% | {m0s} |")
-    else:
+    elif moordyn_version() == "not installed":
         lines += ["", "(moordyn is not installed: `pip install moordyn` for the comparison)"]
+    lines += scale_detail
     if slack:
         lines += slack_report(list(slack))
     for note in notes:
@@ -633,39 +747,59 @@ def main() -> None:
     parser.add_argument("--readme", action="store_true", help="write the tables into README.md")
     parser.add_argument("--quiet", action="store_true", help="only the final tables")
     parser.add_argument("--slack-only", action="store_true", help="only the slack case (no README update)")
+    parser.add_argument("--only", default=",".join(SECTIONS), help=f"comma-separated sections of {', '.join(SECTIONS)}")
     args = parser.parse_args()
+    only = set(args.only.split(","))
+    if only - set(SECTIONS):
+        parser.error(f"--only: unknown section(s) {', '.join(sorted(only - set(SECTIONS)))}; expected {SECTIONS}")
+    if args.readme and only != set(SECTIONS):
+        parser.error("--readme writes the whole table: run every section (no --only)")
+    moordyn = moordyn_version() != "not installed"
 
     def log(msg: str) -> None:
         if not args.quiet:
             print(msg, flush=True)
 
     slack = []
-    if moordyn_version() != "not installed":
+    if moordyn and ("slack" in only or args.slack_only):
         log("slack case: tocabs versus MoorDyn")
         slack = [slack_duel(n, log) for n in SLACK_LINKS]
     if args.slack_only:
         print("\n".join(slack_report(slack)))
         return
 
-    log("right-hand side cost (bench_core)")
-    sizes = [10, 20, 50, 100, 200, 500, 1000]
-    costs = [bench_core.rhs_cost(n) for n in sizes]
-    p = float(np.polyfit(np.log(sizes), np.log(costs), 1)[0])
-    log("50-link tow in waves (bench_core)")
-    rtf = bench_core.realtime_factor()
-    log("tocabs versus MoorDyn")
+    core, rtf = None, []
+    if "core" in only:
+        log("right-hand side cost (bench_core)")
+        sizes = [10, 20, 50, 100, 200, 500, 1000]
+        costs = [bench_core.rhs_cost(n) for n in sizes]
+        core = (sizes, costs, float(np.polyfit(np.log(sizes), np.log(costs), 1)[0]))
+        log("50-link tow in waves (bench_core)")
+        rtf = bench_core.realtime_factor()
     duel = []
-    if moordyn_version() != "not installed":
+    if moordyn and "duel" in only:
+        log("tocabs versus MoorDyn")
         duel = [versus_moordyn(cable, make, n, log) for cable, make, links in DUELS for n in links]
-    log("paper example")
-    paper = paper_example(log)
-    log("steady state and linearisation")
-    ana = analyses(log)
-    log("sweeps (bench_sweep)")
-    sweeps = sweep_figures(log)
-    log("second start of tocabs run")
-    start = second_start(log)
-    table = report((sizes, costs, p), rtf, duel, paper, ana, start, machine(), slack, sweeps)
+    paper, ana, sweeps, start, scale, deep_row = None, {}, None, None, [], None
+    if "paper" in only:
+        log("paper example")
+        paper = paper_example(log)
+    if "analyses" in only:
+        log("steady state and linearisation")
+        ana = analyses(log)
+    if "sweeps" in only:
+        log("sweeps (bench_sweep)")
+        sweeps = sweep_figures(log)
+    if "start" in only:
+        log("second start of tocabs run")
+        start = second_start(log)
+    if "scaling" in only:
+        log("whole run versus links (heave tow)")
+        scale = scaling(log)
+    if "deep" in only:
+        log("6000 m deep tow")
+        deep_row = deep(log)
+    table = report(core, rtf, duel, paper, ana, start, machine(), slack, sweeps, scale, deep_row)
     print(table)
     if args.readme:
         write_readme(table)
