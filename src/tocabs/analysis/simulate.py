@@ -29,7 +29,7 @@ from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
 from tocabs.core.implicit import select_stepper
-from tocabs.core.impulse import apply_jumps
+from tocabs.core.impulse import apply_jumps, jumps_at
 from tocabs.core.layout import (
     RB_OUT_EULER,
     RB_OUT_OMEGA,
@@ -190,7 +190,8 @@ class Run:
         if initial.slack is not None:
             slack.check_initial(pr, y)
         slack.configure(pr, y)  # before the first evaluation: a locked link needs its time constant
-        apply_jumps(0.0, y, pr.arrays, pr.drive, pr.work)  # ramp-0 harmonics at t = 0: y is the state just before
+        if jumps_at(pr.arrays.harm, 0.0):  # ramp-0 harmonics at t = 0: y is the state just before
+            apply_jumps(0.0, y, pr.arrays, pr.drive, pr.work)
         return y
 
     def frame(self, t: float) -> np.ndarray:

@@ -118,7 +118,7 @@ def respond(t, y0, basis, z, m, dr, wk, pb, f):
     n, nq = lay.n_links, lay.nq
     embed(y0, basis, z, lay, pb.y)
     if f.shape[0] > nq:
-        sample(t, pb.y, pb.dydt, m, dr, wk, pb.out, 0)
+        sample(t, pb.y, pb.dydt, m, dr, wk, pb.out, np.int64(0))  # not the literal 0: the steppers' int64 compile
         rl = response_layout(n, lay.n_rigid)
         o = pb.out
         tow = o.tow[0]

@@ -25,14 +25,21 @@ from tocabs.core.tension import assemble, factor_solve
 
 
 @njit(cache=True)
+def jumps_at(harm, t):
+    """Whether a harmonic of tow-point motion (harm (H, HARM_SIZE)) with ramp 0 and an amplitude starts at t: a
+    small kernel, so that a caller in Python need not load :func:`apply_jumps` where nothing jumps."""
+    for k in range(harm.shape[0]):
+        if harm[k, HARM_RAMP] == 0.0 and harm[k, HARM_START] == t and harm[k, HARM_AMP] != 0.0:
+            return True
+    return False
+
+
+@njit(cache=True)
 def tow_velocity_jump(t, m, dv):
     """dv (3,): the tow point's velocity in R just after t less just before, from the harmonics with ramp 0 starting
     at t (their amplitudes set to zero give the velocity before). Returns whether any starts at t."""
     harm = m.harm
-    found = False
-    for k in range(harm.shape[0]):
-        found = found or (harm[k, HARM_RAMP] == 0.0 and harm[k, HARM_START] == t and harm[k, HARM_AMP] != 0.0)
-    if not found:
+    if not jumps_at(harm, t):
         return False
     masked = harm.copy()
     for k in range(harm.shape[0]):
