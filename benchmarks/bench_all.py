@@ -665,11 +665,12 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
         if total >= 3:
             notes.append(
                 f"Second start missed by {total - 3:.2f} s ({(total / 3 - 1) * 100:.0f}%). A fresh process spends "
-                f"{start['part_imports']:.2f} s importing tocabs (numba, scipy.linalg, xarray with pandas, pint, "
-                f"pydantic), {start['part_load_case']:.2f} s in load_case (building pint's unit registry), "
-                f"{start['part_simulate'] - start['part_loop']:.2f} s in simulate outside its time loop (loading "
-                f"the cached kernels, building the dataset) and {start['part_write']:.2f} s writing the netCDF "
-                "file; the CLI adds typer and rich."
+                f"{start['part_imports']:.2f} s importing tocabs (its names load on first use), "
+                f"{start['part_load_case']:.2f} s in load_case (importing pydantic, pint and the case modules; pint's "
+                f"unit registry from its cache), {start['part_simulate'] - start['part_loop']:.2f} s in simulate "
+                "outside its time loop (importing numba, xarray with pandas and the kernels' modules, loading the "
+                f"cached kernels, the steady start, building the dataset) and {start['part_write']:.2f} s writing "
+                "the netCDF file; the CLI adds typer and rich."
             )
     if sizes:
         lines += [
