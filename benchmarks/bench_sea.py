@@ -124,8 +124,9 @@ def runs() -> list[tuple[str, float, float, int, float]]:
 
 def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int, bool]]:
     """(setting, tension error, wall s, x real time, CPU x real time, rhs, repeatable) of the sea with the default
-    grid over integrators and tolerances (CPU: the process's CPU time of the run less that of a run of one
-    output interval, its set-up and results); the error is max |T - T_ref| / mean T_ref of the tow tension against
+    grid over integrators and tolerances (CPU: the process's CPU time of the cheapest of three runs less the
+    cheapest of three runs of one output interval, its set-up and results, after a first run of one output
+    interval has loaded the method's kernels); the error is max |T - T_ref| / mean T_ref of the tow tension against
     dopri5 at rtol 1e-9 (the 1 % accuracy of bench_core's tow in waves); repeatable: the three runs' tensions
     are bit-identical."""
     settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
@@ -133,15 +134,17 @@ def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int
     rows = []
     for method, tol in (("dopri5", 1e-6), ("dopri5", 1e-4), ("bs32", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-3)):
         wall, cpu, setup, tensions, run = np.inf, np.inf, np.inf, [], None
+        tocabs.simulate(tow(sea(), 0.5), initial=settle, method=method, rtol=tol, atol=tol)  # its kernels loaded
         for _ in range(3):
             c0 = time.process_time()
             tocabs.simulate(tow(sea(), 0.5), initial=settle, method=method, rtol=tol, atol=tol)  # one output
             setup = min(setup, time.process_time() - c0)
             c0 = time.process_time()
             run = tocabs.simulate(tow(sea()), initial=settle, method=method, rtol=tol, atol=tol)
-            cpu = min(cpu, time.process_time() - c0 - setup)
+            cpu = min(cpu, time.process_time() - c0)
             wall = min(wall, run.stats["wall_time"])
             tensions.append(run.dataset.tow_tension.values)
+        cpu -= setup  # the cheapest run less the cheapest set-up, both after the kernels were loaded
         err = float(np.max(np.abs(run.dataset.tow_tension.values - ref)) / ref.mean())
         same = all(np.array_equal(t, tensions[0]) for t in tensions)
         rows.append((f"{method} rtol={tol:g}", err, wall, 120.0 / wall, 120.0 / cpu, run.stats["n_rhs"], same))

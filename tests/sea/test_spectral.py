@@ -129,6 +129,21 @@ def test_the_modal_transfer_is_the_direct_solve() -> None:
     np.testing.assert_allclose(response.transfer(w, outs), ref, rtol=1e-9, atol=1e-10 * np.abs(ref).max())
 
 
+@pytest.mark.slow
+def test_the_modal_transfer_is_the_direct_solve_at_80_links() -> None:
+    """Self-consistency as above on the 80-link tow, whose eigenvectors' condition number (measured 4.9e8) is
+    within MAX_CONDITION (1e10, error bound cond * eps ~ 1e-7): the modal sum is used and agrees with the direct
+    solve to ~1e-11 (measured); tolerance 1e-8, well inside the bound."""
+    system = survey('spectrum = "regular"\nheight = "0.2 m"\nperiod = "7 s"', links=80)
+    lin = tocabs.linearize(system)
+    outs = [lin.output_names.index(o) for o in ("tow_tension", "fish.depth", "link_tension.40")]
+    w = np.linspace(0.02, 4.0, 200)
+    response = lin.tow_response
+    assert response.modal and 1e6 < response.condition < tocabs.analysis.modal.MAX_CONDITION, response.condition
+    ref = tow_transfer(lin, w, outs)
+    np.testing.assert_allclose(response.transfer(w, outs), ref, rtol=1e-8, atol=1e-8 * np.abs(ref).max())
+
+
 def test_spectral_response_is_the_same_with_the_direct_solve(monkeypatch: pytest.MonkeyPatch) -> None:
     """Self-consistency: spectral_response with the model's modal decomposition (the default) and with the direct
     Schur solve at every frequency (the decomposition refused: MAX_CONDITION 0) give the same spectra and
@@ -240,6 +255,12 @@ def test_bad_input_names_the_argument() -> None:
         tocabs.spectral_response(system, duration=-1.0)
     with pytest.raises(TypeError, match=r"linear: got 'x'"):
         tocabs.spectral_response(system, linear="x")
+    with pytest.raises(ValueError, match=r"outputs: got \[\], expected at least one"):
+        tocabs.spectral_response(system, outputs=[])
+    other = tocabs.linearize(survey('spectrum = "regular"\nheight = "0.2 m"\nperiod = "7 s"', links=10))
+    with pytest.raises(ValueError, match=r"linear: got a model of 10 links and 0 rigid bodies, expected one of this "
+                       r"system's 20 links"):  # fmt: skip
+        tocabs.spectral_response(system, linear=other)
 
 
 def test_stats_linear_prints_the_table_and_json(tmp_path: Path) -> None:

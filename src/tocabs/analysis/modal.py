@@ -20,7 +20,9 @@ import numpy as np
 import scipy.linalg
 
 INPUTS = 3  # the tow-point displacements x, y, z of M: the linear model's first three inputs
-MAX_CONDITION = 1e6  # eigenvector condition number above which the modal sum is not trusted (error ~1e-10)
+MAX_CONDITION = 1e10  # eigenvector condition number above which the modal sum is not trusted (error bound ~2e-6;
+# measured 4.9e8 at 80 links and 2.9e9 at 100 links of the 200 m survey tow, whose modal sums agree with the
+# direct solve to ~1e-11: the bound cond(V) * eps is pessimistic by about 1e5)
 
 
 class TowResponse:

@@ -30,6 +30,7 @@ import xarray as xr
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.linearize import LinearModel, _indices, linearize
 from tocabs.analysis.steady import SteadyState
+from tocabs.core.topology import build_topology
 from tocabs.model import Harmonic, System
 from tocabs.model.motion import ShipMotion
 from tocabs.model.ship import AXES
@@ -78,9 +79,13 @@ def spectral_response(
             f"{name}(): ship.motion: the system has none, expected a [ship.motion] RAO table (the linear analysis is "
             "driven by the vessel's motion in the sea)"
         )
+    if linear is not None:
+        _check_model(name, linear, system)
     lin = linear if linear is not None else linearize(system, steady=steady)
     if outputs is None:
         outputs = ["tow_tension", *(f"{b.name}.depth" for b in system.bodies)]
+    if not isinstance(outputs, str) and len(outputs) == 0:
+        raise ValueError(f"{name}(): outputs: got [], expected at least one name of the model's outputs")
     outs = _indices("output", outputs, lin.output_names)
     omega, variance, density = _frequency_grid(waves, frequencies)
     theta, weight = _directions(None if waves.regular else waves.spreading)
@@ -167,6 +172,17 @@ def tow_point_rao(
         ],
         axis=-1,
     )
+
+
+def _check_model(name: str, lin: LinearModel, system: System) -> None:
+    """The linear model ``lin`` is of the system's tow configuration: the same cables (links) and bodies."""
+    topology = build_topology(system)
+    model, here = lin.steady.topology, topology
+    if (model.n_links, model.n_rigid) != (here.n_links, here.n_rigid):
+        raise ValueError(
+            f"{name}(): linear: got a model of {model.n_links} links and {model.n_rigid} rigid bodies, expected one "
+            f"of this system's {here.n_links} links and {here.n_rigid} rigid bodies (tocabs.linearize(system))"
+        )
 
 
 def tow_transfer(lin: LinearModel, omega: np.ndarray, outputs: Sequence[int]) -> np.ndarray:
