@@ -10,6 +10,7 @@ import signal
 import subprocess
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -18,7 +19,9 @@ import xarray as xr
 
 import tocabs
 import tocabs.case
+import tocabs.cli.main
 from _support import moordyn_cases as mc
+from tocabs import Section
 from tocabs.cli.main import main
 
 ROOT = Path(__file__).parents[2]
@@ -57,17 +60,30 @@ def _one_error(err: str) -> str:
     return lines[-1]
 
 
-@pytest.mark.parametrize(
-    ("name", "change"),
-    [
-        ("huge_cable", ('length = "300 ft", links = 50', 'length = "1e300 m", links = 5')),  # tension inf
-        ("heavy_body", ('mass = "200 kg"', 'mass = "1e30 kg"')),  # a division by zero in the kernels
-        ("light_cable", ('mass_per_length = "1.2 lb/ft"', 'mass_per_length = "1e-30 kg/m"')),
-    ],
-)
-def test_nonfinite_runs_fail_honestly(capsys, tmp_path: Path, name: str, change: tuple[str, str]) -> None:
+ABSURD = {  # a model built in Python may hold what no case file can give (docs/case-file.md, "Bounds")
+    "huge_cable": (('length = "300 ft", links = 50', 'length = "1e300 m", links = 5'),  # tension inf
+                   lambda s: replace(s, cables=(replace(s.cables[0], sections=(Section("armored", 1e300, 5),)),))),
+    "heavy_body": (('mass = "200 kg"', 'mass = "1e30 kg"'),  # a division by zero in the kernels
+                   lambda s: replace(s, bodies=(replace(s.bodies[0], mass=1e30),))),
+    "light_cable": (('mass_per_length = "1.2 lb/ft"', 'mass_per_length = "1e-30 kg/m"'),
+                    lambda s: replace(s, cable_types=(replace(s.cable_types[0], mass_per_length=1e-30),))),
+}  # fmt: skip
+
+
+@pytest.mark.parametrize("name", ABSURD)
+def test_nonfinite_runs_fail_honestly(capsys, tmp_path: Path, monkeypatch, name: str) -> None:
+    """Values that once ran to infinite tensions or divisions by zero: a case file giving them is refused
+    (exit 2, its bounds), and the model built in Python fails its run honestly (exit 1, finite samples)."""
+    change, build = ABSURD[name]
+    case = _case(tmp_path, name, change)
     out = tmp_path / "out.nc"
-    code, err = _tocabs(capsys, "run", _case(tmp_path, name, change), "-o", out, "-q")
+    code, err = _tocabs(capsys, "run", case, "-o", out, "-q")
+    assert code == 2 and ("beyond any physical" in err or "too small to be physical" in err), err
+    assert not out.exists()
+    plain = _case(tmp_path, "plain")
+    absurd = build(tocabs.load_case(plain))
+    monkeypatch.setattr(tocabs.cli.main, "load_case_text", lambda *a, **k: absurd)
+    code, err = _tocabs(capsys, "run", plain, "-o", out, "-q")
     assert code == 1
     assert "non-finite" in _one_error(err)
     with xr.open_dataset(out) as ds:

@@ -13,8 +13,10 @@ import pytest
 
 import tocabs
 import tocabs.cli.main as cli
-from tocabs import Cable, CableType, LiftingSurface, RigidBody, Section, Ship, SimulationSettings, System
+from tocabs import Cable, CableType, LiftingSurface, PointBody, RigidBody, Section, Ship, SimulationSettings, System
 from tocabs.control import DepthAutopilot
+from tocabs.model import ModelError
+from tocabs.model.waves import Waves
 from tocabs.sweeps.spec import SweepError, parse_values
 
 ROOT = Path(__file__).parents[2]
@@ -52,19 +54,27 @@ def no_run(monkeypatch):
 
 
 def test_a_diameter_whose_area_overflows_is_bad_input(capsys, tmp_path: Path, no_run) -> None:
-    """1e308 m gave an OverflowError traceback in build_topology (d**2); now the case is refused."""
+    """1e308 m gave an OverflowError traceback in build_topology (d**2); now the case file's bounds refuse it,
+    and a model built in Python is refused by the cable type (docs/case-file.md, "Bounds")."""
     case = _case(tmp_path, 'diameter = "0.68 in"', 'diameter = "1e308 m"')
     code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
     assert code == 2
-    assert "cable_types.armored.diameter: got 1e+308, expected a diameter in m whose square is finite" in err
+    assert 'cable_types.armored.diameter: got "1e308 m", expected a length > 0' in err and "at most 1e+07 m" in err
+    with pytest.raises(ModelError, match=r"armored\.diameter: got 1e\+308, expected a diameter in m whose square is"):
+        CableType("armored", diameter=1e308, mass_per_length=1.0)
 
 
 def test_a_ship_faster_than_sound_is_bad_input(capsys, tmp_path: Path, no_run) -> None:
-    """1e6 kn made the run crawl (ever smaller steps through meaningless forces); refused up front."""
+    """1e6 kn made the run crawl (ever smaller steps through meaningless forces); refused up front, by the
+    bound on every speed (1e4 m/s) and, below it, by the speed of sound in the fluid."""
     case = _case(tmp_path, '[["0 s", "8 kn"], ["60 s", "8 kn"]', '[["0 s", "1e6 kn"], ["60 s", "8 kn"]')
     code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
     assert code == 2
-    assert "ship.speed: got [514444.44" in err and "expected speeds below the speed of sound in water (1480 m/s)" in err
+    assert 'ship.speed[0][1]: got "1e6 kn", expected a speed' in err and "at most 10000 m/s" in err, err
+    case = _case(tmp_path, '[["0 s", "8 kn"], ["60 s", "8 kn"]', '[["0 s", "3000 kn"], ["60 s", "8 kn"]')
+    code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
+    assert code == 2
+    assert "ship.speed: got [1543.33" in err and "expected speeds below the speed of sound in water (1480 m/s)" in err
 
 
 def _winged() -> System:
@@ -166,12 +176,14 @@ def test_a_rao_file_that_is_not_utf8_is_bad_input(capsys, tmp_path: Path, no_run
     assert 'ship.motion.rao: got "rao16.csv", expected a CSV text file in UTF-8' in err
 
 
-@pytest.mark.parametrize(("old", "new"), [('mass = "200 kg"', 'mass = "1e30 kg"')])
-def test_a_steady_state_that_cannot_be_computed_fails_honestly(capsys, tmp_path: Path, old: str, new: str) -> None:
+def test_a_steady_state_that_cannot_be_computed_fails_honestly(capsys, tmp_path: Path, monkeypatch) -> None:
     """A 1e30 kg body divided by zero inside the steady solver (an internal error); now the steady
-    state fails with its reason, exit 1 (the case is valid; its balance is not computable)."""
-    case = _case(tmp_path, old, new)
-    code, err = _tocabs(capsys, "steady", case, "-o", tmp_path / "out.nc")
+    state fails with its reason, exit 1 (the model is valid; its balance is not computable). A case file
+    cannot give that mass (beyond the bounds, exit 2); a model built in Python can, as here."""
+    system = tocabs.load_case(TOWED)
+    heavy = replace(system, bodies=(replace(system.bodies[0], mass=1e30),))
+    monkeypatch.setattr(cli, "load_case_text", lambda *a, **k: heavy)
+    code, err = _tocabs(capsys, "steady", TOWED, "-o", tmp_path / "out.nc")
     assert code == 1
     assert "the balance cannot be computed" in err
 
@@ -221,15 +233,15 @@ def no_work(monkeypatch):
     [
         ("components = 200", "components = 100000000000",
          "error: waves.components: got 100000000000, which needs about "),
-        ('speed = "4 kn"', 'speed = [["0 s", "4 kn"], ["1e12 s", "4 kn"]]',
-         "error: ship.speed: got a last breakpoint at t=1e+12 s (the ship's track under waves is kept every 0.5 s), "
+        ('speed = "4 kn"', 'speed = [["0 s", "4 kn"], ["1e10 s", "4 kn"]]',
+         "error: ship.speed: got a last breakpoint at t=1e+10 s (the ship's track under waves is kept every 0.5 s), "
          "which needs about "),
     ],
 )  # fmt: skip
 def test_sea_sizes_beyond_the_memory_are_refused_before_work(
     capsys, tmp_path: Path, no_work, old: str, new: str, message: str
 ) -> None:
-    """components = 1e11 (and a ship track to t = 1e12 s under waves) ended as "out of memory" after the
+    """components = 1e11 (and a ship track to t = 1e10 s under waves) ended as "out of memory" after the
     work had started (or at the case's loading, realising the sea for its RAO check); now the run is
     refused before any array is made, naming the key, the value and what the machine allows."""
     code, err = _tocabs(capsys, "run", _survey(tmp_path, old, new), "-o", tmp_path / "out.nc")
@@ -300,36 +312,46 @@ def test_a_linear_model_beyond_the_memory_is_refused_before_the_steady_state(
 
 
 @pytest.mark.parametrize(
-    ("shape", "message"),
-    [('shape = "sphere"\ndiameter = "1e200 m"', "bodies.fish.diameter: got 1e+200, expected a diameter in m whose "
-                                                 "sphere's volume is finite"),
-     ('shape = "vertical_cylinder"\ndiameter = "1e200 m"\nheight = "1e200 m"',
+    ("shape", "sizes", "message"),
+    [('shape = "sphere"\ndiameter = "1e200 m"', {}, "bodies.fish.diameter: got 1e+200, expected a diameter in m "
+                                                     "whose sphere's volume is finite"),
+     ('shape = "vertical_cylinder"\ndiameter = "1e200 m"\nheight = "1e200 m"', {"height": 1e200},
       "bodies.fish.diameter: got 1e+200, expected a diameter in m whose vertical_cylinder's volume is finite")],
 )  # fmt: skip
 def test_a_floating_body_whose_volume_overflows_is_bad_input(
-    capsys, tmp_path: Path, no_run, shape: str, message: str
+    capsys, tmp_path: Path, no_run, shape: str, sizes: dict, message: str
 ) -> None:
-    """A sphere of 1e200 m gave an internal error (OverflowError of d**3); now the diameter is refused."""
+    """A sphere of 1e200 m gave an internal error (OverflowError of d**3); now the case file's bounds refuse
+    the diameter, and a model built in Python is refused by the body."""
     case = _case(tmp_path, "added_mass_coefficient = 0.5    # added mass = 0.5 * density * volume",
                  f"added_mass_coefficient = 0.5\n{shape}")  # fmt: skip
     case.write_text(case.read_text().replace('volume = "0.05 m^3"\n', ""))
     code, err = _tocabs(capsys, "run", case, "-o", tmp_path / "out.nc")
     assert code == 2
-    assert message in err, err
+    assert 'bodies.fish.diameter: got "1e200 m", expected a length > 0' in err and "at most 1e+07 m" in err, err
+    kind = shape.split('"')[1]
+    with pytest.raises(ModelError) as info:
+        PointBody("fish", mass=200.0, shape=kind, diameter=1e200, **sizes)
+    assert message in str(info.value)
 
 
 @pytest.mark.parametrize(
-    ("old", "new", "key"),
-    [('peak_period = "9 s"', 'peak_period = "1e-300 s"', "waves.peak_period: got 1e-300"),
-     ('significant_height = "2.5 m"', 'significant_height = "1e200 m"', "waves.significant_height: got 1e+200")],
+    ("key", "old", "new", "value", "bound"),
+    [("peak_period", '"9 s"', '"1e-300 s"', 1e-300, "at least 1e-09 s"),
+     ("significant_height", '"2.5 m"', '"1e200 m"', 1e200, "at most 1e+07 m")],
 )  # fmt: skip
 def test_a_spectrum_whose_scale_overflows_is_bad_input(
-    capsys, tmp_path: Path, no_run, old: str, new: str, key: str
+    capsys, tmp_path: Path, no_run, key: str, old: str, new: str, value: float, bound: str
 ) -> None:
-    """Tp = 1e-300 s gave an internal error (OverflowError of (2 pi / Tp)^4 in the spectrum); refused."""
-    code, err = _tocabs(capsys, "run", _survey(tmp_path, old, new), "-o", tmp_path / "out.nc")
+    """Tp = 1e-300 s gave an internal error (OverflowError of (2 pi / Tp)^4 in the spectrum); now the case
+    file's bounds refuse it, and a model built in Python is refused by the sea state."""
+    code, err = _tocabs(capsys, "run", _survey(tmp_path, f"{key} = {old}", f"{key} = {new}"), "-o", tmp_path / "out.nc")
     assert code == 2
-    assert f"{key}, expected a " in err and "spectrum's scale Hs^2 (2 pi / Tp)^4 is a finite number" in err, err
+    assert f"waves.{key}: got {new}, expected a " in err and bound in err, err
+    with pytest.raises(ModelError) as info:
+        Waves(**{"significant_height": 2.5, "peak_period": 9.0, key: value})
+    assert f"waves.{key}: got {value:g}, expected a " in str(info.value)
+    assert "spectrum's scale Hs^2 (2 pi / Tp)^4 is a finite number" in str(info.value)
 
 
 def test_an_anchored_line_as_long_as_its_height_fails_honestly(capsys, tmp_path: Path) -> None:

@@ -46,6 +46,7 @@ from tocabs.case.units import (
     Speed,
     Time,
     json_schema,
+    out_of_bounds,
     quantity,
     to_si,
     validator,
@@ -322,6 +323,9 @@ def _spectrum(value: object) -> str | tuple[tuple[float, float], ...]:
                 read.append(to_si(x, unit))
             except ValueError as e:
                 raise PydanticCustomError("spectrum", "[{i}][{j}]: {r}", {"i": i, "j": j, "r": str(e)}) from None
+            reason = out_of_bounds(read[-1], unit)
+            if reason:
+                raise PydanticCustomError("spectrum", "[{i}][{j}]: {r}", {"i": i, "j": j, "r": reason})
         rows.append(tuple(read))
     return tuple(rows)
 

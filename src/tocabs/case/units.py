@@ -40,6 +40,34 @@ DIMENSIONS = {
     "1": ("number", "1.5"),
 }
 
+# SI unit -> (the largest magnitude, the smallest value of a quantity that must be > 0) a case may give:
+# generous bounds, orders of magnitude beyond any towed, tethered or moored system, that refuse values
+# describing no physical system (a 1e300 m cable, a 1e-30 kg/m thread, a 1e30 kg body) before they reach the
+# kernels, whose products of masses, lengths and speeds stay far from overflow inside them
+# (docs/case-file.md, "Bounds"). Signed and >= 0 quantities may be as small as they like, 0 included.
+BOUNDS = {
+    "m": (1e7, 1e-6),  # 10 000 km; a micrometre
+    "m/s": (1e4, 1e-9),  # several times the speed of sound in water
+    "s": (1e10, 1e-9),  # about 300 years; a nanosecond
+    "kg": (1e10, 1e-6),  # ten million tonnes (the largest ships displace 0.7 million); a milligram
+    "m^2": (1e8, 1e-12),  # a 10 km square
+    "m^3": (1e9, 1e-18),  # a cubic kilometre
+    "kg/m": (1e5, 1e-7),  # 100 t per metre (the heaviest chains: about 1 t/m); a fine thread
+    "kg/m^3": (1e5, 1e-9),  # four times the densest element
+    "m/s^2": (1e4, 1e-9),  # 1000 g
+    "kg m^2": (1e18, 1e-12),  # ten million tonnes at 10 km
+    "rad": (1e6, 1e-9),  # some 160 000 turns of a heading schedule
+    "rad/s": (1e4, 1e-9),
+    "N": (1e13, 1e-6),  # the axial stiffness EA of a solid steel bar 8 m across
+    "N s": (1e15, 1e-6),
+    "N/m": (1e15, 1e-6),
+    "N*s/m": (1e15, 1e-6),
+    "N/m^2": (1e15, 1e-6),
+    "N*s/m^2": (1e15, 1e-6),
+    "m^2*s/rad": (1e6, 1e-12),
+    "1": (1e15, 0.0),  # coefficients, tolerances, SI derivatives and gains: any positive value
+}
+
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"
 _WORD = r"[A-Za-z_°%µ]+(?:\s*(?:\^|\*\*)\s*[+-]?\d)?"
 _QUANTITY = re.compile(rf"\s*(?P<number>{_NUMBER})\s*(?P<unit>{_WORD}(?:\s*[*/]?\s*{_WORD})*)?\s*")
@@ -116,16 +144,33 @@ def validator(unit: str, *, gt: float | None = None, ge: float | None = None) ->
             ) from None
         if (gt is not None and not v > gt) or (ge is not None and not v >= ge):
             raise PydanticCustomError("quantity", "{expected}", {"expected": expected})
+        reason = out_of_bounds(v, unit, positive=gt is not None and gt >= 0)
+        if reason:
+            raise PydanticCustomError("quantity", "{expected}: {reason}", {"expected": expected, "reason": reason})
         return v
 
     return validate
 
 
+def out_of_bounds(value: float, unit: str, *, positive: bool = False) -> str:
+    """Why the SI ``value`` of ``unit`` cannot describe a physical system (:data:`BOUNDS`; ``positive``: a
+    quantity that must be > 0, also refused below the smallest such value), or "" if it can."""
+    largest, smallest = BOUNDS[unit]
+    shown = "" if unit == "1" else f" {unit}"
+    if abs(value) > largest:
+        return f"{value:g}{shown} is beyond any physical system here: at most {largest:g}{shown} in magnitude"
+    if positive and value < smallest:
+        return f"{value:g}{shown} is too small to be physical here: at least {smallest:g}{shown}"
+    return ""
+
+
 def json_schema(unit: str, *, gt: float | None = None, ge: float | None = None) -> dict[str, Any]:
     """The JSON schema of a quantity of ``unit``'s dimension: a number in ``unit`` or a string with a unit."""
-    number: dict[str, Any] = {"type": "number"}
+    largest, smallest = BOUNDS[unit]
+    number: dict[str, Any] = {"type": "number", "minimum": -largest, "maximum": largest}
     if gt is not None:
         number["exclusiveMinimum"] = gt
+        number["minimum"] = max(smallest, gt) if gt >= 0 else -largest
     if ge is not None:
         number["minimum"] = ge
     if unit == "1":
