@@ -109,7 +109,7 @@ Drive.__doc__ = (
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
-    " sea_now sea_node sea_t sea_pts madd minv"
+    " sea_now sea_node sea_t sea_pts madd minv rl_mass rl_vel rl_acc"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -120,7 +120,9 @@ Work.__doc__ = (
     "tension-only links' slack record, accumulated over a run by the stepper. sea_now (P, SN_SIZE): the sea at the "
     "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
     "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves); madd, minv "
-    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass)."
+    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rl_mass (N+1,), rl_vel "
+    "and rl_acc (N+1, 3) the re-lock test's node masses and summed chord velocities and accelerations "
+    "(tocabs.core.relock.quiet)."
 )
 
 
@@ -142,7 +144,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
         bed=np.zeros((nn, 5)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
-        **sea_work(m),
+        rl_mass=np.zeros(nn), rl_vel=np.zeros((nn, 3)), rl_acc=np.zeros((nn, 3)), **sea_work(m),
     )  # fmt: skip
 
 

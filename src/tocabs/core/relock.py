@@ -33,7 +33,6 @@ For an oscillation of amplitude A about the stretch e of a mass on a spring the 
 
 from __future__ import annotations
 
-import numpy as np
 from numba import njit
 
 from tocabs.core.layout import LP_EA, RB_MASS, SL_FREE, SL_MODE, SL_PRESTRETCH, SL_SIZE, SL_STRETCH
@@ -43,7 +42,7 @@ from tocabs.core.layout import LP_EA, RB_MASS, SL_FREE, SL_MODE, SL_PRESTRETCH, 
 def quiet(y, m, wk, tol):
     """Whether some tension-only links are free, all of them taut, and the axial motion has settled (module docstring),
     from the work arrays of the state y (the accepted step's last stage: tensions wk.t, chord rates wk.lrate
-    and accelerations wk.lacc, directions wk.un, node masses wk.mass)."""
+    and accelerations wk.lacc, directions wk.un, node masses wk.mass); its scratch: wk.rl_mass, rl_vel, rl_acc."""
     lay = m.lay
     n = lay.n_links
     e_el = 0.0
@@ -60,12 +59,13 @@ def quiet(y, m, wk, tol):
         n_free += 1
     if n_free == 0:
         return False
-    mass = wk.mass.copy()
+    mass, vel, acc = wk.rl_mass, wk.rl_vel, wk.rl_acc
+    mass[:] = wk.mass
     for r in range(m.rb_node.shape[0]):  # rigid bodies: their mass is not among the node masses
         mass[m.rb_node[r]] += m.rb_scal[r, RB_MASS]
     u = wk.un
-    vel = np.zeros((n + 1, 3))
-    acc = np.zeros((n + 1, 3))
+    vel[0, :] = 0.0  # the root; the loop below sets every other node
+    acc[0, :] = 0.0
     for j in range(n):  # root to leaves: the chord rates and accelerations summed along the path
         a, b = m.up[j], j + 1
         xr = wk.lrate[j] if wk.known[j] > 0.0 else 0.0
