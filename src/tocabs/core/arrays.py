@@ -108,8 +108,9 @@ Drive.__doc__ = (
 
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
+    "rl_mass rl_vel rl_acc "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
-    " sea_now sea_node sea_t sea_pts madd minv rl_mass rl_vel rl_acc"
+    " sea_now sea_node sea_t sea_pts madd minv"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -117,12 +118,12 @@ Work.__doc__ = (
     "lacc (N,) the link lengths and their first and second derivatives at the evaluated state; stretch (N,) the "
     "elastic part of each length (free tension-only links); known (N + 3R,) 1 "
     "where the tension is known (a free tension-only link, tocabs.core.slack); slack_rec (T, SREC_SIZE) the "
-    "tension-only links' slack record, accumulated over a run by the stepper. sea_now (P, SN_SIZE): the sea at the "
+    "tension-only links' slack record, accumulated over a run by the stepper; rl_mass (N+1,), rl_vel and rl_acc "
+    "(N+1, 3) the re-lock test's node masses and summed chord rates and accelerations (tocabs.core.relock.quiet). "
+    "sea_now (P, SN_SIZE): the sea at the "
     "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
     "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves); madd, minv "
-    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rl_mass (N+1,), rl_vel "
-    "and rl_acc (N+1, 3) the re-lock test's node masses and summed chord velocities and accelerations "
-    "(tocabs.core.relock.quiet)."
+    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass)."
 )
 
 
@@ -143,8 +144,9 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rb_fb=np.zeros((nr, 3)), rb_medium=np.zeros(nr, dtype=np.int64), srf_defl=np.zeros(ns),
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
+        rl_mass=np.zeros(nn), rl_vel=np.zeros((nn, 3)), rl_acc=np.zeros((nn, 3)),
         bed=np.zeros((nn, 5)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
-        rl_mass=np.zeros(nn), rl_vel=np.zeros((nn, 3)), rl_acc=np.zeros((nn, 3)), **sea_work(m),
+        **sea_work(m),
     )  # fmt: skip
 
 
