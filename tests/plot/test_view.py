@@ -16,6 +16,7 @@ import pytest
 import xarray as xr
 
 import tocabs
+from _support.sea_cases import towed_case
 from tocabs.case import load_case_text
 from tocabs.core.arrays import sea_arrays
 from tocabs.core.layout import SC_SIZE, SEA_TRACK_DT, SN_ETA
@@ -44,36 +45,14 @@ SHOTS = Path(__file__).parent / "screenshots"  # written by the browser test, fo
 
 
 # a tow in a sea state through a turn (the waves' phases follow the ship's track), small enough to run in the test
-SEA_CASE = """title = "tow in a sea state, turning"
-[simulation]
-duration = "40 s"
-output_interval = "0.5 s"
-[ship]
-speed = "4 kn"
-heading = [["0 s", "0 deg"], ["10 s", "0 deg"], ["30 s", "40 deg"]]
-tow_point = ["-20 m", "0 m", "0.5 m"]
-[waves]
-spectrum = "jonswap"
-significant_height = "2.5 m"
-peak_period = "8 s"
-direction = "165 deg"
-components = 60
-seed = 3
-[cable_types.armored]
-diameter = "17.3 mm"
-mass_per_length = "1.1 kg/m"
-normal_drag = 1.5
-tangential_drag = 0.01
-[[cables]]
-name = "main"
-sections = [{ type = "armored", length = "300 m", links = 20 }]
-to = "fish"
-[bodies.fish]
-kind = "point"
-mass = "400 kg"
-volume = "0.08 m^3"
-drag_area = "0.6 m^2"
-"""
+SEA_CASE = towed_case(
+    title="tow in a sea state, turning", duration="40 s", output_interval="0.5 s", speed="4 kn",
+    heading=[["0 s", "0 deg"], ["10 s", "0 deg"], ["30 s", "40 deg"]], tow_point=["-20 m", "0 m", "0.5 m"],
+    waves={"spectrum": "jonswap", "significant_height": "2.5 m", "peak_period": "8 s", "direction": "165 deg",
+           "components": 60, "seed": 3},
+    cable={"diameter": "17.3 mm", "mass_per_length": "1.1 kg/m", "normal_drag": 1.5, "tangential_drag": 0.01},
+    length="300 m", links=20, body={"mass": "400 kg", "volume": "0.08 m^3", "drag_area": "0.6 m^2"},
+)  # fmt: skip
 # the moored buoy of the examples (a vertical cylinder at the surface, a seabed) in regular waves
 BUOY_WAVES = """
 [waves]

@@ -10,44 +10,21 @@ import numpy as np
 import pytest
 
 import tocabs
+from _support.sea_cases import towed_case
 from tocabs.case import load_case_text
 from tocabs.results import open_result
 from tocabs.results.sea_outputs import has_sea, surface_elevation, surface_grid
 from tocabs.sea import airy_kinematics
 
 KN = 1852.0 / 3600.0
-CASE = """title = "tow in regular and irregular waves"
-[simulation]
-duration = "6 s"
-output_interval = "0.5 s"
-[environment]
-water_depth = "60 m"
-[ship]
-speed = "4 kn"
-heading = "30 deg"
-[waves]
-spectrum = "jonswap"
-significant_height = "2 m"
-peak_period = "7 s"
-direction = "200 deg"
-components = 25
-seed = 11
-ramp = "4 s"
-[cable_types.wire]
-diameter = "0.02 m"
-mass_per_length = "1.5 kg/m"
-normal_drag = 1.5
-tangential_drag = 0.01
-[[cables]]
-name = "main"
-sections = [{ type = "wire", length = "40 m", links = 4 }]
-to = "fish"
-[bodies.fish]
-kind = "point"
-mass = "100 kg"
-volume = "0.02 m^3"
-drag_area = "0.2 m^2"
-"""
+TOW = {  # a short tow in 60 m of water, heading 30 deg
+    "title": "tow in regular and irregular waves", "duration": "6 s", "output_interval": "0.5 s",
+    "water_depth": "60 m", "speed": "4 kn", "heading": "30 deg", "cable_type": "wire",
+    "cable": {"diameter": "0.02 m", "mass_per_length": "1.5 kg/m", "normal_drag": 1.5, "tangential_drag": 0.01},
+    "length": "40 m", "links": 4, "body": {"mass": "100 kg", "volume": "0.02 m^3", "drag_area": "0.2 m^2"},
+}  # fmt: skip
+CASE = towed_case(**TOW, waves={"spectrum": "jonswap", "significant_height": "2 m", "peak_period": "7 s",
+                                "direction": "200 deg", "components": 25, "seed": 11, "ramp": "4 s"})  # fmt: skip
 
 
 @pytest.fixture(scope="module")
@@ -108,7 +85,7 @@ def test_surface_elevation_is_the_airy_sum_of_the_components(system: tocabs.Syst
 
 
 def test_still_water_results_have_no_sea() -> None:
-    ds = tocabs.steady_state(load_case_text(CASE.split("[waves]")[0] + CASE.split('ramp = "4 s"')[1])).dataset
+    ds = tocabs.steady_state(load_case_text(towed_case(**TOW))).dataset
     assert not has_sea(ds) and "ship_position" not in ds
     with pytest.raises(KeyError, match=r"no sea state \(no \[waves\] in its case\)"):
         surface_elevation(ds, np.zeros(1), np.zeros(1), 0.0)

@@ -9,7 +9,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 import xarray as xr
-from sweep_cases import TOW
+from sweep_cases import SEA
 from typer.testing import CliRunner
 
 from tocabs.cli.main import app
@@ -17,20 +17,6 @@ from tocabs.sweeps import sweep
 from tocabs.sweeps.dataset import _draw_statistics
 from tocabs.sweeps.report import draw_summary
 
-# the sweep tow (10 links, 200 m at 5 kn) in a long-crested JONSWAP sea of few components: a cheap run
-SEA = (
-    TOW.replace('duration = "4 s"', 'duration = "60 s"').replace(
-        'output_interval = "0.1 s"', 'output_interval = "0.2 s"'
-    )
-    + """
-[waves]
-spectrum = "jonswap"
-significant_height = "2 m"
-peak_period = "6 s"
-components = 40
-seed = 0
-"""
-)
 RUN = {"compute": "run", "transient": 20.0, "outputs": ("tow_tension",)}
 
 
