@@ -57,8 +57,9 @@ import os
 import struct
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from dataclasses import dataclass, field, replace
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -150,16 +151,19 @@ def smooth_harmonics(axis: str, amplitude: float, period: float) -> tuple[Harmon
     )
 
 
+def cross_case(name: str, **fields: object) -> CrossCase:
+    """A :class:`CrossCase` on the cable most cases share (17.3 mm, 1 kg/m, Cn 1.5, Ct 0.01), ``fields``
+    giving the rest (or other cable values)."""
+    cable = {"diameter": 0.0173, "mass_per_length": 1.0, "normal_drag": 1.5, "tangential_drag": 0.01}
+    return CrossCase(name=name, **{**cable, **fields})
+
+
 # -- the three cases of issue 8 (sizes chosen to run in seconds in both codes) --------------------------
 
-HANGING = CrossCase(
-    name="hanging line, end mass, top moved sideways",
+HANGING = cross_case(
+    "hanging line, end mass, top moved sideways",
     length=100.0,
     links=20,
-    diameter=0.0173,
-    mass_per_length=1.0,
-    normal_drag=1.5,
-    tangential_drag=0.01,
     body_mass=200.0,
     body_volume=0.02,
     body_drag_area=0.3,
@@ -168,14 +172,10 @@ HANGING = CrossCase(
     motion=smooth_harmonics("x", 2.0, 10.0),
 )
 
-TOWED = CrossCase(
-    name="towed line with a point body",
+TOWED = cross_case(
+    "towed line with a point body",
     length=100.0,
     links=20,
-    diameter=0.0173,
-    mass_per_length=1.0,
-    normal_drag=1.5,
-    tangential_drag=0.01,
     body_mass=200.0,
     body_volume=0.05,
     body_drag_area=0.5,
@@ -188,8 +188,8 @@ TOWED_HEAVE = replace(
     TOWED, name="towed line with a point body, tow point heaving", motion=smooth_harmonics("z", 1.5, 8.0)
 )
 
-BUOY = CrossCase(
-    name="tethered buoy in a sheared current",
+BUOY = cross_case(
+    "tethered buoy in a sheared current",
     length=80.0,
     links=20,
     diameter=0.016,
@@ -209,14 +209,10 @@ def bench_tow(links: int) -> CrossCase:
     """The benchmark's towed case (benchmarks/bench_core.py's 50-link tow, moved 20 m down so that the
     heaving tow point stays under MoorDyn's free surface): 500 m of 17.3 mm cable at 3 m/s, a 500 kg
     body, the tow point heaving 1.5 m at 8 s (started smoothly)."""
-    return CrossCase(
-        name=f"benchmark tow, {links} links",
+    return cross_case(
+        f"benchmark tow, {links} links",
         length=500.0,
         links=links,
-        diameter=0.0173,
-        mass_per_length=1.0,
-        normal_drag=1.5,
-        tangential_drag=0.01,
         body_mass=500.0,
         body_volume=0.1,
         body_drag_area=0.5,
@@ -231,8 +227,8 @@ def slack_heave(links: int) -> CrossCase:
     """A 500 kg body on 40 m of 1 kg/m cable (EA 2 MN, BA 200 N s) below a tow point 10 m deep heaving
     1.2 m (sin wt - sin 2wt / 2) at 2.5 s: peak tow-point accelerations ~2 g, so the cable goes slack
     every cycle and snaps tight again (issue 14, REFERENCES V11)."""
-    return CrossCase(
-        name=f"slack heave, {links} links",
+    return cross_case(
+        f"slack heave, {links} links",
         length=40.0,
         links=links,
         diameter=0.02,
@@ -537,6 +533,58 @@ def _write_state(path: Path, head: bytes, blocks: list[np.ndarray]) -> None:
     path.write_bytes(head + struct.pack("<QQ", len(data) // 8 + 1, len(blocks)) + data)
 
 
+@contextlib.contextmanager
+def _started(
+    write_input: Callable[[Path], Path], coupled: np.ndarray, place: Callable[[list[np.ndarray]], None]
+) -> Iterator[object]:
+    """A MoorDyn system from the input file ``write_input`` writes into a scratch folder (returning its path),
+    initialised without its initial-condition solver (V7) with the coupled point at ``coupled`` (MoorDyn frame),
+    then started from the state whose instance blocks (``moordyn.SaveState``'s, (rows, 6) of position and
+    velocity) ``place`` edits in place; closed at the end. Runs in the scratch folder (MoorDyn finds
+    current_profile.txt next to its input file, or there)."""
+    import moordyn
+
+    with tempfile.TemporaryDirectory(prefix="tocabs-moordyn-") as tmp:
+        folder = Path(tmp)
+        path = write_input(folder)
+        cwd = os.getcwd()
+        os.chdir(folder)
+        try:
+            with _quiet():
+                system = moordyn.Create(str(path))
+                err = moordyn.Init_NoIC(system, list(coupled), [0.0, 0.0, 0.0])
+                if err != 0:
+                    raise RuntimeError(f"moordyn.Init_NoIC failed with code {err}")
+                moordyn.SaveState(system, str(folder / "ic.bin"))
+            head, blocks = _read_state(folder / "ic.bin")
+            place(blocks)
+            _write_state(folder / "start.bin", head, blocks)
+            with _quiet():
+                moordyn.LoadState(system, str(folder / "start.bin"))
+            try:
+                yield system
+            finally:
+                with _quiet():
+                    moordyn.Close(system)
+        finally:
+            os.chdir(cwd)
+
+
+def _settle(system: object, coupled: list[float], settle: float, output_interval: float) -> float:
+    """Step MoorDyn ``settle`` s with the coupled point held at ``coupled``, in steps of about one output
+    interval; the time reached (0 without settling)."""
+    import moordyn
+
+    t = 0.0
+    if settle > 0.0:
+        k_settle = max(1, round(settle / output_interval))
+        dt_s = settle / k_settle
+        for _ in range(k_settle):
+            moordyn.Step(system, coupled, [0.0, 0.0, 0.0], t, dt_s)
+            t += dt_s
+    return t
+
+
 def prestretched(case: CrossCase, nodes: np.ndarray, tensions: np.ndarray, ea: float) -> np.ndarray:
     """Node positions (N+1, 3) with every link stretched by its tension: l (1 + T/EA) along it."""
     d = np.diff(nodes, axis=0)
@@ -578,101 +626,78 @@ def run_moordyn(
     aend = 0.5 * RHO * math.pi * case.diameter**2 / 4 * case.link_length  # displaced by half the top segment
     ba = moordyn_damping(case, ea)
     l0 = case.link_length
-    with tempfile.TemporaryDirectory(prefix="tocabs-moordyn-") as tmp:
-        folder = Path(tmp)
-        path = moordyn_input(case, folder, ea=ea, dtm=dtm, scheme=scheme, current=current)
-        top, _, _ = case.tow_point(0.0)
-        x0 = FLIP * top
-        cwd = os.getcwd()
-        os.chdir(folder)  # MoorDyn finds current_profile.txt next to the input file, or here
-        try:
-            with _quiet():
-                system = moordyn.Create(str(path))
-                err = moordyn.Init_NoIC(system, list(x0), [0.0, 0.0, 0.0])
-                if err != 0:
-                    raise RuntimeError(f"moordyn.Init_NoIC failed with code {err}")
-                moordyn.SaveState(system, str(folder / "ic.bin"))
-            head, blocks = _read_state(folder / "ic.bin")
-            start = FLIP * prestretched(case, nodes, tensions, ea)
-            # instances: point 1 (tow point), point 2 (body), line 1 (its N-1 internal nodes)
-            blocks[0][0, :3], blocks[0][0, 3:] = start[0], 0.0
-            blocks[1][0, :3], blocks[1][0, 3:] = start[n], 0.0
-            blocks[2][:, :3], blocks[2][:, 3:] = start[1:n], 0.0
-            _write_state(folder / "start.bin", head, blocks)
-            with _quiet():
-                moordyn.LoadState(system, str(folder / "start.bin"))
-            point = moordyn.GetPoint(system, 2)
-            line = moordyn.GetLine(system, 1)
+    top, _, _ = case.tow_point(0.0)
+    start = FLIP * prestretched(case, nodes, tensions, ea)
 
-            def sample():
-                r = [np.array(moordyn.GetLineNodePos(line, i)) for i in (0, 1, n - 1, n)]
-                v = [np.array(moordyn.GetLineNodeVel(line, i)) for i in (0, 1, n - 1, n)]
-                out = []
-                for a, b in ((0, 1), (2, 3)):
-                    d = r[b] - r[a]
-                    ls = np.linalg.norm(d)
-                    ld = float(np.dot(d / ls, v[b] - v[a]))
-                    out.append(ea * (ls - l0) / l0 * (ls > l0) + ba * ld / l0)
-                    out.append(ls - l0)
-                return out[0], out[2], FLIP * np.array(moordyn.GetPointPos(point)), out[1], out[3]
+    def place(blocks: list[np.ndarray]) -> None:  # point 1 (tow point), point 2 (body), line 1 (N-1 inner nodes)
+        blocks[0][0, :3], blocks[0][0, 3:] = start[0], 0.0
+        blocks[1][0, :3], blocks[1][0, 3:] = start[n], 0.0
+        blocks[2][:, :3], blocks[2][:, 3:] = start[1:n], 0.0
 
-            def end_inertia(acc):
-                """Inertia (M axes, N) of the mass and added mass lumped at the tow point, at acceleration acc."""
-                d = FLIP * (np.array(moordyn.GetLineNodePos(line, 1)) - np.array(moordyn.GetLineNodePos(line, 0)))
-                d /= np.linalg.norm(d)
-                along = float(np.dot(d, acc))
-                can, cat = case.normal_added_mass, case.tangential_added_mass
-                return mend * acc + aend * (can * (acc - along * d) + cat * along * d)
+    write = partial(moordyn_input, case, ea=ea, dtm=dtm, scheme=scheme, current=current)
+    with _started(write, FLIP * top, place) as system:
+        point = moordyn.GetPoint(system, 2)
+        line = moordyn.GetLine(system, 1)
 
-            t = 0.0
-            hold = [0.0, 0.0, 0.0]
-            moving = motion and bool(case.motion)
-            n_out = round(duration / output_interval)
-            per = max(1, round(output_interval / coupling)) if moving else 1
-            dt_c = output_interval / per
-            times = np.arange(n_out + 1) * output_interval
-            # the prescribed tow-point path at every coupling time, computed before the clock starts
-            tc = t0 + np.arange(n_out * per + 1) * dt_c
-            p_c, _, a_c = case.tow_point(tc) if moving else (np.tile(top, (len(tc), 1)), None, np.zeros((len(tc), 3)))
-            xs = (FLIP * p_c).tolist()
-            vs = (FLIP * np.diff(p_c, axis=0) / dt_c).tolist()
-            tow = np.full(n_out + 1, np.nan)
-            top_t = np.full(n_out + 1, np.nan)
-            body_t = np.full(n_out + 1, np.nan)
-            body_p = np.full((n_out + 1, 3), np.nan)
-            stretch = np.full((n_out + 1, 2), np.nan)  # of the top and the body segment, m
-            body_t[0], body_p[0] = tensions[-1], FLIP * start[n]
-            top_t[0] = tensions[0]
-            status = "completed"
-            wall0 = time.perf_counter()
-            j = 0
-            k = 0
-            with _quiet():  # MoorDyn reports a NaN on stderr before raising
-                try:
-                    if settle > 0.0:
-                        k_settle = max(1, round(settle / output_interval))
-                        dt_s = settle / k_settle
-                        for _ in range(k_settle):
-                            moordyn.Step(system, xs[0], hold, t, dt_s)
-                            t += dt_s
-                    for k in range(1, n_out + 1):
-                        for _ in range(per):
-                            f = moordyn.Step(system, xs[j], vs[j] if moving else hold, t, dt_c)
-                            t += dt_c
-                            j += 1
-                        # force of the cable on the tow point in M: MoorDyn's force less the lumped inertia
-                        tow[k] = np.linalg.norm(FLIP * np.asarray(f) - end_inertia(a_c[j]))
-                        top_t[k], body_t[k], body_p[k], stretch[k, 0], stretch[k, 1] = sample()
-                except RuntimeError as exc:  # MoorDyn raises on NaN (e.g. an unstable time step)
-                    status = f"failed at t={times[k]:.6g} s: {exc}"
-            wall = time.perf_counter() - wall0
-            last = np.full((n + 1, 3), np.nan)
-            if status == "completed":
-                last = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
-            with _quiet():
-                moordyn.Close(system)
-        finally:
-            os.chdir(cwd)
+        def sample():
+            r = [np.array(moordyn.GetLineNodePos(line, i)) for i in (0, 1, n - 1, n)]
+            v = [np.array(moordyn.GetLineNodeVel(line, i)) for i in (0, 1, n - 1, n)]
+            out = []
+            for a, b in ((0, 1), (2, 3)):
+                d = r[b] - r[a]
+                ls = np.linalg.norm(d)
+                ld = float(np.dot(d / ls, v[b] - v[a]))
+                out.append(ea * (ls - l0) / l0 * (ls > l0) + ba * ld / l0)
+                out.append(ls - l0)
+            return out[0], out[2], FLIP * np.array(moordyn.GetPointPos(point)), out[1], out[3]
+
+        def end_inertia(acc):
+            """Inertia (M axes, N) of the mass and added mass lumped at the tow point, at acceleration acc."""
+            d = FLIP * (np.array(moordyn.GetLineNodePos(line, 1)) - np.array(moordyn.GetLineNodePos(line, 0)))
+            d /= np.linalg.norm(d)
+            along = float(np.dot(d, acc))
+            can, cat = case.normal_added_mass, case.tangential_added_mass
+            return mend * acc + aend * (can * (acc - along * d) + cat * along * d)
+
+        hold = [0.0, 0.0, 0.0]
+        moving = motion and bool(case.motion)
+        n_out = round(duration / output_interval)
+        per = max(1, round(output_interval / coupling)) if moving else 1
+        dt_c = output_interval / per
+        times = np.arange(n_out + 1) * output_interval
+        # the prescribed tow-point path at every coupling time, computed before the clock starts
+        tc = t0 + np.arange(n_out * per + 1) * dt_c
+        p_c, _, a_c = case.tow_point(tc) if moving else (np.tile(top, (len(tc), 1)), None, np.zeros((len(tc), 3)))
+        xs = (FLIP * p_c).tolist()
+        vs = (FLIP * np.diff(p_c, axis=0) / dt_c).tolist()
+        tow = np.full(n_out + 1, np.nan)
+        top_t = np.full(n_out + 1, np.nan)
+        body_t = np.full(n_out + 1, np.nan)
+        body_p = np.full((n_out + 1, 3), np.nan)
+        stretch = np.full((n_out + 1, 2), np.nan)  # of the top and the body segment, m
+        body_t[0], body_p[0] = tensions[-1], FLIP * start[n]
+        top_t[0] = tensions[0]
+        status = "completed"
+        wall0 = time.perf_counter()
+        j = 0
+        k = 0
+        with _quiet():  # MoorDyn reports a NaN on stderr before raising
+            try:
+                t = _settle(system, xs[0], settle, output_interval)
+                for k in range(1, n_out + 1):
+                    for _ in range(per):
+                        f = moordyn.Step(system, xs[j], vs[j] if moving else hold, t, dt_c)
+                        t += dt_c
+                        j += 1
+                    # force of the cable on the tow point in M: MoorDyn's force less the lumped inertia
+                    tow[k] = np.linalg.norm(FLIP * np.asarray(f) - end_inertia(a_c[j]))
+                    top_t[k], body_t[k], body_p[k], stretch[k, 0], stretch[k, 1] = sample()
+            except RuntimeError as exc:  # MoorDyn raises on NaN (e.g. an unstable time step)
+                status = f"failed at t={times[k]:.6g} s: {exc}"
+        wall = time.perf_counter() - wall0
+        last = np.full((n + 1, 3), np.nan)
+        if status == "completed":
+            last = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
     steps = round((settle + duration) / dtm)
     return Series(times, tow, top_t, body_t, body_p, last, wall, steps, status, extra={"stretch": stretch})
 
@@ -869,71 +894,51 @@ def run_mooring_moordyn(
     dtm = 0.6 * case.link_length * math.sqrt(case.mass_per_length / ea)
     mend = 0.5 * case.mass_per_length * case.link_length
     aend = 0.5 * RHO * math.pi * case.diameter**2 / 4 * case.link_length
-    with tempfile.TemporaryDirectory(prefix="tocabs-moordyn-") as tmp:
-        folder = Path(tmp)
-        path = mooring_moordyn_input(case, folder, ea=ea, dtm=dtm)
-        x0 = FLIP * np.array([0.0, 0.0, case.fairlead_depth])
-        cwd = os.getcwd()
-        os.chdir(folder)
-        try:
-            with _quiet():
-                system = moordyn.Create(str(path))
-                err = moordyn.Init_NoIC(system, list(x0), [0.0, 0.0, 0.0])
-                if err != 0:
-                    raise RuntimeError(f"moordyn.Init_NoIC failed with code {err}")
-                moordyn.SaveState(system, str(folder / "ic.bin"))
-            head, blocks = _read_state(folder / "ic.bin")
-            line_block = next(i for i, b in enumerate(blocks) if b.shape[0] == n - 1)
-            blocks[line_block][:, :3], blocks[line_block][:, 3:] = FLIP * nodes[1:n], 0.0  # the points stay put
-            _write_state(folder / "start.bin", head, blocks)
-            with _quiet():
-                moordyn.LoadState(system, str(folder / "start.bin"))
-            line = moordyn.GetLine(system, 1)
-            hold = [0.0, 0.0, 0.0]
-            t = 0.0
-            status = "completed"
-            per = max(1, round(output_interval / coupling))
-            dt_c = output_interval / per
-            n_out = round(duration / output_interval)
-            times = np.arange(n_out + 1) * output_interval
-            tc = np.arange(n_out * per + 1) * dt_c
-            pos_c = np.tile([0.0, 0.0, case.fairlead_depth], (len(tc), 1))
-            acc_c = np.zeros_like(pos_c)
-            for h in case.motion():
-                w = 2 * math.pi / h.period
-                pos_c[:, 2] += h.amplitude * np.sin(w * tc + h.phase)
-                acc_c[:, 2] += -h.amplitude * w * w * np.sin(w * tc + h.phase)
-            xs = (FLIP * pos_c).tolist()
-            vs = (FLIP * np.diff(pos_c, axis=0) / dt_c).tolist()
-            force = np.full((n_out + 1, 3), np.nan)
-            where = np.full((n_out + 1, n + 1, 3), np.nan)
-            j = 0
-            with _quiet():
-                try:
-                    if settle > 0.0:
-                        k_settle = max(1, round(settle / output_interval))
-                        for _ in range(k_settle):
-                            moordyn.Step(system, xs[0], hold, t, settle / k_settle)
-                            t += settle / k_settle
-                    where[0] = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
-                    for k in range(1, n_out + 1):
-                        for _ in range(per):
-                            f = moordyn.Step(system, xs[j], vs[j], t, dt_c)
-                            t += dt_c
-                            j += 1
-                        # the force of the line on the fairlead less the lumped inertia (its added mass normal
-                        # to the top segment, Ca = 1)
-                        d = where[k - 1, 1] - where[k - 1, 0]
-                        d /= np.linalg.norm(d)
-                        a = acc_c[j]
-                        inertia = mend * a + aend * (a - np.dot(d, a) * d)
-                        force[k] = FLIP * np.asarray(f) - inertia
-                        where[k] = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
-                except RuntimeError as exc:
-                    status = f"failed at t={t:.6g} s: {exc}"
-                moordyn.Close(system)
-        finally:
-            os.chdir(cwd)
+
+    def place(blocks: list[np.ndarray]) -> None:  # the line's inner nodes; the points stay put
+        line_block = next(i for i, b in enumerate(blocks) if b.shape[0] == n - 1)
+        blocks[line_block][:, :3], blocks[line_block][:, 3:] = FLIP * nodes[1:n], 0.0
+
+    fairlead = FLIP * np.array([0.0, 0.0, case.fairlead_depth])
+    with _started(partial(mooring_moordyn_input, case, ea=ea, dtm=dtm), fairlead, place) as system:
+        line = moordyn.GetLine(system, 1)
+        status = "completed"
+        per = max(1, round(output_interval / coupling))
+        dt_c = output_interval / per
+        n_out = round(duration / output_interval)
+        times = np.arange(n_out + 1) * output_interval
+        tc = np.arange(n_out * per + 1) * dt_c
+        pos_c = np.tile([0.0, 0.0, case.fairlead_depth], (len(tc), 1))
+        acc_c = np.zeros_like(pos_c)
+        for h in case.motion():
+            w = 2 * math.pi / h.period
+            pos_c[:, 2] += h.amplitude * np.sin(w * tc + h.phase)
+            acc_c[:, 2] += -h.amplitude * w * w * np.sin(w * tc + h.phase)
+        xs = (FLIP * pos_c).tolist()
+        vs = (FLIP * np.diff(pos_c, axis=0) / dt_c).tolist()
+        force = np.full((n_out + 1, 3), np.nan)
+        where = np.full((n_out + 1, n + 1, 3), np.nan)
+        j = 0
+        t = 0.0
+        with _quiet():
+            try:
+                t = _settle(system, xs[0], settle, output_interval)
+                where[0] = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
+                for k in range(1, n_out + 1):
+                    for _ in range(per):
+                        f = moordyn.Step(system, xs[j], vs[j], t, dt_c)
+                        t += dt_c
+                        j += 1
+                    # the force of the line on the fairlead less the lumped inertia (its added mass normal
+                    # to the top segment, Ca = 1)
+                    d = where[k - 1, 1] - where[k - 1, 0]
+                    d /= np.linalg.norm(d)
+                    a = acc_c[j]
+                    inertia = mend * a + aend * (a - np.dot(d, a) * d)
+                    force[k] = FLIP * np.asarray(f) - inertia
+                    where[k] = FLIP * np.array([moordyn.GetLineNodePos(line, i) for i in range(n + 1)])
+            except RuntimeError as exc:
+                status = f"failed at t={t:.6g} s: {exc}"
     return {"time": times, "force": force, "nodes": where, "status": status}
 
 
