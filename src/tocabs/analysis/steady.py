@@ -46,6 +46,7 @@ from tocabs.core.layout import (
     SB_ON,
     SBB_K,
     SBL_K,
+    SBR_K,
     StateLayout,
     directions,
     response_layout,
@@ -364,9 +365,13 @@ def _stiffening(pr: Prepared) -> list[Prepared]:
         anchor[:, ANC_K] *= scale
         sb_body = a.sb_body.copy()
         sb_body[:, SBB_K] *= scale
-        for value in (sb_link, anchor, sb_body):
+        sb_rigid = a.sb_rigid.copy()
+        sb_rigid[:, SBR_K] *= scale
+        for value in (sb_link, anchor, sb_body, sb_rigid):
             value.flags.writeable = False  # read-only like the model's own arrays (the same compiled types)
-        stages.append(replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor, sb_body=sb_body)))
+        stages.append(
+            replace(pr, arrays=a._replace(sb_link=sb_link, anchor=anchor, sb_body=sb_body, sb_rigid=sb_rigid))
+        )
     return [*stages, pr]
 
 

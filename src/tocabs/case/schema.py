@@ -494,6 +494,9 @@ class RigidBodyCase(_Table):
         {}, description="SNAME hydrodynamic derivatives {X_uu = ..., Z_ww = ..., M_q = ...}, SI"
     )
     surfaces: list[SurfaceCase] = Field([], description="lifting surfaces")
+    diameter: PositiveLength | None = Field(
+        None, description="hull diameter for seabed contact (default: spheroid_diameter, else from volume and length)"
+    )
 
 
 BodyCase = Annotated[PointBodyCase | RigidBodyCase, Field(discriminator="kind")]

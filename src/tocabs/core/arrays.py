@@ -43,6 +43,7 @@ from tocabs.core.layout import (
     SBL_C,
     SBL_K,
     SBL_SIZE,
+    SBR_SIZE,
     SC_SIZE,
     SEA_DEPTH,
     SEA_INTERVAL,
@@ -70,7 +71,7 @@ from tocabs.core.vessel import VESSEL_COLUMNS, VESSEL_ROWS, vessel_interval
 from tocabs.core.waves import ship_track, vessel_grid, wave_arrays
 from tocabs.model import System
 from tocabs.model.rigid import FORCES, MOTIONS, RigidBody
-from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA, body_contact_law
+from tocabs.model.seabed import DAMPING_PER_AREA, STIFFNESS_PER_AREA, body_contact_law, rigid_contact_law
 from tocabs.model.ship import AXES, Ship
 from tocabs.model.waves import INTERPOLATION_ERROR
 
@@ -81,7 +82,7 @@ ARRAY_FIELDS = (
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
     " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid sb_grid_x sb_grid_y sb_grid_z"
-    " sb_track"
+    " sb_track sb_rigid"
 )
 Arrays = namedtuple("Arrays", ARRAY_FIELDS)
 Arrays.__doc__ = (
@@ -94,6 +95,7 @@ Arrays.__doc__ = (
     "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without); "
     "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass); "
     "rao_grid (G, 12): the tow point's RAO motion tabulated for the run (tocabs.core.vessel; no rows without); "
+    "sb_rigid (R, SBR_SIZE): the rigid bodies' hulls on the seabed (tocabs.model.seabed.rigid_contact_law); "
     "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_z (X, Y): a bathymetry grid in R, m (z of the seabed; a 2 x 2 placeholder "
     "without); sb_track (G, TRK_SIZE): the ship's track the seabed is seen from (one row of zeros where the "
     "seabed is flat, the ship still or the frame steady; tocabs.core.contact)."
@@ -109,7 +111,7 @@ Drive.__doc__ = (
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
-    " sea_now sea_node sea_t sea_pts madd minv"
+    " sea_now sea_node sea_t sea_pts madd minv rb_bed"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -120,7 +122,8 @@ Work.__doc__ = (
     "tension-only links' slack record, accumulated over a run by the stepper. sea_now (P, SN_SIZE): the sea at the "
     "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
     "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves); madd, minv "
-    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass)."
+    "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rb_bed (R, 4) each "
+    "rigid body's seabed normal force and friction (x, y, z in R), N (tocabs.core.contact.rigid_contact)."
 )
 
 
@@ -142,7 +145,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
         bed=np.zeros((nn, 5)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
-        **sea_work(m),
+        **sea_work(m), rb_bed=np.zeros((nr, 4)),
     )  # fmt: skip
 
 
@@ -281,6 +284,7 @@ def contact_arrays(system: System, topo: Topology, *, steady: bool = False) -> d
         "sb_link": sb_link,
         "anchor": np.asarray(rows, dtype=np.float64).reshape(len(rows), ANC_SIZE),
         "sb_body": body_contact(system, topo),
+        "sb_rigid": rigid_contact(system, topo),
     }
 
 
@@ -361,6 +365,17 @@ def body_contact(system: System, topo: Topology) -> np.ndarray:
         point = [b for b in system.bodies if not isinstance(b, RigidBody)]
         for k, body in enumerate(point):
             rows[k] = body_contact_law(law, body)
+    return rows
+
+
+def rigid_contact(system: System, topo: Topology) -> np.ndarray:
+    """Seabed contact of the rigid bodies' hulls (R, SBR_SIZE), in rb_node order (model.seabed.rigid_contact_law)."""
+    law = system.environment.seabed
+    bodies = [system.bodies[i] for i in np.flatnonzero(topo.body_rigid >= 0)]
+    rows = np.zeros((len(bodies), SBR_SIZE))
+    if law is not None and law.contact:
+        for r, body in enumerate(bodies):
+            rows[r] = rigid_contact_law(law, body)
     return rows
 
 

@@ -8,7 +8,7 @@ joint's acceleration is C nu' + omega x v + omega x (omega x r)), Kirchhoff's eq
     M nu' = f0 - C^T F_b,
     f0 = tau_ext - [omega x (m v + P_a); omega x (I omega + Pi_a) + v_r x P_a] - M_A [omega x v_c; 0],
 where (P_a, Pi_a) = M_A (v_r, omega), v_r the velocity relative to a current v_c (uniform around the
-body), tau_ext the weight, buoyancy, hydrodynamic-derivative and lifting-surface loads, and F_b the
+body), tau_ext the weight, buoyancy, hydrodynamic-derivative, lifting-surface and seabed-contact loads, and F_b the
 force of the body on the cable (body axes). Rigidity of the joint (Eq. 22-23) with Newton's law of
 node b gives three equations in F = R F_b (Eqs. 27-28):
     (mu_b I + R W R^T) F - mu_b u_j t_j = R (C M^-1 f0 + omega x v + omega x (omega x r)) - mu_b Q_b,
@@ -21,6 +21,7 @@ import math
 
 from numba import njit
 
+from tocabs.core.contact import rigid_contact
 from tocabs.core.layout import (
     CMD_FROM,
     CMD_T_FROM,
@@ -200,6 +201,7 @@ def body_forces(t, m, dr, wk, y):
                 tau[f] += term
         for k in range(m.srf_ptr[r], m.srf_ptr[r + 1]):
             surface_loads(t, rho, k, m.srf, m.defl_ptr, m.defl_t, m.defl_v, dr.srf_cmd, vr, om, tau, wk.srf_defl)
+        rigid_contact(t, m, wk, r, om, tau)  # the seabed on the hull (tocabs.core.contact)
         # Kirchhoff terms with the added mass of the medium the body is in
         ma = m.rb_ma[r]
         pa = wk.rb_pa[r]

@@ -19,6 +19,9 @@ below mu f_n), mu f_n in magnitude above it.
 Point bodies touch with their lowest point (SBB_EXTENT from their node along -n) by the same law, with
 their own stiffness and damping (tocabs.model.seabed.body_contact_law) and the lateral friction
 coefficient in every direction (a point body has no axis); their force adds to the node's record.
+Rigid bodies touch over their hull, a cylinder cut into strips along the body axis, each taking the
+cable's law for its length (:func:`rigid_contact`, called from tocabs.core.bodies.body_forces): forces
+and moments on the body; their totals are the body's record wk.rb_bed, added to its node's outputs.
 
 Anchors. The end node of an anchored cable is held at the anchor by an elastic pin (a stiff spring
 and damper, -k (r - r_A) - c r'): the rigid-link tension solve then stays the O(N) tree solve, the
@@ -55,6 +58,12 @@ from tocabs.core.layout import (
     SBB_K,
     SBL_C,
     SBL_K,
+    SBR_C,
+    SBR_COUNT,
+    SBR_K,
+    SBR_RADIUS,
+    SBR_START,
+    SBR_STEP,
     TP_POS,
     TP_PSI,
 )
@@ -108,6 +117,17 @@ def bilinear(gx, gy, gz, x, y):
     return z, dx, dy
 
 
+@njit(cache=True, inline="always")
+def _origin(t, m, wk):
+    """X, Y in R of the tow point, m: the ship's track plus the tow point turned by the heading (nodes and
+    bodies lie at their offsets from it)."""
+    psi = wk.tp[TP_PSI]
+    ox, oy = track_at(t, m.sb_track, m.seabed[SB_TRACK_DT])
+    ox += math.cos(psi) * wk.tp[TP_POS] - math.sin(psi) * wk.tp[TP_POS + 1]
+    oy += math.sin(psi) * wk.tp[TP_POS] + math.cos(psi) * wk.tp[TP_POS + 1]
+    return ox, oy
+
+
 @njit(cache=True)
 def _seabed(t, m, wk, u, n, bed):
     sb = m.seabed
@@ -124,11 +144,7 @@ def _seabed(t, m, wk, u, n, bed):
             lump[node, 2] += u[j, 0]
             lump[node, 3] += u[j, 1]
             lump[node, 4] += u[j, 2]
-    # the nodes' horizontal positions in R: the ship's track, the tow point turned by the heading, the offset
-    psi = wk.tp[TP_PSI]
-    ox, oy = track_at(t, m.sb_track, sb[SB_TRACK_DT])
-    ox += math.cos(psi) * wk.tp[TP_POS] - math.sin(psi) * wk.tp[TP_POS + 1]
-    oy += math.sin(psi) * wk.tp[TP_POS] + math.cos(psi) * wk.tp[TP_POS + 1]
+    ox, oy = _origin(t, m, wk)
     ztow = wk.tp[TP_POS + 2]
     bed[0, 3] = ztow - seabed_at(m, ox, oy)[0]
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
@@ -192,6 +208,90 @@ def _seabed(t, m, wk, u, n, bed):
         bed[node, 1] += f * wx
         bed[node, 2] += f * wy
         bed[node, 4] += f * wz
+
+
+@njit(cache=True)
+def rigid_contact(t, m, wk, r, om, tau):
+    """Add the seabed's force and moment on rigid body r's hull to tau (6,), body axes about the mass
+    centre; its total normal force and friction (R axes) into wk.rb_bed[r] (zeros off the seabed).
+
+    The hull (m.sb_rigid[r], layout SBR_*) is a cylinder of radius a along body x cut into strips; a
+    strip centred at c with the body axis e touches with the deepest point of its circle, c - a w,
+    w = n_p / |n_p| with n_p = n - (n . e) e (n the seabed's normal, out of it), at the penetration
+    p = (z_c - z_b) / s + a |n_p| along the normal. There the strip takes the cable's law: f_n = k p +
+    c v_in along n (never pulling) and regularised Coulomb friction in the seabed's plane, axial along e
+    projected on it, lateral across. Needs wk.rb_rot, wk.rb_cg, wk.rb_vg (tocabs.core.bodies.body_forces)
+    and om (3,), the angular velocity in body axes.
+    """
+    rec = m.sb_rigid[r]
+    out = wk.rb_bed[r]
+    out[:] = 0.0
+    if m.seabed[SB_ON] == 0.0 or rec[SBR_K] == 0.0:
+        return
+    sb = m.seabed
+    mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
+    rot = wk.rb_rot[r]
+    ox, oy = _origin(t, m, wk)
+    gx0, gy0, gz0 = ox + wk.rb_cg[r, 0], oy + wk.rb_cg[r, 1], wk.tp[TP_POS + 2] + wk.rb_cg[r, 2]
+    ex, ey, ez = rot[0, 0], rot[1, 0], rot[2, 0]  # the body's axis in R
+    w0 = rot[0, 0] * om[0] + rot[0, 1] * om[1] + rot[0, 2] * om[2]  # angular velocity in R
+    w1 = rot[1, 0] * om[0] + rot[1, 1] * om[1] + rot[1, 2] * om[2]
+    w2 = rot[2, 0] * om[0] + rot[2, 1] * om[1] + rot[2, 2] * om[2]
+    a, step, kk, cc = rec[SBR_RADIUS], rec[SBR_STEP], rec[SBR_K], rec[SBR_C]
+    for i in range(int(rec[SBR_COUNT])):
+        bx, by, bz = rec[SBR_START] + (i + 0.5) * step, rec[SBR_START + 1], rec[SBR_START + 2]
+        cx = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz  # strip centre from the mass centre, R
+        cy = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz
+        cz = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
+        zb, gx, gy = seabed_at(m, gx0 + cx, gy0 + cy)
+        sn = math.sqrt(1.0 + gx * gx + gy * gy)
+        nx, ny, nz = gx / sn, gy / sn, -1.0 / sn
+        ne = nx * ex + ny * ey + nz * ez
+        px, py, pz = nx - ne * ex, ny - ne * ey, nz - ne * ez
+        pl = math.sqrt(px * px + py * py + pz * pz)
+        pen = (gz0 + cz - zb) / sn + a * pl
+        if pen <= 0.0:
+            continue
+        if pl > 1e-12:  # the contact point: the strip's circle deepest along -n
+            cx, cy, cz = cx - a * px / pl, cy - a * py / pl, cz - a * pz / pl
+        vx = wk.rb_vg[r, 0] + w1 * cz - w2 * cy
+        vy = wk.rb_vg[r, 1] + w2 * cx - w0 * cz
+        vz = wk.rb_vg[r, 2] + w0 * cy - w1 * cx
+        vn = vx * nx + vy * ny + vz * nz
+        fn = kk * pen - cc * vn
+        if fn <= 0.0:
+            continue
+        sx, sy, sz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
+        tx, ty, tz = ex - ne * nx, ey - ne * ny, ez - ne * nz  # the axis in the seabed's plane
+        tl = math.sqrt(tx * tx + ty * ty + tz * tz)
+        if tl > 1e-6:
+            ax, ay, az = tx / tl, ty / tl, tz / tl
+            lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+            va = sx * ax + sy * ay + sz * az
+            vl = sx * lx + sy * ly + sz * lz
+            fa = -mu_a * fn * va / max(abs(va), vreg)
+            fl = -mu_l * fn * vl / max(abs(vl), vreg)
+            fx, fy, fz = fa * ax + fl * lx, fa * ay + fl * ly, fa * az + fl * lz
+        else:  # the body standing on the seabed: lateral friction in every direction
+            f = -mu_l * fn / max(math.sqrt(sx * sx + sy * sy + sz * sz), vreg)
+            fx, fy, fz = f * sx, f * sy, f * sz
+        out[0] += fn
+        out[1] += fx
+        out[2] += fy
+        out[3] += fz
+        fx, fy, fz = fx + fn * nx, fy + fn * ny, fz + fn * nz
+        f0 = rot[0, 0] * fx + rot[1, 0] * fy + rot[2, 0] * fz  # body axes: R^T times
+        f1 = rot[0, 1] * fx + rot[1, 1] * fy + rot[2, 1] * fz
+        f2 = rot[0, 2] * fx + rot[1, 2] * fy + rot[2, 2] * fz
+        q0 = rot[0, 0] * cx + rot[1, 0] * cy + rot[2, 0] * cz
+        q1 = rot[0, 1] * cx + rot[1, 1] * cy + rot[2, 1] * cz
+        q2 = rot[0, 2] * cx + rot[1, 2] * cy + rot[2, 2] * cz
+        tau[0] += f0
+        tau[1] += f1
+        tau[2] += f2
+        tau[3] += q1 * f2 - q2 * f1
+        tau[4] += q2 * f0 - q0 * f2
+        tau[5] += q0 * f1 - q1 * f0
 
 
 @njit(cache=True)

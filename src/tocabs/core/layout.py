@@ -204,3 +204,7 @@ ST_T0, ST_T1, ST_EVALS, ST_SIZE = 0, 1, 2, 3
 # point bodies on the seabed sb_body (P, SBB_SIZE): half the body's vertical extent m (its lowest point
 # below its node), contact stiffness N/m and damping N s/m (0: the body does not touch)
 SBB_EXTENT, SBB_K, SBB_C, SBB_SIZE = 0, 1, 2, 3
+# rigid bodies on the seabed sb_rigid (R, SBR_SIZE): their hull, a cylinder along body x cut into strips
+# (tocabs.model.seabed.rigid_contact_law): radius m, the axis's aft end from the mass centre (3, body axes) m,
+# strip length m, stiffness N/m and damping N s/m of each strip, number of strips (0 stiffness: no contact)
+SBR_RADIUS, SBR_START, SBR_STEP, SBR_K, SBR_C, SBR_COUNT, SBR_SIZE = 0, 1, 4, 5, 6, 7, 8

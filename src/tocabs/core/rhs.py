@@ -218,6 +218,12 @@ def sample(t, y, dydt, m, dr, wk, out, i):
     out.tow[i, 1] = -s * f0 + c * f1
     out.tow[i, 2] = f2
     for r in range(m.rb_node.shape[0]):
+        b = m.rb_node[r]  # the hull's seabed contact adds to its node's record (tocabs.core.contact)
+        fx, fy = wk.rb_bed[r, 1], wk.rb_bed[r, 2]
+        out.bed[i, b, 0] += wk.rb_bed[r, 0]
+        out.bed[i, b, 1] += c * fx + s * fy
+        out.bed[i, b, 2] += -s * fx + c * fy
+        out.bed[i, b, 4] += wk.rb_bed[r, 3]
         rec = out.body[i, r]
         x, yy = wk.rb_cg[r, 0], wk.rb_cg[r, 1]
         rec[RB_OUT_POS] = p0 + c * x + s * yy

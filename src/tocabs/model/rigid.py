@@ -161,7 +161,8 @@ class RigidBody:
     prolate spheroid of this length along body x, centred at centre_of_buoyancy (its matrix is
     transferred to the mass centre; the terms given are summed). hydrodynamics: {"X_uu": ...,
     "Z_ww": ...} (see the module docstring for the force law each name means). surfaces: lifting
-    surfaces.
+    surfaces. diameter: the hull's diameter, m (seabed contact: tocabs.model.seabed.rigid_contact_law;
+    default :attr:`hull_diameter`).
     """
 
     name: str
@@ -176,6 +177,7 @@ class RigidBody:
     spheroid_diameter: float | None = None
     hydrodynamics: tuple[tuple[str, float], ...] = ()
     surfaces: tuple[LiftingSurface, ...] = ()
+    diameter: float | None = None
 
     def __post_init__(self) -> None:
         p = ("bodies", self.name)
@@ -216,6 +218,11 @@ class RigidBody:
             if d >= self.length:
                 raise ModelError((*p, "spheroid_diameter"), d, f"a diameter below the length ({self.length:g} m)")
             object.__setattr__(self, "spheroid_diameter", d)
+        if self.diameter is not None:
+            d = check_positive((*p, "diameter"), self.diameter, "m")
+            if d > self.length:
+                raise ModelError((*p, "diameter"), d, f"a hull diameter at most the length ({self.length:g} m)")
+            object.__setattr__(self, "diameter", d)
         hydro = tuple(dict(self.hydrodynamics).items())
         for name, value in hydro:
             if not _DERIVATIVE.match(name):
@@ -276,6 +283,16 @@ class RigidBody:
             spheroid = spheroid_added_mass(self.length, self.spheroid_diameter, rho)
             a = a + transfer_added_mass(spheroid, self.centre_of_buoyancy)
         return a
+
+    @property
+    def hull_diameter(self) -> float:
+        """Diameter of the hull cylinder (seabed contact), m: ``diameter``, else ``spheroid_diameter``, else
+        the cylinder of the body's volume and length sqrt(4 V / (pi L)) (0 without a volume)."""
+        if self.diameter is not None:
+            return self.diameter
+        if self.spheroid_diameter is not None:
+            return self.spheroid_diameter
+        return math.sqrt(4.0 * self.volume / (math.pi * self.length))
 
     def rigid_mass_matrix(self) -> np.ndarray:
         """diag(m I, I_G): the body's own 6x6 mass matrix about its mass centre."""

@@ -11,6 +11,7 @@ import numpy as np
 
 from tocabs.model.body import PointBody
 from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+from tocabs.model.rigid import RigidBody
 
 # MoorDyn's default seabed stiffness and damping per unit contact area (kBot Pa/m, cBot Pa s/m); per
 # unit length of cable of diameter d they are kBot d and cBot d (tocabs' defaults when none is given)
@@ -19,6 +20,7 @@ DAMPING_PER_AREA = 3.0e5
 REGULARISATION_SPEED = 0.01  # m/s: friction grows linearly with sliding speed up to this speed
 STEEPEST = math.radians(60.0)  # rad: the steepest slope accepted
 ANCHOR_STIFFNESS = 1.0e7  # N/m: default stiffness of the elastic pin holding an anchored end
+RIGID_STRIPS = 20  # strips along a rigid body's hull (seabed contact)
 
 
 @dataclass(frozen=True)
@@ -176,3 +178,22 @@ def body_contact_law(law: Seabed, body: PointBody) -> tuple[float, float, float]
     k = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
     c = law.damping if law.damping is not None else DAMPING_PER_AREA * d
     return extent, k * d, c * d
+
+
+def rigid_contact_law(law: Seabed, body: RigidBody) -> tuple[float, ...]:
+    """The sb_rigid row (tocabs.core.layout SBR_*) of a rigid body on the seabed (docs/seabed.md).
+
+    The hull is a cylinder of the body's ``length`` and hull diameter d (RigidBody.hull_diameter) along
+    body x, centred at the centre of buoyancy, cut into RIGID_STRIPS strips of length L / RIGID_STRIPS.
+    Each strip presses like that length of cable of diameter d: stiffness k(d) L / RIGID_STRIPS and
+    damping c(d) L / RIGID_STRIPS with the law's per-length values (default STIFFNESS_PER_AREA d,
+    DAMPING_PER_AREA d). A body of no diameter (no volume given) does not touch: zeros.
+    """
+    d = body.hull_diameter
+    if d == 0.0:
+        return (0.0,) * 8
+    step = body.length / RIGID_STRIPS
+    k = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
+    c = law.damping if law.damping is not None else DAMPING_PER_AREA * d
+    cx, cy, cz = body.centre_of_buoyancy
+    return 0.5 * d, cx - 0.5 * body.length, cy, cz, step, k * step, c * step, float(RIGID_STRIPS)
