@@ -266,7 +266,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     zero = np.zeros(2 * nq)
     f0 = np.empty(nf)
     respond(0.0, y0, basis, zero, arrays, drive, work, pb, f0)
-    mass, rot, medium = work.mass.copy(), work.rb_rot.copy(), work.rb_medium.copy()
+    mass, rot, body_minv = work.mass.copy(), work.rb_rot.copy(), work.rb_mi.copy()
     madd = work.madd.copy() if arrays.am_node.shape[0] > 0 else None
     jac = np.empty((nf, 2 * nq))
     jacobian(0.0, y0, basis, arrays, drive, work, pb, np.full(2 * nq, step), True, wrap, f0, jac)
@@ -314,7 +314,7 @@ def linearize(system: System, *, steady: SteadyState | None = None, step: float 
     c = np.hstack([jac[rows], ext[rows]])
     d = inp[rows]
     node_jac = _node_jacobian(topo, basis, psi)
-    m_q = _mass_matrix(arrays, topo, node_jac, psi, mass, rot, medium)
+    m_q = _mass_matrix(arrays, topo, node_jac, psi, mass, rot, body_minv)
     if madd is not None:
         m_q += _added_mass_matrix(node_jac, psi, madd)
     surfaces = [f"{bd.name}.{sf.name}" for bd in system.bodies if isinstance(bd, RigidBody) for sf in bd.surfaces]
@@ -381,7 +381,7 @@ def _node_jacobian(topo, basis: np.ndarray, psi: float) -> np.ndarray:
     return jac
 
 
-def _mass_matrix(arrays, topo, node_jac: np.ndarray, psi: float, mass, rot, medium) -> np.ndarray:
+def _mass_matrix(arrays, topo, node_jac: np.ndarray, psi: float, mass, rot, body_minv) -> np.ndarray:
     """Kinetic-energy matrix (nq, nq) of the minimal coordinates: sum of m_b J_b^T J_b over nodes,
     plus nu^T M6 nu of each rigid body, nu = (mass-centre velocity, angular velocity) in body axes."""
     n = topo.n_links
@@ -395,7 +395,7 @@ def _mass_matrix(arrays, topo, node_jac: np.ndarray, psi: float, mass, rot, medi
         k = LINK_COORDS * n + BODY_COORDS * r
         jv[:3, k : k + 3] += np.array([[0.0, -az, ay], [az, 0.0, -ax], [-ay, ax, 0.0]])  # r x omega
         jv[3:, k : k + 3] = np.eye(3)
-        m6 = np.linalg.inv(arrays.rb_minv[r, medium[r]])
+        m6 = np.linalg.inv(body_minv[r])
         m_q += jv.T @ m6 @ jv
     return 0.5 * (m_q + m_q.T)
 

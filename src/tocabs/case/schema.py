@@ -495,7 +495,7 @@ class RigidBodyCase(_Table):
     )
     surfaces: list[SurfaceCase] = Field([], description="lifting surfaces")
     diameter: PositiveLength | None = Field(
-        None, description="hull diameter for seabed contact (default: spheroid_diameter, else from volume and length)"
+        None, description="hull diameter: seabed contact, floating (default: spheroid_diameter, else from volume)"
     )
 
 

@@ -95,7 +95,7 @@ Arrays.__doc__ = (
     "RAOs per component and relative heading, and its motion reference point (tocabs.core.vessel; no rows without); "
     "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass); "
     "rao_grid (G, 12): the tow point's RAO motion tabulated for the run (tocabs.core.vessel; no rows without); "
-    "sb_rigid (R, SBR_SIZE): the rigid bodies' hulls on the seabed (tocabs.model.seabed.rigid_contact_law); "
+    "sb_rigid (R, SBR_SIZE): the rigid bodies' hulls, on the seabed and afloat (model.seabed.rigid_contact_law); "
     "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_z (X, Y): a bathymetry grid in R, m (z of the seabed; a 2 x 2 placeholder "
     "without); sb_track (G, TRK_SIZE): the ship's track the seabed is seen from (one row of zeros where the "
     "seabed is flat, the ship still or the frame steady; tocabs.core.contact)."
@@ -111,7 +111,7 @@ Drive.__doc__ = (
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
-    " sea_now sea_node sea_t sea_pts madd minv rb_bed"
+    " sea_now sea_node sea_t sea_pts madd minv rb_bed rb_mi rb_wj"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -123,7 +123,9 @@ Work.__doc__ = (
     "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
     "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves); madd, minv "
     "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rb_bed (R, 4) each "
-    "rigid body's seabed normal force and friction (x, y, z in R), N (tocabs.core.contact.rigid_contact)."
+    "rigid body's seabed normal force and friction (x, y, z in R), N (tocabs.core.contact.rigid_contact); rb_mi "
+    "(R, 6, 6), rb_wj (R, 3, 3): each rigid body's inverse mass matrix and joint matrix W at the evaluated state "
+    "(its added mass scaled by its submerged part; tocabs.core.bodies)."
 )
 
 
@@ -145,7 +147,7 @@ def make_work(m: Arrays, nnz: int) -> Work:
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
         bed=np.zeros((nn, 5)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
-        **sea_work(m), rb_bed=np.zeros((nr, 4)),
+        **sea_work(m), rb_bed=np.zeros((nr, 4)), rb_mi=np.zeros((nr, 6, 6)), rb_wj=np.zeros((nr, 3, 3)),
     )  # fmt: skip
 
 
@@ -369,13 +371,12 @@ def body_contact(system: System, topo: Topology) -> np.ndarray:
 
 
 def rigid_contact(system: System, topo: Topology) -> np.ndarray:
-    """Seabed contact of the rigid bodies' hulls (R, SBR_SIZE), in rb_node order (model.seabed.rigid_contact_law)."""
+    """The rigid bodies' hulls and their seabed law (R, SBR_SIZE), in rb_node order (model.seabed.rigid_contact_law)."""
     law = system.environment.seabed
     bodies = [system.bodies[i] for i in np.flatnonzero(topo.body_rigid >= 0)]
     rows = np.zeros((len(bodies), SBR_SIZE))
-    if law is not None and law.contact:
-        for r, body in enumerate(bodies):
-            rows[r] = rigid_contact_law(law, body)
+    for r, body in enumerate(bodies):
+        rows[r] = rigid_contact_law(law, body)
     return rows
 
 

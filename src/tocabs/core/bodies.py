@@ -19,9 +19,11 @@ from __future__ import annotations
 
 import math
 
+import numpy as np
 from numba import njit
 
 from tocabs.core.contact import rigid_contact
+from tocabs.core.floating import hull_submergence
 from tocabs.core.layout import (
     CMD_FROM,
     CMD_T_FROM,
@@ -37,6 +39,7 @@ from tocabs.core.layout import (
     RB_CB,
     RB_MASS,
     RB_VOLUME,
+    SBR_RADIUS,
     SN_ACC,
     SN_ETA,
     SN_VEL,
@@ -152,20 +155,30 @@ def body_forces(t, m, dr, wk, y):
             wk.rb_cg[r, i] = wk.pos[b, i] - (rot[i, 0] * ax + rot[i, 1] * ay + rot[i, 2] * az)
             wk.rb_vg[r, i] = wk.vel[b, i] + rot[i, 0] * dx + rot[i, 1] * dy + rot[i, 2] * dz
         z = wk.tp[TP_POS + 2] + wk.rb_cg[r, 2]
-        rho = env[ENV_RHO]
-        sc = 1.0  # added mass and derivatives are given for the main fluid; scaled to air above a surface
-        medium = 0
-        if has_surface and z < env[ENV_Z_SURFACE] - (wk.sea_now[row, SN_ETA] if has_sea else 0.0):
-            sc = env[ENV_RHO_AIR] / rho
-            rho = env[ENV_RHO_AIR]
-            medium = 1
-            vf[:] = 0.0
-        else:
-            current_at(z, m.current, vf)
+        rho_w, rho_a = env[ENV_RHO], env[ENV_RHO_AIR]
+        z_s = env[ENV_Z_SURFACE] - (wk.sea_now[row, SN_ETA] if has_sea else 0.0)
+        cw, ca = wk.rb_nudot[r, 0:3], wk.rb_nudot[r, 3:6]  # scratch until body_joint_rows fills it
+        frac = 1.0  # submerged part: the hull's against the surface, else all or nothing at the mass centre
+        hull = m.sb_rigid[r]
+        if has_surface and hull[SBR_RADIUS] > 0.0:
+            frac = hull_submergence(hull, rot, z, z_s, cw, ca)
+        elif has_surface and z < z_s:
+            frac = 0.0
+        if frac == 1.0 or frac == 0.0:  # the centre of buoyancy of the whole volume
+            for i in range(3):
+                cw[i] = ca[i] = m.rb_vec[r, RB_CB, i]
+        rho = frac * rho_w + (1.0 - frac) * rho_a
+        sc = rho / rho_w if rho_w > 0.0 else 1.0  # added mass and derivatives are given for the main fluid
+        medium = 0 if frac > 0.0 else 1
+        if frac > 0.0:
+            current_at(max(z, z_s) if has_surface else z, m.current, vf)
             if has_sea:
                 for i in range(3):
                     vf[i] += wk.sea_now[row, SN_VEL + i]
+        else:
+            vf[:] = 0.0
         wk.rb_medium[r] = medium
+        _mass_matrices(m, wk, r, medium, frac, sc)
         v = wk.scratch[3:6]
         vc = wk.scratch[6:9]
         for i in range(3):  # body-axes components: R^T times
@@ -180,15 +193,17 @@ def body_forces(t, m, dr, wk, y):
         # weight at the mass centre, buoyancy at the centre of buoyancy; Z of R in body axes = row 2 of R
         zb0, zb1, zb2 = rot[2, 0], rot[2, 1], rot[2, 2]
         wgt = mass * g
-        buoy = -rho * vol * g
-        tau[0] += (wgt + buoy) * zb0
-        tau[1] += (wgt + buoy) * zb1
-        tau[2] += (wgt + buoy) * zb2
-        bx, by, bz = m.rb_vec[r, RB_CB, 0], m.rb_vec[r, RB_CB, 1], m.rb_vec[r, RB_CB, 2]
-        mx, my, mz = _cross(bx, by, bz, buoy * zb0, buoy * zb1, buoy * zb2)
-        tau[3] += mx
-        tau[4] += my
-        tau[5] += mz
+        buoy = -rho_w * frac * vol * g  # the submerged part's, at its centroid; the emerged part's in air
+        air = -rho_a * (1.0 - frac) * vol * g
+        tau[0] += (wgt + buoy + air) * zb0
+        tau[1] += (wgt + buoy + air) * zb1
+        tau[2] += (wgt + buoy + air) * zb2
+        mx, my, mz = _cross(cw[0], cw[1], cw[2], buoy * zb0, buoy * zb1, buoy * zb2)
+        ex, ey, ez = _cross(ca[0], ca[1], ca[2], air * zb0, air * zb1, air * zb2)
+        tau[3] += mx + ex
+        tau[4] += my + ey
+        tau[5] += mz + ez
+        bx, by, bz = cw[0], cw[1], cw[2]
         # hydrodynamic derivatives: F += c a (|b| if a == b else b), motions (u v w p q r) = (vr, omega)
         if sc > 0.0:
             for h in range(m.hyd_ptr[r], m.hyd_ptr[r + 1]):
@@ -226,13 +241,13 @@ def body_forces(t, m, dr, wk, y):
         o0, o1, o2 = _cross(om[0], om[1], om[2], vc[0], vc[1], vc[2])
         for i in range(6):
             tau[i] -= sc * (ma[i, 0] * o0 + ma[i, 1] * o1 + ma[i, 2] * o2)
-        if has_sea and medium == 0:  # Froude-Krylov rho V a (at the centre of buoyancy) and added mass A a of the waves
+        if has_sea and frac > 0.0:  # Froude-Krylov rho V a (at the centre of buoyancy) and added mass A a of the waves
             sa = wk.sea_now[row]
             wx, wy, wz = sa[SN_ACC], sa[SN_ACC + 1], sa[SN_ACC + 2]  # R axes; body axes: R^T times
             a0 = rot[0, 0] * wx + rot[1, 0] * wy + rot[2, 0] * wz
             a1 = rot[0, 1] * wx + rot[1, 1] * wy + rot[2, 1] * wz
             a2 = rot[0, 2] * wx + rot[1, 2] * wy + rot[2, 2] * wz
-            fk = rho * vol
+            fk = rho_w * frac * vol
             tau[0] += fk * a0
             tau[1] += fk * a1
             tau[2] += fk * a2
@@ -241,7 +256,33 @@ def body_forces(t, m, dr, wk, y):
             tau[4] += my
             tau[5] += mz
             for i in range(6):
-                tau[i] += ma[i, 0] * a0 + ma[i, 1] * a1 + ma[i, 2] * a2
+                tau[i] += frac * (ma[i, 0] * a0 + ma[i, 1] * a1 + ma[i, 2] * a2)
+
+
+@njit(cache=True)
+def _mass_matrices(m, wk, r, medium, frac, sc):
+    """wk.rb_mi[r] = (M_RB + sc M_A)^-1 and wk.rb_wj[r] = C M^-1 C^T of rigid body r: the model's own in water
+    or air, computed where the hull is partly submerged (0 < frac < 1; sc its density over the water's)."""
+    if frac == 0.0 or frac == 1.0:
+        wk.rb_mi[r] = m.rb_minv[r, medium]
+        wk.rb_wj[r] = m.rb_w[r, medium]
+        return
+    mm = np.empty((6, 6))
+    for i in range(6):
+        for k in range(6):
+            mm[i, k] = sc * m.rb_ma[r, i, k]
+    for i in range(3):
+        mm[i, i] += m.rb_scal[r, RB_MASS]
+        for k in range(3):
+            mm[3 + i, 3 + k] += m.rb_inertia[r, i, k]
+    mi = np.linalg.inv(mm)
+    wk.rb_mi[r] = mi
+    ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
+    c = np.zeros((3, 6))  # C = [I, -[r]x]
+    for i in range(3):
+        c[i, i] = 1.0
+    c[0, 4], c[0, 5], c[1, 3], c[1, 5], c[2, 3], c[2, 4] = az, -ay, -az, ax, ay, -ax
+    wk.rb_wj[r] = c @ mi @ c.T
 
 
 @njit(cache=True)
@@ -252,7 +293,7 @@ def joint_matrix_rows(m, wk, r, u, diag, val):
     c = m.lay.n_links + JOINT * r
     mub = 1.0 / wk.mass[b]
     rot = wk.rb_rot[r]
-    w3 = m.rb_w[r, wk.rb_medium[r]]
+    w3 = wk.rb_wj[r]
     kk = wk.rb_k[r]
     for i in range(3):
         for k in range(3):
@@ -280,11 +321,10 @@ def body_joint_rows(m, wk, y, u, diag, val, rhs):
         c = m.lay.n_links + JOINT * r
         mub = 1.0 / wk.mass[b]
         rot = wk.rb_rot[r]
-        medium = wk.rb_medium[r]
         joint_matrix_rows(m, wk, r, u, diag, val)
         # right side: R (C M^-1 f0 + omega x v + omega x (omega x r)) - mu_b Q_b, in body axes first
         om = y[m.lay.omega + 3 * r : m.lay.omega + 3 * r + 3]
-        minv = m.rb_minv[r, medium]
+        minv = wk.rb_mi[r]
         f0 = wk.rb_f0[r]
         nud = wk.rb_nudot[r]
         for i in range(6):
@@ -325,7 +365,7 @@ def body_accelerations(m, wk, y, dydt, ten):
         wk.rb_fb[r, 2] = -f2
         ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
         t0, t1, t2 = _cross(ax, ay, az, f0, f1, f2)
-        minv = m.rb_minv[r, wk.rb_medium[r]]
+        minv = wk.rb_mi[r]
         nud = wk.rb_nudot[r]
         for i in range(6):
             nud[i] -= minv[i, 0] * f0 + minv[i, 1] * f1 + minv[i, 2] * f2

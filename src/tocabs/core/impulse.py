@@ -94,7 +94,7 @@ def apply_jumps(t, y, m, dr, wk):
         f1 = rot[0, 1] * fx + rot[1, 1] * fy + rot[2, 1] * fz
         f2 = rot[0, 2] * fx + rot[1, 2] * fy + rot[2, 2] * fz
         t0, t1, t2 = _cross(m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2], f0, f1, f2)
-        minv = m.rb_minv[r, wk.rb_medium[r]]
+        minv = wk.rb_mi[r]
         for i in range(3):  # angular part of dnu = -M^-1 C^T (F_b, r x F_b)
             k = 3 + i
             y[lay.omega + 3 * r + i] -= minv[k, 0] * f0 + minv[k, 1] * f1 + minv[k, 2] * f2

@@ -161,7 +161,7 @@ class RigidBody:
     prolate spheroid of this length along body x, centred at centre_of_buoyancy (its matrix is
     transferred to the mass centre; the terms given are summed). hydrodynamics: {"X_uu": ...,
     "Z_ww": ...} (see the module docstring for the force law each name means). surfaces: lifting
-    surfaces. diameter: the hull's diameter, m (seabed contact: tocabs.model.seabed.rigid_contact_law;
+    surfaces. diameter: the hull's diameter, m (seabed contact and floating: model.seabed.rigid_contact_law;
     default :attr:`hull_diameter`).
     """
 

@@ -180,8 +180,10 @@ def body_contact_law(law: Seabed, body: PointBody) -> tuple[float, float, float]
     return extent, k * d, c * d
 
 
-def rigid_contact_law(law: Seabed, body: RigidBody) -> tuple[float, ...]:
-    """The sb_rigid row (tocabs.core.layout SBR_*) of a rigid body on the seabed (docs/seabed.md).
+def rigid_contact_law(law: Seabed | None, body: RigidBody) -> tuple[float, ...]:
+    """The sb_rigid row (tocabs.core.layout SBR_*) of a rigid body: its hull, and its law on the seabed
+    (docs/seabed.md; stiffness and damping 0 without a seabed or with its contact off). The hull also
+    floats (tocabs.core.floating.hull_submergence).
 
     The hull is a cylinder of the body's ``length`` and hull diameter d (RigidBody.hull_diameter) along
     body x, centred at the centre of buoyancy, cut into RIGID_STRIPS strips of length L / RIGID_STRIPS.
@@ -193,7 +195,9 @@ def rigid_contact_law(law: Seabed, body: RigidBody) -> tuple[float, ...]:
     if d == 0.0:
         return (0.0,) * 8
     step = body.length / RIGID_STRIPS
-    k = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
-    c = law.damping if law.damping is not None else DAMPING_PER_AREA * d
+    k = c = 0.0
+    if law is not None and law.contact:
+        k = law.stiffness if law.stiffness is not None else STIFFNESS_PER_AREA * d
+        c = law.damping if law.damping is not None else DAMPING_PER_AREA * d
     cx, cy, cz = body.centre_of_buoyancy
     return 0.5 * d, cx - 0.5 * body.length, cy, cz, step, k * step, c * step, float(RIGID_STRIPS)
