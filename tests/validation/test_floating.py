@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -147,3 +148,24 @@ def test_free_decay_heave_against_v13_and_the_linearisation() -> None:
     k = int(np.argmax(np.abs(modes["node_shape"].values[:, -1, 2])))
     assert w == pytest.approx(modes["natural_frequency"].values[k], rel=1e-3)
     assert zeta == pytest.approx(modes["damping_ratio"].values[k], rel=0.05)
+
+
+@pytest.mark.parametrize(
+    "waves",
+    [
+        'spectrum = "regular"\nheight = "6 m"\nperiod = "8 s"\ndirection = "90 deg"',
+        'spectrum = "regular"\nheight = "4 m"\nperiod = "4 s"',
+        'spectrum = "jonswap"\nsignificant_height = "4 m"\npeak_period = "8 s"\ndirection = "45 deg"',
+    ],
+)
+def test_moored_buoy_steady_state_ignores_the_waves(waves: str, tmp_path: Path) -> None:
+    """examples/moored_buoy.toml with a [waves] table: the steady state is the calm sea's. Newton does not
+    converge from the first guess there, and the dynamic relaxation that follows ran with the waves (large
+    or steep ones left the buoy moving and Newton failed: "no steady state ... buoyant in water but heavy
+    in air"); it now runs in a calm sea. Same tow force as without waves (1e-9 relative)."""
+    example = Path(__file__).parents[2] / "examples" / "moored_buoy.toml"
+    calm = tocabs.steady_state(tocabs.load_case(example)).dataset
+    case = tmp_path / "waves.toml"
+    case.write_text(example.read_text() + "\n[waves]\n" + waves + "\n")
+    ds = tocabs.steady_state(tocabs.load_case(case)).dataset
+    np.testing.assert_allclose(ds["tow_force"].values, calm["tow_force"].values, rtol=1e-9)

@@ -103,12 +103,15 @@ def _floating_depth(system: System, topo: Topology, body: str, zs: float) -> flo
 
 def relax(system: System, start: InitialState, duration: float = RELAX_TIME) -> InitialState:
     """The state a run of ``duration`` s in the steady frame (speed and heading at t = 0, no tow-point
-    motion, no pay-out) reaches from ``start`` (the fluid's drag damps it towards the equilibrium)."""
+    motion, no pay-out, no waves: the steady state is the calm-sea one) reaches from ``start`` (the
+    fluid's drag damps it towards the equilibrium)."""
     from tocabs.analysis.simulate import simulate  # (simulate starts from the steady state by default)
 
     ship = system.ship
-    steady_ship = replace(ship, speed=float(ship.speed(0.0)), heading=float(ship.heading(0.0)), tow_point_motion=())
-    frame = replace(system, ship=steady_ship, payout=None)
+    steady_ship = replace(
+        ship, speed=float(ship.speed(0.0)), heading=float(ship.heading(0.0)), tow_point_motion=(), motion=None
+    )
+    frame = replace(system, ship=steady_ship, payout=None, waves=None)
     log = logging.getLogger("tocabs")
     level = log.level
     log.setLevel(logging.ERROR)  # this run is the solver's, not the user's: no slack warnings from it
