@@ -95,7 +95,9 @@ def plot_shapes(
     """Snapshots of the cable shape in the mean ship frame M at ``times`` (s; default six, first to last).
 
     view "side" draws x-z (depth downward), "top" draws x-y as seen from above (starboard downward).
-    Bodies are marked with circles, the tow point with a triangle; lengths are to scale.
+    Bodies are marked with circles, the tow point with a triangle; lengths are to scale. The side view
+    draws the free surface and the seabed: flat at the water depth, or a slope or bathymetry along the
+    cable's track below its nodes (``seabed_depth``) at the last snapshot.
     """
     if view not in VIEWS:
         raise ValueError(f"view: got {view!r}, expected one of {', '.join(map(repr, VIEWS))}")
@@ -122,8 +124,13 @@ def plot_shapes(
         for body_name, b in zip(snaps["body"].values, snaps["body_position"].values[-1], strict=True):
             ax.annotate(str(body_name), (b[h], b[v]), textcoords="offset points", xytext=(6, -12), fontsize="small")
     if view == "side":
+        shaped = "seabed_depth" in snaps
+        if shaped:  # a slope or bathymetry: the seabed below the cable at the last snapshot, along its x
+            x, zb = snaps["node_position"].values[-1, :, 0], snaps["seabed_depth"].values[-1]
+            order = np.argsort(x)
+            ax.plot(x[order], zb[order], color="saddlebrown", lw=1.2, ls="--", label="seabed below the cable")
         for key, label, colour in (("free_surface", "free surface", "C0"), ("water_depth", "seabed", "saddlebrown")):
-            if key in ds.attrs:
+            if key in ds.attrs and not (shaped and key == "water_depth"):
                 ax.axhline(
                     float(ds.attrs[key]),
                     color=colour,

@@ -16,6 +16,8 @@ from __future__ import annotations
 
 import numpy as np
 
+from tocabs.model import System
+
 BED_NORMAL, BED_FRICTION, BED_PENETRATION, BED_FRICTION_Z = 0, 1, 3, 4  # columns of Outputs.bed (tocabs.core.rhs)
 
 
@@ -115,3 +117,27 @@ def _touchdown(f: np.ndarray, upper_on: np.ndarray) -> tuple[np.ndarray, np.ndar
     lifts_inside = touching[starts, jl[starts]] & from_top[starts, jl[starts]]
     s[starts] = np.where(none[starts], 1.0, np.where(lifts_inside, fl, 0.0))
     return s, j
+
+
+def seabed_under_nodes(system: System, times: np.ndarray, pos: np.ndarray, heading: np.ndarray) -> dict[str, tuple]:
+    """The dataset variable ``seabed_depth`` (time, node): z of the seabed below each node, m (the seabed's
+    law at the node's horizontal position in R, as the contact sees it: the ship's track, the heading
+    turning M); only where the seabed is shaped (a slope or a bathymetry grid), else no variable.
+
+    times (K,) s; pos (K, N+1, 3): node positions in M, m (NaN: unused slot); heading (K,): of M, rad.
+    """
+    from tocabs.core.arrays import TRACK_DT, _track  # the kernels' own track (heavy imports: shaped seabeds only)
+    from tocabs.core.vessel import track_at
+
+    env = system.environment
+    law = env.seabed
+    if law is None or not law.shaped or env.water_depth is None:
+        return {}
+    track = _track(system.ship)
+    origin = np.array([track_at(float(t), track, TRACK_DT) for t in times]).reshape(len(times), 2)
+    c, s = np.cos(heading)[:, None], np.sin(heading)[:, None]
+    x = origin[:, :1] + c * pos[..., 0] - s * pos[..., 1]
+    y = origin[:, 1:] + s * pos[..., 0] + c * pos[..., 1]
+    z = law.depth_at(np.nan_to_num(x), np.nan_to_num(y), env.water_depth) + (env.free_surface or 0.0)
+    z = np.where(np.isnan(pos[..., 0]), np.nan, z)
+    return {"seabed_depth": (("time", "node"), z, "m", "z of the seabed below the node (slope or bathymetry)")}

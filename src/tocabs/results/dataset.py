@@ -18,7 +18,7 @@ from tocabs.core.layout import (
     SHIP_SPEED,
 )
 from tocabs.model import System
-from tocabs.results.contact import contact_variables
+from tocabs.results.contact import contact_variables, seabed_under_nodes
 from tocabs.results.samples import Samples
 from tocabs.results.sea_outputs import add_sea
 
@@ -153,6 +153,8 @@ def make_dataset(
     seabed = system.environment.seabed
     if seabed is not None and seabed.contact:
         data.update(contact_variables(out.bed, pos, lengths, topo.up, topo.cable_links))
+    if seabed is not None:
+        data.update(seabed_under_nodes(system, times, pos, out.ship[:, SHIP_HEADING]))
     ds = xr.Dataset(
         {
             name: xr.Variable(dims, values, {"units": unit, "long_name": long})
