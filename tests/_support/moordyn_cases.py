@@ -780,7 +780,9 @@ class MooringCase:
     anchor's x in M (aft: negative); ``heave``: the fairlead's vertical motion amplitude m, period s
     (smooth_harmonics); seabed stiffness and damping per unit contact area (MoorDyn's kBot, cBot; tocabs
     per length kBot d, cBot d, its default law); friction: MoorDyn v2's mu_kT, mu_kA with its cv, tocabs'
-    friction_lateral, friction_axial with v_reg = mu w l / cv (see mooring_moordyn_input)."""
+    friction_lateral, friction_axial with v_reg = mu w l / cv (see mooring_moordyn_input). MoorDyn 2.7.2 (the
+    test extra) does not know mu_kT, mu_kA, mc, cv (its log: "Unrecognized option"; it takes FrictionCoefficient,
+    FricDamp, StatDynFricScale), so a case with friction runs MoorDyn frictionless: no test uses friction yet."""
 
     length: float = 600.0
     links: int = 50
