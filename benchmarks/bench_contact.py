@@ -4,7 +4,11 @@ contact, with friction) against the same chain with no seabed, 10 to 1000 links.
 Run: python benchmarks/bench_contact.py   (prints a table; nothing here is a unit test)
 
 Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches;
-measured on a loaded 2-core machine: +3.0 % (10 links), +3.2 % (100), +9.7 % (1000). The same chain
+measured on a loaded 2-core machine (wall time): +3.0 % (10 links), +3.2 % (100), +9.7 % (1000); a
+hostile test on 2026-12-16 timing the same kernels in CPU time (process_time, cases interleaved, median
+of 7 rounds, load 3) found +53 % (10), +63 % (100), +76 % (1000) for the flat seabed and +55 %, +79 %,
++115 % for the grid, and this script at load 2.7 gave flat +27 %, +58 %, +124 %: the target is not
+shown; an idle machine must decide. The same chain
 on a 1 deg slope (lying along its contour) and on that slope written as a 5 x 5 bathymetry grid
 (each node's depth and normal interpolated, a cell found by bisection): the last two columns. One run
 at load ~6 on 2 cores (the ratios are noisy there: the flat column gave +6.8 %, +38 %, -10 % at 10,
