@@ -17,7 +17,7 @@ from numba.core import event
 
 log = logging.getLogger("tocabs")
 DELAY = 1.0  # s of compiling before the line is logged
-MESSAGE = "compiling kernels, once (about a minute; later runs load them from the cache)"
+MESSAGE = "compiling kernels, once (several minutes on a fresh install; later runs load them from the cache)"
 
 
 class _Notice(event.Listener):
