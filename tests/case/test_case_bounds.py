@@ -79,18 +79,20 @@ def test_a_rigid_body_inertia_and_a_spectrum_row_are_bounded(tmp_path: Path) -> 
 
 
 @pytest.mark.parametrize(
-    ("old", "new"),
-    [('mass = "200 kg"', 'mass = "1e10 kg"'), ('mass_per_length = "1.2 lb/ft"', 'mass_per_length = "1e-7 kg/m"'),
-     ('density = "1025 kg/m^3"', 'density = "1e5 kg/m^3"'),
-     ('length = "300 ft", links = 50', 'length = 1e7, links = 5')],
+    ("old", "new", "value", "si"),
+    [('mass = "200 kg"', 'mass = "1e10 kg"', lambda s: s.bodies[0].mass, 1e10),
+     ('mass_per_length = "1.2 lb/ft"', 'mass_per_length = "1e-7 kg/m"',
+      lambda s: s.cable_types[0].mass_per_length, 1e-7),
+     ('density = "1025 kg/m^3"', 'density = "1e5 kg/m^3"', lambda s: s.environment.density, 1e5),
+     ('length = "300 ft", links = 50', 'length = 1e7, links = 5', lambda s: s.cables[0].sections[0].length, 1e7)],
 )  # fmt: skip
-def test_values_at_the_bounds_load(old: str, new: str) -> None:
-    load_case_text(_towed(old, new))
+def test_values_at_the_bounds_load(old: str, new: str, value, si: float) -> None:
+    assert value(load_case_text(_towed(old, new))) == pytest.approx(si, rel=1e-12)
 
 
 @pytest.mark.parametrize("example", EXAMPLES, ids=[p.stem for p in EXAMPLES])
 def test_every_example_is_within_the_bounds(example: Path) -> None:
-    load_case(example)
+    assert load_case(example).cables, example  # loads (no value beyond a bound) into a model with its cables
 
 
 def test_cli_refuses_an_absurd_value_with_exit_2(tmp_path: Path) -> None:
