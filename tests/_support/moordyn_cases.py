@@ -407,6 +407,34 @@ def moordyn_damping(case: CrossCase, ea: float, zeta: float = 0.8) -> float:
     return zeta * case.link_length * math.sqrt(ea * case.mass_per_length)
 
 
+def _input_file(title: str, line_type: str, points: list[str], line: str, options: list[str]) -> str:
+    """A MoorDyn v2 input file of one line type, the ``points`` rows, one ``line`` row and the ``options``
+    rows (logging and output files off)."""
+    rows = "\n".join(points)
+    settings = "\n".join(options)
+    return f"""--------------------- MoorDyn Input File ------------------------------------
+{title}
+---------------------- LINE TYPES ----------------------------------------------------
+TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca     CdAx    CaAx
+(name)     (m)     (kg/m)     (N)    (N-s/-)     (N-m^2)    (-)    (-)    (-)     (-)
+{line_type}
+---------------------- POINTS ---------------------------------------
+ID   Attachment  X       Y     Z      Mass   Volume  CdA    Ca
+(#)   (word/ID) (m)     (m)   (m)    (kg)   (m^3)   (m^2)  (-)
+{rows}
+---------------------- LINES ----------------------------------------
+ID   LineType   AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
+(#)   (name)     (ID)     (ID)      (m)       (-)      (-)
+{line}
+---------------------- OPTIONS -----------------------------------------
+{settings}
+0  writeLog
+1  disableOutput
+1  disableOutTime
+--------------------- need this line ------------------
+"""
+
+
 def moordyn_input(
     case: CrossCase,
     folder: Path,
@@ -439,33 +467,11 @@ def moordyn_input(
     body = "  ".join(
         ["2", "Free", *(_f(v) for v in (*guess, c.body_mass, c.body_volume, c.body_drag_area, c.body_added_mass))]
     )
-    text = f"""--------------------- MoorDyn Input File ------------------------------------
-tocabs cross-check: {case.name}
----------------------- LINE TYPES ----------------------------------------------------
-TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca     CdAx    CaAx
-(name)     (m)     (kg/m)     (N)    (N-s/-)     (N-m^2)    (-)    (-)    (-)     (-)
-{line_type}
----------------------- POINTS ---------------------------------------
-ID   Attachment  X       Y     Z      Mass   Volume  CdA    Ca
-(#)   (word/ID) (m)     (m)   (m)    (kg)   (m^3)   (m^2)  (-)
-1  Coupled  {_f(top[0])}  {_f(top[1])}  {_f(top[2])}  0.0  0.0  0.0  0.0
-{body}
----------------------- LINES ----------------------------------------
-ID   LineType   AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
-(#)   (name)     (ID)     (ID)      (m)       (-)      (-)
-1  cable  1  2  {_f(case.length)}  {case.links}  -
----------------------- OPTIONS -----------------------------------------
-{_f(dtm)}  dtM
-{scheme}  tScheme
-{_f(G)}  g
-{_f(RHO)}  rho
-{_f(depth)}  WtrDpth
-1  Currents
-0  writeLog
-1  disableOutput
-1  disableOutTime
---------------------- need this line ------------------
-"""
+    points = [f"1  Coupled  {_f(top[0])}  {_f(top[1])}  {_f(top[2])}  0.0  0.0  0.0  0.0", body]
+    options = [f"{_f(dtm)}  dtM", f"{scheme}  tScheme", f"{_f(G)}  g", f"{_f(RHO)}  rho", f"{_f(depth)}  WtrDpth",
+               "1  Currents"]  # fmt: skip
+    text = _input_file(f"tocabs cross-check: {case.name}", line_type, points,
+                       f"1  cable  1  2  {_f(case.length)}  {case.links}  -", options)  # fmt: skip
     (folder / "lines.txt").write_text(text)
     rows = moordyn_current_rows(case, current=current)
     lines = [
@@ -779,10 +785,8 @@ class MooringCase:
     (MoorDyn's fixed point 2), described once for both codes. Lengths m, N/m, kg/m; ``anchor_x``: the
     anchor's x in M (aft: negative); ``heave``: the fairlead's vertical motion amplitude m, period s
     (smooth_harmonics); seabed stiffness and damping per unit contact area (MoorDyn's kBot, cBot; tocabs
-    per length kBot d, cBot d, its default law); friction: MoorDyn v2's mu_kT, mu_kA with its cv, tocabs'
-    friction_lateral, friction_axial with v_reg = mu w l / cv (see mooring_moordyn_input). MoorDyn 2.7.2 (the
-    test extra) does not know mu_kT, mu_kA, mc, cv (its log: "Unrecognized option"; it takes FrictionCoefficient,
-    FricDamp, StatDynFricScale), so a case with friction runs MoorDyn frictionless: no test uses friction yet."""
+    per length kBot d, cBot d, its default law); frictionless in both codes (MoorDyn 2.7.2's friction,
+    FrictionCoefficient, FricDamp and StatDynFricScale, is not matched to tocabs' regularised law yet)."""
 
     length: float = 600.0
     links: int = 50
@@ -795,8 +799,6 @@ class MooringCase:
     heave: tuple[float, float] = (0.0, 10.0)
     k_bot: float = 3.0e6
     c_bot: float = 3.0e5
-    friction: tuple[float, float] = (0.0, 0.0)  # transverse (lateral), axial
-    cv: float = 200.0  # N s/m: MoorDyn's friction damping per node below its Coulomb limit
 
     @property
     def mass_per_length(self) -> float:
@@ -805,13 +807,6 @@ class MooringCase:
     @property
     def link_length(self) -> float:
         return self.length / self.links
-
-    @property
-    def regularisation_speed(self) -> float:
-        """tocabs' v_reg matching MoorDyn's cv at an interior grounded node (friction mu w l below
-        the speed mu w l / cv; at the transverse coefficient)."""
-        mu = self.friction[0] or self.friction[1] or 1.0
-        return mu * self.wet_weight * self.link_length / self.cv
 
     def motion(self) -> tuple[Harmonic, ...]:
         amplitude, period = self.heave
@@ -822,8 +817,7 @@ def mooring_system(case: MooringCase, duration: float = 60.0, output_interval: f
     """The tocabs model of ``case``."""
     from tocabs import Anchor, Seabed
 
-    mu_l, mu_a = case.friction
-    seabed = Seabed(friction_axial=mu_a, friction_lateral=mu_l, regularisation_speed=case.regularisation_speed)
+    seabed = Seabed()  # frictionless
     return System(
         cables=[Cable("line", [Section("chain", case.length, case.links)], body="anchor")],
         cable_types=[
@@ -838,46 +832,19 @@ def mooring_system(case: MooringCase, duration: float = 60.0, output_interval: f
 
 def mooring_moordyn_input(case: MooringCase, folder: Path, *, ea: float, dtm: float) -> Path:
     """``lines.txt`` for ``case``: point 1 the coupled fairlead, point 2 the fixed anchor, line 1 from 1
-    to 2 (MoorDyn node i is tocabs node i); seabed at WtrDpth with kBot, cBot; friction mu_kT, mu_kA,
-    cv (mc = 1: no separate static coefficient, as tocabs' regularised law)."""
+    to 2 (MoorDyn node i is tocabs node i); seabed at WtrDpth with kBot, cBot."""
     c = case
     ba = 0.8 * c.link_length * math.sqrt(ea * c.mass_per_length)
     top = FLIP * np.array([0.0, 0.0, c.fairlead_depth])
     anchor = FLIP * np.array([c.anchor_x, 0.0, c.depth])
     line_type = "  ".join(["chain", *(_f(v) for v in (c.diameter, c.mass_per_length, ea, ba, 0.0, c.normal_drag,
                                                        1.0, 0.0, 0.0))])  # fmt: skip
-    mu_t, mu_a = c.friction
-    friction = ""
-    if mu_t or mu_a:
-        friction = f"{_f(mu_t)}  mu_kT\n{_f(mu_a)}  mu_kA\n1.0  mc\n{_f(c.cv)}  cv\n"
-    text = f"""--------------------- MoorDyn Input File ------------------------------------
-tocabs cross-check: a mooring line on the seabed
----------------------- LINE TYPES ----------------------------------------------------
-TypeName   Diam    Mass/m     EA     BA/-zeta    EI    Cd     Ca     CdAx    CaAx
-(name)     (m)     (kg/m)     (N)    (N-s/-)     (N-m^2)    (-)    (-)    (-)     (-)
-{line_type}
----------------------- POINTS ---------------------------------------
-ID   Attachment  X       Y     Z      Mass   Volume  CdA    Ca
-(#)   (word/ID) (m)     (m)   (m)    (kg)   (m^3)   (m^2)  (-)
-1  Coupled  {_f(top[0])}  {_f(top[1])}  {_f(top[2])}  0.0  0.0  0.0  0.0
-2  Fixed  {_f(anchor[0])}  {_f(anchor[1])}  {_f(anchor[2])}  0.0  0.0  0.0  0.0
----------------------- LINES ----------------------------------------
-ID   LineType   AttachA  AttachB  UnstrLen  NumSegs  LineOutputs
-(#)   (name)     (ID)     (ID)      (m)       (-)      (-)
-1  chain  1  2  {_f(c.length)}  {c.links}  -
----------------------- OPTIONS -----------------------------------------
-{_f(dtm)}  dtM
-RK2  tScheme
-{_f(G)}  g
-{_f(RHO)}  rho
-{_f(c.depth)}  WtrDpth
-{_f(c.k_bot)}  kBot
-{_f(c.c_bot)}  cBot
-{friction}0  writeLog
-1  disableOutput
-1  disableOutTime
---------------------- need this line ------------------
-"""
+    points = [f"1  Coupled  {_f(top[0])}  {_f(top[1])}  {_f(top[2])}  0.0  0.0  0.0  0.0",
+              f"2  Fixed  {_f(anchor[0])}  {_f(anchor[1])}  {_f(anchor[2])}  0.0  0.0  0.0  0.0"]  # fmt: skip
+    options = [f"{_f(dtm)}  dtM", "RK2  tScheme", f"{_f(G)}  g", f"{_f(RHO)}  rho", f"{_f(c.depth)}  WtrDpth",
+               f"{_f(c.k_bot)}  kBot", f"{_f(c.c_bot)}  cBot"]  # fmt: skip
+    text = _input_file("tocabs cross-check: a mooring line on the seabed", line_type, points,
+                       f"1  chain  1  2  {_f(c.length)}  {c.links}  -", options)  # fmt: skip
     (folder / "lines.txt").write_text(text)
     return folder / "lines.txt"
 
