@@ -128,6 +128,25 @@ def _origin(t, m, wk):
     return ox, oy
 
 
+@njit(cache=True, inline="always")
+def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
+    """Regularised Coulomb friction (N, R) at a contact of normal force fn >= 0 (N), unit normal n, sliding
+    velocity w in the seabed's plane (m/s) and axis t projected on that plane (any length): mu_a along the
+    axis, mu_l across it (axial x normal); with no axis (|t| <= 1e-6: the cable or body normal to the
+    seabed) mu_l in every direction. Each part -mu f_n v / max(|v|, v_reg) (module docstring)."""
+    tl = math.sqrt(tx * tx + ty * ty + tz * tz)
+    if tl > 1e-6:
+        ax, ay, az = tx / tl, ty / tl, tz / tl  # axial, then lateral = axial x normal
+        lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
+        va = wx * ax + wy * ay + wz * az
+        vl = wx * lx + wy * ly + wz * lz
+        fa = -mu_a * fn * va / max(abs(va), vreg)
+        fl = -mu_l * fn * vl / max(abs(vl), vreg)
+        return fa * ax + fl * lx, fa * ay + fl * ly, fa * az + fl * lz
+    f = -mu_l * fn / max(math.sqrt(wx * wx + wy * wy + wz * wz), vreg)
+    return f * wx, f * wy, f * wz
+
+
 @njit(cache=True)
 def _seabed(t, m, wk, u, n, bed):
     sb = m.seabed
@@ -164,19 +183,8 @@ def _seabed(t, m, wk, u, n, bed):
         tx, ty, tz = lump[node, 2], lump[node, 3], lump[node, 4]
         tn = tx * nx + ty * ny + tz * nz
         tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz  # the cable's tangent in the seabed's plane
-        tl = math.sqrt(tx * tx + ty * ty + tz * tz)
         wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
-        if tl > 1e-6:
-            ax, ay, az = tx / tl, ty / tl, tz / tl  # axial, then lateral = axial x normal
-            lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-            va = wx * ax + wy * ay + wz * az
-            vl = wx * lx + wy * ly + wz * lz
-            fa = -mu_a * fn * va / max(abs(va), vreg)
-            fl = -mu_l * fn * vl / max(abs(vl), vreg)
-            fx, fy, fz = fa * ax + fl * lx, fa * ay + fl * ly, fa * az + fl * lz
-        else:  # the cable normal to the seabed at the node: no axis, lateral friction in every direction
-            f = -mu_l * fn / max(math.sqrt(wx * wx + wy * wy + wz * wz), vreg)
-            fx, fy, fz = f * wx, f * wy, f * wz
+        fx, fy, fz = sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg)
         wk.q[node, 0] += fn * nx + fx
         wk.q[node, 1] += fn * ny + fy
         wk.q[node, 2] += fn * nz + fz
@@ -200,14 +208,14 @@ def _seabed(t, m, wk, u, n, bed):
         if fn <= 0.0:
             continue
         wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz
-        f = -mu_l * fn / max(math.sqrt(wx * wx + wy * wy + wz * wz), vreg)  # no axis: lateral friction every way
-        wk.q[node, 0] += fn * nx + f * wx
-        wk.q[node, 1] += fn * ny + f * wy
-        wk.q[node, 2] += fn * nz + f * wz
+        fx, fy, fz = sliding_friction(0.0, 0.0, 0.0, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg)  # no axis
+        wk.q[node, 0] += fn * nx + fx
+        wk.q[node, 1] += fn * ny + fy
+        wk.q[node, 2] += fn * nz + fz
         bed[node, 0] += fn
-        bed[node, 1] += f * wx
-        bed[node, 2] += f * wy
-        bed[node, 4] += f * wz
+        bed[node, 1] += fx
+        bed[node, 2] += fy
+        bed[node, 4] += fz
 
 
 @njit(cache=True)
@@ -263,18 +271,7 @@ def rigid_contact(t, m, wk, r, om, tau):
             continue
         sx, sy, sz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
         tx, ty, tz = ex - ne * nx, ey - ne * ny, ez - ne * nz  # the axis in the seabed's plane
-        tl = math.sqrt(tx * tx + ty * ty + tz * tz)
-        if tl > 1e-6:
-            ax, ay, az = tx / tl, ty / tl, tz / tl
-            lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-            va = sx * ax + sy * ay + sz * az
-            vl = sx * lx + sy * ly + sz * lz
-            fa = -mu_a * fn * va / max(abs(va), vreg)
-            fl = -mu_l * fn * vl / max(abs(vl), vreg)
-            fx, fy, fz = fa * ax + fl * lx, fa * ay + fl * ly, fa * az + fl * lz
-        else:  # the body standing on the seabed: lateral friction in every direction
-            f = -mu_l * fn / max(math.sqrt(sx * sx + sy * sy + sz * sz), vreg)
-            fx, fy, fz = f * sx, f * sy, f * sz
+        fx, fy, fz = sliding_friction(tx, ty, tz, sx, sy, sz, nx, ny, nz, fn, mu_a, mu_l, vreg)  # (standing: no axis)
         out[0] += fn
         out[1] += fx
         out[2] += fy
