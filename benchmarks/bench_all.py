@@ -461,18 +461,12 @@ def sweep_rows(sweeps: dict) -> list[str]:
 
 
 def deep_tow(n_links: int = 600) -> tocabs.System:
-    """A 6000 m deep tow: 17.3 mm, 1 kg/m cable (Cn 1.5, Ct 0.01) in ``n_links`` links at 1 m/s with a
-    2000 kg body (0.5 m^3, CdA 1 m^2), the tow point heaving 1 m at 8 s (ramped in over one period), 60 s
-    sampled every 0.1 s."""
-    from tocabs import Cable, CableType, Harmonic, PointBody, Section, Ship, SimulationSettings, System
+    """A 6000 m deep tow: the heave tow's cable (tests/_support/systems.py ``heave_tow``) in ``n_links`` links
+    at 1 m/s with a 2000 kg body (0.5 m^3, CdA 1 m^2), the tow point heaving 1 m at 8 s (ramped in over one
+    period), 60 s sampled every 0.1 s."""
+    from _support.systems import heave_tow
 
-    return System(
-        cables=[Cable("main", [Section("armored", 6000.0, n_links)], body="fish")],
-        cable_types=[CableType("armored", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
-        bodies=[PointBody("fish", 2000.0, volume=0.5, drag_area=1.0)],
-        ship=Ship(speed=1.0, tow_point_motion=(Harmonic("z", 1.0, 8.0),)),
-        simulation=SimulationSettings(duration=60.0, output_interval=0.1),
-    )
+    return heave_tow(n_links, length=6000.0, speed=1.0, body=(2000.0, 0.5, 1.0), period=8.0, duration=60.0)
 
 
 def cheapest_within(system: tocabs.System, ref_rtol: float, log, repeat: int = 3) -> dict:

@@ -184,14 +184,23 @@ def winged_fish() -> RigidBody:
     )  # fmt: skip
 
 
-def heave_tow(n_links: int) -> System:
-    """Issue 17's towed body in heave: 200 m of 17.3 mm, 1 kg/m cable (Cn 1.5, Ct 0.01) at 3 m/s with a
-    500 kg point body (0.1 m^3, CdA 0.5 m^2), the tow point heaving 1 m at 6 s (ramped in over one
-    period), 30 s sampled every 0.1 s."""
+def heave_tow(
+    n_links: int,
+    *,
+    length: float = 200.0,
+    speed: float = 3.0,
+    body: tuple[float, float, float] = (500.0, 0.1, 0.5),
+    period: float = 6.0,
+    duration: float = 30.0,
+) -> System:
+    """Issue 17's towed body in heave: ``length`` m (200) of 17.3 mm, 1 kg/m cable (Cn 1.5, Ct 0.01) at ``speed``
+    m/s (3) with a point body of ``body`` = (mass kg, volume m^3, CdA m^2) (500 kg, 0.1 m^3, 0.5 m^2), the tow
+    point heaving 1 m at ``period`` s (6; ramped in over one period), ``duration`` s (30) sampled every 0.1 s."""
+    mass, volume, drag_area = body
     return System(
-        cables=[Cable("main", [Section("armored", 200.0, n_links)], body="fish")],
+        cables=[Cable("main", [Section("armored", length, n_links)], body="fish")],
         cable_types=[CableType("armored", 0.0173, 1.0, normal_drag=1.5, tangential_drag=0.01)],
-        bodies=[PointBody("fish", 500.0, volume=0.1, drag_area=0.5)],
-        ship=Ship(speed=3.0, tow_point_motion=(Harmonic("z", 1.0, 6.0),)),
-        simulation=SimulationSettings(duration=30.0, output_interval=0.1),
+        bodies=[PointBody("fish", mass, volume=volume, drag_area=drag_area)],
+        ship=Ship(speed=speed, tow_point_motion=(Harmonic("z", 1.0, period),)),
+        simulation=SimulationSettings(duration=duration, output_interval=0.1),
     )
