@@ -12,10 +12,11 @@ import math
 from pathlib import Path
 
 import numpy as np
+import pytest
 from scipy.special import ellipj, ellipk
 
 import tocabs
-from _support.systems import G, half_lumped_chain, one_cable_tow
+from _support.systems import RHO, G, half_lumped_chain, one_cable_tow
 from _support.systems import heave_tow as heave_system
 from _support.systems import pendulum as shared_pendulum
 from tocabs import (
@@ -25,6 +26,7 @@ from tocabs import (
     InitialState,
     Payout,
     PointBody,
+    RigidBody,
     Schedule,
     Section,
     Ship,
@@ -32,6 +34,7 @@ from tocabs import (
     System,
 )
 from tocabs.core.implicit import GAMMA, W_A, W_ALPHA, W_C, W_E, W_M
+from tocabs.model.seabed import Seabed
 
 HORIZONTAL = InitialState(np.array([[1.0, 0.0, 0.0]]), np.zeros((1, 3)))
 
@@ -207,3 +210,47 @@ def test_heave_harmonic_is_smooth() -> None:
     ref = tocabs.simulate(system, initial=start, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
     ten = tocabs.simulate(system, initial=start, method="ros34pw2", rtol=1e-4, atol=1e-4).dataset.tow_tension.values
     assert np.max(np.abs(np.diff(ten, 2))) < 1.5 * np.max(np.abs(np.diff(ref, 2)))
+
+
+def slack_drop() -> tuple[System, InitialState]:
+    """A 2 t rigid cylinder (4 m, 0.5 m diameter, level) held 0.5 m above a 50 m deep seabed on a folded
+    rope: 5 free tension-only links of 2 m (neutrally buoyant, EA 1 MN), their chords 1 m, zig-zagging at
+    +-53 deg from the vertical below a fixed tow point, at rest. The body falls 0.5 m with every link slack
+    and lands on the seabed's default spring-damper (docs/seabed.md)."""
+    length, dia, mass, links, drop, depth = 4.0, 0.5, 2000.0, 5, 0.5, 50.0
+    a = dia / 2
+    inertia = (mass * a * a / 2, mass * (3 * a * a + length**2) / 12, mass * (3 * a * a + length**2) / 12)
+    body = RigidBody("sled", mass, inertia, length, volume=math.pi * a * a * length, attachment=(length / 2, 0.0, 0.0),
+                     diameter=dia)  # fmt: skip
+    rope = CableType("rope", 0.02, RHO * math.pi * 0.01**2, tangential_drag=0.0, axial_stiffness=1e6)
+    chord = 1.0
+    system = System(
+        cables=(Cable("line", (Section("rope", 2.0 * links, links),), body="sled"),),
+        cable_types=(rope,),
+        bodies=(body,),
+        environment=Environment(water_depth=depth, seabed=Seabed()),
+        ship=Ship(speed=0.0, tow_point=(0.0, 0.0, depth - a - drop - 0.6 * chord * links)),
+    )
+    d = np.array([[(-1) ** k * 0.8, 0.0, 0.6] for k in range(links)])
+    slack = np.zeros((links, 4))
+    slack[:, 0] = 1.0  # free
+    slack[:, 1] = chord - 2.0
+    return system, InitialState(d, np.zeros_like(d), np.array([[1.0, 0.0, 0.0, 0.0]]), np.zeros((1, 3)), slack=slack)
+
+
+def test_drop_on_a_slack_rope_agrees_with_dopri5() -> None:
+    """Self-consistency, every link slack for 0.4 s: the body's depth with ros34pw2 (its default rtol 1e-6,
+    and with steps of at most 2e-4 s) against dopri5 at rtol 1e-9, within 2.5e-6 m at every output
+    (measured 7.8e-7 and 4.4e-7 m), its penetration into the seabed (7.55 mm, the contact damper's m v / C)
+    within 0.1 % (measured 1.3e-4 and 1e-5). Before W's tension floor was tied to the links' inertia
+    (1e-300 N when every link is slack) the stage solves lost the link rates' update: 10.4 and 10.8 mm."""
+    system, initial = slack_drop()
+    opts = dict(duration=0.7, output_interval=0.005, initial=initial)
+    ref = tocabs.simulate(system, rtol=1e-9, atol=1e-9, **opts).dataset.body_depth.values[:, 0]
+    floor = 50.0 - 0.25
+    for extra in ({}, {"max_step": 2e-4}):
+        run = tocabs.simulate(system, method="ros34pw2", **opts, **extra)
+        assert run.ok, run.status
+        depth = run.dataset.body_depth.values[:, 0]
+        assert np.max(np.abs(depth - ref)) < 2.5e-6
+        assert depth.max() - floor == pytest.approx(ref.max() - floor, rel=1e-3)

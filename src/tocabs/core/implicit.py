@@ -12,8 +12,10 @@ the part that sets the transverse modes: with u_j, w_j = u_j' the link's directi
 
 where S = G0 M^-1 G0^T is the tension matrix of :mod:`tocabs.core.tension` with every direction
 cosine replaced by 1 (G0 the tree's link-node incidence, M the node masses; a node with a rigid
-body is held in W) and T_k the tensions at the step's start (floored at 1e-9 of the largest, so that
-a slack link simply drops out). Eliminating the rates leaves, for each of the three components,
+body is held in W) and T_k the tensions at the step's start, floored at 1e-9 of the largest and at
+1e-9 m_k l_k g^2 (m_k the reduced mass of the link's end nodes, g below), the tension whose stiffness
+over the step is 1e-9 of the link's inertia: a slack link drops out, and every term of W stays finite
+however slack the line and short the step. Eliminating the rates leaves, for each of the three components,
 
     (L g^2 D^-1 + S) z = L g r_w - S D r_u,    x_w = D^-1 z,    x_u = (r_u + x_w) / g,
 
@@ -201,7 +203,7 @@ def w_matrix(m, mass, length, ten, damp, g, mu, dten, diag, val):
     tmax = 0.0
     for j in range(n):
         tmax = max(tmax, ten[j])
-    floor = 1e-9 * tmax + 1e-300
+    floor = 1e-9 * tmax
     mu[0] = 0.0
     for b in range(1, n + 1):
         mu[b] = 1.0 / mass[b]
@@ -210,7 +212,11 @@ def w_matrix(m, mass, length, ten, damp, g, mu, dten, diag, val):
     val[:] = 0.0
     for j in range(n):
         a = m.up[j]
-        tj = max(ten[j], floor)
+        s = mu[a] + mu[j + 1]
+        # a link whose tension stiffness over the step is below 1e-9 of its inertia, T < 1e-9 m l g^2 with m its
+        # ends' reduced mass, is slack in W: every term stays finite however slack the line and short the step
+        inertia = length[j] * g * g * (1.0 / s if s > 0.0 else mass[j + 1])
+        tj = max(ten[j], floor, 1e-9 * inertia)
         dten[j] = tj
         diag[j] = length[j] * g * (g + damp[j]) / tj + mu[a] + mu[j + 1]
         if a > 0:
