@@ -30,10 +30,11 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
 6. The second start of ``tocabs run examples/towed_body.toml`` (a subprocess, after a first run).
 7. Whole-run cost versus links (issue 17): the 200 m towed body in heave (tests/_support/systems.py
    ``heave_tow``), 20 to 640 links, 30 s from the steady state: the cheapest of SCALING_SETTINGS whose
-   tow tension series is within 1% (as in 2.) of dopri5 at rtol 1e-9 with the same links, wall time
-   per simulated second (best of 3) and the fitted exponent of wall ~ N^p.
+   tow tension series is within 1% (as in 2.) of dopri5 at rtol 1e-9 with the same links, CPU time of
+   the whole run per simulated second (best of 3) and the fitted exponent of CPU time ~ N^p.
 8. The 6000 m deep tow (:func:`deep_tow`, 600 links of 10 m) in heave, 60 s from the steady state:
-   real-time factor of the cheapest of SCALING_SETTINGS within 1% of dopri5 at rtol 1e-8.
+   real-time factor (simulated time over CPU time) of the cheapest of SCALING_SETTINGS within 1% of
+   dopri5 at rtol 1e-8.
 
 ``--only core,duel,...`` runs only the named sections (SECTIONS), e.g. the cheap ones on a loaded machine.
 
@@ -471,26 +472,34 @@ def deep_tow(n_links: int = 600) -> tocabs.System:
 
 def cheapest_within(system: tocabs.System, ref_rtol: float, log, repeat: int = 3) -> dict:
     """The cheapest of SCALING_SETTINGS whose tow tension (every output) is within ACCURACY of the mean
-    tension of dopri5 at ``ref_rtol`` from the same steady start: setting, error, best wall of ``repeat``
-    runs, steps; with every setting tried."""
+    tension of dopri5 at ``ref_rtol`` from the same steady start: setting, error, peak-tension error, CPU
+    time of the whole run (``time.process_time`` around ``tocabs.simulate``: on a shared machine the
+    process's own time, not the wall clock) best of ``repeat``, the time loop's wall time, steps, rejected
+    steps and right-hand sides; with every setting tried."""
     start = tocabs.steady_state(system).initial_state
     ref = tocabs.simulate(system, initial=start, method="dopri5", rtol=ref_rtol, atol=ref_rtol)
     t_ref = ref.dataset.tow_tension.values
+    peak_ref = float(np.max(t_ref))
     tried, best = {}, None
     for method, tol in SCALING_SETTINGS:
-        wall, res = np.inf, None
+        cpu, wall, res = np.inf, np.inf, None
         for _ in range(repeat):
+            c0 = time.process_time()
             res = tocabs.simulate(system, initial=start, method=method, rtol=tol, atol=tol)
+            cpu = min(cpu, time.process_time() - c0)
             wall = min(wall, res.stats["wall_time"])
         t = res.dataset.tow_tension.values
         err = float(np.max(np.abs(t[1:] - t_ref[1:])) / np.mean(t_ref[1:])) if res.ok else np.inf
-        row = dict(setting=f"{method} rtol {tol:g}", err=err, wall=wall, steps=res.stats["n_steps"])
+        st = res.stats
+        row = dict(setting=f"{method} rtol {tol:g}", err=err, peak_err=float(np.max(t)) / peak_ref - 1.0, cpu=cpu,
+                   wall=wall, steps=st["n_steps"], rejected=st["n_rejected"], rhs=st["n_rhs"])  # fmt: skip
         tried[row["setting"]] = row
-        if err <= ACCURACY and (best is None or wall < best["wall"]):
+        if err <= ACCURACY and (best is None or cpu < best["cpu"]):
             best = row
     duration = system.simulation.duration
-    log(f"  {system.cables[0].sections[0].links} links: " + "; ".join(
-        f"{k} {r['err'] * 100:.2f}% {r['wall']:.4f} s" for k, r in tried.items()))
+    log(f"  {system.cables[0].sections[0].links} links (reference peak {peak_ref:.1f} N): " + "; ".join(
+        f"{k} {r['err'] * 100:.2f}% (peak {r['peak_err'] * 100:+.3f}%) {r['cpu']:.4f} s CPU, {r['steps']} steps, "
+        f"{r['rejected']} rejected, {r['rhs']} rhs" for k, r in tried.items()))  # fmt: skip
     return dict(best=best, tried=tried, duration=duration, links=system.cables[0].sections[0].links)
 
 
@@ -512,18 +521,18 @@ def scaling_rows(rows: list[dict], deep_row: dict | None) -> tuple[list[str], li
     good = [r for r in rows if r["best"] is not None]
     if len(good) > 1:
         n = np.array([r["links"] for r in good], dtype=float)
-        w = np.array([r["best"]["wall"] / r["duration"] for r in good])
+        w = np.array([r["best"]["cpu"] / r["duration"] for r in good])
         p = float(np.polyfit(np.log(n), np.log(w), 1)[0])
         lines.append(
             f"| whole run vs links, 200 m heave tow, {int(n[0])}-{int(n[-1])} links at 1% | exponent {p:.2f} "
-            f"({w[0] * 1e3:.1f} to {w[-1] * 1e3:.0f} ms per simulated s) | <= 1.1 | {_yes(p <= 1.1)} |"
+            f"({w[0] * 1e3:.1f} to {w[-1] * 1e3:.0f} ms CPU per simulated s) | <= 1.1 | {_yes(p <= 1.1)} |"
         )
     if deep_row is not None:
         b, what = deep_row["best"], f"6000 m deep tow, {deep_row['links']} links, in heave"
         if b is None:
             lines.append(f"| {what} | no setting within 1% | >= 50x | **no** |")
         else:
-            factor = deep_row["duration"] / b["wall"]
+            factor = deep_row["duration"] / b["cpu"]
             lines.append(
                 f"| {what} | {factor:.0f}x real time ({b['setting']}, error "
                 f"{b['err'] * 100:.2f}%) | >= 50x | {_yes(factor >= 50)} |"
@@ -533,7 +542,7 @@ def scaling_rows(rows: list[dict], deep_row: dict | None) -> tuple[list[str], li
             "",
             "Whole run versus links: the 200 m towed body in 1 m / 6 s heave, 30 s from the steady state "
             "(tests/_support/systems.py `heave_tow`); each setting's tow tension error against dopri5 at rtol "
-            "1e-9, wall time best of 3 (the cheapest within 1% in bold):",
+            "1e-9, CPU time of the whole run best of 3 (the cheapest within 1% in bold):",
             "",
             "| links | " + " | ".join(f"{m} {t:g}" for m, t in SCALING_SETTINGS) + " |",
             "| ---: |" + " ---: |" * len(SCALING_SETTINGS),
@@ -542,7 +551,7 @@ def scaling_rows(rows: list[dict], deep_row: dict | None) -> tuple[list[str], li
             cells = []
             for m, t in SCALING_SETTINGS:
                 x = r["tried"][f"{m} rtol {t:g}"]
-                cell = f"{x['wall'] * 1e3:.1f} ms, {x['err'] * 100:.2f}%"
+                cell = f"{x['cpu'] * 1e3:.1f} ms, {x['err'] * 100:.2f}%"
                 cells.append(f"**{cell}**" if r["best"] is x else cell)
             detail.append(f"| {r['links']} | " + " | ".join(cells) + " |")
     return lines, detail
