@@ -511,8 +511,9 @@ def scaling(log) -> list[dict]:
 
 
 def deep(log) -> dict:
-    """Section 8: :func:`cheapest_within` of the 6000 m deep tow (reference rtol 1e-8)."""
-    return cheapest_within(deep_tow(), 1e-8, log, repeat=1)
+    """Section 8: :func:`cheapest_within` of the 6000 m deep tow (reference rtol 1e-8), best of 3 like section 7
+    (CPU time on a shared machine varies by tens of per cent from run to run)."""
+    return cheapest_within(deep_tow(), 1e-8, log)
 
 
 def scaling_rows(rows: list[dict], deep_row: dict | None) -> tuple[list[str], list[str]]:
