@@ -37,6 +37,7 @@ from numba import njit
 
 import tocabs
 import tocabs.analysis.modal
+import tocabs.analysis.simulate
 from tocabs import Cable, CableType, PointBody, Section, Ship, SimulationSettings, System, Waves
 from tocabs.analysis.initial import InitialState
 from tocabs.core.layout import SEA_RAO_DT, ST_EVALS
@@ -122,13 +123,32 @@ def runs() -> list[tuple[str, float, float, int, float]]:
     return rows
 
 
-def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int, bool]]:
-    """(setting, tension error, wall s, x real time, CPU x real time, rhs, repeatable) of the sea with the default
+def counting_fields(run):
+    """``run()`` and the wave-field evaluations (grid times of the kinematics) its prepared problems made."""
+    prepared = []
+    original = tocabs.analysis.simulate.prepare
+
+    def keep(*args, **kwargs):
+        prepared.append(original(*args, **kwargs))
+        return prepared[-1]
+
+    tocabs.analysis.simulate.prepare = keep
+    try:
+        result = run()
+    finally:
+        tocabs.analysis.simulate.prepare = original
+    return result, sum(float(p.work.sea_t[ST_EVALS]) for p in prepared if p.work.sea_t.size)
+
+
+def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int, float, bool]]:
+    """(setting, tension error, wall s, x real time, CPU x real time, rhs, field evaluations, repeatable) of the
+    sea with the default
     grid over integrators and tolerances (CPU: the process's CPU time of the cheapest of three runs less the
     cheapest of three runs of one output interval, its set-up and results, after a first run of one output
     interval has loaded the method's kernels); the error is max |T - T_ref| / mean T_ref of the tow tension against
-    dopri5 at rtol 1e-9 (the 1 % accuracy of bench_core's tow in waves); repeatable: the three runs' tensions
-    are bit-identical."""
+    dopri5 at rtol 1e-9 (the 1 % accuracy of bench_core's tow in waves); field evaluations: of a fourth run
+    (tocabs.core.waves: the kinematics' grid times evaluated); repeatable: the four runs' tensions are
+    bit-identical."""
     settle = tocabs.simulate(tow(None, 600.0), output_interval=10.0).final_state
     ref = tocabs.simulate(tow(sea()), initial=settle, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
     rows = []
@@ -144,10 +164,14 @@ def cheapest_at_one_percent() -> list[tuple[str, float, float, float, float, int
             cpu = min(cpu, time.process_time() - c0)
             wall = min(wall, run.stats["wall_time"])
             tensions.append(run.dataset.tow_tension.values)
+        run, fields = counting_fields(
+            lambda: tocabs.simulate(tow(sea()), initial=settle, method=method, rtol=tol, atol=tol)  # noqa: B023
+        )
+        tensions.append(run.dataset.tow_tension.values)
         cpu -= setup  # the cheapest run less the cheapest set-up, both after the kernels were loaded
         err = float(np.max(np.abs(run.dataset.tow_tension.values - ref)) / ref.mean())
         same = all(np.array_equal(t, tensions[0]) for t in tensions)
-        rows.append((f"{method} rtol={tol:g}", err, wall, 120.0 / wall, 120.0 / cpu, run.stats["n_rhs"], same))
+        rows.append((f"{method} rtol={tol:g}", err, wall, 120.0 / wall, 120.0 / cpu, run.stats["n_rhs"], fields, same))
     return rows
 
 
@@ -221,13 +245,13 @@ def runs_table() -> None:
 def integrators_table() -> None:
     print("120 s in the sea (default grid) by integrator, tension error against dopri5 rtol 1e-9 (>= 300x at 1%?)")
     print("| setting | tension error | wall s | x real time | x real time (CPU) | CPU ratio to dopri5 1e-6 | rhs "
-          "| 3 runs identical |")  # fmt: skip
-    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
+          "| field evaluations | per rhs | 4 runs identical |")  # fmt: skip
+    print("| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | --- |")
     rows = cheapest_at_one_percent()
     base = rows[0][4]
-    for name, err, wall, factor, cpu_factor, nrhs, same in rows:
+    for name, err, wall, factor, cpu_factor, nrhs, fields, same in rows:
         print(f"| {name} | {err * 100:.3f}% | {wall:.3f} | {factor:.0f} | {cpu_factor:.0f} | {cpu_factor / base:.2f} "
-              f"| {nrhs} | {same} |")  # fmt: skip
+              f"| {nrhs} | {fields:.0f} | {fields / nrhs:.3f} | {same} |")  # fmt: skip
     print()
 
 

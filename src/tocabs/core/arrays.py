@@ -49,6 +49,7 @@ from tocabs.core.layout import (
     SEA_INTERVAL,
     SEA_RAMP,
     SEA_RAO_DT,
+    SEA_RING,
     SEA_SIZE,
     SEA_TRACK_DT,
     SEA_Z,
@@ -123,7 +124,7 @@ Work.__doc__ = (
     "tension-only links' slack record, accumulated over a run by the stepper; rl_mass (N+1,), rl_vel and rl_acc "
     "(N+1, 3) the re-lock test's node masses and summed chord rates and accelerations (tocabs.core.relock.quiet). "
     "sea_now (P, SN_SIZE): the sea at the "
-    "kinematics points, sea_node (2, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
+    "kinematics points, sea_node (SEA_RING, P, SC_SIZE) and sea_t (ST_SIZE,) its grid values kept between evaluations, "
     "sea_pts (P, 6) the points' positions and velocities (tocabs.core.waves; P = 0 without waves); madd, minv "
     "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rb_bed (R, 4) each "
     "rigid body's seabed normal force and friction (x, y, z in R), N (tocabs.core.contact.rigid_contact); rb_mi "
@@ -340,7 +341,7 @@ def sea_work(m: Arrays) -> dict[str, np.ndarray]:
     npts = 0 if m.wave.shape[0] == 0 else m.lay.n_links + m.body_props.shape[0] + m.lay.n_rigid
     t = np.full(ST_SIZE, -np.inf)
     t[ST_EVALS] = 0.0
-    return {"sea_now": np.zeros((npts, SN_SIZE)), "sea_node": np.zeros((2, npts, SC_SIZE)), "sea_t": t,
+    return {"sea_now": np.zeros((npts, SN_SIZE)), "sea_node": np.zeros((SEA_RING, npts, SC_SIZE)), "sea_t": t,
             "sea_pts": np.zeros((npts, 6))}  # fmt: skip
 
 

@@ -197,10 +197,13 @@ TRK_POS, TRK_VEL, TRK_SIZE = 0, 2, 4
 # wk.sea_now (P, SN_SIZE): surface elevation above the point m (up), water velocity (3) m/s and
 # acceleration (3) m/s^2 in R
 SN_ETA, SN_VEL, SN_ACC, SN_SIZE = 0, 1, 4, 7
-# the kinematics at two grid times, wk.sea_node (2, P, SC_SIZE): SN values, then their rates along the point's path
+# the kinematics at the last SEA_RING grid times, wk.sea_node (SEA_RING, P, SC_SIZE), grid time i h in slot
+# i % SEA_RING: SN values, then their rates along the point's path
+SEA_RING = 8
 SC_RATE, SC_SIZE = 7, 14
-# wk.sea_t (ST_SIZE,): the two grid times held in wk.sea_node s, evaluations of the wave field so far
-ST_T0, ST_T1, ST_EVALS, ST_SIZE = 0, 1, 2, 3
+# wk.sea_t (ST_SIZE,): the grid time s held in each slot of wk.sea_node (from ST_T0), evaluations of the wave
+# field so far
+ST_T0, ST_EVALS, ST_SIZE = 0, SEA_RING, SEA_RING + 1
 # point bodies on the seabed sb_body (P, SBB_SIZE): half the body's vertical extent m (its lowest point
 # below its node), contact stiffness N/m and damping N s/m (0: the body does not touch)
 SBB_EXTENT, SBB_K, SBB_C, SBB_SIZE = 0, 1, 2, 3

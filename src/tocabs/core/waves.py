@@ -11,7 +11,8 @@ A point's horizontal position in R is the ship's track (M's origin, :func:`track
 turned by the heading plus the point's position relative to the tow point, so no kilometres of track enter
 the state. The kinematics are evaluated at a grid of times (spacing SEA_INTERVAL) at each point's position
 predicted along its velocity, with their rates along that path, and interpolated in between by cubic
-Hermite polynomials: one evaluation of the M x P field per grid time instead of per right-hand side.
+Hermite polynomials: one evaluation of the M x P field per grid time instead of per right-hand side (a ring
+of the last SEA_RING grid times is kept, so evaluations that go back within it evaluate nothing).
 The ramp r(t / SEA_RAMP) multiplies elevation and velocity; the acceleration is that of the ramped field,
 r a + r' u. Components whose depth factor at a point is below DECAY are skipped (the rest are deeper still).
 """
@@ -30,6 +31,7 @@ from tocabs.core.layout import (
     SEA_DEPTH,
     SEA_INTERVAL,
     SEA_RAMP,
+    SEA_RING,
     SEA_TRACK_DT,
     SEA_Z,
     SN_ACC,
@@ -38,7 +40,6 @@ from tocabs.core.layout import (
     SN_VEL,
     ST_EVALS,
     ST_T0,
-    ST_T1,
     TP_POS,
     TP_PSI,
     TRK_POS,
@@ -204,7 +205,9 @@ def _evaluate_node(t, tau, wave, sea, pts, node, stats):
 @njit(cache=True)
 def _sea_now(t, wave, sea, pts, nodes, stats, now):
     """The sea at the points at t into now (P, SN_SIZE): exact (SEA_INTERVAL = 0) or interpolated between the
-    grid times kept in nodes (2, P, SC_SIZE) and stats[ST_T0], stats[ST_T1]; ramp applied."""
+    grid times i h and (i + 1) h around t, kept in the ring nodes (SEA_RING, P, SC_SIZE) at slots i and i + 1
+    modulo SEA_RING (stats[ST_T0 + slot]: the grid time a slot holds), each evaluated when first needed; ramp
+    applied."""
     h = sea[SEA_INTERVAL]
     npts = now.shape[0]
     if h == 0.0:
@@ -213,17 +216,16 @@ def _sea_now(t, wave, sea, pts, nodes, stats, now):
             for i in range(SN_SIZE):
                 now[p, i] = nodes[0, p, i]
     else:
-        t0 = math.floor(t / h) * h
-        t1 = t0 + h
-        if stats[ST_T0] != t0 or stats[ST_T1] != t1:
-            if stats[ST_T1] == t0:
-                nodes[0, :, :] = nodes[1]
-            else:
-                _evaluate_node(t, t0, wave, sea, pts, nodes[0], stats)
-            _evaluate_node(t, t1, wave, sea, pts, nodes[1], stats)
-            stats[ST_T0], stats[ST_T1] = t0, t1
+        i0 = math.floor(t / h)
+        t0 = i0 * h
+        s0 = int(i0) % SEA_RING
+        s1 = (s0 + 1) % SEA_RING
+        for slot, tau in ((s0, t0), (s1, (i0 + 1) * h)):
+            if stats[ST_T0 + slot] != tau:
+                _evaluate_node(t, tau, wave, sea, pts, nodes[slot], stats)
+                stats[ST_T0 + slot] = tau
         h00, h10, h01, h11 = _hermite((t - t0) / h)
-        n0, n1 = nodes[0], nodes[1]
+        n0, n1 = nodes[s0], nodes[s1]
         for p in range(npts):
             for i in range(SN_SIZE):
                 now[p, i] = (h00 * n0[p, i] + h10 * h * n0[p, SC_RATE + i] + h01 * n1[p, i]
@@ -243,8 +245,10 @@ def _sea_now(t, wave, sea, pts, nodes, stats, now):
 def sea_state(t, y, m, wk):
     """The sea at every kinematics point at time t into wk.sea_now (P, SN_SIZE) (layout SN_*, ramp applied).
 
-    Needs wk.pos, wk.vel and wk.tp of this evaluation. With SEA_INTERVAL = h > 0 the two grid times around t
-    are kept in wk.sea_node / wk.sea_t and re-evaluated only when t leaves their interval.
+    Needs wk.pos, wk.vel and wk.tp of this evaluation. With SEA_INTERVAL = h > 0 the grid times are kept in the
+    ring wk.sea_node / wk.sea_t (the last SEA_RING of them, by grid index): each is evaluated once, when first
+    needed, and reused by later evaluations at earlier or later times (outputs inside a step, stages, the
+    steps after a rejection).
     """
     _points(t, y, m.lay.q, m.up, m.node_body, m.body_props.shape[0], m.rb_node, m.rb_vec, m.track, m.sea, wk.tp,
             wk.pos, wk.vel, wk.sea_pts)  # fmt: skip
