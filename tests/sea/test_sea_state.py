@@ -11,7 +11,7 @@ import pytest
 import tocabs
 from tocabs import Cable, CableType, Environment, PointBody, Section, Ship, SimulationSettings, System, Waves
 from tocabs.analysis.initial import InitialState
-from tocabs.core.layout import SC_RATE, SC_SIZE, SN_ACC, SN_ETA, SN_VEL
+from tocabs.core.layout import SC_RATE, SC_SIZE, SEA_RING, SN_ACC, SN_ETA, SN_VEL, ST_EVALS
 from tocabs.core.motion import smootherstep
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import evaluate
@@ -201,6 +201,32 @@ def test_the_kinematics_grid_follows_the_exact_field() -> None:
         runs[name] = np.array(vel)
     scale = runs["exact"].std()
     assert np.abs(runs["grid"] - runs["exact"]).max() < 2e-3 * scale
+
+
+def test_the_kinematics_grid_evaluates_each_grid_time_once() -> None:
+    """Self-consistency of the ring of grid times (tocabs.core.waves._sea_now): evaluations that go back within
+    the last SEA_RING grid times (outputs inside a step, stages at earlier times, steps after a rejection)
+    evaluate nothing and give bit-identical kinematics; going back beyond the ring evaluates the two grid times
+    around t again."""
+    system = hanging(Waves(significant_height=2.5, peak_period=9.0, components=50, seed=4, kinematics_interval=0.4),
+                     links=10)  # fmt: skip
+    pr = prepare(system)
+    n = pr.layout.n_links
+    y = InitialState(np.tile([0.0, 0.0, 1.0], (n, 1)), np.zeros((n, 3))).state_vector(pr.layout, 0.0, 0.0)
+
+    def sea_at(t: float) -> np.ndarray:
+        evaluate(t, y, np.zeros_like(y), pr.arrays, pr.drive, pr.work)
+        return pr.work.sea_now.copy()
+
+    first = {t: sea_at(t) for t in (10.05, 10.3, 10.5, 10.9, 11.3)}  # grid times 10.0 to 11.6: five intervals
+    assert pr.work.sea_t[ST_EVALS] == 5
+    for t in (10.5, 10.05, 11.3, 10.3, 10.9):
+        np.testing.assert_array_equal(sea_at(t), first[t])
+    assert pr.work.sea_t[ST_EVALS] == 5
+    sea_at(10.05 + 0.4 * SEA_RING)  # the grid times SEA_RING later take the slots of 10.0 and 10.4
+    assert pr.work.sea_t[ST_EVALS] == 7
+    sea_at(10.05)
+    assert pr.work.sea_t[ST_EVALS] == 9
 
 
 def test_seeds_give_reproducible_seas() -> None:
