@@ -7,8 +7,8 @@ Run: python benchmarks/bench_sea.py          (prints tables; nothing here is a u
    (Hs 2.5 m, Tp 9 s, 200 components) with the kinematics evaluated exactly at every right-hand side
    (kinematics_interval = 0) and with the default time grid, and with the vessel moving in that sea from the
    example RAO table (examples/survey_vessel_rao.csv, tow point 28 m aft) with its motion evaluated exactly
-   and from its tabulated grid; timed inside a compiled loop whose time advances 1 ms per evaluation, as an
-   explicit run's stages do.
+   and from its tabulated grid; timed (CPU time) inside a compiled loop whose time advances 1 ms per
+   evaluation, as an explicit run's stages do.
 2. 120 s of the tow from its steady state (3 m/s, tow point 5 m deep): wall time and real-time factor
    in still water and in the sea (default grids, and exact), and the tow tension's difference between
    the grids and the exact evaluation (std of the difference over the std of the tension).
@@ -72,8 +72,8 @@ def _rhs_loop(count, y, dydt, m, dr, wk):
 
 
 def rhs_cost(system: System, *, exact_vessel: bool = False) -> tuple[float, float]:
-    """Seconds per right-hand side, and wave-field evaluations per right-hand side (exact_vessel: the RAO motion
-    evaluated at every right-hand side instead of from its grid)."""
+    """CPU seconds per right-hand side (the cheapest of five loops), and wave-field evaluations per right-hand side
+    (exact_vessel: the RAO motion evaluated at every right-hand side instead of from its grid)."""
     pr = prepare(system)
     m, dr, wk = pr.arrays, pr.drive, pr.work
     if exact_vessel:
@@ -91,9 +91,9 @@ def rhs_cost(system: System, *, exact_vessel: bool = False) -> tuple[float, floa
     evals = 0.0
     for _ in range(5):
         e0 = wk.sea_t[ST_EVALS] if wk.sea_t.size else 0.0
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         _rhs_loop(count, y, dydt, m, dr, wk)
-        best = min(best, (time.perf_counter() - t0) / count)
+        best = min(best, (time.process_time() - t0) / count)
         evals = ((wk.sea_t[ST_EVALS] if wk.sea_t.size else 0.0) - e0) / count
     return best, evals
 
@@ -218,7 +218,7 @@ def main(parts: list[str]) -> None:
 
 def rhs_table() -> None:
     print("right-hand side of a 50-link tow, 200 components")
-    print("| sea | us per rhs | field evaluations per rhs |")
+    print("| sea | CPU us per rhs | field evaluations per rhs |")
     print("| --- | ---: | ---: |")
     cases = (
         ("still water", tow(None), False),
