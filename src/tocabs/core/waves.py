@@ -11,7 +11,8 @@ A point's horizontal position in R is the ship's track (M's origin, :func:`track
 turned by the heading plus the point's position relative to the tow point, so no kilometres of track enter
 the state. The kinematics are evaluated at a grid of times (spacing SEA_INTERVAL) at each point's position
 predicted along its velocity, with their rates along that path, and interpolated in between by cubic
-Hermite polynomials: one evaluation of the M x P field per grid time instead of per right-hand side.
+Hermite polynomials: one evaluation of the M x P field per grid time instead of per right-hand side (a ring
+of the last SEA_RING grid times is kept, so evaluations that go back within it evaluate nothing).
 The ramp r(t / SEA_RAMP) multiplies elevation and velocity; the acceleration is that of the ramped field,
 r a + r' u. Components whose depth factor at a point is below DECAY are skipped (the rest are deeper still).
 """
@@ -30,6 +31,7 @@ from tocabs.core.layout import (
     SEA_DEPTH,
     SEA_INTERVAL,
     SEA_RAMP,
+    SEA_RING,
     SEA_TRACK_DT,
     SEA_Z,
     SN_ACC,
@@ -38,7 +40,6 @@ from tocabs.core.layout import (
     SN_VEL,
     ST_EVALS,
     ST_T0,
-    ST_T1,
     TP_POS,
     TP_PSI,
     TRK_POS,
@@ -58,6 +59,42 @@ from tocabs.core.vessel import VESSEL_COLUMNS, _hermite, track_at, vessel_exact
 from tocabs.sea.kinematics import wavenumber
 
 DECAY = 1e-6  # depth factor below which a component (and every shorter one) is left out at a point
+# pi / 2 in two parts (fdlibm's pio2_1, 33 bits, and pio2_1t): n * PIO2_HI is exact for |n| < 2^20
+PIO2_HI, PIO2_LO = 1.57079632673412561417e00, 6.07710050650619224932e-11
+LN2_HI, LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10  # ln 2 in two parts (fdlibm)
+_POW2 = 2.0 ** -np.arange(64.0)  # 2^-m
+
+
+@njit(cache=True, inline="always")
+def _sincos(x):
+    """(sin x, cos x) to round-off for |x| < 1.6e6 (phases of runs of days): x = r + n pi / 2, |r| <= pi / 4, and
+    the Taylor series of sin r to r^15 and of cos r to r^16 (truncation below 1e-16). With :func:`_exp_neg`, a
+    field evaluation of the benchmark's 51 points x 200 components costs 399 us of CPU against 462 us with
+    libm's sin, cos and exp (benchmarks/bench_sea.py rhs, on a loaded machine)."""
+    n = math.floor(x * (2.0 / math.pi) + 0.5)
+    r = (x - n * PIO2_HI) - n * PIO2_LO
+    r2 = r * r
+    s = r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0 + r2 * (
+        -1.0 / 39916800.0 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0))))))))  # fmt: skip
+    c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0 + r2 * (-1.0 / 3628800.0
+        + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))))  # fmt: skip
+    q = int(n)
+    swap = (q & 1) != 0
+    sn = c if swap else s
+    cs = s if swap else c
+    return (-sn if (q & 2) != 0 else sn), (-cs if ((q + 1) & 2) != 0 else cs)
+
+
+@njit(cache=True, inline="always")
+def _exp_neg(x):
+    """e^-x to round-off for 0 <= x < 43 (wave_field's k d < -ln DECAY): x = m ln 2 - r, |r| <= ln 2 / 2, and the
+    Taylor series of e^r to r^12 (truncation below 2e-16) times 2^-m."""
+    m = math.floor(x * (1.0 / math.log(2.0)) + 0.5)
+    r = -((x - m * LN2_HI) - m * LN2_LO)
+    p = 1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (
+        1.0 / 5040.0 + r * (1.0 / 40320.0 + r * (1.0 / 362880.0 + r * (1.0 / 3628800.0 + r * (1.0 / 39916800.0
+        + r * (1.0 / 479001600.0))))))))))))  # fmt: skip
+    return p * _POW2[int(m)]
 
 
 @njit(cache=True)
@@ -107,14 +144,14 @@ def wave_field(wave, z_mean, depth, tau, x, y, z, vx, vy, vz, out):
         count = np.searchsorted(wave[:, WV_K], -math.log(DECAY) / d)
     for i in range(count):
         k = wave[i, WV_K]
-        ea = math.exp(-k * d)
+        ea = _exp_neg(k * d)
         eb = wave[i, WV_E2] / ea
         fh = (ea + eb) * wave[i, WV_C]
         fv = (ea - eb) * wave[i, WV_C]
         a, w = wave[i, WV_AMP], wave[i, WV_OMEGA]
         cb, sb = wave[i, WV_COS], wave[i, WV_SIN]
         th = k * (x * cb + y * sb) - w * tau + wave[i, WV_PHASE]
-        c, s = math.cos(th), math.sin(th)
+        s, c = _sincos(th)
         thd = k * (vx * cb + vy * sb) - w
         fhd = fvd = 0.0
         if moving:
@@ -204,7 +241,9 @@ def _evaluate_node(t, tau, wave, sea, pts, node, stats):
 @njit(cache=True)
 def _sea_now(t, wave, sea, pts, nodes, stats, now):
     """The sea at the points at t into now (P, SN_SIZE): exact (SEA_INTERVAL = 0) or interpolated between the
-    grid times kept in nodes (2, P, SC_SIZE) and stats[ST_T0], stats[ST_T1]; ramp applied."""
+    grid times i h and (i + 1) h around t, kept in the ring nodes (SEA_RING, P, SC_SIZE) at slots i and i + 1
+    modulo SEA_RING (stats[ST_T0 + slot]: the grid time a slot holds), each evaluated when first needed; ramp
+    applied."""
     h = sea[SEA_INTERVAL]
     npts = now.shape[0]
     if h == 0.0:
@@ -213,17 +252,16 @@ def _sea_now(t, wave, sea, pts, nodes, stats, now):
             for i in range(SN_SIZE):
                 now[p, i] = nodes[0, p, i]
     else:
-        t0 = math.floor(t / h) * h
-        t1 = t0 + h
-        if stats[ST_T0] != t0 or stats[ST_T1] != t1:
-            if stats[ST_T1] == t0:
-                nodes[0, :, :] = nodes[1]
-            else:
-                _evaluate_node(t, t0, wave, sea, pts, nodes[0], stats)
-            _evaluate_node(t, t1, wave, sea, pts, nodes[1], stats)
-            stats[ST_T0], stats[ST_T1] = t0, t1
+        i0 = math.floor(t / h)
+        t0 = i0 * h
+        s0 = int(i0) % SEA_RING
+        s1 = (s0 + 1) % SEA_RING
+        for slot, tau in ((s0, t0), (s1, (i0 + 1) * h)):
+            if stats[ST_T0 + slot] != tau:
+                _evaluate_node(t, tau, wave, sea, pts, nodes[slot], stats)
+                stats[ST_T0 + slot] = tau
         h00, h10, h01, h11 = _hermite((t - t0) / h)
-        n0, n1 = nodes[0], nodes[1]
+        n0, n1 = nodes[s0], nodes[s1]
         for p in range(npts):
             for i in range(SN_SIZE):
                 now[p, i] = (h00 * n0[p, i] + h10 * h * n0[p, SC_RATE + i] + h01 * n1[p, i]
@@ -243,8 +281,10 @@ def _sea_now(t, wave, sea, pts, nodes, stats, now):
 def sea_state(t, y, m, wk):
     """The sea at every kinematics point at time t into wk.sea_now (P, SN_SIZE) (layout SN_*, ramp applied).
 
-    Needs wk.pos, wk.vel and wk.tp of this evaluation. With SEA_INTERVAL = h > 0 the two grid times around t
-    are kept in wk.sea_node / wk.sea_t and re-evaluated only when t leaves their interval.
+    Needs wk.pos, wk.vel and wk.tp of this evaluation. With SEA_INTERVAL = h > 0 the grid times are kept in the
+    ring wk.sea_node / wk.sea_t (the last SEA_RING of them, by grid index): each is evaluated once, when first
+    needed, and reused by later evaluations at earlier or later times (outputs inside a step, stages, the
+    steps after a rejection).
     """
     _points(t, y, m.lay.q, m.up, m.node_body, m.body_props.shape[0], m.rb_node, m.rb_vec, m.track, m.sea, wk.tp,
             wk.pos, wk.vel, wk.sea_pts)  # fmt: skip
