@@ -15,7 +15,7 @@ from tocabs.core.layout import SC_RATE, SC_SIZE, SEA_RING, SN_ACC, SN_ETA, SN_VE
 from tocabs.core.motion import smootherstep
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import evaluate
-from tocabs.core.waves import DECAY, _exp_neg, _sincos, ship_track, track_at, wave_arrays, wave_field
+from tocabs.core.waves import ship_track, track_at, wave_arrays, wave_field
 from tocabs.sea import WaveComponents, wavenumber
 
 G = 9.81
@@ -64,17 +64,6 @@ def test_kernel_kinematics_against_the_closed_forms(depth: float) -> None:
         assert out[SN_ETA] == pytest.approx(eta, abs=1e-13)
         np.testing.assert_allclose(out[SN_VEL : SN_VEL + 3], vel, rtol=1e-12, atol=1e-14)
         np.testing.assert_allclose(out[SN_ACC : SN_ACC + 3], acc, rtol=1e-12, atol=1e-14)
-
-
-def test_the_kernels_sine_cosine_and_exponential_are_libms_to_round_off() -> None:
-    """wave_field's own sin, cos (phases of runs of days) and e^-x (0 <= k d < -ln DECAY) against libm: within 2
-    ulp of 1 (measured 1 ulp: 2.2e-16 absolute for sin and cos, 3.3e-16 relative for e^-x)."""
-    phases = np.concatenate([np.linspace(-2000.0, 2000.0, 40001), np.linspace(-1.5e6, 1.5e6, 3001), [0.0, math.pi]])
-    for x in phases:
-        s, c = _sincos(x)
-        assert abs(s - math.sin(x)) <= 4.5e-16 and abs(c - math.cos(x)) <= 4.5e-16, x
-    for x in np.linspace(0.0, -math.log(DECAY), 20001):
-        assert abs(_exp_neg(x) / math.exp(-x) - 1.0) <= 4.5e-16, x
 
 
 def test_rates_along_a_moving_path_are_the_derivatives() -> None:

@@ -59,41 +59,6 @@ from tocabs.core.vessel import VESSEL_COLUMNS, _hermite, track_at, vessel_exact
 from tocabs.sea.kinematics import wavenumber
 
 DECAY = 1e-6  # depth factor below which a component (and every shorter one) is left out at a point
-# pi / 2 in two parts (fdlibm's pio2_1, 33 bits, and pio2_1t): n * PIO2_HI is exact for |n| < 2^20
-PIO2_HI, PIO2_LO = 1.57079632673412561417e00, 6.07710050650619224932e-11
-LN2_HI, LN2_LO = 6.93147180369123816490e-01, 1.90821492927058770002e-10  # ln 2 in two parts (fdlibm)
-_POW2 = 2.0 ** -np.arange(64.0)  # 2^-m
-
-
-@njit(cache=True, inline="always")
-def _sincos(x):
-    """(sin x, cos x) to round-off for |x| < 1.6e6 (phases of runs of days): x = r + n pi / 2, |r| <= pi / 4, and
-    the Taylor series of sin r to r^15 and of cos r to r^16 (truncation below 1e-16). With :func:`_exp_neg`, a
-    field evaluation (wave_field at every point) costs ~0.6 of what it does with libm's sin, cos and exp."""
-    n = math.floor(x * (2.0 / math.pi) + 0.5)
-    r = (x - n * PIO2_HI) - n * PIO2_LO
-    r2 = r * r
-    s = r * (1.0 + r2 * (-1.0 / 6.0 + r2 * (1.0 / 120.0 + r2 * (-1.0 / 5040.0 + r2 * (1.0 / 362880.0 + r2 * (
-        -1.0 / 39916800.0 + r2 * (1.0 / 6227020800.0 + r2 * (-1.0 / 1307674368000.0))))))))  # fmt: skip
-    c = 1.0 + r2 * (-0.5 + r2 * (1.0 / 24.0 + r2 * (-1.0 / 720.0 + r2 * (1.0 / 40320.0 + r2 * (-1.0 / 3628800.0
-        + r2 * (1.0 / 479001600.0 + r2 * (-1.0 / 87178291200.0 + r2 * (1.0 / 20922789888000.0))))))))  # fmt: skip
-    q = int(n)
-    swap = (q & 1) != 0
-    sn = c if swap else s
-    cs = s if swap else c
-    return (-sn if (q & 2) != 0 else sn), (-cs if ((q + 1) & 2) != 0 else cs)
-
-
-@njit(cache=True, inline="always")
-def _exp_neg(x):
-    """e^-x to round-off for 0 <= x < 43 (wave_field's k d < -ln DECAY): x = m ln 2 - r, |r| <= ln 2 / 2, and the
-    Taylor series of e^r to r^12 (truncation below 2e-16) times 2^-m."""
-    m = math.floor(x * (1.0 / math.log(2.0)) + 0.5)
-    r = -((x - m * LN2_HI) - m * LN2_LO)
-    p = 1.0 + r * (1.0 + r * (0.5 + r * (1.0 / 6.0 + r * (1.0 / 24.0 + r * (1.0 / 120.0 + r * (1.0 / 720.0 + r * (
-        1.0 / 5040.0 + r * (1.0 / 40320.0 + r * (1.0 / 362880.0 + r * (1.0 / 3628800.0 + r * (1.0 / 39916800.0
-        + r * (1.0 / 479001600.0))))))))))))  # fmt: skip
-    return p * _POW2[int(m)]
 
 
 @njit(cache=True)
@@ -143,14 +108,14 @@ def wave_field(wave, z_mean, depth, tau, x, y, z, vx, vy, vz, out):
         count = np.searchsorted(wave[:, WV_K], -math.log(DECAY) / d)
     for i in range(count):
         k = wave[i, WV_K]
-        ea = _exp_neg(k * d)
+        ea = math.exp(-k * d)
         eb = wave[i, WV_E2] / ea
         fh = (ea + eb) * wave[i, WV_C]
         fv = (ea - eb) * wave[i, WV_C]
         a, w = wave[i, WV_AMP], wave[i, WV_OMEGA]
         cb, sb = wave[i, WV_COS], wave[i, WV_SIN]
         th = k * (x * cb + y * sb) - w * tau + wave[i, WV_PHASE]
-        s, c = _sincos(th)
+        c, s = math.cos(th), math.sin(th)
         thd = k * (vx * cb + vy * sb) - w
         fhd = fvd = 0.0
         if moving:
