@@ -67,3 +67,21 @@ def test_silent_for_short_compiles_and_other_packages(notice, monkeypatch, caplo
         time.sleep(0.1)
     assert messages(caplog) == []
     assert notice.depth == 0
+
+
+def test_inner_kernel_runs_from_kernels_and_refuses_python() -> None:
+    """An inner kernel (no Python entry) gives a kernel that calls it the same result as its Python
+    function, and a call from Python is a TypeError naming it, not a crash."""
+
+    def twice(x):
+        return 2.0 * x
+
+    helper = compiling.inner(twice)
+
+    @numba.njit(cache=False)
+    def outer(x):
+        return helper(x) + 1.0
+
+    assert outer(3.0) == twice(3.0) + 1.0
+    with pytest.raises(TypeError, match="twice is called only from compiled kernels"):
+        helper(3.0)

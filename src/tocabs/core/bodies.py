@@ -22,6 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
+from tocabs.core.compiling import inner
 from tocabs.core.contact import rigid_contact
 from tocabs.core.floating import hull_submergence
 from tocabs.core.layout import (
@@ -259,7 +260,7 @@ def body_forces(t, m, dr, wk, y):
                 tau[i] += frac * (ma[i, 0] * a0 + ma[i, 1] * a1 + ma[i, 2] * a2)
 
 
-@njit(cache=True)
+@inner
 def _mass_matrices(m, wk, r, medium, frac, sc):
     """wk.rb_mi[r] = (M_RB + sc M_A)^-1 and wk.rb_wj[r] = C M^-1 C^T of rigid body r: the model's own in water
     or air, computed where the hull is partly submerged (0 < frac < 1; sc its density over the water's)."""
@@ -285,7 +286,7 @@ def _mass_matrices(m, wk, r, medium, frac, sc):
     wk.rb_wj[r] = c @ mi @ c.T
 
 
-@njit(cache=True)
+@inner
 def joint_matrix_rows(m, wk, r, u, diag, val):
     """Matrix part of rigid body r's three joint-force rows: K_FF = mu_b I + R W R^T, coupling -mu_b u_j t_j."""
     b = m.rb_node[r]
@@ -313,7 +314,7 @@ def joint_matrix_rows(m, wk, r, u, diag, val):
         val[pos[i]] = -mub * u[j, i]
 
 
-@njit(cache=True)
+@inner
 def body_joint_rows(m, wk, y, u, diag, val, rhs):
     """Add the three joint-force equations of each rigid body to the tension system (after assemble)."""
     for r in range(m.rb_node.shape[0]):
@@ -345,7 +346,7 @@ def body_joint_rows(m, wk, y, u, diag, val, rhs):
             rhs[c + i] = rot[i, 0] * e0 + rot[i, 1] * e1 + rot[i, 2] * e2 - mub * wk.q[b, i]
 
 
-@njit(cache=True)
+@inner
 def body_accelerations(m, wk, y, dydt, ten):
     """Joint forces into the node accelerations' numerators, and q', omega' of every rigid body."""
     for r in range(m.rb_node.shape[0]):

@@ -6,6 +6,11 @@ compilation that the cache could not serve as a ``numba:compile`` event (a cache
 a listener starts a one-second timer at the first such event of a tocabs kernel and, if compiling
 still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
 hides it). The line is logged at most once per process.
+
+:func:`inner` compiles a kernel that only other kernels call. numba gives every kernel a Python entry
+that unboxes its arguments, and for the Arrays and Work records (some 110 arrays) that entry is most of
+a small kernel's compile time (about 5 s of 6 s for a ten-line loop over the anchors); an inner kernel
+has none, and calling it from Python raises TypeError instead of crashing.
 """
 
 from __future__ import annotations
@@ -14,6 +19,7 @@ import logging
 import threading
 
 from numba.core import event
+from numba.core.registry import CPUDispatcher
 
 log = logging.getLogger("tocabs")
 DELAY = 1.0  # s of compiling before the line is logged
@@ -58,3 +64,18 @@ def _ours(ev: event.Event) -> bool:
 
 NOTICE = _Notice()
 event.register("numba:compile", NOTICE)
+
+
+class _InnerDispatcher(CPUDispatcher):
+    """A kernel compiled without a Python entry: only compiled kernels call it."""
+
+    def __call__(self, *args, **kwargs):
+        raise TypeError(f"{self.py_func.__qualname__} is called only from compiled kernels (it has no Python entry)")
+
+
+def inner(func):
+    """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring)."""
+    options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+    dispatcher = _InnerDispatcher(func, targetoptions=options)
+    dispatcher.enable_caching()
+    return dispatcher

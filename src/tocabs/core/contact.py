@@ -37,6 +37,7 @@ import math
 import numpy as np
 from numba import njit
 
+from tocabs.core.compiling import inner
 from tocabs.core.layout import (
     ANC_C,
     ANC_K,
@@ -147,7 +148,7 @@ def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
     return f * wx, f * wy, f * wz
 
 
-@njit(cache=True)
+@inner
 def _seabed(t, m, wk, u, n, bed):
     sb = m.seabed
     lump = wk.bed_lump
@@ -218,7 +219,7 @@ def _seabed(t, m, wk, u, n, bed):
         bed[node, 4] += fz
 
 
-@njit(cache=True)
+@inner
 def rigid_contact(t, m, wk, r, om, tau):
     """Add the seabed's force and moment on rigid body r's hull to tau (6,), body axes about the mass
     centre; its total normal force and friction (R axes) into wk.rb_bed[r] (zeros off the seabed).
@@ -291,7 +292,7 @@ def rigid_contact(t, m, wk, r, om, tau):
         tau[5] += q0 * f1 - q1 * f0
 
 
-@njit(cache=True)
+@inner
 def _anchors(m, wk):
     psi = wk.tp[TP_PSI]
     c, s = math.cos(psi), math.sin(psi)

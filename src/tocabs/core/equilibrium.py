@@ -22,6 +22,7 @@ import numpy as np
 from numba import njit
 
 from tocabs.core.bodies import body_forces
+from tocabs.core.compiling import inner
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     BODY_COORDS,
@@ -35,7 +36,7 @@ from tocabs.core.layout import (
 )
 from tocabs.core.loads import node_loads
 from tocabs.core.motion import frame_motion
-from tocabs.core.rhs import evaluate, kinematics, make_outputs, sample
+from tocabs.core.rhs import evaluate, kinematics, make_outputs, sample_inner
 
 Probe = namedtuple("Probe", "y dydt out")
 Probe.__doc__ = (
@@ -118,7 +119,7 @@ def respond(t, y0, basis, z, m, dr, wk, pb, f):
     n, nq = lay.n_links, lay.nq
     embed(y0, basis, z, lay, pb.y)
     if f.shape[0] > nq:
-        sample(t, pb.y, pb.dydt, m, dr, wk, pb.out, np.int64(0))  # not the literal 0: the steppers' int64 compile
+        sample_inner(t, pb.y, pb.dydt, m, dr, wk, pb.out, np.int64(0))  # not the literal 0: the steppers' int64 compile
         rl = response_layout(n, lay.n_rigid)
         o = pb.out
         tow = o.tow[0]
@@ -184,7 +185,7 @@ def _perpendicular(u, e1, e2):
     e2[2] = u[0] * e1[1] - u[1] * e1[0]
 
 
-@njit(cache=True)
+@inner
 def _half_load(m, wk, j, u, za, vel_tow, lb, out):
     """Half of link j's load (what it puts on each end node) with direction u (3,), upper end at depth za.
 
@@ -214,7 +215,7 @@ def _turn(u, e1, e2, b1, b2, out):
         out[i] = c * u[i] + s * (b1 * e1[i] + b2 * e2[i])
 
 
-@njit(cache=True)
+@inner
 def _link_residual(m, wk, j, other, u, e1, e2, za, vel_tow, lb, h, r):
     """Tangential misalignment r (2,) of u with the force other + half-load(u) its lower node needs."""
     _half_load(m, wk, j, u, za, vel_tow, lb, h)
@@ -224,7 +225,7 @@ def _link_residual(m, wk, j, other, u, e1, e2, za, vel_tow, lb, h, r):
     r[1] = (g0 * e2[0] + g1 * e2[1] + g2 * e2[2]) / gn - (u[0] * e2[0] + u[1] * e2[1] + u[2] * e2[2])
 
 
-@njit(cache=True)
+@inner
 def _solve_link(m, wk, j, other, u, za, vel_tow, lb):
     """Turn u (3,) in place to the direction of the force its lower node carries: other + half-load(u).
 
@@ -272,7 +273,7 @@ def _solve_link(m, wk, j, other, u, za, vel_tow, lb):
             break
 
 
-@njit(cache=True)
+@inner
 def _body_moment(t, m, dr, wk, y, r, out):
     """Moment (3,) about the attachment point of all loads on rigid body r at rest (body axes)."""
     body_forces(t, m, dr, wk, y)
@@ -283,7 +284,7 @@ def _body_moment(t, m, dr, wk, y, r, out):
     out[2] = f[5] - (ax * f[1] - ay * f[0])
 
 
-@njit(cache=True)
+@inner
 def _trim(t, m, dr, wk, y, r):
     """Turn rigid body r (its quaternion in y) to where the moment about its attachment vanishes.
 

@@ -18,6 +18,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass
 from tocabs.core.bodies import _cross, joint_matrix_rows
+from tocabs.core.compiling import inner
 from tocabs.core.layout import HARM_AMP, HARM_RAMP, HARM_START, JOINT, RB_ATTACH, TP_SIZE, TP_VEL
 from tocabs.core.motion import tow_point
 from tocabs.core.rhs import evaluate
@@ -34,7 +35,7 @@ def jumps_at(harm, t):
     return False
 
 
-@njit(cache=True)
+@inner
 def tow_velocity_jump(t, m, dv):
     """dv (3,): the tow point's velocity in R just after t less just before, from the harmonics with ramp 0 starting
     at t (their amplitudes set to zero give the velocity before). Returns whether any starts at t."""
@@ -54,8 +55,8 @@ def tow_velocity_jump(t, m, dv):
     return True
 
 
-@njit(cache=True)
-def apply_jumps(t, y, m, dr, wk):
+@inner
+def apply_jumps_inner(t, y, m, dr, wk):
     """Apply the impulse of every ramp-0 harmonic starting at t to the state y (in place).
 
     Leaves the impulsive tensions (N s) and joint impulses (R frame, N s) in wk.t. Returns whether y changed.
@@ -120,3 +121,9 @@ def apply_jumps(t, y, m, dr, wk):
         for i in range(3):
             y[lay.w + 3 * j + i] += (dv[j + 1, i] - dv[a, i]) * inv
     return True
+
+
+@njit(cache=True)
+def apply_jumps(t, y, m, dr, wk):
+    """:func:`apply_jumps_inner` called from Python (kernels call apply_jumps_inner, which has no Python entry)."""
+    return apply_jumps_inner(t, y, m, dr, wk)

@@ -35,10 +35,11 @@ from __future__ import annotations
 
 from numba import njit
 
+from tocabs.core.compiling import inner
 from tocabs.core.layout import LP_EA, RB_MASS, SL_FREE, SL_MODE, SL_PRESTRETCH, SL_SIZE, SL_STRETCH
 
 
-@njit(cache=True)
+@inner
 def quiet(y, m, wk, tol):
     """Whether some tension-only links are free, all of them taut, and the axial motion has settled (module docstring),
     from the work arrays of the state y (the accepted step's last stage: tensions wk.t, chord rates wk.lrate

@@ -20,6 +20,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
 from tocabs.core.bodies import body_accelerations, body_forces, body_joint_rows
+from tocabs.core.compiling import inner
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     RB_OUT,
@@ -164,8 +165,8 @@ def evaluate(t, y, dydt, m, dr, wk):
             dw[j, i] = (acc[b, i] - acc[a, i] - wk.lacc[j] * u[j, i] - 2.0 * wk.lrate[j] * w[j, i]) * inv
 
 
-@njit(cache=True)
-def sample(t, y, dydt, m, dr, wk, out, i):
+@inner
+def sample_inner(t, y, dydt, m, dr, wk, out, i):
     """Outputs at time t into row i of out (:data:`Outputs`); dydt receives the derivative.
 
     The tow-point force is what the cable exerts on the ship: the tensions of the links leaving the
@@ -241,3 +242,9 @@ def sample(t, y, dydt, m, dr, wk, out, i):
             rec[RB_OUT_OMEGA + k] = y[m.lay.omega + 3 * r + k]
             rec[RB_OUT_FORCE + k] = wk.rb_fb[r, k]
     out.defl[i, :] = wk.srf_defl
+
+
+@njit(cache=True)
+def sample(t, y, dydt, m, dr, wk, out, i):
+    """:func:`sample_inner` called from Python (kernels call sample_inner, which has no Python entry)."""
+    sample_inner(t, y, dydt, m, dr, wk, out, i)

@@ -31,6 +31,7 @@ from __future__ import annotations
 
 from numba import njit
 
+from tocabs.core.compiling import inner
 from tocabs.core.layout import (
     LP_BA,
     LP_EA,
@@ -162,8 +163,8 @@ def stretch_rates(m, wk, w, dydt):
             dydt[k + SL_RATE] = 0.0
 
 
-@njit(cache=True)
-def after_step(t, h, y, m, wk):
+@inner
+def after_step_inner(t, h, y, m, wk):
     """After an accepted step to time t of length h: when a taut or locked tension-only link's tension (wk.t,
     from the step's last stage, evaluated at t) turned negative, free every one that is not free (module
     docstring; a locked one keeps its chord, rate and natural length); else, when the free ones are taut and the
@@ -218,3 +219,9 @@ def after_step(t, h, y, m, wk):
             rec[SREC_EPISODES] += 1.0
         rec[SREC_NOW] = 1.0 if slack else 0.0
     return changed
+
+
+@njit(cache=True)
+def after_step(t, h, y, m, wk):
+    """:func:`after_step_inner` called from Python (kernels call after_step_inner, which has no Python entry)."""
+    return after_step_inner(t, h, y, m, wk)

@@ -20,10 +20,11 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from tocabs.core.impulse import apply_jumps
+from tocabs.core.compiling import inner
+from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
-from tocabs.core.rhs import evaluate, sample
-from tocabs.core.slack import after_step
+from tocabs.core.rhs import evaluate, sample_inner
+from tocabs.core.slack import after_step_inner
 
 OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH, INTERRUPTED = 0, 1, 2, 3, 4, 5  # tocabs.analysis.status
 DRIFT_LIMIT = 0.05
@@ -167,12 +168,12 @@ def accept(ynew, lay, stats):
     return OK
 
 
-@njit(cache=True)
+@inner
 def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc):
-    """:func:`tocabs.core.rhs.sample` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
+    """:func:`tocabs.core.rhs.sample_inner` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
     and i + 1 rows after. Returns False when a tension came out non-finite."""
     sc[MEM_T] = t
-    sample(t, y, dydt, m, dr, wk, out, i)
+    sample_inner(t, y, dydt, m, dr, wk, out, i)
     stats[STAT_RHS] += 1
     for j in range(m.lay.n_links):
         if not math.isfinite(out.ten[i, j]):
@@ -272,11 +273,11 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
             y[:] = ynew
             t = t_end if last else t + hs
             if last:  # a ramp-0 harmonic starting here: its velocity jump by impulse (k[0] is re-evaluated)
-                apply_jumps(t, y, m, dr, wk)
+                apply_jumps_inner(t, y, m, dr, wk)
             # first-same-as-last: the last stage was evaluated at (t, ynew) before the projection, which
             # moved ynew by at most `drift` (~1e-9): within the tolerance, so it is reused
             have_k0 = fsal and not last
-            if lay.n_slack > 0 and after_step(t, hs, y, m, wk):
+            if lay.n_slack > 0 and after_step_inner(t, hs, y, m, wk):
                 have_k0 = False
             if have_k0:
                 k[0, :] = k[s - 1]
