@@ -10,7 +10,10 @@ hides it). The line is logged at most once per process.
 :func:`inner` compiles a kernel that only other kernels call. numba gives every kernel a Python entry
 that unboxes its arguments, and for the Arrays and Work records (some 110 arrays) that entry is most of
 a small kernel's compile time (about 5 s of 6 s for a ten-line loop over the anchors); an inner kernel
-has none, and calling it from Python raises TypeError instead of crashing.
+has none, and calling it from Python raises TypeError instead of crashing. :func:`inlined` is an inner
+kernel whose body numba inlines into each caller: a kernel that calls the right-hand side
+(tocabs.core.rhs.evaluate) links evaluate's code into its own and optimises and emits it again (10-20 s),
+so the helpers between evaluate and the steppers are inlined rather than kernels of their own.
 """
 
 from __future__ import annotations
@@ -73,9 +76,14 @@ class _InnerDispatcher(CPUDispatcher):
         raise TypeError(f"{self.py_func.__qualname__} is called only from compiled kernels (it has no Python entry)")
 
 
-def inner(func):
+def inner(func, inline: str = "never"):
     """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring)."""
-    options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True}
+    options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True, "inline": inline}
     dispatcher = _InnerDispatcher(func, targetoptions=options)
     dispatcher.enable_caching()
     return dispatcher
+
+
+def inlined(func):
+    """``func`` as an inner kernel that numba inlines into each kernel calling it (module docstring)."""
+    return inner(func, inline="always")

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inner
+from tocabs.core.compiling import inlined
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
 from tocabs.core.rhs import evaluate, sample_inner
@@ -168,7 +168,7 @@ def accept(ynew, lay, stats):
     return OK
 
 
-@inner
+@inlined
 def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc):
     """:func:`tocabs.core.rhs.sample_inner` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
     and i + 1 rows after. Returns False when a tension came out non-finite."""
