@@ -127,8 +127,8 @@ def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, de
     tau[5] += mz
 
 
-@njit(cache=True)
-def body_forces(t, m, dr, wk, y):
+@inner
+def body_forces_inner(t, m, dr, wk, y):
     """Kinematics and the cable-free generalized force f0 (body axes) of every rigid body.
 
     Fills wk.rb_rot (R, 3, 3), wk.rb_cg (mass-centre position from the tow point, R axes), wk.rb_vg
@@ -383,3 +383,9 @@ def body_accelerations(m, wk, y, dydt, ten):
         dydt[kw] = nud[3]
         dydt[kw + 1] = nud[4]
         dydt[kw + 2] = nud[5]
+
+
+@njit(cache=True)
+def body_forces(t, m, dr, wk, y):
+    """:func:`body_forces_inner` called from Python (kernels call body_forces_inner, which has no Python entry)."""
+    body_forces_inner(t, m, dr, wk, y)

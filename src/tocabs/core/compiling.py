@@ -1,10 +1,11 @@
 """One line on the ``tocabs`` logger when numba compiles tocabs' kernels for longer than a second.
 
-The first run after an install (or after the core's sources changed) compiles the kernels, about a
-minute with nothing else to show; later runs load them from the on-disk cache. numba announces each
-compilation that the cache could not serve as a ``numba:compile`` event (a cache hit sends none), so
-a listener starts a one-second timer at the first such event of a tocabs kernel and, if compiling
-still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
+The first run after an install (or after the core's sources changed) compiles the kernels, a few
+minutes with nothing else to show (a fresh ``tocabs demo``: 310 s of CPU, 301 s of it compiling, on a
+loaded 2-core machine; benchmarks/bench_compile.py); later runs load them from the on-disk cache.
+numba announces each compilation that the cache could not serve as a ``numba:compile`` event (a cache
+hit sends none), so a listener starts a one-second timer at the first such event of a tocabs kernel
+and, if compiling still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
 hides it). The line is logged at most once per process.
 
 :func:`inner` compiles a kernel that only other kernels call. numba gives every kernel a Python entry
@@ -26,7 +27,7 @@ from numba.core.registry import CPUDispatcher
 
 log = logging.getLogger("tocabs")
 DELAY = 1.0  # s of compiling before the line is logged
-MESSAGE = "compiling kernels, once (several minutes on a fresh install; later runs load them from the cache)"
+MESSAGE = "compiling kernels, once (a few minutes on a fresh install; later runs load them from the cache)"
 
 
 class _Notice(event.Listener):

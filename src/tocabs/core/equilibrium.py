@@ -21,8 +21,8 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from tocabs.core.bodies import body_forces
-from tocabs.core.compiling import inner
+from tocabs.core.bodies import body_forces_inner
+from tocabs.core.compiling import inlined, inner
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     BODY_COORDS,
@@ -273,10 +273,10 @@ def _solve_link(m, wk, j, other, u, za, vel_tow, lb):
             break
 
 
-@inner
+@inlined
 def _body_moment(t, m, dr, wk, y, r, out):
     """Moment (3,) about the attachment point of all loads on rigid body r at rest (body axes)."""
-    body_forces(t, m, dr, wk, y)
+    body_forces_inner(t, m, dr, wk, y)
     f = wk.rb_f0[r]
     ax, ay, az = m.rb_vec[r, RB_ATTACH, 0], m.rb_vec[r, RB_ATTACH, 1], m.rb_vec[r, RB_ATTACH, 2]
     out[0] = f[3] - (ay * f[2] - az * f[1])
@@ -369,7 +369,7 @@ def sweep(t, y, m, dr, wk, max_sweeps, tol):
         for r in range(nr):
             change = max(change, _trim(t, m, dr, wk, y, r))
         if nr > 0:
-            body_forces(t, m, dr, wk, y)
+            body_forces_inner(t, m, dr, wk, y)
         for r in range(nr):  # the body pushes its node with the force f0 it cannot hold itself (R axes)
             b = m.rb_node[r]
             rot = wk.rb_rot[r]

@@ -19,7 +19,7 @@ import numpy as np
 from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
-from tocabs.core.bodies import body_accelerations, body_forces, body_joint_rows
+from tocabs.core.bodies import body_accelerations, body_forces_inner, body_joint_rows
 from tocabs.core.compiling import inlined
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
@@ -126,7 +126,7 @@ def evaluate(t, y, dydt, m, dr, wk):
     else:
         assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     if m.rb_node.shape[0] > 0:
-        body_forces(t, m, dr, wk, y)
+        body_forces_inner(t, m, dr, wk, y)
         body_joint_rows(m, wk, y, u, wk.diag, wk.val, wk.rhs)
     if any_free:
         release(y, m, wk)
