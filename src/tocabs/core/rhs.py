@@ -19,7 +19,8 @@ import numpy as np
 from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
-from tocabs.core.bodies import body_accelerations, body_forces, body_joint_rows
+from tocabs.core.bodies import body_accelerations, body_forces_inner, body_joint_rows
+from tocabs.core.compiling import inlined
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     RB_OUT,
@@ -125,7 +126,7 @@ def evaluate(t, y, dydt, m, dr, wk):
     else:
         assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     if m.rb_node.shape[0] > 0:
-        body_forces(t, m, dr, wk, y)
+        body_forces_inner(t, m, dr, wk, y)
         body_joint_rows(m, wk, y, u, wk.diag, wk.val, wk.rhs)
     if any_free:
         release(y, m, wk)
@@ -164,8 +165,8 @@ def evaluate(t, y, dydt, m, dr, wk):
             dw[j, i] = (acc[b, i] - acc[a, i] - wk.lacc[j] * u[j, i] - 2.0 * wk.lrate[j] * w[j, i]) * inv
 
 
-@njit(cache=True)
-def sample(t, y, dydt, m, dr, wk, out, i):
+@inlined
+def sample_inner(t, y, dydt, m, dr, wk, out, i):
     """Outputs at time t into row i of out (:data:`Outputs`); dydt receives the derivative.
 
     The tow-point force is what the cable exerts on the ship: the tensions of the links leaving the
@@ -241,3 +242,9 @@ def sample(t, y, dydt, m, dr, wk, out, i):
             rec[RB_OUT_OMEGA + k] = y[m.lay.omega + 3 * r + k]
             rec[RB_OUT_FORCE + k] = wk.rb_fb[r, k]
     out.defl[i, :] = wk.srf_defl
+
+
+@njit(cache=True)
+def sample(t, y, dydt, m, dr, wk, out, i):
+    """:func:`sample_inner` called from Python (kernels call sample_inner, which has no Python entry)."""
+    sample_inner(t, y, dydt, m, dr, wk, out, i)
