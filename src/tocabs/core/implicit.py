@@ -38,7 +38,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
-from tocabs.core.impulse import apply_jumps
+from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import (
     ENV_RHO,
     LIM_FEED,
@@ -53,7 +53,7 @@ from tocabs.core.layout import (
 )
 from tocabs.core.motion import current_at
 from tocabs.core.rhs import evaluate
-from tocabs.core.slack import after_step
+from tocabs.core.slack import after_step_inner
 from tocabs.core.stepper import (
     INTERRUPTED,
     MEM_F,
@@ -339,7 +339,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             i_out += 1
     if sc[MEM_JUMP] > 0.0 and i_out < n_out:  # the kept step's outputs are sampled: its end's impulses
         sc[MEM_JUMP] = 0.0
-        if apply_jumps(t, y, m, dr, wk):
+        if apply_jumps_inner(t, y, m, dr, wk):
             sc[MEM_F] = 0.0
     while i_out < n_out and t_out[i_out] <= t:
         if not sample_checked(t_out[i_out], y, r, m, dr, wk, out, i_out, stats, sc):
@@ -420,7 +420,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         evaluate(t_new, ynew, f1, m, dr, wk)  # the next step's first stage, and the interpolant's end slope
         stats[STAT_RHS] += 1
         _records(m, wk, mem, kappa, vf)
-        changed = lay.n_slack > 0 and after_step(t_new, hs, ynew, m, wk)
+        changed = lay.n_slack > 0 and after_step_inner(t_new, hs, ynew, m, wk)
         mem.ya[:] = y  # the step, for outputs inside it (this call's, or the next call's)
         mem.fa[:] = f0
         mem.yb[:] = ynew
@@ -437,7 +437,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         t = t_new
         if last and t_out[n_out - 1] < t:  # outputs of the next call lie inside the step: jumps after them
             sc[MEM_JUMP] = 1.0
-        elif last and apply_jumps(t, y, m, dr, wk):  # a ramp-0 harmonic starting here: its velocity jump
+        elif last and apply_jumps_inner(t, y, m, dr, wk):  # a ramp-0 harmonic starting here: its velocity jump
             changed = True
         have_f0 = not changed
         while i_out < n_out and t_out[i_out] <= t:
