@@ -3,29 +3,35 @@ contact, with friction) against the same chain with no seabed, 10 to 1000 links.
 
 Run: python benchmarks/bench_contact.py   (prints a table; nothing here is a unit test)
 
-Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches;
-measured on a loaded 2-core machine (wall time): +3.0 % (10 links), +3.2 % (100), +9.7 % (1000); a
-hostile test on 2026-12-16 timing the same kernels in CPU time (process_time, cases interleaved, median
-of 7 rounds, load 3) found +53 % (10), +63 % (100), +76 % (1000) for the flat seabed and +55 %, +79 %,
-+115 % for the grid, and this script at load 2.7 gave flat +27 %, +58 %, +124 %: the target is not
-shown; an idle machine must decide. The same chain
-on a 1 deg slope (lying along its contour) and on that slope written as a 5 x 5 bathymetry grid
-(each node's depth and normal interpolated, a cell found by bisection): the last two columns. One run
-at load ~6 on 2 cores (the ratios are noisy there: the flat column gave +6.8 %, +38 %, -10 % at 10,
-100, 1000 links in it): slope +39 %, +37 %, +52 %, grid +50 %, +95 %, +53 % over no seabed; to be
-measured on an idle machine before any claim.
+Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches. CPU time
+(process_time), the cases interleaved in each of 7 rounds and the median taken, on a 2-core machine at load
+3 (other jobs running): before the contact kernel was one pass (a lumping pass over the links into a scratch
+array, then a per-node lookup of the seabed through a shared function), flat +48 %, +52 %, +64 % at 10, 100
+and 1000 links, slope +54 %, +32 %, +57 %, grid +55 %, +74 %, +75 %; after (each node's stiffness and
+tangent from the link ending there and those leaving it, a flat or plane seabed's normal computed once, the
+grid looked up in a pass of its own): flat +37 %, +34 %, +15 %, slope +45 %, +40 %, +17 %, grid +47 %,
++52 %, +42 %. The kernel alone (timed in a compiled loop) went from 54-59 % of a free right-hand side to
+21 % at 1000 links. The target holds for long cables on a flat or sloped seabed, not for short ones (a
+fixed cost per call) nor on a grid (the bilinear lookup per node). The same chain on a 1 deg slope (lying
+along its contour) and on that slope written as a 5 x 5 bathymetry grid (each node's depth and normal
+interpolated, a cell found by bisection): the slope and grid columns.
 """
 
 from __future__ import annotations
 
 import math
+import os
+import time
 
 import numpy as np
 
-from bench_core import rhs_seconds
+from bench_core import _rhs_loop
 from tocabs import Cable, CableType, Environment, Seabed, Section, Ship, System
+from tocabs.analysis.initial import InitialState
+from tocabs.core.prepared import prepare
 
 DEPTH = 150.0
+SHAPES = ("flat", "slope", "grid")
 
 
 def grounded_chain(n_links: int, seabed: bool, shape: str = "flat") -> System:
@@ -50,26 +56,43 @@ def grounded_chain(n_links: int, seabed: bool, shape: str = "flat") -> System:
     )
 
 
-def rhs_cost(n_links: int, seabed: bool, shape: str = "flat") -> tuple[float, int]:
-    """(seconds per right-hand side, nodes in contact) for the chain lying 1 mm into the seabed."""
+def _prepared(n_links: int, seabed: bool, shape: str = "flat") -> tuple[tuple, int]:
+    """The right-hand side's arguments for the chain lying 1 mm into the seabed, and the nodes in contact."""
     d = np.tile([-1.0, 0.0, 0.0], (n_links, 1))
     d[0] = [-np.sqrt(1 - 2e-4**2), 0.0, 2e-4]  # the first 5 m link dips 1 mm: the rest lies below the bed
-    seconds, pr = rhs_seconds(grounded_chain(n_links, seabed, shape), d)
-    return seconds, int(np.count_nonzero(pr.work.bed[:, 0]))
+    pr = prepare(grounded_chain(n_links, seabed, shape))
+    y = InitialState(d, np.zeros_like(d)).state_vector(pr.layout, 0.0, 0.0)
+    args = (y, np.zeros_like(y), pr.arrays, pr.drive, pr.work)
+    _rhs_loop(10, *args)
+    return args, int(np.count_nonzero(pr.work.bed[:, 0]))
+
+
+def rhs_costs(n_links: int, shapes: tuple[str, ...] = SHAPES, rounds: int = 7) -> tuple[dict[str, float], int]:
+    """CPU seconds per right-hand side (process_time, the median of ``rounds`` rounds, the cases interleaved
+    in each round so that they share the machine's load) of the chain with no seabed ("free") and on each
+    seabed shape; and the nodes in contact."""
+    cases = {"free": _prepared(n_links, False)[0]}
+    touching = 0
+    for shape in shapes:
+        cases[shape], touching = _prepared(n_links, True, shape)
+    count = max(200, int(1e6 / n_links))
+    times: dict[str, list[float]] = {k: [] for k in cases}
+    for _ in range(rounds):
+        for k, args in cases.items():
+            t0 = time.process_time()
+            _rhs_loop(count, *args)
+            times[k].append((time.process_time() - t0) / count)
+    return {k: float(np.median(v)) for k, v in times.items()}, touching
 
 
 def main() -> None:
-    head = f"{'links':>6} {'no seabed us':>13} {'contact us':>11} {'in contact':>11} {'added':>7}"
-    print(f"{head} {'slope':>7} {'grid':>7}")
+    print(f"load average {os.getloadavg()[0]:.1f}; CPU time per right-hand side, us; added: over no seabed")
+    print(f"{'links':>6} {'no seabed':>10} {'in contact':>11} " + " ".join(f"{s:>14}" for s in SHAPES))
     for n in (10, 100, 1000):
-        free, _ = rhs_cost(n, False)
-        bed, touching = rhs_cost(n, True)
-        slope, _ = rhs_cost(n, True, "slope")
-        grid, _ = rhs_cost(n, True, "grid")
-        print(
-            f"{n:6d} {free * 1e6:13.2f} {bed * 1e6:11.2f} {touching:11d} {bed / free - 1:7.1%} "
-            f"{slope / free - 1:7.1%} {grid / free - 1:7.1%}"
-        )
+        cost, touching = rhs_costs(n)
+        cols = " ".join(f"{cost[s] * 1e6:7.1f} {cost[s] / cost['free'] - 1:+6.0%}" for s in SHAPES)
+        print(f"{n:6d} {cost['free'] * 1e6:10.1f} {touching:11d} {cols}")
+    print(f"load average {os.getloadavg()[0]:.1f}")
 
 
 if __name__ == "__main__":

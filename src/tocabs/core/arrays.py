@@ -111,8 +111,8 @@ Drive.__doc__ = (
 WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rl_mass rl_vel rl_acc "
-    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed bed_lump"
-    " sea_now sea_node sea_t sea_pts madd minv rb_bed rb_mi rb_wj"
+    "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed"
+    " sea_now sea_node sea_t sea_pts madd minv rb_bed rb_mi rb_wj bed_below"
 )
 Work = namedtuple("Work", WORK_FIELDS)
 Work.__doc__ = (
@@ -128,7 +128,8 @@ Work.__doc__ = (
     "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rb_bed (R, 4) each "
     "rigid body's seabed normal force and friction (x, y, z in R), N (tocabs.core.contact.rigid_contact); rb_mi "
     "(R, 6, 6), rb_wj (R, 3, 3): each rigid body's inverse mass matrix and joint matrix W at the evaluated state "
-    "(its added mass scaled by its submerged part; tocabs.core.bodies)."
+    "(its added mass scaled by its submerged part; tocabs.core.bodies); bed_below (N+1, 5) the seabed below each node "
+    "on a bathymetry grid: z m, unit normal, 1 / s (tocabs.core.contact.seabed_below)."
 )
 
 
@@ -150,8 +151,9 @@ def make_work(m: Arrays, nnz: int) -> Work:
         pay_rate=np.zeros(nv), pay_acc=np.zeros(nv), stretch=np.zeros(n), known=np.zeros(nu),
         slack_rec=np.zeros((lay.n_slack, SREC_SIZE)),
         rl_mass=np.zeros(nn), rl_vel=np.zeros((nn, 3)), rl_acc=np.zeros((nn, 3)),
-        bed=np.zeros((nn, 5)), bed_lump=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
+        bed=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
         **sea_work(m), rb_bed=np.zeros((nr, 4)), rb_mi=np.zeros((nr, 6, 6)), rb_wj=np.zeros((nr, 3, 3)),
+        bed_below=np.zeros((nn, 5)),
     )  # fmt: skip
 
 

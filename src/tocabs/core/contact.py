@@ -1,7 +1,7 @@
 """Seabed contact with friction, and anchored ends (compiled).
 
 Seabed: z = z_b(X, Y) in R (Z down): flat at z = D, a plane D + g . (X, Y), or bilinear on a bathymetry
-grid (:func:`seabed_at`), at the node's horizontal position in R (the ship's track, the tow point turned
+grid (:func:`seabed_below`), at the node's horizontal position in R (the ship's track, the tow point turned
 by the heading, the node's offset; the frame's t = 0 position in the steady frame). Each node carries
 the lumped length of cable around it (half of every link meeting there) and, with it, a contact
 stiffness and damping: k_n = sum of k_j l_j / 2, c_n likewise (k_j, c_j per unit length of link j:
@@ -43,13 +43,12 @@ from tocabs.core.layout import (
     ANC_NODE,
     ANC_POS,
     SB_DEPTH,
-    SB_FLAT,
+    SB_GRID,
     SB_GX,
     SB_GY,
     SB_MU_AXIAL,
     SB_MU_LATERAL,
     SB_ON,
-    SB_PLANE,
     SB_SHAPE,
     SB_TRACK_DT,
     SB_VREG,
@@ -89,18 +88,6 @@ def contact_loads(t, m, wk, u):
 
 
 @njit(cache=True, inline="always")
-def seabed_at(m, x, y):
-    """z of the seabed in R, m, and its gradient dz/dx, dz/dy at (x, y) in R, m (flat, plane or grid)."""
-    sb = m.seabed
-    shape = sb[SB_SHAPE]
-    if shape == SB_FLAT:
-        return sb[SB_DEPTH], 0.0, 0.0
-    if shape == SB_PLANE:
-        return sb[SB_DEPTH] + sb[SB_GX] * x + sb[SB_GY] * y, sb[SB_GX], sb[SB_GY]
-    return bilinear(m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, x, y)
-
-
-@njit(cache=True)
 def bilinear(gx, gy, gz, x, y):
     """Bilinear interpolation of gz (X, Y) on the increasing axes gx (X,), gy (Y,) at (x, y), with its
     gradient (d/dx, d/dy); beyond the grid the edge values (gradient 0 across that edge)."""
@@ -136,7 +123,8 @@ def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
     seabed) mu_l in every direction. Each part -mu f_n v / max(|v|, v_reg) (module docstring)."""
     tl = math.sqrt(tx * tx + ty * ty + tz * tz)
     if tl > 1e-6:
-        ax, ay, az = tx / tl, ty / tl, tz / tl  # axial, then lateral = axial x normal
+        inv = 1.0 / tl
+        ax, ay, az = tx * inv, ty * inv, tz * inv  # axial, then lateral = axial x normal
         lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
         va = wx * ax + wy * ay + wz * az
         vl = wx * lx + wy * ly + wz * lz
@@ -147,71 +135,107 @@ def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
     return f * wx, f * wy, f * wz
 
 
+@njit(cache=True, inline="always")
+def seabed_below(sb, grid_x, grid_y, grid_z, x, y):
+    """z of the seabed in R, m, at (x, y) in R, m (flat, plane or grid: m.seabed and m.sb_grid_*), its unit
+    normal out of it (up; (g_x, g_y, -1) / s with g the gradient) and 1 / s, s = sqrt(1 + |g|^2)."""
+    if sb[SB_SHAPE] == SB_GRID:
+        zb, gx, gy = bilinear(grid_x, grid_y, grid_z, x, y)
+    else:
+        zb, gx, gy = _plane(sb, x, y), sb[SB_GX], sb[SB_GY]
+    inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
+    return zb, gx * inv, gy * inv, -inv, inv
+
+
+@njit(cache=True, inline="always")
+def _plane(sb, x, y):
+    """z of a flat (gradient 0) or plane seabed in R at (x, y) in R, m."""
+    return sb[SB_DEPTH] + sb[SB_GX] * x + sb[SB_GY] * y
+
+
 @njit(cache=True)
 def _seabed(t, m, wk, u, n, bed):
+    """The seabed's loads on the nodes (module docstring), one pass over them: each node's lumped stiffness,
+    damping and tangent from the link ending there and the links leaving it (m.child_ptr, m.child_idx)."""
     sb = m.seabed
-    lump = wk.bed_lump
-    lump[:, :] = 0.0
-    for j in range(n):  # lumped stiffness, damping and tangent of every node
-        a = m.up[j]
-        b = j + 1
-        h = 0.5 * wk.length[j]
-        kh, ch = h * m.sb_link[j, SBL_K], h * m.sb_link[j, SBL_C]
-        for node in (a, b):
-            lump[node, 0] += kh
-            lump[node, 1] += ch
-            lump[node, 2] += u[j, 0]
-            lump[node, 3] += u[j, 1]
-            lump[node, 4] += u[j, 2]
+    pos, vel, q, length, law = wk.pos, wk.vel, wk.q, wk.length, m.sb_link
+    cptr, cidx = m.child_ptr, m.child_idx
+    gxs, gys, gzs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_z
     ox, oy = _origin(t, m, wk)
     ztow = wk.tp[TP_POS + 2]
-    bed[0, 3] = ztow - seabed_at(m, ox, oy)[0]
+    zb, nx, ny, nz, inv = seabed_below(sb, gxs, gys, gzs, ox, oy)  # a flat or plane seabed's normal, everywhere
+    bed[0, 3] = ztow - zb
+    grid = sb[SB_SHAPE] == SB_GRID
+    below = wk.bed_below
+    if grid:  # the seabed below every node first: the loop below then has no lookup in it (it runs faster)
+        for node in range(1, n + 1):
+            zb, nx, ny, nz, inv = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1])
+            below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4] = zb, nx, ny, nz, inv
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
-        zb, gx, gy = seabed_at(m, ox + wk.pos[node, 0], oy + wk.pos[node, 1])
-        sn = math.sqrt(1.0 + gx * gx + gy * gy)
-        nx, ny, nz = gx / sn, gy / sn, -1.0 / sn  # the seabed's normal, out of it (up, into the water)
-        pen = (ztow + wk.pos[node, 2] - zb) / sn  # along the normal (exact for a plane)
+        if grid:
+            zb, nx, ny, nz, inv = below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4]
+        else:
+            zb = _plane(sb, ox + pos[node, 0], oy + pos[node, 1])
+        pen = (ztow + pos[node, 2] - zb) * inv  # along the normal (exact for a plane)
         bed[node, 3] = pen
         if pen <= 0.0:
             continue
-        vx, vy, vz = wk.vel[node, 0], wk.vel[node, 1], wk.vel[node, 2]
+        j = node - 1  # the link ending at the node, then those leaving it: half of each
+        h = 0.5 * length[j]
+        kn, cn = h * law[j, SBL_K], h * law[j, SBL_C]
+        tx, ty, tz = u[j, 0], u[j, 1], u[j, 2]
+        for c in range(cptr[node], cptr[node + 1]):
+            j = cidx[c]
+            h = 0.5 * length[j]
+            kn += h * law[j, SBL_K]
+            cn += h * law[j, SBL_C]
+            tx, ty, tz = tx + u[j, 0], ty + u[j, 1], tz + u[j, 2]
+        vx, vy, vz = vel[node, 0], vel[node, 1], vel[node, 2]
         vn = vx * nx + vy * ny + vz * nz
-        fn = lump[node, 0] * pen - lump[node, 1] * vn
+        fn = kn * pen - cn * vn
         if fn <= 0.0:
             continue
-        tx, ty, tz = lump[node, 2], lump[node, 3], lump[node, 4]
         tn = tx * nx + ty * ny + tz * nz
         tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz  # the cable's tangent in the seabed's plane
         wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
         fx, fy, fz = sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg)
-        wk.q[node, 0] += fn * nx + fx
-        wk.q[node, 1] += fn * ny + fy
-        wk.q[node, 2] += fn * nz + fz
+        q[node, 0] += fn * nx + fx
+        q[node, 1] += fn * ny + fy
+        q[node, 2] += fn * nz + fz
         bed[node, 0] = fn
         bed[node, 1] = fx
         bed[node, 2] = fy
         bed[node, 4] = fz
-    for node in range(1, n + 1):  # point bodies: their lowest point, SBB_EXTENT below the node (along the normal)
+    if m.sb_body.shape[0] > 0:
+        _point_bodies(m, wk, n, bed, ox, oy, ztow)
+
+
+@njit(cache=True)
+def _point_bodies(m, wk, n, bed, ox, oy, ztow):
+    """Point bodies on the seabed: their lowest point, SBB_EXTENT below the node along the normal."""
+    sb = m.seabed
+    pos, vel, q = wk.pos, wk.vel, wk.q
+    gxs, gys, gzs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_z
+    mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
+    for node in range(1, n + 1):
         k = m.node_body[node]
         if k < 0 or m.sb_body[k, SBB_K] == 0.0:
             continue
-        zb, gx, gy = seabed_at(m, ox + wk.pos[node, 0], oy + wk.pos[node, 1])
-        sn = math.sqrt(1.0 + gx * gx + gy * gy)
-        nx, ny, nz = gx / sn, gy / sn, -1.0 / sn
-        pen = (ztow + wk.pos[node, 2] - zb) / sn + m.sb_body[k, SBB_EXTENT]
+        zb, nx, ny, nz, inv = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1])
+        pen = (ztow + pos[node, 2] - zb) * inv + m.sb_body[k, SBB_EXTENT]
         if pen <= 0.0:
             continue
-        vx, vy, vz = wk.vel[node, 0], wk.vel[node, 1], wk.vel[node, 2]
+        vx, vy, vz = vel[node, 0], vel[node, 1], vel[node, 2]
         vn = vx * nx + vy * ny + vz * nz
         fn = m.sb_body[k, SBB_K] * pen - m.sb_body[k, SBB_C] * vn
         if fn <= 0.0:
             continue
         wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz
         fx, fy, fz = sliding_friction(0.0, 0.0, 0.0, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg)  # no axis
-        wk.q[node, 0] += fn * nx + fx
-        wk.q[node, 1] += fn * ny + fy
-        wk.q[node, 2] += fn * nz + fz
+        q[node, 0] += fn * nx + fx
+        q[node, 1] += fn * ny + fy
+        q[node, 2] += fn * nz + fz
         bed[node, 0] += fn
         bed[node, 1] += fx
         bed[node, 2] += fy
@@ -251,13 +275,11 @@ def rigid_contact(t, m, wk, r, om, tau):
         cx = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz  # strip centre from the mass centre, R
         cy = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz
         cz = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
-        zb, gx, gy = seabed_at(m, gx0 + cx, gy0 + cy)
-        sn = math.sqrt(1.0 + gx * gx + gy * gy)
-        nx, ny, nz = gx / sn, gy / sn, -1.0 / sn
+        zb, nx, ny, nz, inv = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, gx0 + cx, gy0 + cy)
         ne = nx * ex + ny * ey + nz * ez
         px, py, pz = nx - ne * ex, ny - ne * ey, nz - ne * ez
         pl = math.sqrt(px * px + py * py + pz * pz)
-        pen = (gz0 + cz - zb) / sn + a * pl
+        pen = (gz0 + cz - zb) * inv + a * pl
         if pen <= 0.0:
             continue
         if pl > 1e-12:  # the contact point: the strip's circle deepest along -n
