@@ -97,3 +97,14 @@ def test_hull_submergence_by_hand() -> None:
     )
     assert hull_submergence(hull, level, -0.2, 0.0, cw, ca) == 0.0
     assert hull_submergence(hull, level, 0.2, 0.0, cw, ca) == 1.0
+
+
+def test_steady_failure_names_the_floating_rigid_body() -> None:
+    """Where the steady solver fails with a floating rigid body its message says that the solver has no
+    start for one and that a run settles it, not that the body changes medium at once (that is said
+    only of buoyant bodies with no shape or hull)."""
+    from tocabs.analysis.steady import _causes
+
+    text = _causes(spar(True, 0.0))
+    assert "floating rigid body ('spar')" in text and "a dynamic run settles it" in text
+    assert "no shape or hull" not in text

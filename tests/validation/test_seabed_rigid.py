@@ -14,8 +14,16 @@ default kBot = 3e6 Pa/m times d; dx = L / K). By hand (a rigid body on a Winkler
   mu N V / v_reg below it, and the pull at the axis, a above the contact line, tilts the hull nose down
   by mu N a / (k dx sum x_i^2).
 
-Which existing results change: none. Rigid bodies touch only where a case has a water depth and the
-hull reaches the seabed; no other test or example has a rigid body near a seabed.
+* standing on its end: the end face presses over its area, stiffness k pi d / 4 (kBot pi d^2 / 4); the
+  face rests W' / (k pi d / 4) deep.
+
+The strips press over their footprint on the seabed, d dx |n_p| (|n_p| = cos(tilt) for a body lying
+tilted), and the face facing the seabed over pi d^2 / 4 |n . e|. Which existing results change and why:
+the standing body rested dx / 2 = 0.1 m deeper (on its lowest strip's centre, with that strip's
+stiffness k dx) before the end faces were seen; the tilted bodies above take the nose's face too, k pi d
+/ 4 sin(theta) (2e-4 of the contact stiffness at theta = 1.7e-3 rad) and their strips cos(theta) of
+theirs (1 - 1.5e-6): their measured figures move by less than 1e-4, within the tolerances as before. No
+other test or example has a rigid body near a seabed.
 """
 
 from __future__ import annotations
@@ -135,3 +143,37 @@ def test_bad_hull_diameter() -> None:
     """A hull wider than it is long is refused, naming the key."""
     with pytest.raises(ModelError, match=r"bodies\.b\.diameter.*at most the length"):
         RigidBody("b", 10.0, (1.0, 1.0, 1.0), 2.0, diameter=3.0)
+
+
+def standing(rise: float = 1.5) -> tuple[System, InitialState]:
+    """The cylinder standing on its aft end (body x up), its centre of buoyancy ``rise`` above its mass
+    centre (upright: the buoyancy V rho g at L / 2 above the face outweighs the weight's lever), on the
+    rope from its top end, level with it; and its start: standing with the face on the seabed."""
+    inertia = (MASS * A * A / 2, MASS * (3 * A * A + L * L) / 12, MASS * (3 * A * A + L * L) / 12)
+    body = RigidBody("post", MASS, inertia, L, volume=VOLUME, centre_of_buoyancy=(rise, 0.0, 0.0),
+                     attachment=(rise + L / 2, 0.0, 0.0), diameter=DIA)  # fmt: skip
+    rope = CableType("rope", 0.02, RHO * math.pi * 0.02**2 / 4, tangential_drag=0.0)
+    system = System(
+        cables=(Cable("line", (Section("rope", ROPE, 5),), body="post"),),
+        cable_types=(rope,),
+        bodies=(body,),
+        environment=Environment(water_depth=DEPTH, seabed=Seabed(friction_axial=0.5, friction_lateral=0.5)),
+        ship=Ship(speed=0.0, tow_point=(0.0, 0.0, DEPTH - L)),
+    )
+    start = InitialState.straight(5, 1)
+    start.body_attitudes[0] = [math.cos(math.pi / 4), 0.0, math.sin(math.pi / 4), 0.0]  # pitch 90 deg: nose up
+    return system, start
+
+
+def test_standing_body_rests_on_its_end_face() -> None:
+    """A body standing on end presses with its end face, pi a^2 of kBot: stiffness k pi d / 4 (k = kBot d),
+    the face W' / (k pi d / 4) = 19.9 mm deep (held to 1 um, as the level body's 0.1 um; before the faces were seen it rested on
+    the lowest strip's centre, dx / 2 = 0.1 m deeper, with the strip's stiffness k dx), the seabed carrying
+    W' (the rope is weightless and slack)."""
+    rise = 1.5
+    system, start = standing(rise)
+    ds = tocabs.simulate(system, duration=10.0, output_interval=0.25, initial=start).dataset
+    force = ds["seabed_contact_force"].values[-8:, -1]
+    face = ds["body_depth"].values[-8:, 0] + (L / 2 - rise) - DEPTH  # the face L / 2 - rise below the mass centre
+    assert force == pytest.approx(WET, rel=1e-4)
+    assert face == pytest.approx(WET / (K * math.pi * DIA / 4), abs=1e-6)

@@ -481,11 +481,19 @@ def _causes(system: System) -> str:
     env = system.environment
     hints = []
     if env.free_surface is not None:
-        floats = [b.name for b in system.bodies if env.density * b.volume > b.mass]
-        if floats:
+        buoyant = [b for b in system.bodies if env.density * b.volume > b.mass]
+        hulls = [b.name for b in buoyant if isinstance(b, RigidBody) and b.hull_diameter > 0.0]
+        points = [b.name for b in buoyant if b.name not in hulls and getattr(b, "shape", None) is None]
+        if points:  # no shape and no hull: they change medium at once (docs/floating.md)
             hints.append(
-                f"a body buoyant in water but heavy in air ({', '.join(map(repr, floats))}) held from above the free "
-                f"surface z = {env.free_surface:g} m rises while submerged and falls once out: it settles nowhere"
+                f"a body buoyant in water but heavy in air with no shape or hull ({', '.join(map(repr, points))}) "
+                f"at the free surface z = {env.free_surface:g} m rises while submerged and falls once out: it "
+                "settles nowhere (give it a shape or a hull diameter to float it)"
+            )
+        if hulls:
+            hints.append(
+                f"a floating rigid body ({', '.join(map(repr, hulls))}): the steady solver has no start for it "
+                "(docs/floating.md); a dynamic run settles it"
             )
     hints += [
         "a rigid body whose moments cannot balance at any attitude (e.g. stalled or over-deflected surfaces)",

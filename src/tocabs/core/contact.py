@@ -153,7 +153,7 @@ def _plane(sb, x, y):
     return sb[SB_DEPTH] + sb[SB_GX] * x + sb[SB_GY] * y
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _seabed(t, m, wk, u, n, bed):
     """The seabed's loads on the nodes (module docstring), one pass over them: each node's lumped stiffness,
     damping and tangent from the link ending there and the links leaving it (m.child_ptr, m.child_idx)."""
@@ -247,70 +247,89 @@ def rigid_contact(t, m, wk, r, om, tau):
     """Add the seabed's force and moment on rigid body r's hull to tau (6,), body axes about the mass
     centre; its total normal force and friction (R axes) into wk.rb_bed[r] (zeros off the seabed).
 
-    The hull (m.sb_rigid[r], layout SBR_*) is a cylinder of radius a along body x cut into strips; a
-    strip centred at c with the body axis e touches with the deepest point of its circle, c - a w,
-    w = n_p / |n_p| with n_p = n - (n . e) e (n the seabed's normal, out of it), at the penetration
-    p = (z_c - z_b) / s + a |n_p| along the normal. There the strip takes the cable's law: f_n = k p +
-    c v_in along n (never pulling) and regularised Coulomb friction in the seabed's plane, axial along e
-    projected on it, lateral across. Needs wk.rb_rot, wk.rb_cg, wk.rb_vg (tocabs.core.bodies.body_forces)
-    and om (3,), the angular velocity in body axes.
+    The hull (m.sb_rigid[r], layout SBR_*) is a cylinder of radius a along body x cut into strips, closed
+    by its two end faces. With n the seabed's normal (out of it), e the body axis and n_p = n - (n . e) e,
+    a strip centred at c touches with the deepest point of its circle, c - a w (w = n_p / |n_p|), at the
+    penetration p = (z_c - z_b) / s + a |n_p| along the normal; an end face likewise with the deepest
+    point of its rim. Each presses by the Winkler law over its footprint on the seabed's plane (the law's
+    kBot, cBot per unit area): a strip 2 a dx |n_p| (f_n = (k |n_p|) p + (c |n_p|) v_in, k and c the strip's
+    SBR_K, SBR_C), the face facing the seabed pi a^2 |n . e| (k pi a / (2 dx) |n . e|, likewise), never
+    pulling, with regularised Coulomb friction in the seabed's plane, axial along e projected on it,
+    lateral across. Needs wk.rb_rot, wk.rb_cg, wk.rb_vg (tocabs.core.bodies.body_forces) and om (3,), the
+    angular velocity in body axes.
     """
     rec = m.sb_rigid[r]
     out = wk.rb_bed[r]
     out[:] = 0.0
     if m.seabed[SB_ON] == 0.0 or rec[SBR_K] == 0.0:
         return
-    sb = m.seabed
-    mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     rot = wk.rb_rot[r]
     ox, oy = _origin(t, m, wk)
-    gx0, gy0, gz0 = ox + wk.rb_cg[r, 0], oy + wk.rb_cg[r, 1], wk.tp[TP_POS + 2] + wk.rb_cg[r, 2]
-    ex, ey, ez = rot[0, 0], rot[1, 0], rot[2, 0]  # the body's axis in R
+    g0 = (ox + wk.rb_cg[r, 0], oy + wk.rb_cg[r, 1], wk.tp[TP_POS + 2] + wk.rb_cg[r, 2])  # the mass centre in R
     w0 = rot[0, 0] * om[0] + rot[0, 1] * om[1] + rot[0, 2] * om[2]  # angular velocity in R
     w1 = rot[1, 0] * om[0] + rot[1, 1] * om[1] + rot[1, 2] * om[2]
     w2 = rot[2, 0] * om[0] + rot[2, 1] * om[1] + rot[2, 2] * om[2]
-    a, step, kk, cc = rec[SBR_RADIUS], rec[SBR_STEP], rec[SBR_K], rec[SBR_C]
-    for i in range(int(rec[SBR_COUNT])):
-        bx, by, bz = rec[SBR_START] + (i + 0.5) * step, rec[SBR_START + 1], rec[SBR_START + 2]
-        cx = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz  # strip centre from the mass centre, R
-        cy = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz
-        cz = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
-        zb, nx, ny, nz, inv = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, gx0 + cx, gy0 + cy)
-        ne = nx * ex + ny * ey + nz * ez
-        px, py, pz = nx - ne * ex, ny - ne * ey, nz - ne * ez
-        pl = math.sqrt(px * px + py * py + pz * pz)
-        pen = (gz0 + cz - zb) * inv + a * pl
-        if pen <= 0.0:
-            continue
-        if pl > 1e-12:  # the contact point: the strip's circle deepest along -n
-            cx, cy, cz = cx - a * px / pl, cy - a * py / pl, cz - a * pz / pl
-        vx = wk.rb_vg[r, 0] + w1 * cz - w2 * cy
-        vy = wk.rb_vg[r, 1] + w2 * cx - w0 * cz
-        vz = wk.rb_vg[r, 2] + w0 * cy - w1 * cx
-        vn = vx * nx + vy * ny + vz * nz
-        fn = kk * pen - cc * vn
-        if fn <= 0.0:
-            continue
-        sx, sy, sz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
-        tx, ty, tz = ex - ne * nx, ey - ne * ny, ez - ne * nz  # the axis in the seabed's plane
-        fx, fy, fz = sliding_friction(tx, ty, tz, sx, sy, sz, nx, ny, nz, fn, mu_a, mu_l, vreg)  # (standing: no axis)
-        out[0] += fn
-        out[1] += fx
-        out[2] += fy
-        out[3] += fz
-        fx, fy, fz = fx + fn * nx, fy + fn * ny, fz + fn * nz
-        f0 = rot[0, 0] * fx + rot[1, 0] * fy + rot[2, 0] * fz  # body axes: R^T times
-        f1 = rot[0, 1] * fx + rot[1, 1] * fy + rot[2, 1] * fz
-        f2 = rot[0, 2] * fx + rot[1, 2] * fy + rot[2, 2] * fz
-        q0 = rot[0, 0] * cx + rot[1, 0] * cy + rot[2, 0] * cz
-        q1 = rot[0, 1] * cx + rot[1, 1] * cy + rot[2, 1] * cz
-        q2 = rot[0, 2] * cx + rot[1, 2] * cy + rot[2, 2] * cz
-        tau[0] += f0
-        tau[1] += f1
-        tau[2] += f2
-        tau[3] += q1 * f2 - q2 * f1
-        tau[4] += q2 * f0 - q0 * f2
-        tau[5] += q0 * f1 - q1 * f0
+    wr = (w0, w1, w2)
+    a, step, count = rec[SBR_RADIUS], rec[SBR_STEP], int(rec[SBR_COUNT])
+    face = math.pi * a / (2.0 * step)  # an end face's area over a strip's footprint, pi a^2 / (2 a dx)
+    by, bz = rec[SBR_START + 1], rec[SBR_START + 2]
+    for i in range(count + 2):  # the strips, then the aft and the fore end faces
+        if i < count:
+            bx, side = rec[SBR_START] + (i + 0.5) * step, 0.0
+        else:
+            bx, side = rec[SBR_START] + (i - count) * count * step, 2.0 * (i - count) - 1.0  # -1 aft, +1 fore
+        _hull_point(m, wk, r, rot, g0, wr, bx, by, bz, a, side, face, rec[SBR_K], rec[SBR_C], tau, out)
+
+
+@njit(cache=True, inline="always")
+def _hull_point(m, wk, r, rot, g0, wr, bx, by, bz, a, side, face, kk, cc, tau, out):
+    """One strip (side 0) or end face (side -1 aft, +1 fore) of rigid_contact, centred at (bx, by, bz) from
+    the mass centre in body axes: its force and moment into tau, its normal force and friction into out."""
+    sb = m.seabed
+    ex, ey, ez = rot[0, 0], rot[1, 0], rot[2, 0]  # the body's axis in R
+    cx = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz  # the centre from the mass centre, R
+    cy = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz
+    cz = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
+    zb, nx, ny, nz, sn = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, g0[0] + cx, g0[1] + cy)
+    ne = nx * ex + ny * ey + nz * ez
+    px, py, pz = nx - ne * ex, ny - ne * ey, nz - ne * ez
+    pl = math.sqrt(px * px + py * py + pz * pz)
+    weight = pl if side == 0.0 else face * max(-side * ne, 0.0)  # the footprint (docstring of rigid_contact)
+    pen = (g0[2] + cz - zb) / sn + a * pl
+    if pen <= 0.0 or weight == 0.0:
+        return
+    if pl > 1e-12:  # the contact point: the circle's (rim's) deepest point along -n
+        cx, cy, cz = cx - a * px / pl, cy - a * py / pl, cz - a * pz / pl
+    w0, w1, w2 = wr
+    vx = wk.rb_vg[r, 0] + w1 * cz - w2 * cy
+    vy = wk.rb_vg[r, 1] + w2 * cx - w0 * cz
+    vz = wk.rb_vg[r, 2] + w0 * cy - w1 * cx
+    vn = vx * nx + vy * ny + vz * nz
+    fn = weight * (kk * pen - cc * vn)
+    if fn <= 0.0:
+        return
+    sx, sy, sz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
+    tx, ty, tz = ex - ne * nx, ey - ne * ny, ez - ne * nz  # the axis in the seabed's plane
+    fx, fy, fz = sliding_friction(
+        tx, ty, tz, sx, sy, sz, nx, ny, nz, fn, sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
+    )  # (standing: no axis)
+    out[0] += fn
+    out[1] += fx
+    out[2] += fy
+    out[3] += fz
+    fx, fy, fz = fx + fn * nx, fy + fn * ny, fz + fn * nz
+    f0 = rot[0, 0] * fx + rot[1, 0] * fy + rot[2, 0] * fz  # body axes: R^T times
+    f1 = rot[0, 1] * fx + rot[1, 1] * fy + rot[2, 1] * fz
+    f2 = rot[0, 2] * fx + rot[1, 2] * fy + rot[2, 2] * fz
+    q0 = rot[0, 0] * cx + rot[1, 0] * cy + rot[2, 0] * cz
+    q1 = rot[0, 1] * cx + rot[1, 1] * cy + rot[2, 1] * cz
+    q2 = rot[0, 2] * cx + rot[1, 2] * cy + rot[2, 2] * cz
+    tau[0] += f0
+    tau[1] += f1
+    tau[2] += f2
+    tau[3] += q1 * f2 - q2 * f1
+    tau[4] += q2 * f0 - q0 * f2
+    tau[5] += q0 * f1 - q1 * f0
 
 
 @njit(cache=True)

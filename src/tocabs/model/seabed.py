@@ -189,7 +189,8 @@ def rigid_contact_law(law: Seabed | None, body: RigidBody) -> tuple[float, ...]:
     body x, centred at the centre of buoyancy, cut into RIGID_STRIPS strips of length L / RIGID_STRIPS.
     Each strip presses like that length of cable of diameter d: stiffness k(d) L / RIGID_STRIPS and
     damping c(d) L / RIGID_STRIPS with the law's per-length values (default STIFFNESS_PER_AREA d,
-    DAMPING_PER_AREA d). A body of no diameter (no volume given) does not touch: zeros.
+    DAMPING_PER_AREA d), times its footprint's share where it tilts, and the end faces over their area
+    (tocabs.core.contact.rigid_contact). A body of no diameter (no volume given) does not touch: zeros.
     """
     d = body.hull_diameter
     if d == 0.0:
