@@ -10,9 +10,12 @@ array, then a per-node lookup of the seabed through a shared function), flat +48
 and 1000 links, slope +54 %, +32 %, +57 %, grid +55 %, +74 %, +75 %; after (each node's stiffness and
 tangent from the link ending there and those leaving it, a flat or plane seabed's normal computed once, the
 grid looked up in a pass of its own): flat +37 %, +34 %, +15 %, slope +45 %, +40 %, +17 %, grid +47 %,
-+52 %, +42 %. The kernel alone (timed in a compiled loop) went from 54-59 % of a free right-hand side to
-21 % at 1000 links. The target holds for long cables on a flat or sloped seabed, not for short ones (a
-fixed cost per call) nor on a grid (the bilinear lookup per node). The same chain on a 1 deg slope (lying
++52 %, +42 %; with the kernel then inlined into the right-hand side (no call passing the model's arrays),
+another run at load 2.5: flat +33 %, +28 %, +26 %, slope +33 %, +28 %, +20 %, grid +39 %, +39 %, +44 %
+(the two runs differ by up to 11 points: that is the noise at this load). The kernel alone (timed in a
+compiled loop) went from 54-59 % of a free right-hand side to 21 % at 1000 links. The target holds on a
+flat or sloped seabed from 100 links, about (+33 %) at 10, and not on a grid (the bilinear lookup per node,
++40 %). The same chain on a 1 deg slope (lying
 along its contour) and on that slope written as a 5 x 5 bathymetry grid (each node's depth and normal
 interpolated, a cell found by bisection): the slope and grid columns.
 """
