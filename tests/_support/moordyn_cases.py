@@ -785,8 +785,8 @@ class MooringCase:
     (MoorDyn's fixed point 2), described once for both codes. Lengths m, N/m, kg/m; ``anchor_x``: the
     anchor's x in M (aft: negative); ``heave``: the fairlead's vertical motion amplitude m, period s
     (smooth_harmonics); seabed stiffness and damping per unit contact area (MoorDyn's kBot, cBot; tocabs
-    per length kBot d, cBot d, its default law); frictionless in both codes (MoorDyn 2.7.2's friction,
-    FrictionCoefficient, FricDamp and StatDynFricScale, is not matched to tocabs' regularised law yet)."""
+    per length kBot d, cBot d, its default law); seabed friction ``friction`` (0: none) with tocabs'
+    regularisation speed ``regularisation_speed`` m/s, the same law in MoorDyn (moordyn_friction)."""
 
     length: float = 600.0
     links: int = 50
@@ -799,6 +799,8 @@ class MooringCase:
     heave: tuple[float, float] = (0.0, 10.0)
     k_bot: float = 3.0e6
     c_bot: float = 3.0e5
+    friction: float = 0.0
+    regularisation_speed: float = 0.01
 
     @property
     def mass_per_length(self) -> float:
@@ -812,12 +814,21 @@ class MooringCase:
         amplitude, period = self.heave
         return smooth_harmonics("z", amplitude, period) if amplitude else ()
 
+    def moordyn_friction(self) -> tuple[float, float]:
+        """MoorDyn's (FrictionCoefficient, FricDamp) for tocabs' law (StatDynFricScale 1). MoorDyn 2.7.2 resists a
+        grounded node's horizontal velocity v by min(mu FricDamp |v|, mu f_n) against it (one coefficient, every
+        direction; FricDamp in N s/m per node, whatever its normal force f_n); tocabs by mu f_n v / max(|v|,
+        v_reg) along the cable and across it. For motion along the cable (this in-plane case) the two agree at a
+        node of normal force f_n where FricDamp = f_n / v_reg: the grounded nodes' weight, w times a link."""
+        return self.friction, self.wet_weight * self.link_length / self.regularisation_speed
+
 
 def mooring_system(case: MooringCase, duration: float = 60.0, output_interval: float = 0.5) -> System:
     """The tocabs model of ``case``."""
     from tocabs import Anchor, Seabed
 
-    seabed = Seabed()  # frictionless
+    mu = case.friction
+    seabed = Seabed(friction_axial=mu, friction_lateral=mu, regularisation_speed=case.regularisation_speed)
     return System(
         cables=[Cable("line", [Section("chain", case.length, case.links)], body="anchor")],
         cable_types=[
@@ -843,6 +854,9 @@ def mooring_moordyn_input(case: MooringCase, folder: Path, *, ea: float, dtm: fl
               f"2  Fixed  {_f(anchor[0])}  {_f(anchor[1])}  {_f(anchor[2])}  0.0  0.0  0.0  0.0"]  # fmt: skip
     options = [f"{_f(dtm)}  dtM", "RK2  tScheme", f"{_f(G)}  g", f"{_f(RHO)}  rho", f"{_f(c.depth)}  WtrDpth",
                f"{_f(c.k_bot)}  kBot", f"{_f(c.c_bot)}  cBot"]  # fmt: skip
+    if c.friction > 0.0:
+        mu, damp = c.moordyn_friction()
+        options += [f"{_f(mu)}  FrictionCoefficient", f"{_f(damp)}  FricDamp", "1.0  StatDynFricScale"]
     text = _input_file("tocabs cross-check: a mooring line on the seabed", line_type, points,
                        f"1  chain  1  2  {_f(c.length)}  {c.links}  -", options)  # fmt: skip
     (folder / "lines.txt").write_text(text)

@@ -1,6 +1,6 @@
 """tocabs against MoorDyn v2's seabed (REFERENCES V12's peer): a catenary mooring line with a grounded
 part, the same kBot and cBot (tocabs per length kBot d, cBot d: its default law), steady and with the
-fairlead heaving.
+fairlead heaving, frictionless and with the same seabed friction.
 
 The case (tests/_support/moordyn_cases.py, MooringCase): V12's 600 m chain of wet weight 200 N/m from a
 fairlead 100 m above a flat seabed to an anchor 568.88 m aft, Cn 1.2, Can 1, 50 links. MoorDyn's line
@@ -37,6 +37,7 @@ pytestmark = pytest.mark.moordyn
 
 STEADY = MooringCase()
 HEAVE = MooringCase(heave=(2.0, 12.0))
+FRICTION = MooringCase(heave=(2.0, 12.0), friction=0.5)
 DURATION, INTERVAL, SETTLE = 48.0, 0.25, 60.0
 LIFT = 0.2  # m: the touchdown excursion is that of the point this high above the seabed
 
@@ -95,3 +96,36 @@ def test_heaving_fairlead_tension_range_and_touchdown_excursion_agree() -> None:
     assert tb.mean() == pytest.approx(ta.mean(), rel=0.01)
     fa, fb = (harmonic_fit(a["time"][late], x, HEAVE.heave[1]) for x in (ta, tb))
     np.testing.assert_allclose(fb[1:, 0], fa[1:, 0], rtol=0.02)
+
+
+def test_heaving_fairlead_with_seabed_friction_agrees() -> None:
+    """The heaving case with seabed friction mu = 0.5 in both codes. MoorDyn 2.7.2's law (FrictionCoefficient
+    mu, FricDamp, StatDynFricScale 1: min(mu FricDamp |v|, mu f_n) against a grounded node's horizontal
+    velocity, one coefficient every way) is tocabs' regularised law along the cable (mu f_n v / max(|v|,
+    v_reg)) where FricDamp = f_n / v_reg, f_n the grounded nodes' weight w l (MooringCase.moordyn_friction;
+    v_reg = 0.01 m/s, FricDamp 2.4e5 N s/m). MoorDyn's default FricDamp (200 N s/m against f_n = 2.4 kN
+    here) saturates only above 12 m/s: a weak viscous drag, not Coulomb friction, so an earlier comparison
+    at that default compared different laws.
+    Measured (MoorDyn against tocabs; frictionless in brackets): the tension's first harmonic 23384 against
+    23384 N (23495, 23485: friction lowers it by 0.47 % and 0.43 %), the second 25754 against 25461 N
+    (+1.2 %; 25900, 25530), the touchdown excursion 44.07 against 44.02 m (+0.1 %; 44.30, 44.07). The
+    tension range (peak to peak) does not agree within 5 %: 94.6 against 87.4 kN (+8.2 %; 90.9, 89.8),
+    MoorDyn's rising by 3.6 kN with friction while its first two harmonics fall: the difference is in the
+    higher harmonics, the short dip after each peak where the codes differ by up to 15 kN frictionless
+    (lumping at 50 links; not resolved here). Held: the excursion to 5 % (issue 15), the harmonics to 2 %
+    (as frictionless) and friction's relative change of the first harmonic to 1e-3."""
+    a, b = _runs(FRICTION)
+    a0, b0 = _runs(HEAVE)
+    link = FRICTION.link_length
+
+    def late(run: dict) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        k = run["time"] >= DURATION - 2 * FRICTION.heave[1]
+        ten = np.linalg.norm(run["force"], axis=1)[k]
+        fit = harmonic_fit(run["time"][k], ten, FRICTION.heave[1])
+        return ten, fit[1:, 0], lift_point(run["nodes"][k], FRICTION.depth, link, LIFT)
+
+    (_, ha, da), (_, hb, db) = late(a), late(b)
+    ha0, hb0 = late(a0)[1], late(b0)[1]
+    assert np.ptp(db) == pytest.approx(np.ptp(da), rel=0.05)
+    np.testing.assert_allclose(hb, ha, rtol=0.02)
+    assert hb[0] / hb0[0] == pytest.approx(ha[0] / ha0[0], abs=1e-3)
