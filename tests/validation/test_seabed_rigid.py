@@ -167,9 +167,9 @@ def standing(rise: float = 1.5) -> tuple[System, InitialState]:
 
 def test_standing_body_rests_on_its_end_face() -> None:
     """A body standing on end presses with its end face, pi a^2 of kBot: stiffness k pi d / 4 (k = kBot d),
-    the face W' / (k pi d / 4) = 19.9 mm deep (held to 1 um, as the level body's 0.1 um; before the faces were seen it rested on
-    the lowest strip's centre, dx / 2 = 0.1 m deeper, with the strip's stiffness k dx), the seabed carrying
-    W' (the rope is weightless and slack)."""
+    the face W' / (k pi d / 4) = 19.9 mm deep (held to 1 um, as the level body's 0.1 um; before the faces
+    were seen it rested on the lowest strip's centre, dx / 2 = 0.1 m deeper, with the strip's stiffness
+    k dx), the seabed carrying W' (the rope is weightless and slack)."""
     rise = 1.5
     system, start = standing(rise)
     ds = tocabs.simulate(system, duration=10.0, output_interval=0.25, initial=start).dataset
