@@ -118,3 +118,29 @@ def test_every_kind_of_quantity_has_bounds_and_the_docs_and_schema_state_them() 
             assert any(f"| {smallest:.0e}".replace("e-0", "e-") in row for row in rows), smallest
     stiffness = case_schema()["$defs"]["CableTypeCase"]["properties"]["axial_stiffness"]["anyOf"][0]
     assert stiffness["maximum"] == 1e13 and stiffness["minimum"] == 1e-6
+
+
+COEFFICIENTS = [  # (example, a line of it, the key path a refusal names): every kind of dimensionless coefficient
+    ("towed_body.toml", "normal_drag = 1.5 ", "cable_types.armored.normal_drag"),
+    ("bottom_sled.toml", "friction_axial = 0.5", "environment.seabed.friction_axial"),
+    ("bottom_sled.toml", "friction_lateral = 1.0", "environment.seabed.friction_lateral"),
+    ("kamman_huston_autopilot.toml", "normal_added_mass = 0.0 ", "cable_types"),
+    ("kamman_huston_autopilot.toml", "lift_slope = 3.5 ", "bodies.depressor.surfaces[0]"),
+    ("kamman_huston_autopilot.toml", "induced_drag = 0.08", "bodies.depressor.surfaces[0]"),
+]
+
+
+@pytest.mark.parametrize(("example", "line", "path"), COEFFICIENTS, ids=[c[1].split()[0] for c in COEFFICIENTS])
+def test_a_coefficient_beyond_any_real_one_is_refused(example: str, line: str, path: str) -> None:
+    """Drag, added-mass, lift and friction coefficients from 0 to 100 (tocabs.model.errors.COEFFICIENT_MAX);
+    1e9 is inside the plain numbers' 1e15 and was accepted before (a friction coefficient of 1e9)."""
+    text = (ROOT / "examples" / example).read_text()
+    assert line in text
+    key = line.split()[0]
+    with pytest.raises(CaseError) as info:
+        load_case_text(text.replace(line, f"{key} = 1e9 ", 1))
+    (problem,) = info.value.problems
+    assert problem.path.startswith(path) and problem.path.endswith(key), problem.path
+    assert problem.message.startswith("got 1000000000.0, expected a number from 0 to 100"), problem.message
+    at_bound = load_case_text(text.replace(line, f"{key} = 100 ", 1))
+    assert at_bound.cables  # 100 itself loads

@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from tocabs.model.errors import ModelError, check_nonnegative, check_positive
+from tocabs.model.errors import ModelError, check_coefficient, check_nonnegative, check_positive
 
 SHAPES = ("sphere", "vertical_cylinder")  # point-body geometries (docs/floating.md)
 VOLUME_TOLERANCE = 1e-6  # relative: a volume given with a shape must be the shape's
@@ -40,7 +40,7 @@ class PointBody:
         object.__setattr__(
             self,
             "added_mass_coefficient",
-            check_nonnegative((*p, "added_mass_coefficient"), self.added_mass_coefficient, "(dimensionless)"),
+            check_coefficient((*p, "added_mass_coefficient"), self.added_mass_coefficient),
         )
         self._check_shape(p)
 

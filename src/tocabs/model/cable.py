@@ -6,7 +6,15 @@ import math
 import sys
 from dataclasses import dataclass
 
-from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
+from tocabs.model.errors import (
+    Location,
+    ModelError,
+    check_coefficient,
+    check_finite,
+    check_location,
+    check_nonnegative,
+    check_positive,
+)
 
 MAX_D = math.sqrt(sys.float_info.max)  # m: a larger diameter overflows its section area
 
@@ -50,10 +58,10 @@ class CableType:
             self, "mass_per_length", check_positive((*p, "mass_per_length"), self.mass_per_length, "kg/m")
         )
         object.__setattr__(
-            self, "normal_drag", check_nonnegative((*p, "normal_drag"), self.normal_drag, "(dimensionless)")
+            self, "normal_drag", check_coefficient((*p, "normal_drag"), self.normal_drag)
         )
         object.__setattr__(
-            self, "tangential_drag", check_nonnegative((*p, "tangential_drag"), self.tangential_drag, "(dimensionless)")
+            self, "tangential_drag", check_coefficient((*p, "tangential_drag"), self.tangential_drag)
         )
         object.__setattr__(
             self, "lift_coefficient", check_finite((*p, "lift_coefficient"), self.lift_coefficient, "a number")
@@ -66,7 +74,7 @@ class CableType:
             raise ModelError((*p, "axial_damping"), self.axial_damping, "0 unless axial_stiffness (EA) is given")
         object.__setattr__(self, "axial_damping", damping)
         for key in ("normal_added_mass", "tangential_added_mass"):
-            object.__setattr__(self, key, check_nonnegative((*p, key), getattr(self, key), "(dimensionless)"))
+            object.__setattr__(self, key, check_coefficient((*p, key), getattr(self, key)))
 
     @property
     def tension_only(self) -> bool:

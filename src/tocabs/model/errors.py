@@ -57,6 +57,19 @@ def check_nonnegative(location: Location, value: float, unit: str) -> float:
     return v
 
 
+COEFFICIENT_MAX = 100.0  # drag, added-mass, lift and friction coefficients: the largest real ones are a few
+
+
+def check_coefficient(location: Location, value: float, unit: str = "(dimensionless)") -> float:
+    """Return the drag, added-mass, lift or friction coefficient ``value`` as float if it is finite and from
+    0 to :data:`COEFFICIENT_MAX` (two orders of magnitude beyond any real one), else raise :class:`ModelError`."""
+    expected = f"a number from 0 to {COEFFICIENT_MAX:g} {unit}"
+    v = check_finite(location, value, expected)
+    if not 0.0 <= v <= COEFFICIENT_MAX:
+        raise ModelError(location, value, expected)
+    return v
+
+
 def check_finite(location: Location, value: object, expected: str) -> float:
     """Return ``value`` as a finite float, else raise :class:`ModelError` with ``expected``."""
     if isinstance(value, bool):

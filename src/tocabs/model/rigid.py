@@ -26,7 +26,15 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from tocabs.model.errors import Location, ModelError, check_finite, check_location, check_nonnegative, check_positive
+from tocabs.model.errors import (
+    Location,
+    ModelError,
+    check_coefficient,
+    check_finite,
+    check_location,
+    check_nonnegative,
+    check_positive,
+)
 from tocabs.model.schedule import Schedule
 
 FORCES = "XYZKMN"
@@ -95,11 +103,11 @@ class LiftingSurface:
             raise ModelError((*p, "chord_axis"), self.chord_axis, "a direction perpendicular to span_axis")
         object.__setattr__(self, "span_axis", span)
         object.__setattr__(self, "chord_axis", chord)
-        object.__setattr__(self, "lift_slope", check_nonnegative((*p, "lift_slope"), self.lift_slope, "1/rad"))
+        object.__setattr__(self, "lift_slope", check_coefficient((*p, "lift_slope"), self.lift_slope, "per rad"))
         object.__setattr__(
-            self, "zero_lift_drag", check_nonnegative((*p, "zero_lift_drag"), self.zero_lift_drag, "(-)")
+            self, "zero_lift_drag", check_coefficient((*p, "zero_lift_drag"), self.zero_lift_drag)
         )
-        object.__setattr__(self, "induced_drag", check_nonnegative((*p, "induced_drag"), self.induced_drag, "(-)"))
+        object.__setattr__(self, "induced_drag", check_coefficient((*p, "induced_drag"), self.induced_drag))
         stall = check_positive((*p, "stall_angle"), self.stall_angle, "rad")
         if stall > math.pi / 2:
             raise ModelError((*p, "stall_angle"), self.stall_angle, "an angle in (0, pi/2] rad")

@@ -10,7 +10,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from tocabs.model.body import PointBody
-from tocabs.model.errors import ModelError, check_finite, check_nonnegative, check_positive
+from tocabs.model.errors import ModelError, check_coefficient, check_finite, check_nonnegative, check_positive
 from tocabs.model.rigid import RigidBody
 
 # MoorDyn's default seabed stiffness and damping per unit contact area (kBot Pa/m, cBot Pa s/m); per
@@ -57,7 +57,7 @@ class Seabed:
             object.__setattr__(self, "damping", check_nonnegative((*p, "damping"), self.damping, "N s/m^2"))
         for key in ("friction_axial", "friction_lateral"):
             v = getattr(self, key)
-            object.__setattr__(self, key, check_nonnegative((*p, key), v, "(dimensionless, >= 0)"))
+            object.__setattr__(self, key, check_coefficient((*p, key), v))
         object.__setattr__(
             self,
             "regularisation_speed",
