@@ -212,7 +212,7 @@ def _seabed(t, m, wk, u, n, bed):
         _point_bodies(m, wk, n, bed, ox, oy, ztow)
 
 
-@njit(cache=True)
+@inner
 def _point_bodies(m, wk, n, bed, ox, oy, ztow):
     """Point bodies on the seabed: their lowest point, SBB_EXTENT below the node along the normal."""
     sb = m.seabed

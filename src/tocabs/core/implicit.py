@@ -38,6 +38,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
+from tocabs.core.compiling import inner
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import (
     ENV_RHO,
@@ -157,7 +158,7 @@ def _solve3(row_ptr, row_idx, n, diag, val, x):
                 x[j, i] -= val[k] * x[p, i]
 
 
-@njit(cache=True)
+@inner
 def drag_rates(m, wk, kappa, rate, vf):
     """Linearised drag damping of each link's rate, 1/s, into rate (N,), from the evaluation in wk.
 
@@ -191,7 +192,7 @@ def drag_rates(m, wk, kappa, rate, vf):
         rate[j] = kappa[b] if a == 0 else 0.5 * (kappa[a] + kappa[b])
 
 
-@njit(cache=True)
+@inner
 def w_matrix(m, mass, length, ten, damp, g, mu, dten, diag, val):
     """Factor (L g (g + C) D^-1 + S) for the step's g = 1/(h gamma) (module docstring) into diag (N,), val.
 
@@ -226,7 +227,7 @@ def w_matrix(m, mass, length, ten, damp, g, mu, dten, diag, val):
     _factor(m.row_ptr, m.row_idx, m.upd_ptr, m.upd, n, diag, val)
 
 
-@njit(cache=True)
+@inner
 def w_solve(m, g, length, mu, dten, diag, val, r, x, fnode, z):
     """x = (g I - J_W)^-1 r for one stage (r, x: (lay.size,)); fnode (N+1, 3), z (N, 3) scratch."""
     lay = m.lay
@@ -276,14 +277,14 @@ def _hermite(t0, h, y0, f0, y1, f1, tau, yout):
         yout[i] = h00 * y0[i] + h10 * h * f0[i] + h01 * y1[i] + h11 * h * f1[i]
 
 
-@njit(cache=True)
+@inner
 def _remesh_due(y, m):
     """Whether the tow-point link of a feed-mode pay-out has left its length range (Python remeshes)."""
     lv = y[m.lay.length]
     return lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]
 
 
-@njit(cache=True)
+@inner
 def _records(m, wk, mem, kappa, vf):
     """Keep the W matrix's inputs from the evaluation just made (wk) in mem (:data:`Memory`)."""
     mem.mass[:] = wk.mass
