@@ -785,25 +785,20 @@ def main() -> None:
     if moordyn and "duel" in only:
         log("tocabs versus MoorDyn")
         duel = [versus_moordyn(cable, make, n, log) for cable, make, links in DUELS for n in links]
-    paper, ana, sweeps, start, scale, deep_row = None, {}, None, None, [], None
-    if "paper" in only:
-        log("paper example")
-        paper = paper_example(log)
-    if "analyses" in only:
-        log("steady state and linearisation")
-        ana = analyses(log)
-    if "sweeps" in only:
-        log("sweeps (bench_sweep)")
-        sweeps = sweep_figures(log)
-    if "start" in only:
-        log("second start of tocabs run")
-        start = second_start(log)
-    if "scaling" in only:
-        log("whole run versus links (heave tow)")
-        scale = scaling(log)
-    if "deep" in only:
-        log("6000 m deep tow")
-        deep_row = deep(log)
+
+    def section(name: str, title: str, measure, skipped):
+        """``measure(log)`` when the section was asked for, else ``skipped`` (what report takes for none)."""
+        if name not in only:
+            return skipped
+        log(title)
+        return measure(log)
+
+    paper = section("paper", "paper example", paper_example, None)
+    ana = section("analyses", "steady state and linearisation", analyses, {})
+    sweeps = section("sweeps", "sweeps (bench_sweep)", sweep_figures, None)
+    start = section("start", "second start of tocabs run", second_start, None)
+    scale = section("scaling", "whole run versus links (heave tow)", scaling, [])
+    deep_row = section("deep", "6000 m deep tow", deep, None)
     table = report(core, rtf, duel, paper, ana, start, machine(), slack, sweeps, scale, deep_row)
     print(table)
     if args.readme:
