@@ -9,15 +9,19 @@ sqrt(rho g A_wp / (m + a33)) with a33 = (s / L) 1000 kg (the air's buoyancy lowe
 
 Which existing results change: rigid bodies crossing the free surface (their buoyancy, added mass and
 drag now follow the submerged part of the hull instead of switching at the mass centre); no other test
-or example has one there. A fully submerged body is unchanged.
+or example has one there. A fully submerged body is unchanged. The steady solver now starts a floating
+rigid body upright at its draft (tocabs.analysis.floating): the spar has a steady state, in still water
+and in a current, and a linearisation about it.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
+import scipy.optimize
 
 import tocabs
 from _support.systems import RHO, RHO_AIR, G
@@ -99,12 +103,105 @@ def test_hull_submergence_by_hand() -> None:
     assert hull_submergence(hull, level, 0.2, 0.0, cw, ca) == 1.0
 
 
-def test_steady_failure_names_the_floating_rigid_body() -> None:
-    """Where the steady solver fails with a floating rigid body its message says that the solver has no
-    start for one and that a run settles it, not that the body changes medium at once (that is said
-    only of buoyant bodies with no shape or hull)."""
+def test_steady_state_of_the_floating_spar_is_archimedes() -> None:
+    """The steady solver's start for a floating rigid body (docs/floating.md): upright at the draft of
+    Archimedes with the air. This test used to check the failure message (the solver had no start for a
+    floating rigid body and said a run settles it); it now finds one. The spar on its level neutral
+    rope (no pull): the mass centre at the hand draft's depth (measured 9e-16 m off; held to 1e-9 m,
+    the solver's tolerance of 1e-10 rad on a 10 m rope), upright (its axis vertical to round-off, held
+    to 1e-12: no net moment) and the rope without tension (5e-13 N, held to 1e-6 N); the same with the
+    tow point 0.1 m lower (the rope then slopes, still without a pull). The message of a failure still
+    names the body, now as one started upright at its draft, and not as one with no shape or hull."""
+    from tocabs.analysis.initial import quaternion_matrix
     from tocabs.analysis.steady import _causes
 
+    for offset in (0.0, 0.1):
+        st = tocabs.steady_state(spar(True, offset))
+        assert st.dataset["body_depth"].values[0, 0] == pytest.approx(CG_DEPTH, abs=1e-9)
+        axis = quaternion_matrix(st.initial_state.body_attitudes[0])[:, 0]
+        assert axis @ (0.0, 0.0, -1.0) == pytest.approx(1.0, abs=1e-12)
+        assert np.abs(st.dataset["link_tension"].values).max() < 1e-6
     text = _causes(spar(True, 0.0))
-    assert "floating rigid body ('spar')" in text and "a dynamic run settles it" in text
+    assert "floating rigid body ('spar')" in text and "starts it at its draft" in text
     assert "no shape or hull" not in text
+
+
+CURRENT, DAMPING = 0.5, 5000.0  # m/s along X of R; N s/m, the same in every direction
+
+
+def spar_in_current() -> System:
+    """The damped spar in a uniform current, with the same linear damping along and across its axis (its
+    drag then lies along the flow: -DAMPING (f + (1 - f) rho_a / rho) v_r at the mass centre) and a
+    drag-free rope (straight, its tension the pull at the attachment)."""
+    system = spar(True, 0.0)
+    body = dataclasses.replace(system.bodies[0], hydrodynamics=(
+        ("X_u", -DAMPING), ("Y_v", -DAMPING), ("Z_w", -DAMPING), ("M_q", -2e5), ("N_r", -2e5)))  # fmt: skip
+    rope = dataclasses.replace(system.cable_types[0], normal_drag=0.0)
+    env = Environment(free_surface=0.0, current=((0.0, CURRENT, 0.0, 0.0),))
+    return dataclasses.replace(system, bodies=(body,), cable_types=(rope,), environment=env)
+
+
+def test_spar_in_a_current_trims_by_hand() -> None:
+    """The spar in a 0.5 m/s current leans downstream on its rope; by hand, in the x-z plane, with l the
+    hull's length below the surface along its axis and theta its tilt from the vertical: the rope of
+    tension T at angle phi above the horizontal (from the tow point 5 m deep to the attachment at
+    depth (l - 1.2064) cos(theta)) carries the drag, T cos(phi) = DAMPING sc U with sc = f + (1 - f)
+    rho_a / rho, f = l / L; the buoyancy of water and air carries the weight and the rope's downward pull,
+    rho g A l + rho_a g A (L - l) = m g + T sin(phi); and the moments about the mass centre balance:
+    the rope's T |x_t| cos(theta + phi) (x_t = -0.7936 m the attachment) and the Munk moment of the axial
+    added mass, sc a33 U^2 sin(theta) cos(theta), against the restoring (B_w x_w + B_a x_a) sin(theta)
+    of the buoyancies at the submerged and emerged parts' centroids on the axis, x_w = l / 2 - 2 and
+    x_a = (l + L) / 2 - 2 from the mass centre (docs/floating.md: no waterplane-inertia term).
+    Measured: theta 0.0227583 rad (1.30 deg), 1.1e-6 of it from the hand figure (the waterline strip's
+    centroid, linear in its submerged fraction; without the Munk moment the hand figure would be 0.29 %
+    lower), held to 3e-6; l and T 9e-12 relative (the solver's tolerance), held to 1e-10. A damped run of 20 s
+    from it holds it (self-consistency: the depth within 5e-10 m, the pitch 6e-8 deg; held to 1e-8 m
+    and 1e-6 deg)."""
+    from tocabs.analysis.initial import quaternion_matrix
+
+    st = tocabs.steady_state(spar_in_current())
+    ds = st.dataset
+    axis = quaternion_matrix(st.initial_state.body_attitudes[0])[:, 0]
+    theta = math.atan2(axis[0], -axis[2])  # the top downstream
+    draft = ds["body_depth"].values[0, 0] / math.cos(theta) + 2.0  # along the axis, from its bottom
+    x_t = DRAFT - 7.0
+
+    def rope(s: float, th: float) -> tuple[float, float, float]:
+        """sc, phi and T at the axial draft s, m, and tilt th, rad."""
+        sc = s / L + (1 - s / L) * RHO_AIR / RHO
+        phi = math.asin((5.0 - (s - 2.0 - x_t) * math.cos(th)) / 10.0)
+        return sc, phi, DAMPING * sc * CURRENT / math.cos(phi)
+
+    def balance(v: np.ndarray) -> list[float]:
+        s, th = v
+        sc, phi, t = rope(s, th)
+        wet, dry = RHO * G * AREA * s, RHO_AIR * G * AREA * (L - s)
+        munk = sc * A33 * CURRENT**2 * math.sin(th) * math.cos(th)
+        return [
+            wet + dry - MASS * G - t * math.sin(phi),
+            t * abs(x_t) * math.cos(th + phi) + munk - (wet * (s / 2 - 2.0) + dry * ((s + L) / 2 - 2.0)) * math.sin(th),
+        ]
+
+    s, th = scipy.optimize.fsolve(balance, [DRAFT, 0.0], xtol=1e-12)
+    assert 0.02 < theta < 0.025
+    assert theta == pytest.approx(th, rel=3e-6)
+    assert draft == pytest.approx(s, rel=1e-10)
+    assert ds["link_tension"].values[0, 0] == pytest.approx(rope(s, th)[2], rel=1e-10)
+    run = tocabs.simulate(spar_in_current(), duration=20.0, output_interval=1.0, initial=st.initial_state)
+    assert run.ok, run.status
+    assert np.abs(run.dataset["body_depth"].values[:, 0] - ds["body_depth"].values[0, 0]).max() < 1e-8
+    assert np.abs(run.dataset["body_euler"].values[:, 0, 1] - ds["body_euler"].values[0, 0, 1]).max() < 1e-6
+
+
+def test_linearised_spar_heaves_at_v13() -> None:
+    """The undamped spar's linearisation about its steady state: the heave mode (the largest vertical
+    motion of the attachment node) at 1.184565 rad/s against V13's sqrt(rho g A / (m + a33)) =
+    1.185355 (measured 0.067 % below it, as the free heave of test_spar_heaves_at_v13: the air's
+    buoyancy and the rope's mass moving with it); held to 0.2 % (V13 asks 1 %). The waterplane
+    stiffness rho g A is the finite difference of the hull's submerged volume in the right-hand side
+    and a33 the added mass scaled by the submerged part: the linearisation needs nothing of its own."""
+    modes = tocabs.linearize(spar(False, 0.0)).modes()
+    k = int(np.argmax(np.abs(modes["node_shape"].values[:, -1, 2])))
+    v13 = math.sqrt(RHO * G * AREA / (MASS + DRAFT / L * A33))
+    assert modes["natural_frequency"].values[k] == pytest.approx(v13, rel=2e-3)
+    assert modes["damping_ratio"].values[k] == pytest.approx(0.0, abs=1e-6)

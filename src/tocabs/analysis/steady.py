@@ -492,8 +492,9 @@ def _causes(system: System) -> str:
             )
         if hulls:
             hints.append(
-                f"a floating rigid body ({', '.join(map(repr, hulls))}): the steady solver has no start for it "
-                "(docs/floating.md); a dynamic run settles it"
+                f"a floating rigid body ({', '.join(map(repr, hulls))}): the steady solver starts it at its draft "
+                "with its centre of buoyancy above its mass centre (docs/floating.md); one that floats in another "
+                "attitude needs a guess with that attitude, or a dynamic run settles it"
             )
     hints += [
         "a rigid body whose moments cannot balance at any attitude (e.g. stalled or over-deflected surfaces)",
