@@ -48,9 +48,9 @@ def tether_pull(ds) -> float:
     link's weight less buoyancy and half its drag in the current (docs/case-file.md conventions: the
     link's submerged fraction f in water, the rest in still air; the link at rest)."""
     pos = ds["node_position"].values[0]
-    top, bottom = pos[-1, 2], pos[-2, 2]
+    top, bottom = pos[-1, 2], pos[-2, 2]  # the buoy's node, the link's other end
     u = (pos[-1] - pos[-2]) / np.linalg.norm(pos[-1] - pos[-2])
-    f = min(max(bottom / (bottom - top), 0.0), 1.0) if top < 0.0 else 1.0  # the surface at z = 0
+    f = 1.0 if top >= 0.0 else (0.0 if bottom <= 0.0 else bottom / (bottom - top))  # the surface at z = 0
     rho = f * RHO + (1 - f) * RHO_AIR
     link = ROPE_LENGTH / N
     wet = (ROPE_MASS - rho * math.pi * ROPE_D**2 / 4) * G * link
@@ -71,6 +71,21 @@ def test_floating_cylinder_draft_is_archimedes() -> None:
     carried = MASS * G + tether_pull(ds) - RHO_AIR * G * AREA * HEIGHT
     assert draft == pytest.approx(carried / ((RHO - RHO_AIR) * G * AREA), rel=1e-9)
     assert draft == pytest.approx(MASS / (RHO * AREA), rel=2e-3)
+
+
+def test_buoy_moored_from_above_the_surface_floats_at_archimedes() -> None:
+    """The cylinder on its rope from a quay 1 m above the surface (the buoy held 38 m downstream by the
+    current, the rope sagging 4.6 m into the water between them): the steady start lays the rope
+    straight from the quay to the buoy at its draft (it used to leave it at its start, 45 deg down and
+    aft, and the solver failed with the rope in compression); the draft balances the buoyancy of water
+    and air with the weight and the rope's pull as in test_floating_cylinder_draft_is_archimedes
+    (measured 2e-15 relative, held to 1e-9)."""
+    system = dataclasses.replace(moored(cylinder()), ship=Ship(speed=0.0, tow_point=(0.0, 0.0, -1.0)))
+    ds = tocabs.steady_state(system).dataset
+    draft = ds["body_position"].values[0, 0, 2] + HEIGHT / 2
+    assert 0.0 < draft < HEIGHT / 2  # its centre, the rope's end, above the surface
+    carried = MASS * G + tether_pull(ds) - RHO_AIR * G * AREA * HEIGHT
+    assert draft == pytest.approx(carried / ((RHO - RHO_AIR) * G * AREA), rel=1e-9)
 
 
 def test_floating_sphere_draft_is_archimedes() -> None:
