@@ -52,11 +52,13 @@ def main() -> None:
     cpu0, wall0 = time.process_time(), time.perf_counter()
     from tocabs.cli.main import app
 
-    app(["demo", "-q", "-o", tempfile.mkdtemp(prefix="tocabs-demo-")], standalone_mode=False)
+    out = tempfile.mkdtemp(prefix="tocabs-demo-")
+    app(["demo", "-q", "-o", out], standalone_mode=False)
     cpu, wall = time.process_time() - cpu0, time.perf_counter() - wall0
     compiling = sum(recorder.exclusive.values())
     cache = "the cache in " + KEEP if KEEP else "an empty cache"
     print(f"tocabs demo with {cache}: {cpu:.1f} s CPU ({wall:.1f} s wall), {compiling:.1f} s CPU of it compiling")
+    print(f"its files: {out}")
     print(f"{'exclusive s':>12} {'inclusive s':>12}  kernel")
     for name in sorted(recorder.exclusive, key=recorder.exclusive.get, reverse=True):
         if recorder.exclusive[name] >= 0.5:

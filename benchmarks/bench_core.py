@@ -15,11 +15,11 @@ from __future__ import annotations
 import time
 
 import numpy as np
-from numba import njit
 
 import tocabs
 from tocabs import Cable, CableType, Harmonic, PointBody, Section, Ship, SimulationSettings, System
 from tocabs.analysis.initial import InitialState
+from tocabs.core.compiling import entry
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import evaluate
 
@@ -35,7 +35,7 @@ def towed_system(n_links: int, length: float = 500.0, waves: bool = False, durat
     )
 
 
-@njit
+@entry
 def _rhs_loop(count, y, dydt, m, dr, wk):
     acc = 0.0
     for i in range(count):

@@ -12,10 +12,10 @@ import sys
 import time
 
 import numpy as np
-from numba import njit
 from numba.core.runtime import rtsys
 
 from tocabs import Cable, CableType, PointBody, Section, System
+from tocabs.core.compiling import entry
 from tocabs.core.layout import SL_FREE, SL_MODE, SL_SIZE, SL_STRETCH
 from tocabs.core.prepared import prepare
 from tocabs.core.relock import quiet
@@ -39,7 +39,7 @@ def free_line(links: int) -> tuple:
     return y, p.arrays, wk
 
 
-@njit
+@entry
 def repeat(y, m, wk, tol, calls):
     """quiet ``calls`` times from compiled code (a call from Python costs more than the test: unboxing its records)."""
     ok = True

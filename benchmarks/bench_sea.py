@@ -33,13 +33,13 @@ import time
 from pathlib import Path
 
 import numpy as np
-from numba import njit
 
 import tocabs
 import tocabs.analysis.modal
 import tocabs.analysis.simulate
 from tocabs import Cable, CableType, PointBody, Section, Ship, SimulationSettings, System, Waves
 from tocabs.analysis.initial import InitialState
+from tocabs.core.compiling import entry
 from tocabs.core.layout import SEA_RAO_DT, ST_EVALS
 from tocabs.core.prepared import prepare
 from tocabs.core.rhs import evaluate
@@ -62,7 +62,7 @@ def sea(interval: float | None = None) -> Waves:
     return Waves(significant_height=2.5, peak_period=9.0, components=200, seed=1, kinematics_interval=interval)
 
 
-@njit
+@entry
 def _rhs_loop(count, y, dydt, m, dr, wk):
     acc = 0.0
     for i in range(count):

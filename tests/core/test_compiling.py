@@ -6,8 +6,10 @@ from __future__ import annotations
 
 import logging
 import time
+from collections import namedtuple
 
 import numba
+import numpy as np
 import pytest
 from numba.core import event
 
@@ -85,3 +87,31 @@ def test_inner_kernel_runs_from_kernels_and_refuses_python() -> None:
     assert outer(3.0) == twice(3.0) + 1.0
     with pytest.raises(TypeError, match="twice is called only from compiled kernels"):
         helper(3.0)
+
+
+Model = compiling.record(namedtuple("Model", "scale lay"), readonly=True)
+Scratch = compiling.record(namedtuple("Scratch", "out"))
+
+
+def _fill(m, wk):
+    for i in range(wk.out.size):
+        wk.out[i] = m.scale[i] * m.lay[1]
+    return wk.out.sum()
+
+
+def test_entry_passes_records_as_twins_sharing_their_arrays() -> None:
+    """A kernel Python calls with the namedtuple records reads the model's fields and writes into the
+    very arrays of the Python-side Work (the twin references them), with the model typed read-only."""
+    fill = compiling.entry(_fill)
+    scale = np.arange(4.0)
+    scale.flags.writeable = False
+    m, wk = Model(scale, (0, 3)), Scratch(np.zeros(4))
+    assert fill(m, wk) == 18.0
+    np.testing.assert_array_equal(wk.out, 3.0 * scale)
+    (sig,) = fill.signatures
+    assert all(isinstance(a, compiling.Record) for a in sig)
+    assert sig[0].field_dict["scale"].mutable is False and sig[1].field_dict["out"].mutable is True
+    writable = m._replace(scale=np.ones(4))  # a replaced field: a twin of its own, of the same type
+    assert compiling.compiled(writable) is not compiling.compiled(m)
+    assert compiling.compiled(m) is compiling.compiled(m)
+    assert fill(writable, wk) == 12.0 and len(fill.signatures) == 1

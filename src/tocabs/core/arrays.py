@@ -12,6 +12,7 @@ from collections import namedtuple
 import numpy as np
 
 from tocabs.core.added_mass import added_mass_nodes
+from tocabs.core.compiling import record
 from tocabs.core.layout import (
     ANC_SIZE,
     CMD_SIZE,
@@ -85,7 +86,7 @@ ARRAY_FIELDS = (
     " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid sb_grid_x sb_grid_y sb_grid_z"
     " sb_track sb_rigid"
 )
-Arrays = namedtuple("Arrays", ARRAY_FIELDS)
+Arrays = record(namedtuple("Arrays", ARRAY_FIELDS), readonly=True)
 Arrays.__doc__ = (
     "The model as kernel arrays (built by build_arrays; read-only: numpy refuses writes). lay: the "
     "StateLayout; length (N,): link lengths of the sections, m (variable links: their initial length); "
@@ -102,7 +103,7 @@ Arrays.__doc__ = (
     "seabed is flat, the ship still or the frame steady; tocabs.core.contact)."
 )
 
-Drive = namedtuple("Drive", "srf_cmd tow speed")
+Drive = record(namedtuple("Drive", "srf_cmd tow speed"))
 Drive.__doc__ = (
     "Inputs that change during a run: srf_cmd (S, CMD_SIZE) actuator ramps of the surfaces; tow (TOW_SIZE,) "
     "extra tow-point displacement, velocity and acceleration in M; speed (SPEED_SIZE,) extra ship speed and "
@@ -115,7 +116,7 @@ WORK_FIELDS = (
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed"
     " sea_now sea_node sea_t sea_pts madd minv rb_bed rb_mi rb_wj bed_below"
 )
-Work = namedtuple("Work", WORK_FIELDS)
+Work = record(namedtuple("Work", WORK_FIELDS))
 Work.__doc__ = (
     "Scratch of one right-hand-side evaluation; ``t`` holds tensions (N) then joint forces (3R); length, lrate, "
     "lacc (N,) the link lengths and their first and second derivatives at the evaluated state; stretch (N,) the "

@@ -22,7 +22,7 @@ import math
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inner
+from tocabs.core.compiling import entry, inner
 from tocabs.core.contact import rigid_contact
 from tocabs.core.floating import hull_submergence
 from tocabs.core.layout import (
@@ -385,7 +385,7 @@ def body_accelerations(m, wk, y, dydt, ten):
         dydt[kw + 2] = nud[5]
 
 
-@njit(cache=True)
+@entry
 def body_forces(t, m, dr, wk, y):
     """:func:`body_forces_inner` called from Python (kernels call body_forces_inner, which has no Python entry)."""
     body_forces_inner(t, m, dr, wk, y)

@@ -1,20 +1,31 @@
-"""One line on the ``tocabs`` logger when numba compiles tocabs' kernels for longer than a second.
+"""How tocabs compiles its kernels, and one line on the ``tocabs`` logger when that takes over a second.
 
 The first run after an install (or after the core's sources changed) compiles the kernels, a few
-minutes with nothing else to show (a fresh ``tocabs demo``: 310 s of CPU, 301 s of it compiling, on a
+minutes with nothing else to show (a fresh ``tocabs demo``: 219 s of CPU, 210 s of it compiling, on a
 loaded 2-core machine; benchmarks/bench_compile.py); later runs load them from the on-disk cache.
 numba announces each compilation that the cache could not serve as a ``numba:compile`` event (a cache
 hit sends none), so a listener starts a one-second timer at the first such event of a tocabs kernel
 and, if compiling still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
 hides it). The line is logged at most once per process.
 
-:func:`inner` compiles a kernel that only other kernels call. numba gives every kernel a Python entry
-that unboxes its arguments, and for the Arrays and Work records (some 110 arrays) that entry is most of
-a small kernel's compile time (about 5 s of 6 s for a ten-line loop over the anchors); an inner kernel
-has none, and calling it from Python raises TypeError instead of crashing. :func:`inlined` is an inner
-kernel whose body numba inlines into each caller: a kernel that calls the right-hand side
-(tocabs.core.rhs.evaluate) links evaluate's code into its own and optimises and emits it again (10-20 s),
-so the helpers between evaluate and the steppers are inlined rather than kernels of their own.
+:func:`inner` compiles a kernel that only other kernels call: it has no Python entry (numba's wrapper
+that unboxes the arguments), and calling it from Python raises TypeError instead of crashing.
+:func:`inlined` is an inner kernel whose body numba inlines into each caller: a kernel that calls the
+right-hand side (tocabs.core.rhs.evaluate) links evaluate's code into its own and optimises and emits
+it again (10-20 s), so the helpers between evaluate and the steppers are inlined rather than kernels of
+their own.
+
+Records by reference. The kernels take the Arrays, Drive and Work records (tocabs.core.arrays; some
+110 arrays in all). As namedtuples numba passes them by value, every array a struct of 7 values: each
+kernel's signature, every call between kernels and every Python entry handled some 800 scalars, which
+made most of the compile time (a fresh demo: 376 s of CPU by value, 219 s by reference, measured one
+beside the other). A namedtuple class registered with :func:`record` reaches the kernels
+as its compiled twin instead (:func:`compiled`): a :class:`Record` (a numba structref, one pointer)
+whose fields reference the namedtuple's own arrays, so kernels read and write ``m.field`` as before and
+Python keeps the namedtuple (its fields, ``_replace``). The twin is built by a cached kernel, once per
+record (a replaced record is a new record, with a twin of its own); the Arrays' fields are typed
+read-only (the model). :func:`entry` compiles a kernel that Python calls: it swaps the registered
+records among the arguments for their twins.
 """
 
 from __future__ import annotations
@@ -22,8 +33,11 @@ from __future__ import annotations
 import logging
 import threading
 
-from numba.core import event
+import numba
+from numba.core import cgutils, event, types
+from numba.core.extending import intrinsic
 from numba.core.registry import CPUDispatcher
+from numba.experimental import structref
 
 log = logging.getLogger("tocabs")
 DELAY = 1.0  # s of compiling before the line is logged
@@ -88,3 +102,100 @@ def inner(func, inline: str = "never"):
 def inlined(func):
     """``func`` as an inner kernel that numba inlines into each kernel calling it (module docstring)."""
     return inner(func, inline="always")
+
+
+@structref.register
+class Record(types.StructRef):
+    """A record as kernels take it: a reference to a struct of the record's fields (module docstring)."""
+
+
+class RecordProxy(structref.StructRefProxy):
+    """The Python handle of a :class:`Record` (Python code reads the namedtuple it was built from)."""
+
+
+structref.define_boxing(Record, RecordProxy)
+
+_READONLY: dict[type, bool] = {}  # the registered namedtuple classes: whether their arrays are read-only
+_TWINS: dict[int, tuple[tuple, RecordProxy]] = {}  # id(record) -> (record, its compiled twin), newest last
+TWINS_KEPT = 32  # twins kept for records Python passes again
+
+
+def record(cls: type, *, readonly: bool = False) -> type:
+    """Register the namedtuple class ``cls`` as a record that kernels take by reference (:func:`compiled`);
+    readonly: its arrays are typed read-only in the kernels (the model, which no kernel writes)."""
+    _READONLY[cls] = readonly
+    return cls
+
+
+def _field_type(value, readonly: bool) -> types.Type:
+    ty = numba.typeof(value)
+    if readonly and isinstance(ty, types.Array):
+        ty = ty.copy(readonly=True)
+    return ty
+
+
+@intrinsic
+def _from_tuple(typingctx, struct_type, values):
+    """A new Record of type ``struct_type`` holding the fields of the namedtuple ``values`` (references
+    to the same arrays; like structref.new followed by one setattr per field)."""
+    from numba.experimental.jitclass.base import imp_dtor
+
+    inst_type = struct_type.instance_type
+
+    def codegen(context, builder, signature, args):
+        model = context.data_model_manager[inst_type.get_data_type()]
+        alloc_type = model.get_value_type()
+        meminfo = context.nrt.meminfo_alloc_dtor(
+            builder,
+            context.get_constant(types.uintp, context.get_abi_sizeof(alloc_type)),
+            imp_dtor(context, builder.module, inst_type),
+        )
+        data_pointer = builder.bitcast(context.nrt.meminfo_data(builder, meminfo), alloc_type.as_pointer())
+        builder.store(cgutils.get_null_value(alloc_type), data_pointer)
+        inst = context.make_helper(builder, inst_type)
+        inst.meminfo = meminfo
+        data = structref._Utils(context, builder, inst_type).get_data_struct(inst._getvalue())
+        for k, (name, field_type) in enumerate(inst_type.field_dict.items()):
+            value = context.cast(builder, builder.extract_value(args[1], k), values.types[k], field_type)
+            context.nrt.incref(builder, field_type, value)
+            setattr(data, name, value)
+        return inst._getvalue()
+
+    return inst_type(struct_type, values), codegen
+
+
+@numba.njit(cache=True)
+def _build(struct_type, values):
+    return _from_tuple(struct_type, values)
+
+
+def compiled(rec: tuple) -> RecordProxy:
+    """The compiled twin of the registered record ``rec``: a Record referencing the same arrays (built
+    once per record: the last TWINS_KEPT are kept, with their records, so an id is never reused)."""
+    hit = _TWINS.get(id(rec))
+    if hit is not None and hit[0] is rec:
+        return hit[1]
+    readonly = _READONLY[type(rec)]
+    twin = _build(Record([(name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True)]), rec)
+    _TWINS[id(rec)] = rec, twin
+    while len(_TWINS) > TWINS_KEPT:
+        del _TWINS[next(iter(_TWINS))]
+    return twin
+
+
+class _EntryDispatcher(CPUDispatcher):
+    """A kernel that Python calls: registered records among the arguments travel as their twins."""
+
+    def __call__(self, *args, **kwargs):
+        args = [compiled(a) if type(a) in _READONLY else a for a in args]
+        return super().__call__(*args, **kwargs)
+
+
+def entry(func=None, **options):
+    """``njit(cache=True, **options)`` for a kernel that Python calls with the namedtuple records,
+    which reach the kernel as their compiled twins (:func:`compiled`)."""
+    if func is None:
+        return lambda f: entry(f, **options)
+    dispatcher = _EntryDispatcher(func, targetoptions={"nopython": True, **options})
+    dispatcher.enable_caching()
+    return dispatcher

@@ -22,7 +22,7 @@ import numpy as np
 from numba import njit
 
 from tocabs.core.bodies import body_forces_inner
-from tocabs.core.compiling import inlined, inner
+from tocabs.core.compiling import entry, inlined, inner
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     BODY_COORDS,
@@ -108,7 +108,7 @@ def minimal_accelerations(dydt, basis, lay, out):
             out[LINK_COORDS * n + BODY_COORDS * r + i] = dydt[lay.omega + 3 * r + i]
 
 
-@njit(cache=True)
+@entry
 def respond(t, y0, basis, z, m, dr, wk, pb, f):
     """Response f of the model at minimal coordinates z about y0.
 
@@ -133,7 +133,7 @@ def respond(t, y0, basis, z, m, dr, wk, pb, f):
     minimal_accelerations(pb.dydt, basis, lay, f)
 
 
-@njit(cache=True)
+@entry
 def jacobian(t, y0, basis, m, dr, wk, pb, steps, central, wrap, f0, jac):
     """Finite-difference Jacobian jac (nf, K) of :func:`respond` in the first K = len(steps) entries of z.
 
@@ -322,7 +322,7 @@ def _trim(t, m, dr, wk, y, r):
     return moved
 
 
-@njit(cache=True)
+@entry
 def sweep(t, y, m, dr, wk, max_sweeps, tol):
     """Equilibrium of the tree at rest in the steady frame by leaf-to-root sweeps; y updated in place.
 

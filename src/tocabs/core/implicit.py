@@ -38,7 +38,7 @@ from collections.abc import Callable
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inner
+from tocabs.core.compiling import entry, inner
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import (
     ENV_RHO,
@@ -293,7 +293,7 @@ def _records(m, wk, mem, kappa, vf):
     drag_rates(m, wk, kappa, mem.damp, vf)
 
 
-@njit(cache=True, nogil=True)
+@entry(nogil=True)
 def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, mem):
     """Integrate y from t through every time of t_out with ROS34PW2, sampling outputs there.
 

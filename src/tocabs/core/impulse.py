@@ -18,7 +18,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass
 from tocabs.core.bodies import _cross, joint_matrix_rows
-from tocabs.core.compiling import inlined, inner
+from tocabs.core.compiling import entry, inlined, inner
 from tocabs.core.layout import HARM_AMP, HARM_RAMP, HARM_START, JOINT, RB_ATTACH, TP_SIZE, TP_VEL
 from tocabs.core.motion import tow_point
 from tocabs.core.rhs import evaluate
@@ -123,7 +123,7 @@ def apply_jumps_inner(t, y, m, dr, wk):
     return True
 
 
-@njit(cache=True)
+@entry
 def apply_jumps(t, y, m, dr, wk):
     """:func:`apply_jumps_inner` called from Python (kernels call apply_jumps_inner, which has no Python entry)."""
     return apply_jumps_inner(t, y, m, dr, wk)

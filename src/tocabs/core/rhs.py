@@ -20,7 +20,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
 from tocabs.core.bodies import body_accelerations, body_forces_inner, body_joint_rows
-from tocabs.core.compiling import inlined
+from tocabs.core.compiling import entry, inlined
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     RB_OUT,
@@ -81,7 +81,7 @@ def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
             vel[b, i] = vel[a, i] + ld * u[j, i] + lj * w[j, i]
 
 
-@njit(cache=True)
+@entry
 def evaluate(t, y, dydt, m, dr, wk):
     """dy/dt at time t into dydt (model m, drive dr, work wk: tocabs.core.arrays); leaves tensions and
     joint forces in wk.t, node accelerations in wk.acc, link lengths and their rates in wk.length etc."""
@@ -244,7 +244,7 @@ def sample_inner(t, y, dydt, m, dr, wk, out, i):
     out.defl[i, :] = wk.srf_defl
 
 
-@njit(cache=True)
+@entry
 def sample(t, y, dydt, m, dr, wk, out, i):
     """:func:`sample_inner` called from Python (kernels call sample_inner, which has no Python entry)."""
     sample_inner(t, y, dydt, m, dr, wk, out, i)

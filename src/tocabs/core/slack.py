@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from tocabs.core.compiling import inner
+from tocabs.core.compiling import entry, inner
 from tocabs.core.layout import (
     LP_BA,
     LP_EA,
@@ -221,7 +221,7 @@ def after_step_inner(t, h, y, m, wk):
     return changed
 
 
-@njit(cache=True)
+@entry
 def after_step(t, h, y, m, wk):
     """:func:`after_step_inner` called from Python (kernels call after_step_inner, which has no Python entry)."""
     return after_step_inner(t, h, y, m, wk)

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inlined
+from tocabs.core.compiling import entry, inlined
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
 from tocabs.core.rhs import evaluate, sample_inner
@@ -182,7 +182,7 @@ def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc):
     return True
 
 
-@njit(cache=True, nogil=True)
+@entry(nogil=True)
 def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, mem):
     """Integrate y from t through every time of t_out, sampling outputs there.
 
