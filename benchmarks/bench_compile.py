@@ -6,8 +6,9 @@ Runs ``tocabs demo`` in this process with an empty numba cache (a temporary NUMB
 with --keep), so every kernel it needs compiles, and prints the process's CPU time (time.process_time:
 on a loaded machine CPU time, not wall time, is the figure to compare), the part spent compiling,
 and each kernel's compile time from numba's ``numba:compile`` events: exclusive (less the kernels it
-compiled on the way) and inclusive. A kernel another one inlines (tocabs.core.compiling.inlined)
-compiles inside its caller and has no row.
+compiled on the way) and inclusive, and the folder of the demo's files (to compare two versions'
+results). A kernel another one inlines (tocabs.core.compiling.inlined) compiles inside its caller and
+has no row.
 """
 
 from __future__ import annotations

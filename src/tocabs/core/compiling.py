@@ -179,7 +179,7 @@ def compiled(rec: tuple) -> RecordProxy:
     twin = _build(Record([(name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True)]), rec)
     _TWINS[id(rec)] = rec, twin
     while len(_TWINS) > TWINS_KEPT:
-        del _TWINS[next(iter(_TWINS))]
+        _TWINS.pop(next(iter(_TWINS)), None)
     return twin
 
 
