@@ -136,8 +136,8 @@ def _field_type(value, readonly: bool) -> types.Type:
 
 @intrinsic
 def _from_tuple(typingctx, struct_type, values):
-    """A new Record of type ``struct_type`` holding the fields of the namedtuple ``values`` (references
-    to the same arrays; like structref.new followed by one setattr per field)."""
+    """A new Record of type ``struct_type`` holding the values of the tuple ``values``, field by field
+    (references to the same arrays; like structref.new followed by one setattr per field)."""
     from numba.experimental.jitclass.base import imp_dtor
 
     inst_type = struct_type.instance_type
@@ -176,7 +176,8 @@ def compiled(rec: tuple) -> RecordProxy:
     if hit is not None and hit[0] is rec:
         return hit[1]
     readonly = _READONLY[type(rec)]
-    twin = _build(Record([(name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True)]), rec)
+    fields = [(name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True)]
+    twin = _build(Record(fields), tuple(rec))  # a plain tuple: no record class in _build's cache index
     _TWINS[id(rec)] = rec, twin
     while len(_TWINS) > TWINS_KEPT:
         _TWINS.pop(next(iter(_TWINS)), None)
