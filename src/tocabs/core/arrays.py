@@ -3,6 +3,8 @@
 Three records reach every kernel: :data:`Arrays` (the model: read-only during a run), :data:`Drive`
 (the few inputs that change during a run or are perturbed by the linearisation: actuator commands,
 extra tow-point motion and speed) and :data:`Work` (scratch of one right-hand-side evaluation).
+Python holds them as namedtuples; kernels take each as its compiled twin, a structref referencing the
+same arrays (tocabs.core.compiling.record).
 """
 
 from __future__ import annotations
