@@ -786,7 +786,9 @@ class MooringCase:
     anchor's x in M (aft: negative); ``heave``: the fairlead's vertical motion amplitude m, period s
     (smooth_harmonics); seabed stiffness and damping per unit contact area (MoorDyn's kBot, cBot; tocabs
     per length kBot d, cBot d, its default law); seabed friction ``friction`` (0: none) with tocabs'
-    regularisation speed ``regularisation_speed`` m/s, the same law in MoorDyn (moordyn_friction)."""
+    regularisation speed ``regularisation_speed`` m/s, the same law in MoorDyn (moordyn_friction); the line's
+    axial stiffness ``axial_stiffness`` EA N and damping BA (axial_damping) in both codes: tocabs' links
+    tension-only, as MoorDyn's segments (rigid links carry compression near the touchdown, MoorDyn's none)."""
 
     length: float = 600.0
     links: int = 50
@@ -801,10 +803,16 @@ class MooringCase:
     c_bot: float = 3.0e5
     friction: float = 0.0
     regularisation_speed: float = 0.01
+    axial_stiffness: float = 1e9
 
     @property
     def mass_per_length(self) -> float:
         return (self.wet_weight + RHO * G * math.pi * self.diameter**2 / 4) / G
+
+    @property
+    def axial_damping(self) -> float:
+        """BA, N s: 0.8 of a link's critical internal damping, l sqrt(EA m) (MoorDyn's and tocabs')."""
+        return 0.8 * self.link_length * math.sqrt(self.axial_stiffness * self.mass_per_length)
 
     @property
     def link_length(self) -> float:
@@ -832,7 +840,15 @@ def mooring_system(case: MooringCase, duration: float = 60.0, output_interval: f
     return System(
         cables=[Cable("line", [Section("chain", case.length, case.links)], body="anchor")],
         cable_types=[
-            CableType("chain", case.diameter, case.mass_per_length, normal_drag=case.normal_drag, tangential_drag=0.0)
+            CableType(
+                "chain",
+                case.diameter,
+                case.mass_per_length,
+                normal_drag=case.normal_drag,
+                tangential_drag=0.0,
+                axial_stiffness=case.axial_stiffness,
+                axial_damping=case.axial_damping,
+            )
         ],
         anchors=[Anchor("anchor", (case.anchor_x, 0.0, case.depth))],
         environment=Environment(fluid="water", density=RHO, gravity=G, water_depth=case.depth, seabed=seabed),
@@ -841,11 +857,11 @@ def mooring_system(case: MooringCase, duration: float = 60.0, output_interval: f
     )
 
 
-def mooring_moordyn_input(case: MooringCase, folder: Path, *, ea: float, dtm: float) -> Path:
+def mooring_moordyn_input(case: MooringCase, folder: Path, *, dtm: float) -> Path:
     """``lines.txt`` for ``case``: point 1 the coupled fairlead, point 2 the fixed anchor, line 1 from 1
     to 2 (MoorDyn node i is tocabs node i); seabed at WtrDpth with kBot, cBot."""
     c = case
-    ba = 0.8 * c.link_length * math.sqrt(ea * c.mass_per_length)
+    ea, ba = c.axial_stiffness, c.axial_damping
     top = FLIP * np.array([0.0, 0.0, c.fairlead_depth])
     anchor = FLIP * np.array([c.anchor_x, 0.0, c.depth])
     line_type = "  ".join(["chain", *(_f(v) for v in (c.diameter, c.mass_per_length, ea, ba, 0.0, c.normal_drag,
@@ -864,8 +880,8 @@ def mooring_moordyn_input(case: MooringCase, folder: Path, *, ea: float, dtm: fl
 
 
 def run_mooring_moordyn(
-    case: MooringCase, nodes: np.ndarray, duration: float, output_interval: float, *, ea: float = 1e9,
-    settle: float = 0.0, coupling: float = 2e-3,
+    case: MooringCase, nodes: np.ndarray, duration: float, output_interval: float, *, settle: float = 0.0,
+    coupling: float = 2e-3,
 ) -> dict[str, np.ndarray]:  # fmt: skip
     """Run ``case`` in MoorDyn from the node positions ``nodes`` (M, (N+1, 3); at rest, the segments
     pre-stretched by nothing: MoorDyn settles ``settle`` s with the fairlead held first). Returns time
@@ -874,7 +890,7 @@ def run_mooring_moordyn(
     import moordyn
 
     n = case.links
-    dtm = 0.6 * case.link_length * math.sqrt(case.mass_per_length / ea)
+    dtm = 0.6 * case.link_length * math.sqrt(case.mass_per_length / case.axial_stiffness)
     mend = 0.5 * case.mass_per_length * case.link_length
     aend = 0.5 * RHO * math.pi * case.diameter**2 / 4 * case.link_length
 
@@ -883,7 +899,7 @@ def run_mooring_moordyn(
         blocks[line_block][:, :3], blocks[line_block][:, 3:] = FLIP * nodes[1:n], 0.0
 
     fairlead = FLIP * np.array([0.0, 0.0, case.fairlead_depth])
-    with _started(partial(mooring_moordyn_input, case, ea=ea, dtm=dtm), fairlead, place) as system:
+    with _started(partial(mooring_moordyn_input, case, dtm=dtm), fairlead, place) as system:
         line = moordyn.GetLine(system, 1)
         status = "completed"
         per = max(1, round(output_interval / coupling))
