@@ -37,7 +37,7 @@ import math
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inner
+from tocabs.core.compiling import inlined, inner
 from tocabs.core.layout import (
     ANC_C,
     ANC_K,
@@ -70,7 +70,7 @@ from tocabs.core.layout import (
 from tocabs.core.vessel import track_at
 
 
-@njit(cache=True, inline="always")
+@inlined
 def contact_loads(t, m, wk, u):
     """Add the seabed's and the anchors' forces to wk.q (N+1, 3) at time t, s; per-node seabed normal force
     and friction into wk.bed (N+1, 5: normal force N, friction x, y N in R, penetration m along the
@@ -88,12 +88,20 @@ def contact_loads(t, m, wk, u):
         _anchors(m, wk)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def bilinear(gx, gy, gz, x, y):
+    """:func:`bilinear_inner` called from Python: (z, d/dx, d/dy) with no cell known."""
+    z, dx, dy, _, _ = bilinear_inner(gx, gy, gz, x, y, -1, -1)
+    return z, dx, dy
+
+
+@inlined
+def bilinear_inner(gx, gy, gz, x, y, i, j):
     """Bilinear interpolation of gz (X, Y) on the increasing axes gx (X,), gy (Y,) at (x, y), with its
-    gradient (d/dx, d/dy); beyond the grid the edge values (gradient 0 across that edge)."""
-    i = min(max(np.searchsorted(gx, x) - 1, 0), gx.shape[0] - 2)
-    j = min(max(np.searchsorted(gy, y) - 1, 0), gy.shape[0] - 2)
+    gradient (d/dx, d/dy) and the cell (i, j) it lies in; beyond the grid the edge values (gradient 0 across
+    that edge). (i, j): a guess at the cell (a neighbouring node's; -1: none), tried before a search."""
+    i = _cell(gx, x, i)
+    j = _cell(gy, y, j)
     hx, hy = gx[i + 1] - gx[i], gy[j + 1] - gy[j]
     tx, ty = (x - gx[i]) / hx, (y - gy[j]) / hy
     inx, iny = (tx >= 0.0) and (tx <= 1.0), (ty >= 0.0) and (ty <= 1.0)
@@ -102,10 +110,20 @@ def bilinear(gx, gy, gz, x, y):
     z = (1.0 - tx) * ((1.0 - ty) * z00 + ty * z01) + tx * ((1.0 - ty) * z10 + ty * z11)
     dx = ((1.0 - ty) * (z10 - z00) + ty * (z11 - z01)) / hx if inx else 0.0
     dy = ((1.0 - tx) * (z01 - z00) + tx * (z11 - z10)) / hy if iny else 0.0
-    return z, dx, dy
+    return z, dx, dy, i, j
 
 
-@njit(cache=True, inline="always")
+@inlined
+def _cell(axis, x, guess):
+    """The cell c of x on the increasing axis (X,): axis[c] < x <= axis[c + 1], the first (last) cell below
+    (beyond) the axis; ``guess`` (-1: none) is returned where it is that cell, else it is searched for."""
+    last = axis.shape[0] - 2
+    if 0 <= guess <= last and (guess == 0 or axis[guess] < x) and (guess == last or x <= axis[guess + 1]):
+        return guess
+    return min(max(np.searchsorted(axis, x) - 1, 0), last)
+
+
+@inlined
 def _origin(t, m, wk):
     """X, Y in R of the tow point, m: the ship's track plus the tow point turned by the heading (nodes and
     bodies lie at their offsets from it)."""
@@ -116,7 +134,7 @@ def _origin(t, m, wk):
     return ox, oy
 
 
-@njit(cache=True, inline="always")
+@inlined
 def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
     """Regularised Coulomb friction (N, R) at a contact of normal force fn >= 0 (N), unit normal n, sliding
     velocity w in the seabed's plane (m/s) and axis t projected on that plane (any length): mu_a along the
@@ -136,25 +154,26 @@ def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
     return f * wx, f * wy, f * wz
 
 
-@njit(cache=True, inline="always")
-def seabed_below(sb, grid_x, grid_y, grid_z, x, y):
+@inlined
+def seabed_below(sb, grid_x, grid_y, grid_z, x, y, i, j):
     """z of the seabed in R, m, at (x, y) in R, m (flat, plane or grid: m.seabed and m.sb_grid_*), its unit
-    normal out of it (up; (g_x, g_y, -1) / s with g the gradient) and 1 / s, s = sqrt(1 + |g|^2)."""
+    normal out of it (up; (g_x, g_y, -1) / s with g the gradient), 1 / s, s = sqrt(1 + |g|^2), and the grid
+    cell (i, j) of (x, y) (on a grid; (i, j) a guess at it, -1: none, as :func:`bilinear_inner`)."""
     if sb[SB_SHAPE] == SB_GRID:
-        zb, gx, gy = bilinear(grid_x, grid_y, grid_z, x, y)
+        zb, gx, gy, i, j = bilinear_inner(grid_x, grid_y, grid_z, x, y, i, j)
     else:
         zb, gx, gy = _plane(sb, x, y), sb[SB_GX], sb[SB_GY]
     inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
-    return zb, gx * inv, gy * inv, -inv, inv
+    return zb, gx * inv, gy * inv, -inv, inv, i, j
 
 
-@njit(cache=True, inline="always")
+@inlined
 def _plane(sb, x, y):
     """z of a flat (gradient 0) or plane seabed in R at (x, y) in R, m."""
     return sb[SB_DEPTH] + sb[SB_GX] * x + sb[SB_GY] * y
 
 
-@njit(cache=True, inline="always")
+@inlined
 def _seabed(t, m, wk, u, n, bed):
     """The seabed's loads on the nodes (module docstring), one pass over them: each node's lumped stiffness,
     damping and tangent from the link ending there and the links leaving it (m.child_ptr, m.child_idx)."""
@@ -164,20 +183,21 @@ def _seabed(t, m, wk, u, n, bed):
     gxs, gys, gzs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_z
     ox, oy = _origin(t, m, wk)
     ztow = wk.tp[TP_POS + 2]
-    zb, nx, ny, nz, inv = seabed_below(sb, gxs, gys, gzs, ox, oy)  # a flat or plane seabed's normal, everywhere
+    zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gzs, ox, oy, -1, -1)  # a flat or plane seabed's normal
     bed[0, 3] = ztow - zb
     grid = sb[SB_SHAPE] == SB_GRID
     below = wk.bed_below
-    if grid:  # the seabed below every node first: the loop below then has no lookup in it (it runs faster)
-        for node in range(1, n + 1):
-            zb, nx, ny, nz, inv = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1])
+    if grid:  # the seabed below every node first (the loop below then has no lookup in it: it runs faster),
+        for node in range(1, n + 1):  # each node's cell tried first where the node before it lay
+            zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1], ci, cj)
             below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4] = zb, nx, ny, nz, inv
+    d0, g_x, g_y = sb[SB_DEPTH], sb[SB_GX], sb[SB_GY]  # a plane's (:func:`_plane`), read once
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
         if grid:
             zb, nx, ny, nz, inv = below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4]
         else:
-            zb = _plane(sb, ox + pos[node, 0], oy + pos[node, 1])
+            zb = d0 + g_x * (ox + pos[node, 0]) + g_y * (oy + pos[node, 1])
         pen = (ztow + pos[node, 2] - zb) * inv  # along the normal (exact for a plane)
         bed[node, 3] = pen
         if pen <= 0.0:
@@ -223,7 +243,7 @@ def _point_bodies(m, wk, n, bed, ox, oy, ztow):
         k = m.node_body[node]
         if k < 0 or m.sb_body[k, SBB_K] == 0.0:
             continue
-        zb, nx, ny, nz, inv = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1])
+        zb, nx, ny, nz, inv, _, _ = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1], -1, -1)
         pen = (ztow + pos[node, 2] - zb) * inv + m.sb_body[k, SBB_EXTENT]
         if pen <= 0.0:
             continue
@@ -282,7 +302,7 @@ def rigid_contact(t, m, wk, r, om, tau):
         _hull_point(m, wk, r, rot, g0, wr, bx, by, bz, a, side, face, rec[SBR_K], rec[SBR_C], tau, out)
 
 
-@njit(cache=True, inline="always")
+@inlined
 def _hull_point(m, wk, r, rot, g0, wr, bx, by, bz, a, side, face, kk, cc, tau, out):
     """One strip (side 0) or end face (side -1 aft, +1 fore) of rigid_contact, centred at (bx, by, bz) from
     the mass centre in body axes: its force and moment into tau, its normal force and friction into out."""
@@ -291,7 +311,7 @@ def _hull_point(m, wk, r, rot, g0, wr, bx, by, bz, a, side, face, kk, cc, tau, o
     cx = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz  # the centre from the mass centre, R
     cy = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz
     cz = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
-    zb, nx, ny, nz, sn = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, g0[0] + cx, g0[1] + cy)
+    zb, nx, ny, nz, sn, _, _ = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, g0[0] + cx, g0[1] + cy, -1, -1)
     ne = nx * ex + ny * ey + nz * ez
     px, py, pz = nx - ne * ex, ny - ne * ey, nz - ne * ez
     pl = math.sqrt(px * px + py * py + pz * pz)
