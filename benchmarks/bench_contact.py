@@ -18,6 +18,17 @@ flat or sloped seabed from 100 links, about (+33 %) at 10, and not on a grid (th
 +40 %). The same chain on a 1 deg slope (lying
 along its contour) and on that slope written as a 5 x 5 bathymetry grid (each node's depth and normal
 interpolated, a cell found by bisection): the slope and grid columns.
+
+Two columns split the flat seabed's cost: "frictionless" (every node touching, no friction) and "above"
+(the seabed 10 m below the chain: no node touches, the kernel only finds each node's penetration); a third,
+"again", is the no-seabed chain prepared anew, a control of the measurement (each round now starting one
+case later). At load 4.5 to 8 (the grid now looking first in the cell of the node before), at 10, 100 and
+1000 links: flat +47 %, +28 %, +24 %, slope +54 %, +32 %, +30 %, grid +58 %, +47 %, +48 %, frictionless
++63 %, +28 %, +16 %, above +49 %, +16 %, +3 %, again +13 %, -2 %, -1 % (the noise: about 13 points at 10
+links). At 10 links the chain with no node touching costs as much as contact with friction: the excess
+there is a cost per call, not the contact law. The kernel timed alone in a compiled loop (contact_loads,
+10 links): about 2 us per call with the seabed off (the zeroing of wk.bed and two tests), 5 us with it on
+and no node touching; what takes those microseconds is not found yet.
 """
 
 from __future__ import annotations
@@ -35,13 +46,15 @@ from tocabs.core.prepared import prepare
 
 DEPTH = 150.0
 SHAPES = ("flat", "slope", "grid")
+PARTS = ("frictionless", "above")  # the flat seabed's cost split: contact with no friction, and no node touching
 
 
 def grounded_chain(n_links: int, seabed: bool, shape: str = "flat") -> System:
     """5 m links of chain trailing from a tow point on the seabed, dragged at 0.5 m/s; shape "flat",
     "slope" (1 deg, descending towards +y: the chain lies along its contour) or "grid" (that slope as a
-    5 x 5 bathymetry table covering the run)."""
-    law = dict(friction_axial=0.5, friction_lateral=1.0)
+    5 x 5 bathymetry table covering the run); "frictionless" (flat, no friction) or "above" (flat, 10 m
+    below the chain: no node touches, the cost of looking)."""
+    law = dict(friction_axial=0.5, friction_lateral=1.0) if shape != "frictionless" else {}
     slope = math.radians(1.0)
     if shape == "slope":
         law.update(slope=slope, slope_direction=math.pi / 2)
@@ -49,7 +62,7 @@ def grounded_chain(n_links: int, seabed: bool, shape: str = "flat") -> System:
     if shape == "grid":
         g = np.linspace(-reach, reach, 5)
         law.update(bathymetry=tuple((x, y, DEPTH + math.tan(slope) * y) for x in g for y in g))
-    depth = DEPTH + (math.tan(slope) * reach if shape == "grid" else 0.0)
+    depth = DEPTH + (math.tan(slope) * reach if shape == "grid" else 10.0 if shape == "above" else 0.0)
     env = Environment(water_depth=depth, seabed=Seabed(**law)) if seabed else Environment()
     return System(
         cables=[Cable("line", [Section("chain", 5.0 * n_links, n_links)])],
@@ -70,18 +83,24 @@ def _prepared(n_links: int, seabed: bool, shape: str = "flat") -> tuple[tuple, i
     return args, int(np.count_nonzero(pr.work.bed[:, 0]))
 
 
-def rhs_costs(n_links: int, shapes: tuple[str, ...] = SHAPES, rounds: int = 7) -> tuple[dict[str, float], int]:
+def rhs_costs(
+    n_links: int, shapes: tuple[str, ...] = SHAPES + PARTS, rounds: int = 7
+) -> tuple[dict[str, float], dict[str, int]]:
     """CPU seconds per right-hand side (process_time, the median of ``rounds`` rounds, the cases interleaved
-    in each round so that they share the machine's load) of the chain with no seabed ("free") and on each
-    seabed shape; and the nodes in contact."""
+    in each round so that they share the machine's load, each round starting one case later) of the chain
+    with no seabed ("free"), on each seabed shape and, a control of the measurement, with no seabed again
+    ("again", prepared anew); and the nodes in contact in each shape."""
     cases = {"free": _prepared(n_links, False)[0]}
-    touching = 0
+    touching = {}
     for shape in shapes:
-        cases[shape], touching = _prepared(n_links, True, shape)
+        cases[shape], touching[shape] = _prepared(n_links, True, shape)
+    cases["again"] = _prepared(n_links, False)[0]
     count = max(200, int(1e6 / n_links))
     times: dict[str, list[float]] = {k: [] for k in cases}
-    for _ in range(rounds):
-        for k, args in cases.items():
+    names = list(cases)
+    for r in range(rounds):
+        for k in names[r % len(names) :] + names[: r % len(names)]:
+            args = cases[k]
             t0 = time.process_time()
             _rhs_loop(count, *args)
             times[k].append((time.process_time() - t0) / count)
@@ -90,11 +109,13 @@ def rhs_costs(n_links: int, shapes: tuple[str, ...] = SHAPES, rounds: int = 7) -
 
 def main() -> None:
     print(f"load average {os.getloadavg()[0]:.1f}; CPU time per right-hand side, us; added: over no seabed")
-    print(f"{'links':>6} {'no seabed':>10} {'in contact':>11} " + " ".join(f"{s:>14}" for s in SHAPES))
+    shown = (*SHAPES, *PARTS, "again")
+    print(f"{'links':>6} {'no seabed':>10} {'in contact':>11} " + " ".join(f"{s:>14}" for s in shown))
     for n in (10, 100, 1000):
         cost, touching = rhs_costs(n)
-        cols = " ".join(f"{cost[s] * 1e6:7.1f} {cost[s] / cost['free'] - 1:+6.0%}" for s in SHAPES)
-        print(f"{n:6d} {cost['free'] * 1e6:10.1f} {touching:11d} {cols}")
+        assert all(touching[s] == n for s in SHAPES + PARTS[:1]) and touching["above"] == 0, touching
+        cols = " ".join(f"{cost[s] * 1e6:7.1f} {cost[s] / cost['free'] - 1:+6.0%}" for s in shown)
+        print(f"{n:6d} {cost['free'] * 1e6:10.1f} {n:11d} {cols}")
     print(f"load average {os.getloadavg()[0]:.1f}")
 
 
