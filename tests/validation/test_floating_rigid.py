@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from dataclasses import replace
 
 import numpy as np
 import pytest
@@ -111,7 +112,8 @@ def test_steady_state_of_the_floating_spar_is_archimedes() -> None:
     the solver's tolerance of 1e-10 rad on a 10 m rope), upright (its axis vertical to round-off, held
     to 1e-12: no net moment) and the rope without tension (5e-13 N, held to 1e-6 N); the same with the
     tow point 0.1 m lower (the rope then slopes, still without a pull). The message of a failure still
-    names the body, now as one started upright at its draft, and not as one with no shape or hull."""
+    names the body, now as one started upright at its draft, and not as one with no shape or hull; a spar
+    whose rope cannot reach the surface is named as one the solver does not start at its draft."""
     from tocabs.analysis.initial import quaternion_matrix
     from tocabs.analysis.steady import _causes
 
@@ -124,7 +126,28 @@ def test_steady_state_of_the_floating_spar_is_archimedes() -> None:
     text = _causes(spar(True, 0.0))
     assert "floating rigid body ('spar')" in text and "starts it at its draft" in text
     assert "no shape or hull" not in text
+    deep = replace(spar(True, 0.0), ship=Ship(speed=0.0, tow_point=(0.0, 0.0, 50.0)))  # its rope cannot reach up
+    text = _causes(deep)
+    assert "('spar') that the steady solver does not start at its draft" in text and "starts it at" not in text
 
+
+
+@pytest.mark.parametrize("up", [1.0, -1.0], ids=["body-x-up", "body-x-down"])
+def test_neutral_rope_round_off_is_not_compression(up: float) -> None:
+    """The spar on its neutral rope carries no pull, so its tension is round-off of either sign (a few
+    1e-13 N). The solver used to refuse any tension below -1e-9 of the largest one, itself round-off
+    here: with the draft written as f L (f the submerged fraction) and the spar described with body x up,
+    the rope came out at -4.9e-13 N and the steady state was refused as compression. Compression is now
+    judged against the system's weight too (analysis.steady.COMPRESSION_ROUNDOFF): both descriptions of
+    the same spar (body x up, and body x down with its centre of buoyancy and attachment mirrored) find
+    the depth of Archimedes (measured 0 m and 9e-16 m off; held to 1e-9 m as above)."""
+    fraction = (MASS - RHO_AIR * AREA * L) / ((RHO - RHO_AIR) * AREA * L)
+    system = spar(True, 0.0)
+    body = system.bodies[0]
+    mirrored = replace(body, centre_of_buoyancy=(up * 3.0, 0.0, 0.0), attachment=(up * (fraction * L - 7.0), 0.0, 0.0))
+    st = tocabs.steady_state(replace(system, bodies=(mirrored,)))
+    assert st.dataset["body_depth"].values[0, 0] == pytest.approx(fraction * L - 2.0, abs=1e-9)
+    assert np.abs(st.dataset["link_tension"].values).max() < 1e-6
 
 CURRENT, DAMPING = 0.5, 5000.0  # m/s along X of R; N s/m, the same in every direction
 

@@ -32,7 +32,7 @@ import xarray as xr
 
 from tocabs.analysis.arguments import check_count, check_instance, check_number, check_system
 from tocabs.analysis.checks import warn_above_surface
-from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_guess, relax
+from tocabs.analysis.floating import RELAX_TRIES, floating_bodies, floating_guess, floats, relax
 from tocabs.analysis.initial import InitialState
 from tocabs.analysis.interrupt import raise_if_interrupted
 from tocabs.analysis.resources import MAX_DENSE_UNKNOWNS, check_dense_jacobian, check_model_memory
@@ -63,6 +63,7 @@ SWEEP_TOLERANCE = 1e-8  # rad: sweeps stop when no link turns more; Newton finis
 FD_STEP = 1e-7  # rad: forward-difference step of the Newton Jacobian
 MAX_STEP = 0.5  # rad: largest Newton step in any coordinate
 STIFFENING = (1e-3, 1e-2, 1e-1, 1.0)  # seabed and anchor stiffness scales of the Newton stages
+COMPRESSION_ROUNDOFF = 1e-9  # a link pushing with less than this share of the largest tension or the weight: round-off
 
 
 class SteadyStateError(SimulationError):
@@ -339,7 +340,7 @@ def equilibrium(
     if sweeps_only:
         residual = float(np.max(np.abs(f[: lay.nq]), initial=0.0))
     ten = pb.out.ten[0]
-    if ten.min(initial=0.0) < -1e-9 * np.abs(ten).max(initial=0.0):
+    if ten.min(initial=0.0) < -COMPRESSION_ROUNDOFF * max(np.abs(ten).max(initial=0.0), _weight(system, topo)):
         j = int(np.argmin(ten))
         raise SteadyStateError(
             f"no steady state with a taut cable: the only balance found pushes {_link(topo, j)} with "
@@ -476,14 +477,22 @@ def _link(topo: Topology, j: int) -> str:
     return f"link {j} (cable {topo.cable_names[topo.link_cable[j]]!r}, {topo.link_arc[j]:.4g} m from its start)"
 
 
+def _weight(system: System, topo: Topology) -> float:
+    """The system's weight in air (cable and bodies), N: the scale below which a tension is round-off."""
+    cable = float(np.sum(topo.link_props[:, LP_MASS] * topo.length))
+    return system.environment.gravity * (cable + sum(b.mass for b in system.bodies))
+
+
 def _causes(system: System) -> str:
     """What commonly leaves a system without a steady state, naming the bodies concerned."""
     env = system.environment
     hints = []
     if env.free_surface is not None:
         buoyant = [b for b in system.bodies if env.density * b.volume > b.mass]
-        hulls = [b.name for b in buoyant if isinstance(b, RigidBody) and b.hull_diameter > 0.0]
-        points = [b.name for b in buoyant if b.name not in hulls and getattr(b, "shape", None) is None]
+        hulled = [b for b in buoyant if isinstance(b, RigidBody) and b.hull_diameter > 0.0]
+        hulls = [b.name for b in hulled if floats(system, b)]
+        unstarted = [b.name for b in hulled if b.name not in hulls]
+        points = [b.name for b in buoyant if b not in hulled and getattr(b, "shape", None) is None]
         if points:  # no shape and no hull: they change medium at once (docs/floating.md)
             hints.append(
                 f"a body buoyant in water but heavy in air with no shape or hull ({', '.join(map(repr, points))}) "
@@ -495,6 +504,12 @@ def _causes(system: System) -> str:
                 f"a floating rigid body ({', '.join(map(repr, hulls))}): the steady solver starts it at its draft "
                 "with its centre of buoyancy above its mass centre (docs/floating.md); one that floats in another "
                 "attitude needs a guess with that attitude, or a dynamic run settles it"
+            )
+        if unstarted:
+            hints.append(
+                f"a buoyant rigid body with a hull ({', '.join(map(repr, unstarted))}) that the steady solver does "
+                "not start at its draft (only a body on a cable from the tow point that reaches the surface; "
+                "docs/floating.md): give a guess near its floating attitude, or a dynamic run settles it"
             )
     hints += [
         "a rigid body whose moments cannot balance at any attitude (e.g. stalled or over-deflected surfaces)",
