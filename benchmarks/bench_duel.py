@@ -1,0 +1,115 @@
+"""One MoorDyn duel of benchmarks/bench_all.py, side by side in one process, in CPU time.
+
+Run: python benchmarks/bench_duel.py 500 20 ros34pw2:1e-3 bs32:1e-4    (cable 500 or 100 m, links, settings)
+
+The case, references and accuracy test are bench_all's (section 2): tocabs' converged answer (dopri5 rtol
+1e-10) and MoorDyn's (EA 1e8 N, RK2 at 0.2 of the axial crossing time, coupled every step), the tow-point
+tension series within ACCURACY of the mean. MoorDyn's cheapest passing setting is searched as bench_all
+does (EA, scheme, step, coupling) and kept with both references in ``--cache`` (default
+/tmp/tocabs_duel), so that later runs only time it again beside tocabs' candidate settings. Times are
+``time.process_time`` of each code's whole call (tocabs: ``tocabs.simulate``, best of 3, its time loop's
+wall time beside it; MoorDyn: its ``moordyn.Step`` loop from Python, once): on a shared machine a
+process's own CPU time is what compares, and only the ratio measured in one process is reported.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import logging
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "benchmarks"))
+sys.path.insert(0, str(ROOT / "tests"))
+
+import bench_all as ba  # noqa: E402
+from _support import moordyn_cases as mc  # noqa: E402
+
+
+def error(series: mc.Series, ref: np.ndarray) -> float:
+    """max |T - T_ref| / mean(T_ref) of the tow-point tension after t = 0 (inf if the run failed)."""
+    if series.status != "completed":
+        return np.inf
+    err = np.abs(series.tow_tension[1:] - ref[1:])
+    return float(np.max(err) / np.mean(ref[1:])) if np.all(np.isfinite(err)) else np.inf
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("cable", choices=("500", "100"))
+    parser.add_argument("links", type=int)
+    parser.add_argument("settings", nargs="*", default=["ros34pw2:1e-3", "bs32:1e-4"], help="method:rtol (rk4:step)")
+    parser.add_argument("--cache", type=Path, default=Path("/tmp/tocabs_duel"))
+    args = parser.parse_args()
+    args.cache.mkdir(parents=True, exist_ok=True)
+    case = (mc.bench_tow if args.cable == "500" else mc.TOWED_HEAVE.with_links)(args.links)
+    state = ba.start_state(case)
+    nodes = mc.state_nodes(case, state)
+    ten = mc.state_tensions(case, state, current=False)
+    refs = args.cache / f"{args.cable}_{args.links}.npz"
+    if refs.exists():
+        z = np.load(refs)
+        ref, conv = z["ref"], z["conv"]
+    else:
+        ref = mc.run_tocabs(case, state, ba.DURATION, ba.OUTPUT, rtol=1e-10, atol=1e-10).tow_tension
+        dtm, dtc = mc.moordyn_steps(case, factor=0.2, coupling=0.0)
+        conv = mc.run_moordyn(case, nodes, ten, ba.DURATION, ba.OUTPUT, dtm=dtm, coupling=dtc).tow_tension
+        np.savez(refs, ref=ref, conv=conv)
+
+    def moordyn(ea: float, factor: float, coupling: float, scheme: str) -> tuple[float, float, str]:
+        dtm, dtc = mc.moordyn_steps(case, ea=ea, factor=factor, coupling=coupling)
+        c0 = time.process_time()
+        run = mc.run_moordyn(case, nodes, ten, ba.DURATION, ba.OUTPUT, ea=ea, dtm=dtm, coupling=dtc, scheme=scheme)
+        cpu = time.process_time() - c0
+        return error(run, conv), cpu, f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms"
+
+    found = args.cache / f"{args.cable}_{args.links}_moordyn.json"
+    if found.exists():
+        best = json.loads(found.read_text())
+    else:  # bench_all.versus_moordyn's search, in CPU time
+        best = None
+        for ea in ba.MOORDYN_EA:
+            for scheme in ba.MOORDYN_SCHEMES:
+                ok = False
+                for factor in ba.MOORDYN_FACTORS:
+                    for coupling in ba.MOORDYN_COUPLING:
+                        err, cpu, name = moordyn(ea, factor, coupling, scheme)
+                        print(f"  MoorDyn {name}: error {err:.2e}, CPU {cpu:.3f} s", flush=True)
+                        if err <= ba.ACCURACY:
+                            ok = True
+                            if best is None or cpu < best["cpu"]:
+                                best = dict(ea=ea, factor=factor, coupling=coupling, scheme=scheme, cpu=cpu)
+                            break
+                        if not np.isfinite(err):
+                            break
+                    if ok:
+                        break
+                    if ea != mc.EA_DEFAULT and err < 10 * ba.ACCURACY:
+                        break
+        found.write_text(json.dumps(best))
+    logging.getLogger("tocabs").setLevel(logging.CRITICAL)  # an rk4 step past its stability limit fails loudly
+    rows = []
+    for setting in args.settings:
+        method, value = setting.split(":")
+        opts = dict(step=float(value)) if method == "rk4" else dict(rtol=float(value), atol=float(value))
+        cpus, loops = [], []
+        for _ in range(3):
+            c0 = time.process_time()
+            run = mc.run_tocabs(case, state, ba.DURATION, ba.OUTPUT, method=method, **opts)
+            cpus.append(time.process_time() - c0)
+            loops.append(run.wall)
+        rows.append((setting, error(run, ref), min(cpus), min(loops), run.extra["result"].stats))
+    err, cpu, name = moordyn(best["ea"], best["factor"], best["coupling"], best["scheme"])
+    print(f"{args.cable} m, {args.links} links; MoorDyn {name}: error {err:.2%}, CPU {cpu:.3f} s")
+    for setting, e, c, w, st in rows:
+        print(f"  tocabs {setting}: error {e:.2%}, CPU {c * 1e3:.1f} ms (time loop {w * 1e3:.1f} ms wall), "
+              f"{cpu / c:.1f}x; {st['n_steps']} steps, {st['n_rejected']} rejected, {st['n_rhs']} rhs")  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
