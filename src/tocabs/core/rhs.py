@@ -70,8 +70,9 @@ def make_outputs(rows: int, n_links: int, n_rigid: int = 0, n_surfaces: int = 0,
 @njit(cache=True, inline="always")
 def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
     """Node positions relative to the tow point and node velocities in R (paper Eqs. 1-4), (N+1, 3)."""
-    pos[0, :] = 0.0
-    vel[0, :] = vel_tow
+    for i in range(3):
+        pos[0, i] = 0.0
+        vel[0, i] = vel_tow[i]
     for j in range(up.shape[0]):
         a = up[j]
         b = j + 1
@@ -81,10 +82,16 @@ def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
             vel[b, i] = vel[a, i] + ld * u[j, i] + lj * w[j, i]
 
 
-@njit(cache=True)
+@njit(cache=True, _nrt=False)
 def evaluate(t, y, dydt, m, dr, wk):
     """dy/dt at time t into dydt (model m, drive dr, work wk: tocabs.core.arrays); leaves tensions and
-    joint forces in wk.t, node accelerations in wk.acc, link lengths and their rates in wk.length etc."""
+    joint forces in wk.t, node accelerations in wk.acc, link lengths and their rates in wk.length etc.
+
+    Compiled without numba's reference counts (``_nrt=False``), as are the plain kernels it calls and
+    those inlined into it: they allocate nothing and keep no array beyond the call (the caller owns the
+    records), and counting the records' ~110 arrays and every view taken of them was over half of an
+    evaluation's cost at 20 links. The inner kernels it calls (compiling.inner) keep their counts.
+    """
     lay = m.lay
     n = lay.n_links
     # evaluate on the constraint manifold: unit directions, rates normal to them, unit quaternions, so
@@ -144,7 +151,8 @@ def evaluate(t, y, dydt, m, dr, wk):
                 acc[a, i] += ten[j] * u[j, i]
     if m.rb_node.shape[0] > 0:
         body_accelerations(m, wk, y, dydt, ten)
-    acc[0, :] = acc_tow
+    for i in range(3):
+        acc[0, i] = acc_tow[i]
     if added:
         apply_inverse_mass(wk.minv, acc)
     else:
