@@ -5,6 +5,7 @@ once per process."""
 from __future__ import annotations
 
 import logging
+import threading
 import time
 from collections import namedtuple
 
@@ -115,3 +116,25 @@ def test_entry_passes_records_as_twins_sharing_their_arrays() -> None:
     assert compiling.compiled(writable) is not compiling.compiled(m)
     assert compiling.compiled(m) is compiling.compiled(m)
     assert fill(writable, wk) == 12.0 and len(fill.signatures) == 1
+    assert fill(m, wk=wk) == 18.0 and len(fill.signatures) == 1  # a record by keyword travels as its twin too
+
+
+def test_twins_built_in_threads_at_once() -> None:
+    """Four threads each building 20000 twins (the table trimmed to TWINS_KEPT all the while): no thread
+    fails. The trim used to iterate the table while another thread added to it: 'dictionary changed size
+    during iteration' in 3 of 4 threads (hostile test)."""
+    errors: list[BaseException] = []
+
+    def build() -> None:
+        try:
+            for _ in range(20000):
+                compiling.compiled(Scratch(np.zeros(1)))
+        except BaseException as e:  # any failure of a thread fails the test
+            errors.append(e)
+
+    threads = [threading.Thread(target=build) for _ in range(4)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert errors == [] and len(compiling._TWINS) <= compiling.TWINS_KEPT

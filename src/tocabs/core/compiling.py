@@ -120,6 +120,7 @@ structref.define_boxing(Record, RecordProxy)
 _READONLY: dict[type, bool] = {}  # the registered namedtuple classes: whether their arrays are read-only
 _TWINS: dict[int, tuple[tuple, RecordProxy]] = {}  # id(record) -> (record, its compiled twin), newest last
 TWINS_KEPT = 32  # twins kept for records Python passes again
+_TWINS_LOCK = threading.Lock()
 
 
 def record(cls: type, *, readonly: bool = False) -> type:
@@ -180,9 +181,10 @@ def compiled(rec: tuple) -> RecordProxy:
     readonly = _READONLY[type(rec)]
     fields = [(name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True)]
     twin = _build(Record(fields), tuple(rec))  # a plain tuple: no record class in _build's cache index
-    _TWINS[id(rec)] = rec, twin
-    while len(_TWINS) > TWINS_KEPT:
-        _TWINS.pop(next(iter(_TWINS)), None)
+    with _TWINS_LOCK:  # runs in threads build twins at once
+        _TWINS[id(rec)] = rec, twin
+        while len(_TWINS) > TWINS_KEPT:
+            del _TWINS[next(iter(_TWINS))]
     return twin
 
 
@@ -191,6 +193,7 @@ class _EntryDispatcher(CPUDispatcher):
 
     def __call__(self, *args, **kwargs):
         args = [compiled(a) if type(a) in _READONLY else a for a in args]
+        kwargs = {k: compiled(a) if type(a) in _READONLY else a for k, a in kwargs.items()}
         return super().__call__(*args, **kwargs)
 
 
