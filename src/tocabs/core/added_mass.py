@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inlined
+from tocabs.core.compiling import inner
 from tocabs.core.layout import (
     ENV_HAS_SURFACE,
     ENV_RHO,
@@ -60,7 +60,7 @@ def _dot_sym(s, ax, ay, az, bx, by, bz):
             + az * (s[4] * bx + s[5] * by + s[2] * bz))  # fmt: skip
 
 
-@inlined
+@inner
 def node_added_mass(m, wk, u):
     """wk.madd (N+1, 6): each node's added-mass tensor (kg, R axes); wk.minv (N+1, 6): the inverse of its
     mass matrix m_i I + madd_i for the free nodes 1..N (module docstring). Needs wk.pos, wk.length,

@@ -93,9 +93,7 @@ class _InnerDispatcher(CPUDispatcher):
 
 def inner(func, inline: str = "never"):
     """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring)."""
-    # _nrt set: an inner kernel keeps its reference counts when a kernel compiled without them
-    # (tocabs.core.rhs.evaluate) calls it, as numba would otherwise compile it like its caller
-    options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True, "inline": inline, "_nrt": True}
+    options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True, "inline": inline}
     dispatcher = _InnerDispatcher(func, targetoptions=options)
     dispatcher.enable_caching()
     return dispatcher

@@ -82,16 +82,10 @@ def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
             vel[b, i] = vel[a, i] + ld * u[j, i] + lj * w[j, i]
 
 
-@entry(_nrt=False)
+@entry
 def evaluate(t, y, dydt, m, dr, wk):
     """dy/dt at time t into dydt (model m, drive dr, work wk: tocabs.core.arrays); leaves tensions and
-    joint forces in wk.t, node accelerations in wk.acc, link lengths and their rates in wk.length etc.
-
-    Compiled without numba's reference counts (``_nrt=False``), as are the plain kernels it calls and
-    those inlined into it: they allocate nothing and keep no array beyond the call (the caller owns the
-    records), and counting the records' ~110 arrays and every view taken of them was over half of an
-    evaluation's cost at 20 links. The inner kernels it calls (compiling.inner) keep their counts.
-    """
+    joint forces in wk.t, node accelerations in wk.acc, link lengths and their rates in wk.length etc."""
     lay = m.lay
     n = lay.n_links
     # evaluate on the constraint manifold: unit directions, rates normal to them, unit quaternions, so
