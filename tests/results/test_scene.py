@@ -1,4 +1,4 @@
-"""What the result dataset carries for views and exports (results.dataset.add_scene)."""
+"""What the result dataset carries for views and exports (results.dataset.scene)."""
 
 from __future__ import annotations
 

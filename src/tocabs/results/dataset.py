@@ -20,7 +20,7 @@ from tocabs.core.layout import (
 from tocabs.model import System
 from tocabs.results.contact import contact_variables, seabed_under_nodes
 from tocabs.results.samples import Samples
-from tocabs.results.sea_outputs import add_sea
+from tocabs.results.sea_outputs import sea_variables
 
 CONVENTIONS = (
     "Frames: R inertial, Z down; M the mean ship frame, x forward, y starboard, z down (depth). "
@@ -67,7 +67,11 @@ def make_dataset(
 ) -> xr.Dataset:
     """The result dataset of ``samples`` (numbered as ``topo``), with the run's status and statistics.
 
-    Point bodies have no attitude: their angles, body-axes velocities and joint forces are NaN.
+    Point bodies have no attitude: their angles, body-axes velocities and joint forces are NaN. Besides the
+    sampled motion it holds what views and exports need (:func:`scene`) and the sea state
+    (tocabs.results.sea_outputs); coordinates get no fill value, and ``time`` the CF attributes of a time
+    axis. Built in one piece (one Dataset of plain Variables): adding variables one by one to a Dataset
+    merged and aligned it anew each time, most of the cost of a short run's result.
     """
     n = topo.n_links
     times = samples.times
@@ -76,11 +80,12 @@ def make_dataset(
     k = len(times)
     node_cable = np.concatenate([[-1], topo.link_cable])
     node_arc = np.concatenate([[0.0], topo.link_arc])
-    dp = pos[:, 1:, :] - pos[:, topo.up, :]
+    dp = pos[:, 1:, :] - np.take(pos, topo.up, axis=1)  # (take: a third of the time of pos[:, topo.up, :])
+    dx, dy, dz = dp[..., 0], dp[..., 1], dp[..., 2]
     with np.errstate(invalid="ignore", divide="ignore"):
-        u = dp / np.linalg.norm(dp, axis=2, keepdims=True)
-    theta2 = np.degrees(np.arcsin(np.clip(-u[..., 1], -1.0, 1.0)))
-    theta1 = np.degrees(np.arctan2(u[..., 2], -u[..., 0]))
+        chord = np.sqrt(dx * dx + dy * dy + dz * dz)  # np.linalg.norm's sum, in its order
+        theta2 = np.degrees(np.arcsin(np.clip(-(dy / chord), -1.0, 1.0)))
+        theta1 = np.degrees(np.arctan2(dz / chord, -(dx / chord)))
     link_len = lengths
     # a running sum along each row: the same value whatever rows are made together (files appended by chunks)
     cable_len = np.stack([np.nancumsum(link_len[:, idx], axis=1)[:, -1] for idx in topo.cable_links], axis=1)
@@ -155,51 +160,68 @@ def make_dataset(
         data.update(contact_variables(out.bed, pos, lengths, topo.up, topo.cable_links))
     if seabed is not None:
         data.update(seabed_under_nodes(system, times, pos, out.ship[:, SHIP_HEADING]))
-    ds = xr.Dataset(
-        {
-            name: xr.Variable(dims, values, {"units": unit, "long_name": long})
-            for name, (dims, values, unit, long) in data.items()
-        },
-        coords={
-            "time": ("time", times, {"units": "s", "long_name": "time"}),
-            "link": ("link", np.arange(n), {"long_name": "link index, top of each cable first"}),
-            "node": ("node", np.arange(n + 1), {"long_name": "node index, 0 = tow point"}),
-            "axis": ("axis", ["x", "y", "z"]),
-            "angle": ("angle", ["yaw", "pitch", "roll"]),
-            "surface": ("surface", surfaces),
-            "body_kind": ("body", ["rigid" if r else "point" for r in rigid]),
-            "body": ("body", list(topo.body_names)),
-            "cable": ("cable", cable_names),
-            "link_cable": ("link", [cable_names[c] for c in topo.link_cable], {"long_name": "cable of the link"}),
-            "link_up": ("link", topo.up, {"long_name": "node at the upper end of the link"}),
-            "link_arc": ("link", topo.link_arc, {"units": "m", "long_name": "arc length of the link's lower end"}),
-            "node_cable": ("node", ["tow_point" if c < 0 else cable_names[c] for c in node_cable]),
-            "node_arc": ("node", node_arc, {"units": "m", "long_name": "arc length along the node's cable"}),
-        },
-    )
+    variables = {
+        name: xr.Variable(dims, values, {"units": unit, "long_name": long})
+        for name, (dims, values, unit, long) in data.items()
+    }
+    link_cable = np.array([cable_names[c] for c in topo.link_cable])
+    coords = {
+        "time": ("time", times, {"units": "s", "long_name": "time", "standard_name": "time", "axis": "T"}),
+        "link": ("link", np.arange(n), {"long_name": "link index, top of each cable first"}),
+        "node": ("node", np.arange(n + 1), {"long_name": "node index, 0 = tow point"}),
+        "axis": ("axis", ["x", "y", "z"]),
+        "angle": ("angle", ["yaw", "pitch", "roll"]),
+        "surface": ("surface", surfaces),
+        "body_kind": ("body", ["rigid" if r else "point" for r in rigid]),
+        "body": ("body", list(topo.body_names)),
+        "cable": ("cable", cable_names),
+        "link_cable": ("link", link_cable, {"long_name": "cable of the link"}),
+        "link_up": ("link", topo.up, {"long_name": "node at the upper end of the link"}),
+        "link_arc": ("link", topo.link_arc, {"units": "m", "long_name": "arc length of the link's lower end"}),
+        "node_cable": ("node", ["tow_point" if c < 0 else cable_names[c] for c in node_cable]),
+        "node_arc": ("node", node_arc, {"units": "m", "long_name": "arc length along the node's cable"}),
+    }
     cfg = system.simulation
-    ds.attrs.update(
-        title=system.title,
-        status=status,
-        tocabs_version=__version__,
-        case=case_text,
-        conventions=CONVENTIONS,
-        method=cfg.method,
-        rtol=cfg.rtol,
-        atol=cfg.atol,
-        step=cfg.step,
-        slack_links=int(went_slack(ds).sum()),
+    episodes = samples.slack[:, 1] if samples.slack is not None else None
+    attrs = {
+        "title": system.title,
+        "status": status,
+        "tocabs_version": __version__,
+        "case": case_text,
+        "conventions": CONVENTIONS,
+        "method": cfg.method,
+        "rtol": cfg.rtol,
+        "atol": cfg.atol,
+        "step": cfg.step,
+        "slack_links": int(_went_slack(slack, episodes).sum()),
         **stats,
-    )
-    add_scene(ds, system, case_text)
-    return ds
+    }
+    coords = {name: xr.Variable(*spec) for name, spec in coords.items()}
+    scene_attrs, scene_vars, scene_coords = scene(system, times, topo.body_names, link_cable, topo.link_arc, case_text)
+    attrs.update(scene_attrs)
+    variables = variables | coords | scene_vars  # the order of the file's variables
+    names = [*coords, *scene_coords]
+    for name in names:  # coordinates get no fill value
+        if variables[name].dtype.kind == "f":
+            variables[name].encoding["_FillValue"] = None
+    return xr.Dataset(variables, attrs=attrs).set_coords(names)
 
 
 CF_VERSION = "CF-1.10"
 
 
-def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
-    """Add in place what views and exports need besides the sampled motion (kept apart from make_dataset).
+def scene(
+    system: System,
+    times: np.ndarray,
+    body_names: tuple[str, ...],
+    link_cable: np.ndarray,
+    link_arc: np.ndarray,
+    case_text: str = "",
+) -> tuple[dict[str, object], dict[str, xr.Variable], tuple[str, ...]]:
+    """What views and exports need besides the sampled motion, as (attributes, variables, the names of
+    those variables that are coordinates) of the result of ``system`` at ``times`` (K,) s whose bodies are
+    ``body_names`` and whose links (L,) belong to the cables named ``link_cable`` with lower ends at arc
+    lengths ``link_arc`` (m, NaN: unused slot).
 
     Attributes: ``Conventions`` (CF), ``fluid``, ``free_surface`` (depth z of the free surface, m; only
     when the case has one), ``water_depth`` (m; only when the model has one), and for a run built in
@@ -209,8 +231,6 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
     axis; the cable joint from the mass centre in body axes, m); the coordinate ``link_body`` (link;
     the body at the link's lower end, or ""); the coordinate ``body_shape`` (body; spheroid, sphere or
     vertical_cylinder: a cylinder's length is its height); the sea state (tocabs.results.sea_outputs).
-    Coordinates get no fill value, and
-    ``time`` the CF attributes of a time axis.
     """
     env = system.environment
     extra: dict[str, object] = {"Conventions": CF_VERSION, "fluid": env.fluid}
@@ -221,9 +241,8 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
         extra["water_depth"] = float(water_depth)
     if not case_text:
         extra["case"] = f"# built in Python (no case file); the tocabs.System of this run:\n# {system!r}"
-    ds.attrs.update(extra)
     bodies = {b.name: b for b in system.bodies}
-    names = [str(n) for n in ds["body"].values]
+    names = [str(n) for n in body_names]
     length, diameter, attach = np.zeros(len(names)), np.zeros(len(names)), np.zeros((len(names), 3))
     shapes = ["sphere"] * len(names)
     for k, name in enumerate(names):
@@ -239,27 +258,31 @@ def add_scene(ds: xr.Dataset, system: System, case_text: str = "") -> None:
             shapes[k] = b.shape
         else:
             length[k] = diameter[k] = sphere
-    ds["body_length"] = ("body", length, {"units": "m", "long_name": "body length (drawn as a spheroid)"})
-    ds["body_diameter"] = ("body", diameter, {"units": "m", "long_name": "body diameter (drawn as a spheroid)"})
-    ds["body_attachment"] = (
-        ("body", "axis"),
-        attach,
-        {"units": "m", "long_name": "cable joint from the mass centre, body axes"},
+    variables = {
+        "body_length": xr.Variable("body", length, {"units": "m", "long_name": "body length (drawn as a spheroid)"}),
+        "body_diameter": xr.Variable(
+            "body", diameter, {"units": "m", "long_name": "body diameter (drawn as a spheroid)"}
+        ),
+        "body_attachment": xr.Variable(
+            ("body", "axis"), attach, {"units": "m", "long_name": "cable joint from the mass centre, body axes"}
+        ),
+    }
+    variables["body_shape"] = xr.Variable(
+        "body", shapes, {"long_name": "what views draw: spheroid, sphere or vertical_cylinder"}
     )
-    ds.coords["body_shape"] = ("body", shapes, {"long_name": "what views draw: spheroid, sphere or vertical_cylinder"})
-    add_sea(ds, system)
-    link_body = np.full(ds.sizes["link"], "", dtype=object)
-    arc = np.nan_to_num(ds["link_arc"].values, nan=-1.0)
-    link_cable = ds["link_cable"].values
+    sea, sea_attrs = sea_variables(system, times)
+    extra.update(sea_attrs)
+    variables.update(sea)
+    link_body = np.full(len(link_cable), "", dtype=object)
+    arc = np.nan_to_num(link_arc, nan=-1.0)
     for cable in system.cables:
         mine = np.flatnonzero(link_cable == cable.name)
         if cable.body is not None and mine.size:
             link_body[mine[np.argmax(arc[mine])]] = cable.body
-    ds.coords["link_body"] = ("link", link_body.astype(str), {"long_name": "body at the link's lower end, or empty"})
-    ds["time"].attrs.update(standard_name="time", axis="T")
-    for name in ds.coords:
-        if ds[name].dtype.kind == "f":
-            ds[name].encoding["_FillValue"] = None
+    variables["link_body"] = xr.Variable(
+        "link", link_body.astype(str), {"long_name": "body at the link's lower end, or empty"}
+    )
+    return extra, variables, ("body_shape", "link_body")
 
 
 def slack_record(record: np.ndarray, times: np.ndarray) -> dict[str, tuple]:
@@ -280,7 +303,12 @@ def slack_record(record: np.ndarray, times: np.ndarray) -> dict[str, tuple]:
 def went_slack(ds: xr.Dataset) -> np.ndarray:
     """(link,) bool: the links slack in some row of ``ds`` or with a slack episode in its slack record
     (the ``slack_links`` attribute counts them)."""
-    went = ds["slack"].values.any(axis=0)
-    if "slack_episodes" in ds:
-        went |= np.nan_to_num(ds["slack_episodes"].values) > 0
+    return _went_slack(ds["slack"].values, ds["slack_episodes"].values if "slack_episodes" in ds else None)
+
+
+def _went_slack(slack: np.ndarray, episodes: np.ndarray | None) -> np.ndarray:
+    """(link,) bool: a link slack in some row of ``slack`` (time, link) or with ``episodes`` (link,) > 0."""
+    went = slack.any(axis=0)
+    if episodes is not None:
+        went |= np.nan_to_num(episodes) > 0
     return went

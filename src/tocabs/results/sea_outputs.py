@@ -23,13 +23,12 @@ from tocabs.core.vessel import track_at
 COMPONENT = "wave_component"
 
 
-def add_sea(ds: xr.Dataset, system) -> None:
-    """Add in place the sea state of ``system`` (the variables and attribute above) to its result ``ds``
-    (a dataset with a ``time`` coordinate, s); nothing without ``[waves]``."""
+def sea_variables(system, times: np.ndarray) -> tuple[dict[str, xr.Variable], dict[str, float]]:
+    """The sea state of ``system`` (the variables and attribute above) for its result at ``times`` (K,) s,
+    as (variables, attributes); both empty without ``[waves]``."""
     if system.waves is None:
-        return
+        return {}, {}
     arrays = sea_arrays(system)
-    times = ds["time"].values
     wave, track, dt = arrays["wave"], arrays["track"], arrays["sea"][SEA_TRACK_DT]
     ship = np.zeros((len(times), 3))
     for i, t in enumerate(np.asarray(times, dtype=np.float64)):
@@ -48,13 +47,15 @@ def add_sea(ds: xr.Dataset, system) -> None:
             "wave component direction of travel, from X towards Y of R",
         ),
     }
-    for name, (dims, values, unit, long) in data.items():
-        ds[name] = xr.Variable(dims, values, {"units": unit, "long_name": long})
-    ds.attrs["wave_ramp"] = float(arrays["sea"][SEA_RAMP])
+    variables = {
+        name: xr.Variable(dims, values, {"units": unit, "long_name": long})
+        for name, (dims, values, unit, long) in data.items()
+    }
+    return variables, {"wave_ramp": float(arrays["sea"][SEA_RAMP])}
 
 
 def has_sea(ds: xr.Dataset) -> bool:
-    """Whether ``ds`` holds a sea state (the variables of :func:`add_sea`)."""
+    """Whether ``ds`` holds a sea state (the variables of :func:`sea_variables`)."""
     return "wave_amplitude" in ds and "ship_position" in ds and "wave_ramp" in ds.attrs
 
 
