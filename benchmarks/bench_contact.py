@@ -28,7 +28,10 @@ case later). At load 4.5 to 8 (the grid now looking first in the cell of the nod
 links). At 10 links the chain with no node touching costs as much as contact with friction: the excess
 there is a cost per call, not the contact law. The kernel timed alone in a compiled loop (contact_loads,
 10 links): about 2 us per call with the seabed off (the zeroing of wk.bed and two tests), 5 us with it on
-and no node touching; what takes those microseconds is not found yet.
+and no node touching (the kernels' records then passed by value: numba counted references to their ~110
+arrays). With the records by reference (tocabs.core.compiling.record; load 2.3-2.6, one run, control -10 %,
++10 %, 0 %): flat +17 %, +22 %, +25 %, slope +18 %, +23 %, +34 %, grid +43 %, +29 %, +65 %, frictionless
++18 %, +10 %, +33 %, above -1 %, +9 %, +6 %.
 """
 
 from __future__ import annotations
