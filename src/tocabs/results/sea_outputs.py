@@ -23,9 +23,9 @@ from tocabs.core.vessel import track_at
 COMPONENT = "wave_component"
 
 
-def sea_variables(system, times: np.ndarray) -> tuple[dict[str, xr.Variable], dict[str, float]]:
+def sea_variables(system, times: np.ndarray) -> tuple[dict[str, tuple], dict[str, float]]:
     """The sea state of ``system`` (the variables and attribute above) for its result at ``times`` (K,) s,
-    as (variables, attributes); both empty without ``[waves]``."""
+    as (variables as name -> (dims, values, unit, long name), attributes); both empty without ``[waves]``."""
     if system.waves is None:
         return {}, {}
     arrays = sea_arrays(system)
@@ -47,11 +47,7 @@ def sea_variables(system, times: np.ndarray) -> tuple[dict[str, xr.Variable], di
             "wave component direction of travel, from X towards Y of R",
         ),
     }
-    variables = {
-        name: xr.Variable(dims, values, {"units": unit, "long_name": long})
-        for name, (dims, values, unit, long) in data.items()
-    }
-    return variables, {"wave_ramp": float(arrays["sea"][SEA_RAMP])}
+    return data, {"wave_ramp": float(arrays["sea"][SEA_RAMP])}
 
 
 def has_sea(ds: xr.Dataset) -> bool:
