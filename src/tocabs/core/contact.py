@@ -162,15 +162,16 @@ def seabed_below(sb, grid_x, grid_y, grid_z, x, y, i, j):
     if sb[SB_SHAPE] == SB_GRID:
         zb, gx, gy, i, j = bilinear_inner(grid_x, grid_y, grid_z, x, y, i, j)
     else:
-        zb, gx, gy = _plane(sb, x, y), sb[SB_GX], sb[SB_GY]
+        gx, gy = sb[SB_GX], sb[SB_GY]
+        zb = _plane(sb[SB_DEPTH], gx, gy, x, y)
     inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
     return zb, gx * inv, gy * inv, -inv, inv, i, j
 
 
 @inlined
-def _plane(sb, x, y):
-    """z of a flat (gradient 0) or plane seabed in R at (x, y) in R, m."""
-    return sb[SB_DEPTH] + sb[SB_GX] * x + sb[SB_GY] * y
+def _plane(depth, gx, gy, x, y):
+    """z of a flat (gradient 0) or plane seabed in R at (x, y) in R, m: depth at the origin, m, gradient (gx, gy)."""
+    return depth + gx * x + gy * y
 
 
 @inlined
@@ -191,13 +192,13 @@ def _seabed(t, m, wk, u, n, bed):
         for node in range(1, n + 1):  # each node's cell tried first where the node before it lay
             zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1], ci, cj)
             below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4] = zb, nx, ny, nz, inv
-    d0, g_x, g_y = sb[SB_DEPTH], sb[SB_GX], sb[SB_GY]  # a plane's (:func:`_plane`), read once
+    d0, g_x, g_y = sb[SB_DEPTH], sb[SB_GX], sb[SB_GY]  # a plane's coefficients, read once
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
         if grid:
             zb, nx, ny, nz, inv = below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4]
         else:
-            zb = d0 + g_x * (ox + pos[node, 0]) + g_y * (oy + pos[node, 1])
+            zb = _plane(d0, g_x, g_y, ox + pos[node, 0], oy + pos[node, 1])
         pen = (ztow + pos[node, 2] - zb) * inv  # along the normal (exact for a plane)
         bed[node, 3] = pen
         if pen <= 0.0:

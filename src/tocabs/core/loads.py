@@ -152,8 +152,7 @@ def node_loads(
         q[b, 2] += fb2 + wz
         mass[a] += 0.5 * m
         mass[b] += 0.5 * m
-    for node in range(n + 1):
-        mass_g[node] = mass[node]
+    mass_g[:] = mass
     for node in range(n + 1):
         k = node_body[node]
         if k < 0:

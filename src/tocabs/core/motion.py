@@ -183,12 +183,10 @@ def current_at(z, current, out):
         out[0] = out[1] = out[2] = 0.0
         return
     if z <= current[0, 0] or n == 1:
-        for i in range(3):
-            out[i] = current[0, i + 1]
+        out[:] = current[0, 1:4]
         return
     if z >= current[n - 1, 0]:
-        for i in range(3):
-            out[i] = current[n - 1, i + 1]
+        out[:] = current[n - 1, 1:4]
         return
     k = 0
     while current[k + 1, 0] < z:

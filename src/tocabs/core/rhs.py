@@ -70,9 +70,8 @@ def make_outputs(rows: int, n_links: int, n_rigid: int = 0, n_surfaces: int = 0,
 @njit(cache=True, inline="always")
 def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
     """Node positions relative to the tow point and node velocities in R (paper Eqs. 1-4), (N+1, 3)."""
-    for i in range(3):
-        pos[0, i] = 0.0
-        vel[0, i] = vel_tow[i]
+    pos[0, :] = 0.0
+    vel[0, :] = vel_tow
     for j in range(up.shape[0]):
         a = up[j]
         b = j + 1
@@ -145,8 +144,7 @@ def evaluate(t, y, dydt, m, dr, wk):
                 acc[a, i] += ten[j] * u[j, i]
     if m.rb_node.shape[0] > 0:
         body_accelerations(m, wk, y, dydt, ten)
-    for i in range(3):
-        acc[0, i] = acc_tow[i]
+    acc[0, :] = acc_tow
     if added:
         apply_inverse_mass(wk.minv, acc)
     else:
