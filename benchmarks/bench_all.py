@@ -164,6 +164,31 @@ def moordyn_call_overhead(case: mc.CrossCase, calls: int = 20000) -> float:
     return per
 
 
+def cheapest_moordyn(trial, cost: str) -> dict | None:
+    """MoorDyn's cheapest setting within ACCURACY: for each EA and scheme the largest step and then the
+    longest coupling interval that passes, the cheapest of those by ``cost``. ``trial(ea, factor, coupling,
+    scheme)`` runs one setting and returns its row: "err" (of the tension), ``cost`` and "failed" (diverged)."""
+    best = None
+    for ea in MOORDYN_EA:
+        for scheme in MOORDYN_SCHEMES:
+            found = False
+            for factor in MOORDYN_FACTORS:  # largest step first: the first one within ACCURACY is the cheapest
+                for coupling in MOORDYN_COUPLING:  # longest coupling interval first, likewise
+                    row = trial(ea, factor, coupling, scheme)
+                    if row["err"] <= ACCURACY:
+                        found = True
+                        if best is None or row[cost] < best[cost]:
+                            best = row
+                        break
+                    if row["failed"]:
+                        break  # diverged: a shorter coupling interval will not save this step
+                if found:
+                    break
+                if ea != mc.EA_DEFAULT and row["err"] < 10 * ACCURACY:
+                    break  # a stable step: the softer line's error is its elasticity, shorter steps keep it
+    return best
+
+
 def versus_moordyn(cable: str, make, links: int, log) -> dict:
     """Cheapest tocabs and MoorDyn settings within ACCURACY of their own converged answers on
     make(links), and the gap between the two converged answers."""
@@ -207,6 +232,7 @@ def versus_moordyn(cable: str, make, links: int, log) -> dict:
             wall=run.wall,
             core=run.wall - calls * overhead,
             series=run,
+            failed=run.status != "completed",
             rhs_rate=MOORDYN_RHS_PER_STEP[scheme] / dtm,
             dtm=dtm,
         )
@@ -219,24 +245,7 @@ def versus_moordyn(cable: str, make, links: int, log) -> dict:
     conv = moordyn_run(mc.EA_DEFAULT, 0.2, 0.0, None)
     gap = tension_error(conv["series"], ref)
     log(f"  converged answers of tocabs and MoorDyn differ by {gap:.2e} of the mean tension")
-    best_m = None
-    for ea in MOORDYN_EA:
-        for scheme in MOORDYN_SCHEMES:
-            found = False
-            for factor in MOORDYN_FACTORS:  # largest step first: the first one within ACCURACY is the cheapest
-                for coupling in MOORDYN_COUPLING:  # longest coupling interval first, likewise
-                    row = moordyn_run(ea, factor, coupling, conv["series"], scheme)
-                    if row["err"] <= ACCURACY:
-                        found = True
-                        if best_m is None or row["wall"] < best_m["wall"]:
-                            best_m = row
-                        break
-                    if row["series"].status != "completed":
-                        break  # diverged: a shorter coupling interval will not save this step
-                if found:
-                    break
-                if ea != mc.EA_DEFAULT and row["err"] < 10 * ACCURACY:
-                    break  # a stable step: the softer line's error is its elasticity, shorter steps keep it
+    best_m = cheapest_moordyn(lambda ea, f, c, scheme: moordyn_run(ea, f, c, conv["series"], scheme), "wall")
     default = moordyn_run(mc.EA_DEFAULT, 0.6, 5e-4, conv["series"])  # the settings of the agreement tests
     soft = [r["err"] for (ea, *_), r in done.items() if ea != mc.EA_DEFAULT and np.isfinite(r["err"])]
     return dict(

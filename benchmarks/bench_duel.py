@@ -61,36 +61,26 @@ def main() -> None:
         conv = mc.run_moordyn(case, nodes, ten, ba.DURATION, ba.OUTPUT, dtm=dtm, coupling=dtc).tow_tension
         np.savez(refs, ref=ref, conv=conv)
 
-    def moordyn(ea: float, factor: float, coupling: float, scheme: str) -> tuple[float, float, str]:
+    def moordyn(ea: float, factor: float, coupling: float, scheme: str) -> dict:
         dtm, dtc = mc.moordyn_steps(case, ea=ea, factor=factor, coupling=coupling)
         c0 = time.process_time()
         run = mc.run_moordyn(case, nodes, ten, ba.DURATION, ba.OUTPUT, ea=ea, dtm=dtm, coupling=dtc, scheme=scheme)
         cpu = time.process_time() - c0
-        return error(run, conv), cpu, f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms"
+        err = error(run, conv)
+        name = f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms"
+        return dict(ea=ea, factor=factor, coupling=coupling, scheme=scheme, err=err, cpu=cpu, name=name,
+                    failed=not np.isfinite(err))  # fmt: skip
+
+    def trial(ea: float, factor: float, coupling: float, scheme: str) -> dict:
+        row = moordyn(ea, factor, coupling, scheme)
+        print(f"  MoorDyn {row['name']}: error {row['err']:.2e}, CPU {row['cpu']:.3f} s", flush=True)
+        return row
 
     found = args.cache / f"{args.cable}_{args.links}_moordyn.json"
     if found.exists():
         best = json.loads(found.read_text())
-    else:  # bench_all.versus_moordyn's search, in CPU time
-        best = None
-        for ea in ba.MOORDYN_EA:
-            for scheme in ba.MOORDYN_SCHEMES:
-                ok = False
-                for factor in ba.MOORDYN_FACTORS:
-                    for coupling in ba.MOORDYN_COUPLING:
-                        err, cpu, name = moordyn(ea, factor, coupling, scheme)
-                        print(f"  MoorDyn {name}: error {err:.2e}, CPU {cpu:.3f} s", flush=True)
-                        if err <= ba.ACCURACY:
-                            ok = True
-                            if best is None or cpu < best["cpu"]:
-                                best = dict(ea=ea, factor=factor, coupling=coupling, scheme=scheme, cpu=cpu)
-                            break
-                        if not np.isfinite(err):
-                            break
-                    if ok:
-                        break
-                    if ea != mc.EA_DEFAULT and err < 10 * ba.ACCURACY:
-                        break
+    else:  # bench_all's search (cheapest_moordyn), in CPU time
+        best = ba.cheapest_moordyn(trial, "cpu")
         found.write_text(json.dumps(best))
     logging.getLogger("tocabs").setLevel(logging.CRITICAL)  # an rk4 step past its stability limit fails loudly
     rows = []
@@ -104,7 +94,8 @@ def main() -> None:
             cpus.append(time.process_time() - c0)
             loops.append(run.wall)
         rows.append((setting, error(run, ref), min(cpus), min(loops), run.extra["result"].stats))
-    err, cpu, name = moordyn(best["ea"], best["factor"], best["coupling"], best["scheme"])
+    final = moordyn(best["ea"], best["factor"], best["coupling"], best["scheme"])
+    err, cpu, name = final["err"], final["cpu"], final["name"]
     print(f"{args.cable} m, {args.links} links; MoorDyn {name}: error {err:.2%}, CPU {cpu:.3f} s")
     for setting, e, c, w, st in rows:
         print(f"  tocabs {setting}: error {e:.2%}, CPU {c * 1e3:.1f} ms (time loop {w * 1e3:.1f} ms wall), "
