@@ -160,7 +160,7 @@ def make_dataset(
         data.update(contact_variables(out.bed, pos, lengths, topo.up, topo.cable_links))
     if seabed is not None:
         data.update(seabed_under_nodes(system, times, pos, out.ship[:, SHIP_HEADING]))
-    variables = _variables(data)
+    variables = spec_variables(data)
     link_cable = np.array([cable_names[c] for c in topo.link_cable])
     coords = {
         "time": ("time", times, {"units": "s", "long_name": "time", "standard_name": "time", "axis": "T"}),
@@ -204,8 +204,9 @@ def make_dataset(
     return xr.Dataset(variables, attrs=attrs).set_coords(names)
 
 
-def _variables(data: dict[str, tuple]) -> dict[str, xr.Variable]:
-    """Variables of ``data``: name -> (dims, values, unit, long name)."""
+def spec_variables(data: dict[str, tuple]) -> dict[str, xr.Variable]:
+    """Variables of ``data``: name -> (dims, values, unit, long name) (a run's data, its sea state, a
+    sweep's summaries)."""
     return {
         name: xr.Variable(dims, values, {"units": unit, "long_name": long})
         for name, (dims, values, unit, long) in data.items()
@@ -277,7 +278,7 @@ def scene(
     )
     sea, sea_attrs = sea_variables(system, times)
     extra.update(sea_attrs)
-    variables.update(_variables(sea))
+    variables.update(spec_variables(sea))
     link_body = np.full(len(link_cable), "", dtype=object)
     arc = np.nan_to_num(link_arc, nan=-1.0)
     for cable in system.cables:

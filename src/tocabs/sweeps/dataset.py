@@ -17,6 +17,7 @@ import numpy as np
 import xarray as xr
 
 from tocabs._version import __version__
+from tocabs.results.dataset import spec_variables
 from tocabs.sweeps.evaluate import COMPLETED, NOT_COMPUTED
 from tocabs.sweeps.plan import Plan
 from tocabs.sweeps.spec import DRAW
@@ -29,7 +30,6 @@ def make_sweep_dataset(plan: Plan, done: dict[int, dict[str, Any]]) -> xr.Datase
     dims = tuple(d.name for d in sweep.dimensions)
     extra = {"body": list(plan.bodies), "cable": list(plan.cables), "mode": list(range(plan.task.modes))}
     status = np.full(sweep.size, NOT_COMPUTED, dtype=object)
-    data: dict[str, xr.Variable] = {}
     arrays: dict[str, np.ndarray] = {}
     specs = plan.task.variables()
     for name, (more, _, _) in specs.items():
@@ -38,9 +38,12 @@ def make_sweep_dataset(plan: Plan, done: dict[int, dict[str, Any]]) -> xr.Datase
         status[index] = result["status"]
         for name, value in result["values"].items():
             arrays[name][index] = value
-    for name, (more, unit, long) in specs.items():
-        values = arrays[name].reshape(*shape, *arrays[name].shape[1:])
-        data[name] = xr.Variable(dims + more, values, {"units": unit, "long_name": long})
+    data = spec_variables(
+        {
+            name: (dims + more, arrays[name].reshape(*shape, *arrays[name].shape[1:]), unit, long)
+            for name, (more, unit, long) in specs.items()
+        }
+    )
     data["status"] = xr.Variable(dims, status.reshape(shape).astype(str), {"long_name": "outcome of each point"})
     coords: dict[str, Any] = {}
     for d in sweep.dimensions:
