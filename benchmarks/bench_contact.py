@@ -45,6 +45,8 @@ import numpy as np
 from bench_core import _rhs_loop
 from tocabs import Cable, CableType, Environment, Seabed, Section, Ship, System
 from tocabs.analysis.initial import InitialState
+from tocabs.core.compiling import entry
+from tocabs.core.contact import contact_loads
 from tocabs.core.prepared import prepare
 
 DEPTH = 150.0
@@ -86,13 +88,22 @@ def _prepared(n_links: int, seabed: bool, shape: str = "flat") -> tuple[tuple, i
     return args, int(np.count_nonzero(pr.work.bed[:, 0]))
 
 
+@entry
+def _contact_loop(count, m, wk):
+    """contact_loads alone, ``count`` times, at the state the last right-hand side left in wk."""
+    for i in range(count):
+        contact_loads(0.001 * i, m, wk, wk.un)
+    return wk.bed[1, 0]
+
+
 def rhs_costs(
     n_links: int, shapes: tuple[str, ...] = SHAPES + PARTS, rounds: int = 7
-) -> tuple[dict[str, float], dict[str, int]]:
+) -> tuple[dict[str, float], dict[str, float], dict[str, int]]:
     """CPU seconds per right-hand side (process_time, the median of ``rounds`` rounds, the cases interleaved
     in each round so that they share the machine's load, each round starting one case later) of the chain
     with no seabed ("free"), on each seabed shape and, a control of the measurement, with no seabed again
-    ("again", prepared anew); and the nodes in contact in each shape."""
+    ("again", prepared anew); the same of the contact kernel alone (contact_loads in a compiled loop, timed
+    after each right-hand side); and the nodes in contact in each shape."""
     cases = {"free": _prepared(n_links, False)[0]}
     touching = {}
     for shape in shapes:
@@ -100,6 +111,7 @@ def rhs_costs(
     cases["again"] = _prepared(n_links, False)[0]
     count = max(200, int(1e6 / n_links))
     times: dict[str, list[float]] = {k: [] for k in cases}
+    alone: dict[str, list[float]] = {k: [] for k in cases}
     names = list(cases)
     for r in range(rounds):
         for k in names[r % len(names) :] + names[: r % len(names)]:
@@ -107,18 +119,29 @@ def rhs_costs(
             t0 = time.process_time()
             _rhs_loop(count, *args)
             times[k].append((time.process_time() - t0) / count)
-    return {k: float(np.median(v)) for k, v in times.items()}, touching
+            t0 = time.process_time()
+            _contact_loop(count, args[2], args[4])
+            alone[k].append((time.process_time() - t0) / count)
+    median = lambda d: {k: float(np.median(v)) for k, v in d.items()}  # noqa: E731
+    return median(times), median(alone), touching
 
 
 def main() -> None:
     print(f"load average {os.getloadavg()[0]:.1f}; CPU time per right-hand side, us; added: over no seabed")
     shown = (*SHAPES, *PARTS, "again")
     print(f"{'links':>6} {'no seabed':>10} {'in contact':>11} " + " ".join(f"{s:>14}" for s in shown))
+    kernel = {}
     for n in (10, 100, 1000):
-        cost, touching = rhs_costs(n)
+        cost, kernel[n], touching = rhs_costs(n)
         assert all(touching[s] == n for s in SHAPES + PARTS[:1]) and touching["above"] == 0, touching
         cols = " ".join(f"{cost[s] * 1e6:7.1f} {cost[s] / cost['free'] - 1:+6.0%}" for s in shown)
         print(f"{n:6d} {cost['free'] * 1e6:10.1f} {n:11d} {cols}")
+        kernel[n]["rhs"] = cost["free"]
+    print("the contact kernel alone, us; added: over its cost with no seabed, in % of the no-seabed right-hand side")
+    print(f"{'links':>6} {'no seabed':>10} {'':>11} " + " ".join(f"{s:>14}" for s in shown))
+    for n, k in kernel.items():
+        cols = " ".join(f"{k[s] * 1e6:7.2f} {(k[s] - k['free']) / k['rhs']:+6.0%}" for s in shown)
+        print(f"{n:6d} {k['free'] * 1e6:10.2f} {'':>11} {cols}")
     print(f"load average {os.getloadavg()[0]:.1f}")
 
 

@@ -15,11 +15,13 @@ import math
 import numpy as np
 import pytest
 import scipy.optimize
+from numba import njit
 
 import tocabs
 from _support.systems import RHO, G
 from tocabs import Anchor, Cable, CableType, Environment, Seabed, Section, Ship, System
-from tocabs.core.contact import bilinear
+from tocabs.core.contact import bilinear, bilinear_inner, grid_cells
+from tocabs.core.prepared import prepare
 
 W, D = 200.0, 0.1  # wet weight N/m, chain diameter m
 MASS = (W + RHO * G * math.pi * D**2 / 4) / G  # kg/m
@@ -35,13 +37,71 @@ def test_bilinear_interpolation_by_hand() -> None:
     # (20, 2.5): cell x 10..30 (tx = 0.5), y -5..5 (ty = 0.75)
     # z = 0.5 * 0.25 * 110 + 0.5 * 0.25 * 90 + 0.5 * 0.75 * 120 + 0.5 * 0.75 * 96 = 106.0
     # dz/dx = (0.25 * (90 - 110) + 0.75 * (96 - 120)) / 20 = -1.15; dz/dy = (0.5 * 10 + 0.5 * 6) / 10 = 0.8
-    assert bilinear(xs, ys, z, 20.0, 2.5) == pytest.approx((106.0, -1.15, 0.8), abs=1e-12)
-    assert bilinear(xs, ys, z, 10.0, 5.0)[0] == pytest.approx(120.0, abs=1e-12)
+    cells = grid_cells(xs, ys, z)
+    assert bilinear(xs, ys, cells, 20.0, 2.5) == pytest.approx((106.0, -1.15, 0.8), abs=1e-12)
+    assert bilinear(xs, ys, cells, 10.0, 5.0)[0] == pytest.approx(120.0, abs=1e-12)
     # beyond x = 30 at y = 0: the edge's value 0.5 * (90 + 96) = 93, no slope along x, dz/dy = 6 / 10
-    assert bilinear(xs, ys, z, 45.0, 0.0) == pytest.approx((93.0, 0.0, 0.6), abs=1e-12)
+    assert bilinear(xs, ys, cells, 45.0, 0.0) == pytest.approx((93.0, 0.0, 0.6), abs=1e-12)
     rows = tuple((x, y, z[i, j]) for i, x in enumerate(xs) for j, y in enumerate(ys))
     law = Seabed(bathymetry=rows)
     assert law.depth_at(np.array([20.0, 45.0]), np.array([2.5, 0.0]), 200.0).tolist() == pytest.approx([106.0, 93.0])
+
+
+def _by_hand(xs: np.ndarray, ys: np.ndarray, z: np.ndarray, x: float, y: float) -> tuple[float, float, float]:
+    """(z, dz/dx, dz/dy) by the bilinear weights of the cell's four corners: the cell with xs[i] < x <=
+    xs[i + 1] (the first at the low edge), the edge values beyond the grid and no gradient across it."""
+    cx, cy = min(max(x, xs[0]), xs[-1]), min(max(y, ys[0]), ys[-1])
+    i = next(k for k in range(len(xs) - 1) if cx <= xs[k + 1])
+    j = next(k for k in range(len(ys) - 1) if cy <= ys[k + 1])
+    hx, hy = xs[i + 1] - xs[i], ys[j + 1] - ys[j]
+    tx, ty = (cx - xs[i]) / hx, (cy - ys[j]) / hy
+    z00, z10, z01, z11 = z[i, j], z[i + 1, j], z[i, j + 1], z[i + 1, j + 1]
+    zz = (1 - tx) * (1 - ty) * z00 + tx * (1 - ty) * z10 + (1 - tx) * ty * z01 + tx * ty * z11
+    dx = ((1 - ty) * (z10 - z00) + ty * (z11 - z01)) / hx if cx == x else 0.0
+    dy = ((1 - tx) * (z01 - z00) + tx * (z11 - z10)) / hy if cy == y else 0.0
+    return zz, dx, dy
+
+
+@njit
+def _guessed(xs, ys, cells, x, y, i, j):
+    z, dx, dy, _, _ = bilinear_inner(xs, ys, cells, x, y, i, j)
+    return z, dx, dy
+
+
+@pytest.mark.parametrize("even", [True, False])
+def test_grid_cells_against_the_corner_weights(even: bool) -> None:
+    """The kernel's bilinear patches (grid_cells: z = a + b dx + c dy + d dx dy in each cell) against the
+    corner-weight formula by hand, on an even and an uneven grid of random depths, at random points inside,
+    at the grid's nodes and on its lines, on its edges and beyond them (edge values, no gradient across), from
+    every guess at the cell; and a prepared model's grid (the free surface's offset included) against the
+    model's depth_at. Measured 2.8e-14 m and 4.4e-15 in the gradient (round-off of depths ~100 m), held to
+    1e-12."""
+    rng = np.random.default_rng(15)
+    xs = np.linspace(-40.0, 35.0, 6) if even else np.array([-40.0, -31.5, -10.0, 0.0, 2.5, 35.0])
+    ys = np.linspace(-5.0, 50.0, 4) if even else np.array([-5.0, 5.0, 12.0, 50.0])
+    z = 100.0 + rng.uniform(-10.0, 10.0, (6, 4))
+    cells = grid_cells(xs, ys, z)
+    inside = [(rng.uniform(-40.0, 35.0), rng.uniform(-5.0, 50.0)) for _ in range(200)]
+    nodes = [(x, y) for x in xs for y in ys]
+    lines = [(x, rng.uniform(-5.0, 50.0)) for x in xs] + [(rng.uniform(-40.0, 35.0), y) for y in ys]
+    beyond = [(rng.uniform(-90.0, 85.0), rng.uniform(-60.0, 110.0)) for _ in range(200)]
+    guesses = [(-1, -1), (0, 0), (4, 2), (2, 1), (9, -3)]
+    worst = 0.0
+    for x, y in inside + nodes + lines + beyond:
+        want = _by_hand(xs, ys, z, x, y)
+        for i, j in guesses:
+            got = _guessed(xs, ys, cells, x, y, i, j)
+            worst = max(worst, *(abs(a - b) for a, b in zip(got, want, strict=True)))
+    assert worst < 1e-12
+    rows = tuple((float(x), float(y), z[i, j]) for i, x in enumerate(xs) for j, y in enumerate(ys))
+    env = Environment(water_depth=120.0, free_surface=-3.0, seabed=Seabed(bathymetry=rows))
+    chain = CableType("chain", D, MASS)
+    system = System(cables=(Cable("line", (Section("chain", 4.0, 2),)),), cable_types=(chain,), environment=env,
+                    ship=Ship(tow_point=(0.0, 0.0, 50.0)))  # fmt: skip
+    m = prepare(system).arrays
+    px, py = rng.uniform(-60.0, 60.0, 50), rng.uniform(-20.0, 70.0, 50)
+    kernel = [bilinear(m.sb_grid_x, m.sb_grid_y, m.sb_grid_c, x, y)[0] for x, y in zip(px, py, strict=True)]
+    np.testing.assert_allclose(kernel, env.seabed.depth_at(px, py, 120.0) - 3.0, rtol=0, atol=1e-12)
 
 
 def _across_slope(angle: float, mu: float, mu_axial: float, *, grid: bool = False) -> System:

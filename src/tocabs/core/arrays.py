@@ -15,6 +15,7 @@ import numpy as np
 
 from tocabs.core.added_mass import added_mass_nodes
 from tocabs.core.compiling import record
+from tocabs.core.contact import grid_cells
 from tocabs.core.layout import (
     ANC_SIZE,
     CMD_SIZE,
@@ -85,7 +86,7 @@ ARRAY_FIELDS = (
     "lay up length link_props child_ptr child_idx node_body body_props env current speed_t speed_v speed_h head_t "
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
-    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid sb_grid_x sb_grid_y sb_grid_z"
+    " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid sb_grid_x sb_grid_y sb_grid_c"
     " sb_track sb_rigid"
 )
 Arrays = record(namedtuple("Arrays", ARRAY_FIELDS), readonly=True)
@@ -100,7 +101,8 @@ Arrays.__doc__ = (
     "am_node (N+1,): 1 where a node takes the cable's added mass, empty without any (tocabs.core.added_mass); "
     "rao_grid (G, 12): the tow point's RAO motion tabulated for the run (tocabs.core.vessel; no rows without); "
     "sb_rigid (R, SBR_SIZE): the rigid bodies' hulls, on the seabed and afloat (model.seabed.rigid_contact_law); "
-    "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_z (X, Y): a bathymetry grid in R, m (z of the seabed; a 2 x 2 placeholder "
+    "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_c (X - 1, Y - 1, 4): a bathymetry grid in R, m: its axes and the "
+    "coefficients of its cells' bilinear patches of z (tocabs.core.contact.grid_cells; one placeholder cell "
     "without); sb_track (G, TRK_SIZE): the ship's track the seabed is seen from (one row of zeros where the "
     "seabed is flat, the ship still or the frame steady; tocabs.core.contact)."
 )
@@ -116,7 +118,7 @@ WORK_FIELDS = (
     "pos vel q mass mass_g acc diag val rhs t tp scratch un wn length lrate lacc rb_rot rb_cg rb_vg rb_vr rb_f0 "
     "rl_mass rl_vel rl_acc "
     "rb_pa rb_nudot rb_k rb_fb rb_medium srf_defl pay_rate pay_acc stretch known slack_rec bed"
-    " sea_now sea_node sea_t sea_pts madd minv rb_bed rb_mi rb_wj bed_below"
+    " sea_now sea_node sea_t sea_pts madd minv rb_bed rb_mi rb_wj"
 )
 Work = record(namedtuple("Work", WORK_FIELDS))
 Work.__doc__ = (
@@ -132,8 +134,7 @@ Work.__doc__ = (
     "(N+1, 6) each node's added-mass tensor and inverse mass matrix (tocabs.core.added_mass); rb_bed (R, 4) each "
     "rigid body's seabed normal force and friction (x, y, z in R), N (tocabs.core.contact.rigid_contact); rb_mi "
     "(R, 6, 6), rb_wj (R, 3, 3): each rigid body's inverse mass matrix and joint matrix W at the evaluated state "
-    "(its added mass scaled by its submerged part; tocabs.core.bodies); bed_below (N+1, 5) the seabed below each node "
-    "on a bathymetry grid: z m, unit normal, 1 / s (tocabs.core.contact.seabed_below)."
+    "(its added mass scaled by its submerged part; tocabs.core.bodies)."
 )
 
 
@@ -157,7 +158,6 @@ def make_work(m: Arrays, nnz: int) -> Work:
         rl_mass=np.zeros(nn), rl_vel=np.zeros((nn, 3)), rl_acc=np.zeros((nn, 3)),
         bed=np.zeros((nn, 5)), madd=np.zeros((nn, 6)), minv=np.zeros((nn, 6)),
         **sea_work(m), rb_bed=np.zeros((nr, 4)), rb_mi=np.zeros((nr, 6, 6)), rb_wj=np.zeros((nr, 3, 3)),
-        bed_below=np.zeros((nn, 5)),
     )  # fmt: skip
 
 
@@ -280,17 +280,17 @@ def contact_arrays(system: System, topo: Topology, *, steady: bool = False) -> d
             m_end = 0.5 * topo.link_props[last, LP_MASS] * topo.length[last]
             c = a.damping if a.damping is not None else 2.0 * np.sqrt(a.stiffness * m_end)
             rows.append([last + 1, *a.position, a.stiffness, c])
-    grid = np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.zeros((2, 2))
+    grid = np.array([0.0, 1.0]), np.array([0.0, 1.0]), np.zeros((1, 1, 4))
     track = np.zeros((1, TRK_SIZE))
     if seabed[SB_SHAPE] == SB_GRID:
         xs, ys, depth = law.grid()
-        grid = xs, ys, depth + (env.free_surface or 0.0)
+        grid = xs, ys, grid_cells(xs, ys, depth + (env.free_surface or 0.0))
     if seabed[SB_SHAPE] != SB_FLAT and not steady:
         track = _track(system.ship)
     return {
         "sb_grid_x": grid[0],
         "sb_grid_y": grid[1],
-        "sb_grid_z": grid[2],
+        "sb_grid_c": grid[2],
         "sb_track": track,
         "seabed": seabed,
         "sb_link": sb_link,

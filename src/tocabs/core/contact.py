@@ -88,29 +88,38 @@ def contact_loads(t, m, wk, u):
         _anchors(m, wk)
 
 
+def grid_cells(xs: np.ndarray, ys: np.ndarray, z: np.ndarray) -> np.ndarray:
+    """The bilinear patches of the grid z (X, Y) on the increasing axes xs (X,), ys (Y,), m: per cell (i, j)
+    (X - 1, Y - 1, 4) the coefficients (a, b, c, d) of z = a + b dx + c dy + d dx dy, dx = x - xs[i] and
+    dy = y - ys[j] (a the cell's low corner's z, b and c the slopes of its low edges, d the twist), so that
+    the kernels find a depth and its gradient with no division."""
+    hx, hy = np.diff(xs)[:, None], np.diff(ys)[None, :]
+    z00, z10, z01, z11 = z[:-1, :-1], z[1:, :-1], z[:-1, 1:], z[1:, 1:]
+    coef = (z00, (z10 - z00) / hx, (z01 - z00) / hy, (z11 - z10 - z01 + z00) / (hx * hy))
+    return np.ascontiguousarray(np.stack(coef, axis=-1), dtype=np.float64)
+
+
 @njit(cache=True)
-def bilinear(gx, gy, gz, x, y):
+def bilinear(gx, gy, gc, x, y):
     """:func:`bilinear_inner` called from Python: (z, d/dx, d/dy) with no cell known."""
-    z, dx, dy, _, _ = bilinear_inner(gx, gy, gz, x, y, -1, -1)
+    z, dx, dy, _, _ = bilinear_inner(gx, gy, gc, x, y, -1, -1)
     return z, dx, dy
 
 
 @inlined
-def bilinear_inner(gx, gy, gz, x, y, i, j):
-    """Bilinear interpolation of gz (X, Y) on the increasing axes gx (X,), gy (Y,) at (x, y), with its
-    gradient (d/dx, d/dy) and the cell (i, j) it lies in; beyond the grid the edge values (gradient 0 across
-    that edge). (i, j): a guess at the cell (a neighbouring node's; -1: none), tried before a search."""
-    i = _cell(gx, x, i)
-    j = _cell(gy, y, j)
-    hx, hy = gx[i + 1] - gx[i], gy[j + 1] - gy[j]
-    tx, ty = (x - gx[i]) / hx, (y - gy[j]) / hy
-    inx, iny = (tx >= 0.0) and (tx <= 1.0), (ty >= 0.0) and (ty <= 1.0)
-    tx, ty = min(max(tx, 0.0), 1.0), min(max(ty, 0.0), 1.0)
-    z00, z10, z01, z11 = gz[i, j], gz[i + 1, j], gz[i, j + 1], gz[i + 1, j + 1]
-    z = (1.0 - tx) * ((1.0 - ty) * z00 + ty * z01) + tx * ((1.0 - ty) * z10 + ty * z11)
-    dx = ((1.0 - ty) * (z10 - z00) + ty * (z11 - z01)) / hx if inx else 0.0
-    dy = ((1.0 - tx) * (z01 - z00) + tx * (z11 - z10)) / hy if iny else 0.0
-    return z, dx, dy, i, j
+def bilinear_inner(gx, gy, gc, x, y, i, j):
+    """Bilinear interpolation at (x, y) on the increasing axes gx (X,), gy (Y,) of the grid whose cells are
+    gc (:func:`grid_cells`), with its gradient (d/dx, d/dy) and the cell (i, j) it lies in; beyond the grid
+    the edge values (gradient 0 across that edge). (i, j): a guess at the cell (a neighbouring node's; -1:
+    none), tried before a search."""
+    cx, cy = min(max(x, gx[0]), gx[-1]), min(max(y, gy[0]), gy[-1])  # beyond the grid: its edge
+    i = _cell(gx, cx, i)
+    j = _cell(gy, cy, j)
+    dx, dy = cx - gx[i], cy - gy[j]
+    c = gc[i, j]
+    a, b, e, d = c[0], c[1], c[2], c[3]
+    z = a + b * dx + (e + d * dx) * dy
+    return z, b + d * dy if cx == x else 0.0, e + d * dx if cy == y else 0.0, i, j
 
 
 @inlined
@@ -155,15 +164,21 @@ def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
 
 
 @inlined
-def seabed_below(sb, grid_x, grid_y, grid_z, x, y, i, j):
+def seabed_below(sb, grid_x, grid_y, grid_c, x, y, i, j):
     """z of the seabed in R, m, at (x, y) in R, m (flat, plane or grid: m.seabed and m.sb_grid_*), its unit
     normal out of it (up; (g_x, g_y, -1) / s with g the gradient), 1 / s, s = sqrt(1 + |g|^2), and the grid
     cell (i, j) of (x, y) (on a grid; (i, j) a guess at it, -1: none, as :func:`bilinear_inner`)."""
     if sb[SB_SHAPE] == SB_GRID:
-        zb, gx, gy, i, j = bilinear_inner(grid_x, grid_y, grid_z, x, y, i, j)
-    else:
-        gx, gy = sb[SB_GX], sb[SB_GY]
-        zb = _plane(sb[SB_DEPTH], gx, gy, x, y)
+        return _grid_below(grid_x, grid_y, grid_c, x, y, i, j)
+    gx, gy = sb[SB_GX], sb[SB_GY]
+    inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
+    return _plane(sb[SB_DEPTH], gx, gy, x, y), gx * inv, gy * inv, -inv, inv, i, j
+
+
+@inlined
+def _grid_below(grid_x, grid_y, grid_c, x, y, i, j):
+    """:func:`seabed_below` on a bathymetry grid."""
+    zb, gx, gy, i, j = bilinear_inner(grid_x, grid_y, grid_c, x, y, i, j)
     inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
     return zb, gx * inv, gy * inv, -inv, inv, i, j
 
@@ -181,24 +196,20 @@ def _seabed(t, m, wk, u, n, bed):
     sb = m.seabed
     pos, vel, q, length, law = wk.pos, wk.vel, wk.q, wk.length, m.sb_link
     cptr, cidx = m.child_ptr, m.child_idx
-    gxs, gys, gzs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_z
+    gxs, gys, gcs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_c
     ox, oy = _origin(t, m, wk)
     ztow = wk.tp[TP_POS + 2]
-    zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gzs, ox, oy, -1, -1)  # a flat or plane seabed's normal
+    zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gcs, ox, oy, -1, -1)  # a flat or plane seabed's normal
     bed[0, 3] = ztow - zb
     grid = sb[SB_SHAPE] == SB_GRID
-    below = wk.bed_below
-    if grid:  # the seabed below every node first (the loop below then has no lookup in it: it runs faster),
-        for node in range(1, n + 1):  # each node's cell tried first where the node before it lay
-            zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1], ci, cj)
-            below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4] = zb, nx, ny, nz, inv
     d0, g_x, g_y = sb[SB_DEPTH], sb[SB_GX], sb[SB_GY]  # a plane's coefficients, read once
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):  # node 0 is the tow point: prescribed
-        if grid:
-            zb, nx, ny, nz, inv = below[node, 0], below[node, 1], below[node, 2], below[node, 3], below[node, 4]
+        x, y = ox + pos[node, 0], oy + pos[node, 1]
+        if grid:  # each node's cell tried first where the node before it lay
+            zb, nx, ny, nz, inv, ci, cj = _grid_below(gxs, gys, gcs, x, y, ci, cj)
         else:
-            zb = _plane(d0, g_x, g_y, ox + pos[node, 0], oy + pos[node, 1])
+            zb = _plane(d0, g_x, g_y, x, y)
         pen = (ztow + pos[node, 2] - zb) * inv  # along the normal (exact for a plane)
         bed[node, 3] = pen
         if pen <= 0.0:
@@ -238,13 +249,13 @@ def _point_bodies(m, wk, n, bed, ox, oy, ztow):
     """Point bodies on the seabed: their lowest point, SBB_EXTENT below the node along the normal."""
     sb = m.seabed
     pos, vel, q = wk.pos, wk.vel, wk.q
-    gxs, gys, gzs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_z
+    gxs, gys, gcs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_c
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
     for node in range(1, n + 1):
         k = m.node_body[node]
         if k < 0 or m.sb_body[k, SBB_K] == 0.0:
             continue
-        zb, nx, ny, nz, inv, _, _ = seabed_below(sb, gxs, gys, gzs, ox + pos[node, 0], oy + pos[node, 1], -1, -1)
+        zb, nx, ny, nz, inv, _, _ = seabed_below(sb, gxs, gys, gcs, ox + pos[node, 0], oy + pos[node, 1], -1, -1)
         pen = (ztow + pos[node, 2] - zb) * inv + m.sb_body[k, SBB_EXTENT]
         if pen <= 0.0:
             continue
@@ -312,7 +323,7 @@ def _hull_point(m, wk, r, rot, g0, wr, bx, by, bz, a, side, face, kk, cc, tau, o
     cx = rot[0, 0] * bx + rot[0, 1] * by + rot[0, 2] * bz  # the centre from the mass centre, R
     cy = rot[1, 0] * bx + rot[1, 1] * by + rot[1, 2] * bz
     cz = rot[2, 0] * bx + rot[2, 1] * by + rot[2, 2] * bz
-    zb, nx, ny, nz, sn, _, _ = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_z, g0[0] + cx, g0[1] + cy, -1, -1)
+    zb, nx, ny, nz, sn, _, _ = seabed_below(sb, m.sb_grid_x, m.sb_grid_y, m.sb_grid_c, g0[0] + cx, g0[1] + cy, -1, -1)
     ne = nx * ex + ny * ey + nz * ez
     px, py, pz = nx - ne * ex, ny - ne * ey, nz - ne * ez
     pl = math.sqrt(px * px + py * py + pz * pz)
