@@ -74,8 +74,8 @@ def test_grid_cells_against_the_corner_weights(even: bool) -> None:
     corner-weight formula by hand, on an even and an uneven grid of random depths, at random points inside,
     at the grid's nodes and on its lines, on its edges and beyond them (edge values, no gradient across), from
     every guess at the cell; and a prepared model's grid (the free surface's offset included) against the
-    model's depth_at. Measured 2.8e-14 m and 4.4e-15 in the gradient (round-off of depths ~100 m), held to
-    1e-12."""
+    model's depth_at. Measured 2.8e-14 m in z and 1.8e-15 in the gradient (round-off of depths ~100 m), and
+    2.8e-14 m against depth_at; held to 1e-12 (the round-off of a few operations on 100 m, with margin)."""
     rng = np.random.default_rng(15)
     xs = np.linspace(-40.0, 35.0, 6) if even else np.array([-40.0, -31.5, -10.0, 0.0, 2.5, 35.0])
     ys = np.linspace(-5.0, 50.0, 4) if even else np.array([-5.0, 5.0, 12.0, 50.0])
