@@ -32,6 +32,31 @@ and no node touching (the kernels' records then passed by value: numba counted r
 arrays). With the records by reference (tocabs.core.compiling.record; load 2.3-2.6, one run, control -10 %,
 +10 %, 0 %): flat +17 %, +22 %, +25 %, slope +18 %, +23 %, +34 %, grid +43 %, +29 %, +65 %, frictionless
 +18 %, +10 %, +33 %, above -1 %, +9 %, +6 %.
+
+A second table times the contact kernel alone (contact_loads in a compiled loop after each right-hand side,
+at its state): its cost over the no-seabed chain's kernel, in % of the no-seabed right-hand side. It is
+steadier than the difference of two right-hand sides (its runs agree within 2 points here, 11 on main,
+where those differ by up to 25). With the grid's bilinear patches precomputed per cell
+(tocabs.core.contact.grid_cells: z = a + b dx + c dy + d dx dy, no division per node) and its lookup back in
+the node loop (no wk.bed_below to store and read back), measured beside main before it (2026-12-17, this
+script run on main's sources and on these, alternately, two runs each, load 2.4-3.0), at 10, 100 and 1000
+links:
+    right-hand side  before  grid +47/+46 %, +72/+48 %, +48/+41 %   flat +22/+19 %, +36/+18 %, +46/+21 %
+                             control (again) +11/-3 %, +4/-4 %, -7/+5 %
+                     after   grid +24/+26 %, +42/+38 %, +34/+39 %   flat +22/+47 %, +21/+28 %, +21/+21 %
+                             control (again) -1/0 %, -1/+9 %, +2/0 %
+    kernel alone     before  grid +38/+28 %, +50/+39 %, +50/+42 %   flat +22/+17 %, +20/+19 %, +24/+19 %
+                     after   grid +21/+23 %, +28/+28 %, +27/+27 %   flat +16/+19 %, +20/+19 %, +19/+21 %
+(a third run of main at load 3.7-4.9: grid +50 %, +49 %, +87 %, kernel alone +39 %, +45 %, +59 %, its control
+-2 %, 0 %, +25 %). The grid now costs 15-30 ns per node more than a plane (the normal's square root and
+division, the cell test and the clamping to the grid), 4-8 points of the right-hand side. The kernel alone
+meets the 30 % on the grid at every size (27-28 % at 100 and 1000 links: within the noise of it, not beyond);
+the right-hand side measured whole does not at 100 and 1000 links (+34 to +42 %), about 10 points above the
+kernel alone there (the flat seabed's gap is smaller: 0-9 points); flat and slope stay at 16-24 % alone.
+Tried and dropped, the kernel alone no faster within the noise (or slower): the lookup in a pass of its own
+(into wk.bed's columns), a loop for each shape (grid 102 us against 83 us at 1000 links), the next node's
+lookup issued one node ahead, the cell index from a uniform axis's spacing (a multiply and a truncation:
+twice as slow as the neighbour's cell tried first), and _seabed compiled apart (@inner) instead of inlined.
 """
 
 from __future__ import annotations
