@@ -127,7 +127,7 @@ def surface_loads(t, rho, k, srf, defl_ptr, defl_t, defl_v, cmd, vr, om, tau, de
     tau[5] += mz
 
 
-@inner
+@inner(shared=True)
 def body_forces_inner(t, m, dr, wk, y):
     """Kinematics and the cable-free generalized force f0 (body axes) of every rigid body.
 

@@ -10,10 +10,16 @@ hides it). The line is logged at most once per process.
 
 :func:`inner` compiles a kernel that only other kernels call: it has no Python entry (numba's wrapper
 that unboxes the arguments), and calling it from Python raises TypeError instead of crashing.
-:func:`inlined` is an inner kernel whose body numba inlines into each caller: a kernel that calls the
-right-hand side (tocabs.core.rhs.evaluate) links evaluate's code into its own and optimises and emits
-it again (10-20 s), so the helpers between evaluate and the steppers are inlined rather than kernels of
-their own.
+:func:`inlined` is an inner kernel whose body numba inlines into each caller.
+
+Shared kernels. numba links the code of every kernel a kernel calls into the caller's and optimises and
+emits it again there, so a large kernel costs its LLVM time once per kernel calling it, directly or
+through others. A kernel compiled with ``shared=True`` (:func:`inner`, :func:`entry`) is compiled once:
+each of its signatures is published under a symbol of its own (:func:`_symbol`, the same in every
+process), and the kernels calling it call that symbol, in numba's calling convention, instead of
+linking its code (one call that LLVM cannot inline: for kernels far larger than a call). A caller
+loaded from the cache first loads, or compiles, the shared kernel it calls (numba's reload_init,
+:class:`_Ready`), which defines the symbol before the caller's code is linked to it.
 
 Records by reference. The kernels take the Arrays, Drive and Work records (tocabs.core.arrays; some
 110 arrays in all). As namedtuples numba passes them by value, every array a struct of 7 values: each
@@ -30,11 +36,15 @@ records among the arguments for their twins.
 
 from __future__ import annotations
 
+import hashlib
+import importlib
 import logging
 import threading
 
+import llvmlite.binding as ll
 import numba
-from numba.core import cgutils, event, types
+from numba.core import cgutils, event, imputils, types
+from numba.core.base import OverloadSelector
 from numba.core.extending import intrinsic
 from numba.core.registry import CPUDispatcher
 from numba.experimental import structref
@@ -84,17 +94,88 @@ NOTICE = _Notice()
 event.register("numba:compile", NOTICE)
 
 
-class _InnerDispatcher(CPUDispatcher):
+def _symbol(func, args: tuple) -> str:
+    """The symbol by which kernels call the shared kernel ``func`` compiled for the argument types
+    ``args``: the same in every process (numba's own names carry a per-process counter)."""
+    digest = hashlib.sha1(str(args).encode()).hexdigest()[:20]
+    return f"tocabs.shared.{func.__module__}.{func.__qualname__}.{digest}"
+
+
+class _Ready:
+    """Run before a kernel calling a shared kernel is loaded from the cache (numba's reload_init):
+    compiles, or loads, the shared kernel for the argument types, which defines its symbol. Picklable."""
+
+    def __init__(self, module: str, qualname: str, args: tuple) -> None:
+        self.module, self.qualname, self.args = module, qualname, args
+
+    def __call__(self) -> None:
+        getattr(importlib.import_module(self.module), self.qualname).compile(self.args)
+
+    def __reduce__(self):
+        return _Ready, (self.module, self.qualname, self.args)
+
+    def __eq__(self, other) -> bool:
+        return isinstance(other, _Ready) and (self.module, self.qualname, self.args) == (
+            other.module, other.qualname, other.args)  # fmt: skip
+
+    def __hash__(self) -> int:
+        return hash((self.module, self.qualname, self.args))
+
+
+def _call_by_symbol(name: str, fndesc, ready: _Ready):
+    """The lowering of a call to a shared kernel: a call of the external function ``name`` (numba's calling
+    convention, as numba calls a kernel it links), whose loading from the cache first runs ``ready``."""
+
+    def imp(context, builder, sig, args):
+        fnty = context.call_conv.get_function_type(fndesc.restype, fndesc.argtypes)
+        fn = cgutils.get_or_insert_function(builder.module, fnty, name)
+        context.call_conv.decorate_function(fn, fndesc.args, fndesc.argtypes, noalias=fndesc.noalias)
+        context.active_code_library._reload_init.add(ready)
+        status, retval = context.call_conv.call_function(builder, fn, fndesc.restype, fndesc.argtypes, args)
+        with cgutils.if_unlikely(builder, status.is_error):
+            context.call_conv.return_status_propagate(builder, status)
+        retval = imputils.fix_returning_optional(context, builder, sig, status, retval)
+        return imputils.impl_ret_new_ref(context, builder, fndesc.restype, retval)
+
+    imp.signature = fndesc.argtypes
+    imp.libs = ()
+    return imp
+
+
+class _Shared:
+    """Dispatcher mixin of a shared kernel: each compiled signature is published under its
+    :func:`_symbol`, and kernels calling it call that symbol instead of linking its code."""
+
+    shared = False
+
+    def add_overload(self, cres):
+        super().add_overload(cres)
+        if not self.shared or cres.objectmode:
+            return
+        args = tuple(cres.signature.args)
+        name = _symbol(self.py_func, args)
+        ll.add_symbol(name, cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name))
+        impl = _call_by_symbol(name, cres.fndesc, _Ready(self.py_func.__module__, self.py_func.__qualname__, args))
+        selector = OverloadSelector()
+        selector.append(impl, impl.signature)
+        self.targetctx._defns[cres.entry_point] = selector  # replaces numba's call, which links the library
+
+
+class _InnerDispatcher(_Shared, CPUDispatcher):
     """A kernel compiled without a Python entry: only compiled kernels call it."""
 
     def __call__(self, *args, **kwargs):
         raise TypeError(f"{self.py_func.__qualname__} is called only from compiled kernels (it has no Python entry)")
 
 
-def inner(func, inline: str = "never"):
-    """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring)."""
+def inner(func=None, inline: str = "never", shared: bool = False):
+    """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring);
+    shared: compiled once and called by symbol from the kernels calling it (module docstring)."""
+    if func is None:
+        return lambda f: inner(f, inline, shared)
     options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True, "inline": inline}
     dispatcher = _InnerDispatcher(func, targetoptions=options)
+    dispatcher.shared = shared
     dispatcher.enable_caching()
     return dispatcher
 
@@ -186,7 +267,7 @@ def compiled(rec: tuple) -> RecordProxy:
     return twin
 
 
-class _EntryDispatcher(CPUDispatcher):
+class _EntryDispatcher(_Shared, CPUDispatcher):
     """A kernel that Python calls: registered records among the arguments travel as their twins."""
 
     def __call__(self, *args, **kwargs):
@@ -195,11 +276,12 @@ class _EntryDispatcher(CPUDispatcher):
         return super().__call__(*args, **kwargs)
 
 
-def entry(func=None, **options):
+def entry(func=None, shared: bool = False, **options):
     """``njit(cache=True, **options)`` for a kernel that Python calls with the namedtuple records,
-    which reach the kernel as their compiled twins (:func:`compiled`)."""
+    which reach the kernel as their compiled twins (:func:`compiled`); shared: as for :func:`inner`."""
     if func is None:
-        return lambda f: entry(f, **options)
+        return lambda f: entry(f, shared, **options)
     dispatcher = _EntryDispatcher(func, targetoptions={"nopython": True, **options})
+    dispatcher.shared = shared
     dispatcher.enable_caching()
     return dispatcher

@@ -108,7 +108,7 @@ def minimal_accelerations(dydt, basis, lay, out):
             out[LINK_COORDS * n + BODY_COORDS * r + i] = dydt[lay.omega + 3 * r + i]
 
 
-@entry
+@entry(shared=True)
 def respond(t, y0, basis, z, m, dr, wk, pb, f):
     """Response f of the model at minimal coordinates z about y0.
 

@@ -81,7 +81,7 @@ def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
             vel[b, i] = vel[a, i] + ld * u[j, i] + lj * w[j, i]
 
 
-@entry
+@entry(shared=True)
 def evaluate(t, y, dydt, m, dr, wk):
     """dy/dt at time t into dydt (model m, drive dr, work wk: tocabs.core.arrays); leaves tensions and
     joint forces in wk.t, node accelerations in wk.acc, link lengths and their rates in wk.length etc."""
