@@ -18,7 +18,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass
 from tocabs.core.bodies import _cross, joint_matrix_rows
-from tocabs.core.compiling import entry, inlined, inner
+from tocabs.core.compiling import entry, inner
 from tocabs.core.layout import HARM_AMP, HARM_RAMP, HARM_START, JOINT, RB_ATTACH, TP_SIZE, TP_VEL
 from tocabs.core.motion import tow_point
 from tocabs.core.rhs import evaluate
@@ -55,7 +55,7 @@ def tow_velocity_jump(t, m, dv):
     return True
 
 
-@inlined
+@inner
 def apply_jumps_inner(t, y, m, dr, wk):
     """Apply the impulse of every ramp-0 harmonic starting at t to the state y (in place).
 

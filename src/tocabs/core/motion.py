@@ -132,7 +132,7 @@ def tow_point(t, speed_t, speed_v, speed_h, head_t, head_v, head_h, tp0, harm, o
     out[TP_SPEED] = u
 
 
-@entry(inline="always")
+@entry
 def frame_motion(t, m, dr, out):
     """Tow-point kinematics of the model m (tocabs.core.arrays.Arrays) at t with the drive's extra
     tow-point motion dr.tow (in M), the vessel's RAO motion (tocabs.core.vessel.vessel_motion) and extra

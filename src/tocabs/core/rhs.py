@@ -20,7 +20,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
 from tocabs.core.bodies import body_accelerations, body_forces_inner, body_joint_rows
-from tocabs.core.compiling import entry, inlined
+from tocabs.core.compiling import entry, inner
 from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     RB_OUT,
@@ -165,7 +165,7 @@ def evaluate(t, y, dydt, m, dr, wk):
             dw[j, i] = (acc[b, i] - acc[a, i] - wk.lacc[j] * u[j, i] - 2.0 * wk.lrate[j] * w[j, i]) * inv
 
 
-@inlined
+@inner
 def sample_inner(t, y, dydt, m, dr, wk, out, i):
     """Outputs at time t into row i of out (:data:`Outputs`); dydt receives the derivative.
 

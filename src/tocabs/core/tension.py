@@ -18,7 +18,7 @@ from __future__ import annotations
 from numba import njit
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def assemble(up, length, lrate2, u, w, q, mass, acc_tow, pos_parent, sib, diag, val, rhs):
     """Fill K (diag (N,), val (nnz,) lower pattern) and the right-hand side rhs (N,).
 
@@ -50,7 +50,7 @@ def assemble(up, length, lrate2, u, w, q, mass, acc_tow, pos_parent, sib, diag, 
         val[pos] = mua * (u[j, 0] * u[s, 0] + u[j, 1] * u[s, 1] + u[j, 2] * u[s, 2])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True)
 def factor_solve(row_ptr, row_idx, upd_ptr, upd, diag, val, rhs, t):
     """Solve K t = rhs in place by leaf-to-root L D L^T elimination (diag, val, rhs are overwritten)."""
     n = diag.shape[0]
