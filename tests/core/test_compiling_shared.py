@@ -11,7 +11,7 @@ import sys
 import textwrap
 from pathlib import Path
 
-KERNELS = '''
+KERNELS = """
 import numba
 import numpy as np
 
@@ -39,9 +39,9 @@ def filled(n, v):
     out = np.zeros(n)
     fill(out, v)
     return out.sum()
-'''
+"""
 
-RUN = '''
+RUN = """
 import json
 import sys
 
@@ -61,7 +61,7 @@ if len(sys.argv) > 2:  # the fresh process: the callers' LLVM IR
     report["declared"] = [[s for s in lines if s.startswith("declare") and "tocabs.shared." in s] for lines in ir]
     report["defines_ratio"] = [any(s.startswith("define") and "5ratio" in s for s in lines) for lines in ir]
 print(json.dumps(report))
-'''
+"""
 
 
 def _run(folder: Path, cache: Path, *extra: str) -> dict:
