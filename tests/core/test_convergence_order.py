@@ -14,7 +14,7 @@ import pytest
 from scipy.special import ellipj, ellipk
 
 import tocabs
-from _support.systems import G, one_cable_tow
+from _support.systems import G, heave_tow, one_cable_tow
 from _support.systems import pendulum as shared_pendulum
 from tocabs import CableType, InitialState, PointBody, Ship, System
 
@@ -139,3 +139,16 @@ def test_adaptive_error_follows_tolerance(method: str) -> None:
     assert np.all(e[1:] < e[:-1] / 10), errors
     assert np.all(e < 10 * np.asarray(tolerances)), errors
     assert steps[0] < steps[1] < steps[2], steps
+
+
+def test_pi_controller_rejects_few_steps_where_stability_limits_them() -> None:
+    """bs32 at rtol = atol 1e-4 on issue 17's 40-link towed body in heave (20 s): the explicit step is held by
+    the stability of the chain's fastest modes, not by accuracy. The step-size factor of the previous accepted
+    step's error as well as this one's (tocabs.core.stepper.pi_factor) keeps the step just below that limit;
+    with the error's factor alone it grew until a step failed, shrank and grew again. Observed on this run:
+    19 rejected beside 416 accepted steps, 1706 right-hand sides (130 beside 365, 1886 with the factor
+    err^(-1/3) alone; at 80 links 3 beside 573 against 182 beside 555). Bound: a tenth of the accepted steps,
+    twice the rate observed and a third of the old one."""
+    r = tocabs.simulate(heave_tow(40, duration=20.0), method="bs32", rtol=1e-4, atol=1e-4)
+    assert r.ok, r.status
+    assert r.stats["n_rejected"] < 0.1 * r.stats["n_steps"], r.stats

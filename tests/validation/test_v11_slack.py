@@ -53,9 +53,11 @@ def peak_tension(v: float) -> float:
 def test_snap_peak_matches_energy_balance(drop: float) -> None:
     """Peak of the sampled tension and the stepper's snap record within 1 % (issue 14). Measured -4.7e-5
     and -3.2e-5 for both at rtol 1e-9: the 1 ms output times bound the steps, and the record takes the
-    peak at step ends; the sampled maximum is held to 1e-3."""
+    peak at step ends; the sampled maximum is held to 1e-3. The run ends before the second snap (2.5 times the
+    fall, the rebound's flight being twice it): undamped, the mass bounces back and snaps again with the same
+    energy, and which of the two equal peaks the record keeps is up to the integration error."""
     v = math.sqrt(2 * G * drop)
-    result = tocabs.simulate(line(duration=0.5), initial=dropped(drop))
+    result = tocabs.simulate(line(duration=round(2.5 * math.sqrt(2 * drop / G), 3)), initial=dropped(drop))
     assert result.ok, result.status
     ds = result.dataset
     expected = peak_tension(v)
