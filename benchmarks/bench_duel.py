@@ -1,6 +1,6 @@
 """One MoorDyn duel of benchmarks/bench_all.py, side by side in one process, in CPU time.
 
-Run: python benchmarks/bench_duel.py 500 20 ros34pw2:1e-3 bs32:1e-4    (cable 500 or 100 m, links, settings)
+Run: python benchmarks/bench_duel.py 500 20 ros34pw2:1e-3 bs32:1e-3    (cable 500 or 100 m, links, settings)
 
 The case, references and accuracy test are bench_all's (section 2): tocabs' converged answer (dopri5 rtol
 1e-10) and MoorDyn's (EA 1e8 N, RK2 at 0.2 of the axial crossing time, coupled every step), the tow-point
@@ -10,6 +10,20 @@ does (EA, scheme, step, coupling) and kept with both references in ``--cache`` (
 ``time.process_time`` of each code's whole call (tocabs: ``tocabs.simulate``, best of 3, its time loop's
 wall time beside it; MoorDyn: its ``moordyn.Step`` loop from Python, once): on a shared machine a
 process's own CPU time is what compares, and only the ratio measured in one process is reported.
+
+Measured 2026-12-17 on the shared 2-core machine (load 3-4, other duels running beside), main cdf23a6 beside
+the explicit stepper's PI step-size control (tocabs.core.stepper.pi_factor), each twice, alternately; the
+cheapest passing tocabs setting (error, CPU, ratio run 1 / run 2; right-hand sides, which do not vary):
+- 500 m / 40: main bs32 1e-4 0.24 %, 172 / 108 ms, 50.6x / 73.9x (5434 rhs; 365 of 1411 steps rejected);
+  PI bs32 1e-3 0.82 %, 134 / 93 ms, 61.2x / 69.8x (4822 rhs), bs32 1e-4 0.16 %, 59.4x / 68.2x (4981 rhs).
+- 500 m / 20: ros34pw2 1e-3 0.92 % (unchanged), 37.9x / 45.2x beside main, 28.0x / 38.4x beside the PI
+  branch: the same code, so this is the spread between runs.
+- 100 m / 40: main bs32 1e-3 0.36 %, 118.9x / 82.7x (5167 rhs); PI bs32 1e-4 0.04 %, 127.4x / 99.6x (4993 rhs).
+- 100 m / 20: main bs32 1e-3 0.45 %, 39.6x / 47.5x (4300 rhs); PI bs32 1e-3 0.39 %, 55.2x / 50.3x (3691 rhs).
+ros34pw2 1e-3 fails at 40 links (1.46 %, 2.62 % at 100 m) however tight its tolerance: its steps stay at the
+output-interval cap (0.1 s) with rtol 1e-3 to 3e-4, and at that step its error is the method's, not the
+interpolant's (steps ending at the outputs: 1.55 %), falling as h^2 (tow tension 100, 31, 7 N and node
+positions 434, 113, 25 mm at steps 0.1, 0.05, 0.025 s; bs32 1e-4: 16 N, 0.65 mm), below the method's order 3.
 """
 
 from __future__ import annotations
@@ -43,7 +57,9 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("cable", choices=("500", "100"))
     parser.add_argument("links", type=int)
-    parser.add_argument("settings", nargs="*", default=["ros34pw2:1e-3", "bs32:1e-4"], help="method:rtol (rk4:step)")
+    parser.add_argument(
+        "settings", nargs="*", default=["ros34pw2:1e-3", "bs32:1e-3", "bs32:1e-4"], help="method:rtol (rk4:step)"
+    )
     parser.add_argument("--cache", type=Path, default=Path("/tmp/tocabs_duel"))
     args = parser.parse_args()
     args.cache.mkdir(parents=True, exist_ok=True)
