@@ -138,3 +138,33 @@ def test_twins_built_in_threads_at_once() -> None:
     for t in threads:
         t.join()
     assert errors == [] and len(compiling._TWINS) <= compiling.TWINS_KEPT
+
+
+def _unaligned() -> np.ndarray:
+    raw = np.zeros(8 * 4 + 1, np.uint8)
+    a = raw[1:].view(np.float64)
+    assert not a.flags.aligned
+    return a
+
+
+def test_memoised_field_types_are_numba_typeof() -> None:
+    """A twin's field types come from a memo keyed by numba's type fingerprint: for arrays of every
+    layout, dtype, writeability and alignment, in an order that hits the memo with each key in turn, the
+    type is numba.typeof's (made read-only for a read-only record); two records of different field types
+    get different Record types, records of the same types one Record type."""
+    f = np.zeros((3, 4))
+    readonly = np.zeros(5)
+    readonly.flags.writeable = False
+    values = [np.zeros(5), f, np.asfortranarray(f), f[:, ::2], np.zeros((2, 0)), np.zeros(()), np.zeros(3, np.int64),
+              np.zeros(3, np.int32), np.zeros(3, np.bool_), np.zeros(3, np.complex128), readonly, _unaligned(),
+              np.zeros(2, [("a", np.float64)]), 1.5, 3, True, (1, 2.0)]  # fmt: skip
+    for _ in range(2):  # the second pass reads the memo
+        for v in values:
+            for ro in (False, True):
+                expected = numba.typeof(v)
+                if ro and isinstance(expected, numba.types.Array):
+                    expected = expected.copy(readonly=True)
+                assert compiling._field_type(v, ro) == expected, (v, ro)
+    a, b = Scratch(np.zeros(3)), Scratch(np.zeros(3, np.int64))
+    assert compiling._record_type(a) is compiling._record_type(Scratch(np.ones(7)))
+    assert compiling._record_type(a) != compiling._record_type(b)

@@ -44,6 +44,8 @@ import threading
 
 import llvmlite.binding as ll
 import numba
+import numpy as np
+from numba import _dispatcher
 from numba.core import cgutils, event, imputils, types
 from numba.core.base import OverloadSelector
 from numba.core.extending import intrinsic
@@ -210,10 +212,37 @@ def record(cls: type, *, readonly: bool = False) -> type:
     return cls
 
 
+_FIELD_TYPES: dict[tuple, types.Type] = {}  # an array's (type fingerprint, aligned, readonly) -> its field type
+_RECORD_TYPES: dict[tuple, Record] = {}  # the fields' (name, type) pairs -> their Record type
+
+
 def _field_type(value, readonly: bool) -> types.Type:
-    ty = numba.typeof(value)
-    if readonly and isinstance(ty, types.Array):
-        ty = ty.copy(readonly=True)
+    """numba's type of a record's field (arrays read-only where ``readonly``). An array's is memoised by
+    numba's type fingerprint (dtype, dimensions, layout, writeable: numba's own dispatch key) and its
+    alignment, a few us against numba.typeof's tens to hundreds; other values are typed each time."""
+    key = None
+    if isinstance(value, np.ndarray):
+        try:
+            key = (_dispatcher.compute_fingerprint(value), value.flags.aligned, readonly)
+        except NotImplementedError:  # dtypes numba's dispatch does not fingerprint
+            pass
+    ty = _FIELD_TYPES.get(key) if key is not None else None
+    if ty is None:
+        ty = numba.typeof(value)
+        if readonly and isinstance(ty, types.Array):
+            ty = ty.copy(readonly=True)
+        if key is not None:
+            _FIELD_TYPES[key] = ty
+    return ty
+
+
+def _record_type(rec: tuple) -> Record:
+    """The Record type of the registered record ``rec`` (one per layout of field types)."""
+    readonly = _READONLY[type(rec)]
+    fields = tuple((name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True))
+    ty = _RECORD_TYPES.get(fields)
+    if ty is None:
+        ty = _RECORD_TYPES.setdefault(fields, Record(list(fields)))
     return ty
 
 
@@ -258,9 +287,7 @@ def compiled(rec: tuple) -> RecordProxy:
     hit = _TWINS.get(id(rec))
     if hit is not None and hit[0] is rec:
         return hit[1]
-    readonly = _READONLY[type(rec)]
-    fields = [(name, _field_type(v, readonly)) for name, v in zip(rec._fields, rec, strict=True)]
-    twin = _build(Record(fields), tuple(rec))  # a plain tuple: no record class in _build's cache index
+    twin = _build(_record_type(rec), tuple(rec))  # a plain tuple: no record class in _build's cache index
     with _TWINS_LOCK:  # runs in threads build twins at once
         _TWINS[id(rec)] = rec, twin
         while len(_TWINS) > TWINS_KEPT:
