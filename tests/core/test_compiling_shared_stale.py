@@ -1,12 +1,12 @@
-"""A shared kernel whose return type changes while its callers' sources do not (hostile test, FAILS on f92a509).
+"""A shared kernel whose return type changes while its callers' sources do not (hostile test).
 
 numba keys a kernel's cache on its own source file only, so a caller in another file is loaded from the cache
 after the shared kernel it calls changed. With linking (plain ``njit``) the caller kept the old callee's code:
-stale but safe. With ``shared=True`` the cached caller calls the new kernel's symbol, which is keyed by the
-argument types only (tocabs.core.compiling._symbol): when the return type changed (a kernel whose callers ignore
-its result may start to return one with no change to them), the caller calls it with the old return type's
-convention and the process dies (SIGSEGV, measured on f92a509: exit -11). Expected: the new answer (the
-caller recompiled), the old one (what plain njit gives), or a clear Python error; never a crash.
+stale but safe. With ``shared=True`` the cached caller calls the new kernel's symbol; when its return type
+changed (a kernel whose callers ignore its result may start to return one with no change to them), the caller
+called it with the old return type's convention and the process died (SIGSEGV, exit -11, when the symbol was
+keyed by the argument types only). Now the symbol names the return type too, and the shared kernel is checked
+against the one the caller was compiled with before the caller loads: a clear error that says what to do.
 """
 
 from __future__ import annotations
@@ -72,8 +72,7 @@ def test_a_shared_kernel_whose_return_type_changed_does_not_crash_its_cached_cal
     time.sleep(1.1)  # a later modification time: numba's index of stale_kernel is stale, stale_caller's is not
     (tmp_path / "stale_kernel.py").write_text(textwrap.dedent(NEW))
     again = _run(tmp_path, cache)
-    assert again.returncode >= 0, f"killed by signal {-again.returncode} (a cached caller called the changed kernel)"
-    if again.returncode == 0:  # 4.0 recompiled against the new kernel; 3.0 the old code, as plain njit gives
-        assert float(again.stdout.split()[-1]) in (3.0, 4.0)
-    else:
-        assert "Traceback" in again.stderr  # a Python error, not a crash
+    assert again.returncode == 1, f"exit {again.returncode} (a negative code: killed by a signal)\n{again.stderr}"
+    assert "StaleKernelCache" in again.stderr and "stale_kernel.fill" in again.stderr
+    assert "returning none; it now returns array(float64, 1d, C)): delete the cache and run again" in again.stderr
+    assert str(cache) in again.stderr

@@ -97,32 +97,50 @@ NOTICE = _Notice()
 event.register("numba:compile", NOTICE)
 
 
-def _symbol(func, args: tuple) -> str:
+def _symbol(func, args: tuple, restype: str) -> str:
     """The symbol by which kernels call the shared kernel ``func`` compiled for the argument types
-    ``args``: the same in every process (numba's own names carry a per-process counter)."""
-    digest = hashlib.sha1(str(args).encode()).hexdigest()[:20]
+    ``args`` with the return type ``restype``: the same in every process (numba's own names carry a
+    per-process counter)."""
+    digest = hashlib.sha1(f"{args} -> {restype}".encode()).hexdigest()[:20]
     return f"tocabs.shared.{func.__module__}.{func.__qualname__}.{digest}"
+
+
+class StaleKernelCache(RuntimeError):
+    """A kernel in numba's cache was compiled against a shared kernel that has changed since."""
 
 
 class _Ready:
     """Run before a kernel calling a shared kernel is loaded from the cache (numba's reload_init):
-    compiles, or loads, the shared kernel for the argument types, which defines its symbol. Picklable."""
+    compiles, or loads, the shared kernel for the argument types, which defines its symbol, and raises
+    :class:`StaleKernelCache` if its return type is no longer the one the caller was compiled against
+    (numba keys a kernel's cache on its own source file only: the shared kernel's may have changed
+    while the caller's did not). Picklable."""
 
-    def __init__(self, module: str, qualname: str, args: tuple) -> None:
-        self.module, self.qualname, self.args = module, qualname, args
+    def __init__(self, module: str, qualname: str, args: tuple, restype: str) -> None:
+        self.module, self.qualname, self.args, self.restype = module, qualname, args, restype
 
     def __call__(self) -> None:
-        getattr(importlib.import_module(self.module), self.qualname).compile(self.args)
+        dispatcher = getattr(importlib.import_module(self.module), self.qualname)
+        dispatcher.compile(self.args)
+        now = str(dispatcher.overloads[tuple(self.args)].signature.return_type)
+        if now != self.restype:
+            cache = numba.config.CACHE_DIR or "the __pycache__ folders beside tocabs' sources"
+            raise StaleKernelCache(
+                f"numba's cache ({cache}) holds a kernel compiled against an older {self.module}.{self.qualname} "
+                f"(returning {self.restype}; it now returns {now}): delete the cache and run again"
+            )
 
     def __reduce__(self):
-        return _Ready, (self.module, self.qualname, self.args)
+        return _Ready, (self.module, self.qualname, self.args, self.restype)
+
+    def _key(self) -> tuple:
+        return self.module, self.qualname, self.args, self.restype
 
     def __eq__(self, other) -> bool:
-        return isinstance(other, _Ready) and (self.module, self.qualname, self.args) == (
-            other.module, other.qualname, other.args)  # fmt: skip
+        return isinstance(other, _Ready) and self._key() == other._key()
 
     def __hash__(self) -> int:
-        return hash((self.module, self.qualname, self.args))
+        return hash(self._key())
 
 
 def _call_by_symbol(name: str, fndesc, ready: _Ready):
@@ -155,10 +173,11 @@ class _Shared:
         super().add_overload(cres)
         if not self.shared or cres.objectmode:
             return
-        args = tuple(cres.signature.args)
-        name = _symbol(self.py_func, args)
+        args, restype = tuple(cres.signature.args), str(cres.signature.return_type)
+        name = _symbol(self.py_func, args, restype)
         ll.add_symbol(name, cres.library.get_pointer_to_function(cres.fndesc.llvm_func_name))
-        impl = _call_by_symbol(name, cres.fndesc, _Ready(self.py_func.__module__, self.py_func.__qualname__, args))
+        ready = _Ready(self.py_func.__module__, self.py_func.__qualname__, args, restype)
+        impl = _call_by_symbol(name, cres.fndesc, ready)
         selector = OverloadSelector()
         selector.append(impl, impl.signature)
         self.targetctx._defns[cres.entry_point] = selector  # replaces numba's call, which links the library
