@@ -116,7 +116,8 @@ class _Ready:
     (numba keys a kernel's cache on its own source file only: the shared kernel's may have changed
     while the caller's did not). Picklable."""
 
-    def __init__(self, module: str, qualname: str, args: tuple, restype: str) -> None:
+    def __init__(self, module: str, qualname: str, args: tuple, restype: str | None = None) -> None:
+        # restype None: pickled by a tocabs whose symbols did not name the return type (stale as well)
         self.module, self.qualname, self.args, self.restype = module, qualname, args, restype
 
     def __call__(self) -> None:
