@@ -171,14 +171,19 @@ def seabed_below(sb, grid_x, grid_y, grid_c, x, y, i, j):
     if sb[SB_SHAPE] == SB_GRID:
         return _grid_below(grid_x, grid_y, grid_c, x, y, i, j)
     gx, gy = sb[SB_GX], sb[SB_GY]
-    inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
-    return _plane(sb[SB_DEPTH], gx, gy, x, y), gx * inv, gy * inv, -inv, inv, i, j
+    return _below(_plane(sb[SB_DEPTH], gx, gy, x, y), gx, gy, i, j)
 
 
 @inlined
 def _grid_below(grid_x, grid_y, grid_c, x, y, i, j):
     """:func:`seabed_below` on a bathymetry grid."""
     zb, gx, gy, i, j = bilinear_inner(grid_x, grid_y, grid_c, x, y, i, j)
+    return _below(zb, gx, gy, i, j)
+
+
+@inlined
+def _below(zb, gx, gy, i, j):
+    """:func:`seabed_below`'s result from the seabed's z, m, and gradient (gx, gy) there, and the cell (i, j)."""
     inv = 1.0 / math.sqrt(1.0 + gx * gx + gy * gy)
     return zb, gx * inv, gy * inv, -inv, inv, i, j
 
