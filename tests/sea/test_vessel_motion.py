@@ -116,6 +116,17 @@ def test_rao_rows_in_the_case_are_in_degrees_and_a_missing_file_is_named(tmp_pat
         load_case(path)
 
 
+def test_a_bad_row_of_a_rao_file_is_named_by_its_file_line(tmp_path: Path) -> None:
+    """Row [1] of the table (13 numbers, not 14) is line 4 of the file, after a comment and the header."""
+    good = ", ".join(["0.2", "0"] + ["0"] * 12)
+    (tmp_path / "rao.csv").write_text(f"# RAOs\nfreq, heading, ...\n{good}\n{good[:-3]}\n")
+    path = tmp_path / "case.toml"
+    path.write_text(CASE.format(rao='"rao.csv"'))
+    expected = r'ship\.motion\.rao: got "rao.csv line 4: \[0.2, 0.0, .*, expected 14 numbers'
+    with pytest.raises(CaseError, match=expected):
+        load_case(path)
+
+
 def test_the_example_rao_file_loads_and_covers_the_sea(caplog: pytest.LogCaptureFixture) -> None:
     system = load_case(EXAMPLES / "survey_tow_sea_state.toml")
     freqs, heads, _ = system.ship.motion.grid()

@@ -3,7 +3,9 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Iterator, Mapping
+from contextlib import contextmanager
+from dataclasses import dataclass
 from pathlib import Path
 
 from tocabs.case.errors import CaseError, Problem, show
@@ -129,13 +131,11 @@ def _environment(case: CaseModel, source: str) -> Environment:
     env = case.environment
     seabed = None
     if env.seabed is not None:
+        where = ("environment", "seabed", "bathymetry")
         rows = env.seabed.bathymetry
-        if isinstance(rows, str):  # a CSV file read as the RAO table is (the same format)
-            try:
-                rows = read_rao(Path(source).parent / rows if source != "case" else Path(rows))
-            except ModelError as e:
-                raise ModelError(("environment", "seabed", "bathymetry"), e.value, e.expected) from None
-        seabed = Seabed(**env.seabed.model_dump(exclude={"bathymetry"}), bathymetry=rows)
+        table = read_table(rows, source, where) if isinstance(rows, str) else None  # the RAO table's format
+        with at_file_lines(table, where):
+            seabed = Seabed(**env.seabed.model_dump(exclude={"bathymetry"}), bathymetry=table.rows if table else rows)
     return Environment(**env.model_dump(exclude={"seabed"}), seabed=seabed)
 
 
@@ -194,30 +194,40 @@ def _ship(case: CaseModel, source: str) -> Ship:
 
 def _motion(m: ShipMotionCase, source: str) -> ShipMotion:
     """The RAO table (rows, or a CSV file beside the case) in SI: headings, phases and rotations from degrees."""
-    rows = m.rao
-    if isinstance(rows, str):
-        path = Path(source).parent / rows if source != "case" else Path(rows)
-        rows = read_rao(path)
-    table = [list(r) for r in rows]
-    for row in table:
+    where = ("ship", "motion", "rao")
+    table = read_table(m.rao, source, where) if isinstance(m.rao, str) else None
+    rows = [list(r) for r in (table.rows if table else m.rao)]
+    for row in rows:
         for j in range(1, len(row)):
             if j % 2 == 1 or j in DEGREE_AMPLITUDES:  # the heading and the phases, rotation amplitudes
                 row[j] = math.radians(row[j])
-    return ShipMotion(tuple(tuple(r) for r in table), m.reference_point)
+    with at_file_lines(table, where):
+        return ShipMotion(tuple(tuple(r) for r in rows), m.reference_point)
 
 
 DEGREE_AMPLITUDES = (8, 10, 12)  # columns of the roll, pitch and yaw amplitudes (deg/m)
 
 
-def read_rao(path: Path) -> list[list[float]]:
-    """Rows of a RAO CSV file (docs/sea.md): '#' comments, an optional header line, comma-separated numbers."""
+@dataclass(frozen=True)
+class CsvTable:
+    """A table of numbers read from a CSV file: its rows and the file line of each (from 1)."""
+
+    name: str
+    rows: list[list[float]]
+    lines: list[int]
+
+
+def read_table(name: str, source: str, location: Location) -> CsvTable:
+    """The CSV file ``name`` (relative to the case file ``source``) of the table at ``location`` (docs/sea.md:
+    '#' comments, an optional header line, comma-separated numbers)."""
+    path = Path(source).parent / name if source != "case" else Path(name)
     try:
         lines = path.read_text(encoding="utf-8").splitlines()
     except OSError as e:
-        raise ModelError(("ship", "motion", "rao"), path.name, f"a readable CSV file ({e.strerror}: {path})") from None
+        raise ModelError(location, path.name, f"a readable CSV file ({e.strerror}: {path})") from None
     except UnicodeDecodeError:
-        raise ModelError(("ship", "motion", "rao"), path.name, f"a CSV text file in UTF-8 ({path} is not)") from None
-    rows = []
+        raise ModelError(location, path.name, f"a CSV text file in UTF-8 ({path} is not)") from None
+    rows, numbers = [], []
     for n, line in enumerate(lines, 1):
         text = line.split("#", 1)[0].strip()
         if not text:
@@ -225,11 +235,25 @@ def read_rao(path: Path) -> list[list[float]]:
         cells = [c.strip() for c in text.split(",")]
         try:
             rows.append([float(c) for c in cells])
+            numbers.append(n)
         except ValueError:
             if rows:
-                raise ModelError(("ship", "motion", "rao"), f"{path.name} line {n}: {text}", "comma-separated "
-                                 "numbers") from None  # fmt: skip
-    return rows
+                raise ModelError(location, f"{path.name} line {n}: {text}", "comma-separated numbers") from None
+    return CsvTable(path.name, rows, numbers)
+
+
+@contextmanager
+def at_file_lines(table: CsvTable | None, location: Location) -> Iterator[None]:
+    """Report a model error in row i of the table at ``location`` read from ``table`` (None: rows written in
+    the case, left as they are) at the file's line: "FILE line N: row"."""
+    try:
+        yield
+    except ModelError as e:
+        k = len(location)
+        if table is None or e.location[:k] != location or len(e.location) == k or not isinstance(e.location[k], int):
+            raise
+        line = table.lines[e.location[k]]
+        raise ModelError(location, f"{table.name} line {line}: {show(e.value)}", e.expected) from None
 
 
 def _schedule(pairs: list[tuple[float, float]], location: Location) -> Schedule:

@@ -12,7 +12,17 @@ import re
 from collections.abc import Callable
 from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, BeforeValidator, ConfigDict, Field, PlainValidator, StringConstraints, WithJsonSchema
+from pydantic import (
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    PlainValidator,
+    StringConstraints,
+    TypeAdapter,
+    ValidationError,
+    WithJsonSchema,
+)
 from pydantic_core import PydanticCustomError
 
 from tocabs.case.units import (
@@ -204,6 +214,32 @@ class SimulationCase(_Table):
     max_step: PositiveTime | None = Field(None, description="largest adaptive step (default: no limit)")
 
 
+_ROWS = TypeAdapter(list[list[float]])
+
+
+def _table(value: object) -> str | list[list[float]]:
+    """A table of numbers: the name of a CSV file, or its rows written in the case."""
+    if isinstance(value, str):
+        return value
+    try:
+        return _ROWS.validate_python(value)
+    except ValidationError as e:
+        loc = e.errors()[0]["loc"]
+        where = {0: "", 1: " (row [{i}] is not a list)", 2: " ([{i}][{j}] is not a number)"}[len(loc)]
+        raise PydanticCustomError(
+            "table", "the name of a CSV file or a list of rows of numbers" + where, dict(zip("ij", loc, strict=False))
+        ) from None
+
+
+NumberTable = Annotated[
+    str | list[list[float]],
+    PlainValidator(_table),
+    WithJsonSchema(
+        {"anyOf": [{"type": "string"}, {"type": "array", "items": {"type": "array", "items": {"type": "number"}}}]}
+    ),
+]
+
+
 class SeabedCase(_Table):
     """[environment.seabed]: the contact law and shape of the seabed at water_depth (docs/seabed.md)."""
 
@@ -230,7 +266,7 @@ class SeabedCase(_Table):
         _default(Seabed, "slope_direction"),
         description="horizontal direction in R the sloped seabed descends towards (0: along x, 90 deg: along y)",
     )
-    bathymetry: str | list[list[float]] | None = Field(
+    bathymetry: NumberTable | None = Field(
         None,
         description="a CSV file (relative to the case file) or rows [x, y, depth] of numbers in m: depths below the "
         "mean surface on a full grid in R, x increasing and y increasing within each x; bilinear; replaces water_depth",
@@ -282,7 +318,7 @@ class HarmonicCase(_Table):
 class ShipMotionCase(_Table):
     """[ship.motion]: the vessel's motion in the sea from RAOs (docs/sea.md gives the conventions)."""
 
-    rao: str | list[list[float]] = Field(
+    rao: NumberTable = Field(
         description="a CSV file (relative to the case file) or rows [frequency rad/s, heading deg, then amplitude and "
         "phase deg of surge, sway, heave (m/m), roll, pitch, yaw (deg/m)]"
     )
