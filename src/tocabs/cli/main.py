@@ -49,6 +49,7 @@ from tocabs.cli.errors import (
 )
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.control import Controller
+from tocabs.core.compiling import JitDisabled, StaleKernelCache
 from tocabs.model import ModelError, System
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.summary import describe_last
@@ -119,6 +120,8 @@ def _command(debug: bool) -> int:
         return _fail(EXIT_FAILED, "out of memory: the problem is too large for this machine", debug)
     except RecursionError:
         return _fail(EXIT_BAD_INPUT, "the input is nested too deeply to read", debug)
+    except (JitDisabled, StaleKernelCache) as e:  # the kernels cannot run here: the message says why
+        return _fail(EXIT_FAILED, f"{e}", debug)
     except OSError as e:
         return _fail(EXIT_FAILED, f"{e}", debug)
     except Exception as e:  # a defect of tocabs: say so in one paragraph

@@ -109,6 +109,10 @@ class StaleKernelCache(RuntimeError):
     """A kernel in numba's cache was compiled against a shared kernel that has changed since."""
 
 
+class JitDisabled(RuntimeError):
+    """numba's compiler is switched off (NUMBA_DISABLE_JIT): the records cannot reach the kernels."""
+
+
 class _Ready:
     """Run before a kernel calling a shared kernel is loaded from the cache (numba's reload_init):
     compiles, or loads, the shared kernel for the argument types, which defines its symbol, and raises
@@ -307,6 +311,9 @@ def compiled(rec: tuple) -> RecordProxy:
     hit = _TWINS.get(id(rec))
     if hit is not None and hit[0] is rec:
         return hit[1]
+    if numba.config.DISABLE_JIT:
+        raise JitDisabled("NUMBA_DISABLE_JIT is set: tocabs' kernels need numba's compiler (their records are "
+                          "compiled structures); unset it to run")  # fmt: skip
     twin = _build(_record_type(rec), tuple(rec))  # a plain tuple: no record class in _build's cache index
     with _TWINS_LOCK:  # runs in threads build twins at once
         _TWINS[id(rec)] = rec, twin
