@@ -126,13 +126,12 @@ def simulate(
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
-    settings = dict(duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol,
-                    step=step, max_step=max_step, start=start)  # fmt: skip
-    check_simulate(system, settings, initial, progress, case_text, output, controllers)
-    if output is not None:
-        check_output_path(Path(output), overwrite)
-    with Interrupts() as stop:
+    with Interrupts() as stop:  # first: a signal before it would be a KeyboardInterrupt that a finaliser can drop
+        settings = dict(duration=duration, output_interval=output_interval, method=method, rtol=rtol, atol=atol,
+                        step=step, max_step=max_step, start=start)  # fmt: skip
+        check_simulate(system, settings, initial, progress, case_text, output, controllers)
         if output is not None:
+            check_output_path(Path(output), overwrite)
             Path(output).unlink(missing_ok=True)  # never leave another run's results at this run's path
         changes = {k: v for k, v in settings.items() if v is not None}
         if changes:
