@@ -81,9 +81,11 @@ def contact_loads(t, m, wk, u):
     """
     n = m.lay.n_links
     bed = wk.bed
-    bed[:, :] = 0.0
-    if m.seabed[SB_ON] > 0.0:
-        _seabed(t, m, wk, u, n, bed)
+    sb = m.seabed
+    if sb[SB_ON] > 0.0:
+        _seabed(t, m, wk, u, n, sb, bed)  # writes every row of bed
+    else:
+        bed[:, :] = 0.0
     if m.anchor.shape[0] > 0:
         _anchors(m, wk)
 
@@ -125,22 +127,21 @@ def bilinear_inner(gx, gy, gc, x, y, i, j):
 @inlined
 def _cell(axis, x, guess):
     """The cell c of x on the increasing axis (X,): axis[c] < x <= axis[c + 1], the first (last) cell below
-    (beyond) the axis; ``guess`` (-1: none) is returned where it is that cell, else it is searched for."""
-    last = axis.shape[0] - 2
-    if 0 <= guess <= last and (guess == 0 or axis[guess] < x) and (guess == last or x <= axis[guess + 1]):
+    (beyond) the axis; ``guess`` (a cell of the axis, or -1: none) is returned where it is that cell, else
+    it is searched for (as is x at or below the axis' first point)."""
+    if guess >= 0 and axis[guess] < x <= axis[guess + 1]:
         return guess
-    return min(max(np.searchsorted(axis, x) - 1, 0), last)
+    return min(max(np.searchsorted(axis, x) - 1, 0), axis.shape[0] - 2)
 
 
 @inlined
 def _origin(t, m, wk):
     """X, Y in R of the tow point, m: the ship's track plus the tow point turned by the heading (nodes and
     bodies lie at their offsets from it)."""
-    psi = wk.tp[TP_PSI]
+    tp = wk.tp
     ox, oy = track_at(t, m.sb_track, m.seabed[SB_TRACK_DT])
-    ox += math.cos(psi) * wk.tp[TP_POS] - math.sin(psi) * wk.tp[TP_POS + 1]
-    oy += math.sin(psi) * wk.tp[TP_POS] + math.cos(psi) * wk.tp[TP_POS + 1]
-    return ox, oy
+    c, s = math.cos(tp[TP_PSI]), math.sin(tp[TP_PSI])
+    return ox + (c * tp[TP_POS] - s * tp[TP_POS + 1]), oy + (s * tp[TP_POS] + c * tp[TP_POS + 1])
 
 
 @inlined
@@ -148,17 +149,17 @@ def sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg):
     """Regularised Coulomb friction (N, R) at a contact of normal force fn >= 0 (N), unit normal n, sliding
     velocity w in the seabed's plane (m/s) and axis t projected on that plane (any length): mu_a along the
     axis, mu_l across it (axial x normal); with no axis (|t| <= 1e-6: the cable or body normal to the
-    seabed) mu_l in every direction. Each part -mu f_n v / max(|v|, v_reg) (module docstring)."""
+    seabed) mu_l in every direction. Each part -mu f_n v / max(|v|, v_reg) (module docstring) along its unit
+    vector e = d / |t|, d = t or t x n (|t x n| = |t|): with v = w . d / |t|, the force is
+    -mu f_n (w . d) d / (|t| max(|w . d|, v_reg |t|)), one division and no unit vector."""
     tl = math.sqrt(tx * tx + ty * ty + tz * tz)
     if tl > 1e-6:
-        inv = 1.0 / tl
-        ax, ay, az = tx * inv, ty * inv, tz * inv  # axial, then lateral = axial x normal
-        lx, ly, lz = ay * nz - az * ny, az * nx - ax * nz, ax * ny - ay * nx
-        va = wx * ax + wy * ay + wz * az
-        vl = wx * lx + wy * ly + wz * lz
-        fa = -mu_a * fn * va / max(abs(va), vreg)
-        fl = -mu_l * fn * vl / max(abs(vl), vreg)
-        return fa * ax + fl * lx, fa * ay + fl * ly, fa * az + fl * lz
+        lx, ly, lz = ty * nz - tz * ny, tz * nx - tx * nz, tx * ny - ty * nx  # lateral: axis x normal
+        wa = wx * tx + wy * ty + wz * tz
+        wl = wx * lx + wy * ly + wz * lz
+        fa = -mu_a * fn * wa / (tl * max(abs(wa), vreg * tl))
+        fl = -mu_l * fn * wl / (tl * max(abs(wl), vreg * tl))
+        return fa * tx + fl * lx, fa * ty + fl * ly, fa * tz + fl * lz
     f = -mu_l * fn / max(math.sqrt(wx * wx + wy * wy + wz * wz), vreg)
     return f * wx, f * wy, f * wz
 
@@ -195,16 +196,17 @@ def _plane(depth, gx, gy, x, y):
 
 
 @inlined
-def _seabed(t, m, wk, u, n, bed):
+def _seabed(t, m, wk, u, n, sb, bed):
     """The seabed's loads on the nodes (module docstring), one pass over them: each node's lumped stiffness,
-    damping and tangent from the link ending there and the links leaving it (m.child_ptr, m.child_idx)."""
-    sb = m.seabed
+    damping and tangent from the link ending there and the links leaving it (m.child_ptr, m.child_idx);
+    every row of bed written. Each array is read from the records once (each read counts a reference)."""
     pos, vel, q, length, law = wk.pos, wk.vel, wk.q, wk.length, m.sb_link
     cptr, cidx = m.child_ptr, m.child_idx
     gxs, gys, gcs = m.sb_grid_x, m.sb_grid_y, m.sb_grid_c
     ox, oy = _origin(t, m, wk)
     ztow = wk.tp[TP_POS + 2]
     zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gcs, ox, oy, -1, -1)  # a flat or plane seabed's normal
+    bed[0, :] = 0.0
     bed[0, 3] = ztow - zb
     grid = sb[SB_SHAPE] == SB_GRID
     d0, g_x, g_y = sb[SB_DEPTH], sb[SB_GX], sb[SB_GY]  # a plane's coefficients, read once
@@ -216,37 +218,45 @@ def _seabed(t, m, wk, u, n, bed):
         else:
             zb = _plane(d0, g_x, g_y, x, y)
         pen = (ztow + pos[node, 2] - zb) * inv  # along the normal (exact for a plane)
-        bed[node, 3] = pen
-        if pen <= 0.0:
-            continue
-        j = node - 1  # the link ending at the node, then those leaving it: half of each
-        h = 0.5 * length[j]
-        kn, cn = h * law[j, SBL_K], h * law[j, SBL_C]
-        tx, ty, tz = u[j, 0], u[j, 1], u[j, 2]
-        for c in range(cptr[node], cptr[node + 1]):
-            j = cidx[c]
-            h = 0.5 * length[j]
-            kn += h * law[j, SBL_K]
-            cn += h * law[j, SBL_C]
-            tx, ty, tz = tx + u[j, 0], ty + u[j, 1], tz + u[j, 2]
-        vx, vy, vz = vel[node, 0], vel[node, 1], vel[node, 2]
-        vn = vx * nx + vy * ny + vz * nz
-        fn = kn * pen - cn * vn
-        if fn <= 0.0:
-            continue
-        tn = tx * nx + ty * ny + tz * nz
-        tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz  # the cable's tangent in the seabed's plane
-        wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
-        fx, fy, fz = sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg)
-        q[node, 0] += fn * nx + fx
-        q[node, 1] += fn * ny + fy
-        q[node, 2] += fn * nz + fz
+        fn = fx = fy = fz = 0.0
+        if pen > 0.0:
+            fn, fx, fy, fz = _node_contact(node, pen, nx, ny, nz, vel, u, length, law, cptr, cidx, mu_a, mu_l, vreg)
+            q[node, 0] += fn * nx + fx
+            q[node, 1] += fn * ny + fy
+            q[node, 2] += fn * nz + fz
         bed[node, 0] = fn
         bed[node, 1] = fx
         bed[node, 2] = fy
+        bed[node, 3] = pen
         bed[node, 4] = fz
     if m.sb_body.shape[0] > 0:
         _point_bodies(m, wk, n, bed, ox, oy, ztow)
+
+
+@inlined
+def _node_contact(node, pen, nx, ny, nz, vel, u, length, law, cptr, cidx, mu_a, mu_l, vreg):
+    """Normal force (N, >= 0) and friction (x, y, z, N in R) on a node at the penetration pen > 0, m, along
+    the seabed's unit normal n (module docstring)."""
+    j = node - 1  # the link ending at the node, then those leaving it: half of each
+    h = 0.5 * length[j]
+    kn, cn = h * law[j, SBL_K], h * law[j, SBL_C]
+    tx, ty, tz = u[j, 0], u[j, 1], u[j, 2]
+    for c in range(cptr[node], cptr[node + 1]):
+        j = cidx[c]
+        h = 0.5 * length[j]
+        kn += h * law[j, SBL_K]
+        cn += h * law[j, SBL_C]
+        tx, ty, tz = tx + u[j, 0], ty + u[j, 1], tz + u[j, 2]
+    vx, vy, vz = vel[node, 0], vel[node, 1], vel[node, 2]
+    vn = vx * nx + vy * ny + vz * nz
+    fn = kn * pen - cn * vn
+    if fn <= 0.0:
+        return 0.0, 0.0, 0.0, 0.0
+    tn = tx * nx + ty * ny + tz * nz
+    tx, ty, tz = tx - tn * nx, ty - tn * ny, tz - tn * nz  # the cable's tangent in the seabed's plane
+    wx, wy, wz = vx - vn * nx, vy - vn * ny, vz - vn * nz  # the sliding velocity
+    fx, fy, fz = sliding_friction(tx, ty, tz, wx, wy, wz, nx, ny, nz, fn, mu_a, mu_l, vreg)
+    return fn, fx, fy, fz
 
 
 @inner
