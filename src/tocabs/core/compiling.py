@@ -191,12 +191,15 @@ class _InnerDispatcher(_Shared, CPUDispatcher):
         raise TypeError(f"{self.py_func.__qualname__} is called only from compiled kernels (it has no Python entry)")
 
 
-def inner(func=None, inline: str = "never", shared: bool = False):
+def inner(func=None, inline: str = "never", shared: bool = False, fastmath: frozenset = frozenset()):
     """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring);
-    shared: compiled once and called by symbol from the kernels calling it (module docstring)."""
+    shared: compiled once and called by symbol from the kernels calling it (module docstring); fastmath:
+    numba's fast-math flags for its code and the kernels inlined into it."""
     if func is None:
-        return lambda f: inner(f, inline, shared)
+        return lambda f: inner(f, inline, shared, fastmath)
     options = {"nopython": True, "no_cpython_wrapper": True, "no_cfunc_wrapper": True, "inline": inline}
+    if fastmath:
+        options["fastmath"] = set(fastmath)
     dispatcher = _InnerDispatcher(func, targetoptions=options)
     dispatcher.shared = shared
     dispatcher.enable_caching()

@@ -70,7 +70,7 @@ from tocabs.core.layout import (
 from tocabs.core.vessel import track_at
 
 
-@inner
+@inner(fastmath={"contract"})  # a * b + c in one rounding (fused), nothing else relaxed
 def contact_loads(t, m, wk, u):
     """Add the seabed's and the anchors' forces to wk.q (N+1, 3) at time t, s; per-node seabed normal force
     and friction into wk.bed (N+1, 5: normal force N, friction x, y N in R, penetration m along the
