@@ -57,6 +57,33 @@ Tried and dropped, the kernel alone no faster within the noise (or slower): the 
 (into wk.bed's columns), a loop for each shape (grid 102 us against 83 us at 1000 links), the next node's
 lookup issued one node ahead, the cell index from a uniform axis's spacing (a multiply and a truncation:
 twice as slow as the neighbour's cell tried first), and _seabed compiled apart (@inner) instead of inlined.
+
+Where the time went (2026-12-17; the node loop copied into a standalone compiled loop on the 1000-link chain,
+variants timed against it in 15 interleaved rounds, the median of the ratios): friction about 40 % of the grid
+kernel and 60 % of the flat one, the grid's lookup about 35 % (the cell test 10-15 %, the normal's square root
+and division 5 %, the clamping 4 %). The loop is bound by each node's chain of dependent operations (square
+roots, divisions, multiply-add pairs), not by the records (no reference counting inside the loop; each array
+is read from the records once, before it). Since: friction takes each part's speed along the unnormalised
+axis and lateral (one division per part, no unit vector; the loop 0.86-0.89 of before), the cell test is one
+comparison pair where the guess is a cell, wk.bed is written row by row in the node loop (no zeroing pass
+with the seabed on), and contact_loads is compiled with fast-math "contract" only (a * b + c fused, one
+rounding for two: 0.81-0.82 of the loop without it). dydt and wk.bed of these cases, at rest and with random
+link rates, equal main's within 4.8e-15 of their largest value. Tried and dropped: one reciprocal for both
+friction parts (slower), the regularised law by selects with no division (no gain), one test for both axes'
+cells (as two pairs). The kernel alone, main's and this one in one process on the same records (9
+interleaved rounds, load 4.4-5.2): 0.77, 0.72, 0.73 of main's on the grid at 10, 100 and 1000 links, 0.82,
+0.70, 0.64 flat; over the no-seabed kernel, in % of the no-seabed right-hand side, grid +17, +20, +22 %
+(main +23, +29, +30 %), flat +14, +14, +14 % (main +16, +21, +23 %). This script, on main's sources and on
+these alternately, two runs each (load 5.0-5.9), at 10, 100 and 1000 links:
+    right-hand side  main  grid +34/+36 %, +41/+8 %, +28/+44 %    flat +33/+33 %, +41/-6 %, +25/+29 %
+                           control (again) +12/+3 %, +9/-19 %, -5/-1 %
+                     now   grid +26/+32 %, +20/+28 %, +36/+28 %   flat +20/+19 %, +12/+12 %, +11/+18 %
+                           control (again) -4/+9 %, -6/-2 %, -6/+1 %
+    kernel alone     main  grid +24/+26 %, +30/+26 %, +28/+32 %   flat +22/+21 %, +23/+18 %, +20/+20 %
+                     now   grid +20/+21 %, +22/+21 %, +27/+24 %   flat +15/+14 %, +16/+15 %, +19/+18 %
+At this load the whole right-hand side's differences swing by up to 20 points (the controls), so they show
+the target neither met nor missed; the kernel alone, steadier, now meets it on the grid by 3-10 points and
+on a flat seabed by 11-16.
 """
 
 from __future__ import annotations
