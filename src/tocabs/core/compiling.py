@@ -191,7 +191,7 @@ class _InnerDispatcher(_Shared, CPUDispatcher):
         raise TypeError(f"{self.py_func.__qualname__} is called only from compiled kernels (it has no Python entry)")
 
 
-def inner(func=None, inline: str = "never", shared: bool = False, fastmath: frozenset = frozenset()):
+def inner(func=None, inline: str = "never", shared: bool = False, fastmath: set[str] | frozenset[str] = frozenset()):
     """``func`` as an inner kernel: like ``njit(cache=True)``, without a Python entry (module docstring);
     shared: compiled once and called by symbol from the kernels calling it (module docstring); fastmath:
     numba's fast-math flags for its code and the kernels inlined into it."""
