@@ -23,7 +23,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import inner
+from tocabs.core.compiling import gated, inner
 from tocabs.core.layout import (
     ENV_HAS_SURFACE,
     ENV_RHO,
@@ -150,3 +150,23 @@ def apply_inverse_mass(minv, f):
         f[node, 0] = s[0] * fx + s[3] * fy + s[4] * fz
         f[node, 1] = s[3] * fx + s[1] * fy + s[5] * fz
         f[node, 2] = s[4] * fx + s[5] * fy + s[2] * fz
+
+
+@inner
+def _added_mass_rows(m, wk, u, w, acc_tow):
+    """The node masses with the cable's added mass (:func:`node_added_mass`) and the tension system with them
+    (:func:`assemble_added_mass`, into wk.diag, wk.val, wk.rhs); u, w (N, 3) link directions and rates, acc_tow
+    (3,) the tow point's acceleration."""
+    node_added_mass(m, wk, u)
+    assemble_added_mass(m.up, wk.length, wk.lacc, u, w, wk.q, wk.minv, acc_tow, m.pos_parent, m.sib, wk.diag,
+                        wk.val, wk.rhs)  # fmt: skip
+
+
+@inner
+def _added_mass_accelerations(m, wk, acc):
+    """acc (N+1, 3): the nodes' net forces in, their accelerations with the added mass out (wk.minv)."""
+    apply_inverse_mass(wk.minv, acc)
+
+
+added_mass_rows = gated("added_mass", _added_mass_rows)  # compiled only for a model with cable added mass
+added_mass_accelerations = gated("added_mass", _added_mass_accelerations)

@@ -14,7 +14,7 @@ from collections import namedtuple
 import numpy as np
 
 from tocabs.core.added_mass import added_mass_nodes
-from tocabs.core.compiling import record
+from tocabs.core.compiling import Features, record
 from tocabs.core.contact import grid_cells
 from tocabs.core.layout import (
     ANC_SIZE,
@@ -26,6 +26,8 @@ from tocabs.core.layout import (
     ENV_RHO_AIR,
     ENV_SIZE,
     ENV_Z_SURFACE,
+    HARM_AMP,
+    HARM_RAMP,
     HARM_SIZE,
     LP_D,
     LP_EA,
@@ -87,7 +89,7 @@ ARRAY_FIELDS = (
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
     " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid sb_grid_x sb_grid_y sb_grid_c"
-    " sb_track sb_rigid"
+    " sb_track sb_rigid features"
 )
 Arrays = record(namedtuple("Arrays", ARRAY_FIELDS), readonly=True)
 Arrays.__doc__ = (
@@ -104,7 +106,8 @@ Arrays.__doc__ = (
     "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_c (X - 1, Y - 1, 4): a bathymetry grid in R, m: its axes and the "
     "coefficients of its cells' bilinear patches of z (tocabs.core.contact.grid_cells; one placeholder cell "
     "without); sb_track (G, TRK_SIZE): the ship's track the seabed is seen from (one row of zeros where the "
-    "seabed is flat, the ship still or the frame steady; tocabs.core.contact)."
+    "seabed is flat, the ship still or the frame steady; tocabs.core.contact); features: the optional mechanisms "
+    "the model uses (used_features), which decide the kernels it compiles (tocabs.core.compiling.gated)."
 )
 
 Drive = record(namedtuple("Drive", "srf_cmd tow speed"))
@@ -239,10 +242,27 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
             topo.link_props, env.density if env.fluid == "water" else 0.0, topo.n_links + 1,
             np.concatenate([np.flatnonzero(topo.node_body >= 0), topo.rb_node]),
         ),
+        features=Features(),
     )  # fmt: skip
-    for value in arrays[1:]:
+    for value in arrays[1:-1]:
         value.flags.writeable = False
-    return arrays
+    return arrays._replace(features=used_features(arrays))
+
+
+def used_features(m: Arrays) -> Features:
+    """The optional mechanisms (tocabs.core.compiling.FEATURES) the model ``m`` uses: seabed contact or anchors,
+    waves, tension-only links, the cable's added mass, ramp-0 harmonics of the tow point (velocity jumps), rigid
+    bodies and a free surface (a hull partly submerged: tocabs.core.bodies)."""
+    jumps = (m.harm[:, HARM_RAMP] == 0.0) & (m.harm[:, HARM_AMP] != 0.0)
+    used = {
+        "contact": m.seabed[SB_ON] > 0.0 or m.anchor.shape[0] > 0,
+        "waves": m.wave.shape[0] > 0,
+        "slack": m.lay.n_slack > 0,
+        "added_mass": m.am_node.shape[0] > 0,
+        "jumps": bool(np.any(jumps)),
+        "floating": m.env[ENV_HAS_SURFACE] > 0.0 and m.lay.n_rigid > 0,
+    }
+    return Features(name for name, on in used.items() if on)
 
 
 def contact_arrays(system: System, topo: Topology, *, steady: bool = False) -> dict[str, np.ndarray]:

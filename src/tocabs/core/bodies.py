@@ -22,8 +22,8 @@ import math
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import entry, inner
-from tocabs.core.contact import rigid_contact
+from tocabs.core import contact
+from tocabs.core.compiling import entry, gated, inner
 from tocabs.core.floating import hull_submergence
 from tocabs.core.layout import (
     CMD_FROM,
@@ -55,6 +55,8 @@ from tocabs.core.layout import (
     TP_POS,
 )
 from tocabs.core.motion import current_at, piecewise_linear
+
+rigid_contact = gated("contact", contact.rigid_contact)  # the seabed on the hulls: only for a model with contact
 
 
 @njit(cache=True)
@@ -265,9 +267,19 @@ def _mass_matrices(m, wk, r, medium, frac, sc):
     """wk.rb_mi[r] = (M_RB + sc M_A)^-1 and wk.rb_wj[r] = C M^-1 C^T of rigid body r: the model's own in water
     or air, computed where the hull is partly submerged (0 < frac < 1; sc its density over the water's)."""
     if frac == 0.0 or frac == 1.0:
-        wk.rb_mi[r] = m.rb_minv[r, medium]
-        wk.rb_wj[r] = m.rb_w[r, medium]
-        return
+        for i in range(6):  # element by element (tocabs.core.compiling: copies)
+            for k in range(6):
+                wk.rb_mi[r, i, k] = m.rb_minv[r, medium, i, k]
+        for i in range(3):
+            for k in range(3):
+                wk.rb_wj[r, i, k] = m.rb_w[r, medium, i, k]
+    else:
+        partly_submerged(m, wk, r, sc)
+
+
+@inner
+def _partly_submerged(m, wk, r, sc):
+    """:func:`_mass_matrices` of a hull partly submerged: (M_RB + sc M_A)^-1 and C M^-1 C^T computed."""
     mm = np.empty((6, 6))
     for i in range(6):
         for k in range(6):
@@ -284,6 +296,9 @@ def _mass_matrices(m, wk, r, medium, frac, sc):
         c[i, i] = 1.0
     c[0, 4], c[0, 5], c[1, 3], c[1, 5], c[2, 3], c[2, 4] = az, -ay, -az, ax, ay, -ax
     wk.rb_wj[r] = c @ mi @ c.T
+
+
+partly_submerged = gated("floating", _partly_submerged)  # only for rigid bodies that meet a free surface
 
 
 @inner

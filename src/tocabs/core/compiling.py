@@ -33,6 +33,21 @@ Python keeps the namedtuple (its fields, ``_replace``). The twin is built by a c
 record (a replaced record is a new record, with a twin of its own); the Arrays' fields are typed
 read-only (the model). :func:`entry` compiles a kernel that Python calls: it swaps the registered
 records among the arguments for their twins.
+
+Features. A kernel compiles every call in its body, whether or not the case ever takes that branch.
+The optional mechanisms (:data:`FEATURES`: seabed contact and anchors, waves, slack links, the
+cable's added mass, tow-point velocity jumps, rigid bodies at a free surface) are therefore carried
+in the *type* of the model: its field ``features`` is a :class:`Features` (the mechanisms the model
+uses, tocabs.core.arrays.used_features), whose numba type (:class:`FeaturesType`) names them. A
+kernel calls an optional mechanism through :func:`gated`, which numba resolves while typing the
+caller: to the mechanism's kernel where the model's type has the feature, else to a no-op (or a
+constant), so a case without it neither types nor compiles that kernel. Each feature set is a type
+of its own: the kernels taking the model compile once per feature set that runs (and numba's cache
+keeps each).
+
+Copies. A slice assignment of an array (``a[i:j] = b``) compiles numba's shape check with its error
+path (raise_with_shape_context: some 2 s of CPU in each kernel that has one), so the kernels copy
+arrays element by element.
 """
 
 from __future__ import annotations
@@ -46,9 +61,9 @@ import llvmlite.binding as ll
 import numba
 import numpy as np
 from numba import _dispatcher
-from numba.core import cgutils, event, imputils, types
+from numba.core import cgutils, errors, event, imputils, types
 from numba.core.base import OverloadSelector
-from numba.core.extending import intrinsic
+from numba.core.extending import NativeValue, intrinsic, models, overload, register_model, typeof_impl, unbox
 from numba.core.registry import CPUDispatcher
 from numba.experimental import structref
 
@@ -333,3 +348,78 @@ def entry(func=None, shared: bool = False, **options):
     dispatcher.shared = shared
     dispatcher.enable_caching()
     return dispatcher
+
+
+FEATURES = ("contact", "waves", "slack", "added_mass", "jumps", "floating")  # optional mechanisms (module docstring)
+
+
+class Features(frozenset):
+    """The names (of :data:`FEATURES`) of the optional mechanisms a model uses; in kernels its type names them."""
+
+    def __new__(cls, names=()):
+        names = frozenset(names)
+        if not names <= set(FEATURES):
+            raise ValueError(f"unknown features {sorted(names - set(FEATURES))}: expected some of {FEATURES}")
+        return super().__new__(cls, names)
+
+
+class FeaturesType(types.Type):
+    """numba's type of a :class:`Features`: the feature names, in :data:`FEATURES` order (no data)."""
+
+    def __init__(self, names: tuple[str, ...]) -> None:
+        self.names = names
+        super().__init__(name=f"Features({', '.join(names)})")
+
+
+@typeof_impl.register(Features)
+def _typeof_features(value: Features, c) -> FeaturesType:
+    return FeaturesType(tuple(f for f in FEATURES if f in value))
+
+
+register_model(FeaturesType)(models.OpaqueModel)
+
+
+@unbox(FeaturesType)
+def _unbox_features(typ, obj, c):
+    return NativeValue(c.context.get_constant_null(typ))
+
+
+def _has(feature: str, args: tuple, name: str) -> bool:
+    """Whether the model among the argument types ``args`` (a Record with a ``features`` field) has ``feature``."""
+    for a in args:
+        if isinstance(a, Record) and "features" in a.field_dict:
+            return feature in a.field_dict["features"].names
+    raise errors.TypingError(f"{name}: no model (a record with a features field) among {args}")
+
+
+def gated(feature: str, kernel, off=None):
+    """What kernels call in place of the kernel ``kernel`` of the optional mechanism ``feature`` (module
+    docstring): ``kernel`` where the model among the arguments has ``feature``, else a no-op returning
+    ``off`` (None or a constant), or where ``off`` is a function ``off(*args)``, that function (compiled).
+    Python cannot call it. ``kernel`` is not inlined by numba (:func:`inner`,
+    not :func:`inlined`): numba cannot inline it through the gate's call with the arguments as a tuple."""
+    if feature not in FEATURES:
+        raise ValueError(f"unknown feature {feature!r}: expected one of {FEATURES}")
+    if kernel.targetoptions.get("inline", "never") != "never":
+        raise ValueError(f"{kernel.py_func.__qualname__}: a gated kernel must not be inlined (gated's docstring)")
+    name = getattr(kernel, "__name__", "kernel")
+
+    def stub(*args):
+        raise TypeError(f"{name} (gated by the feature {feature!r}) is called only from compiled kernels")
+
+    stub.__name__ = stub.__qualname__ = name
+    stub.__module__ = kernel.py_func.__module__
+
+    def on(*args):
+        return kernel(*args)
+
+    def constant(*args):
+        return off
+
+    no = off if callable(off) else constant
+
+    @overload(stub)
+    def _typing(*args):
+        return on if _has(feature, args, name) else no
+
+    return stub

@@ -23,7 +23,6 @@ from numba import njit
 
 from tocabs.core.bodies import body_forces_inner
 from tocabs.core.compiling import entry, inlined, inner
-from tocabs.core.contact import contact_loads
 from tocabs.core.layout import (
     BODY_COORDS,
     ENV_G,
@@ -36,7 +35,7 @@ from tocabs.core.layout import (
 )
 from tocabs.core.loads import node_loads
 from tocabs.core.motion import frame_motion
-from tocabs.core.rhs import evaluate, kinematics, make_outputs, sample_inner
+from tocabs.core.rhs import contact_loads, evaluate, kinematics, make_outputs, sample_inner
 
 Probe = namedtuple("Probe", "y dydt out")
 Probe.__doc__ = (
@@ -73,7 +72,8 @@ def embed(y0, basis, z, lay, y):
     from y0.
     """
     n, nr, nq = lay.n_links, lay.n_rigid, lay.nq
-    y[:] = y0
+    for i in range(y.shape[0]):  # element by element (tocabs.core.compiling: copies)
+        y[i] = y0[i]
     for j in range(n):
         a1, a2 = z[2 * j], z[2 * j + 1]
         r1, r2 = z[nq + 2 * j], z[nq + 2 * j + 1]
@@ -123,11 +123,18 @@ def respond(t, y0, basis, z, m, dr, wk, pb, f):
         rl = response_layout(n, lay.n_rigid)
         o = pb.out
         tow = o.tow[0]
-        f[nq + rl.tow_force : nq + rl.tow_force + 3] = tow
+        for i in range(3):  # element by element (tocabs.core.compiling: copies)
+            f[nq + rl.tow_force + i] = tow[i]
         f[nq + rl.tow_tension] = math.sqrt(tow[0] ** 2 + tow[1] ** 2 + tow[2] ** 2)
-        f[nq + rl.tension : nq + rl.tension + n] = o.ten[0]
-        f[nq + rl.position : nq + rl.position + 3 * (n + 1)] = o.pos[0].ravel()
-        f[nq + rl.body : nq + rl.size] = o.body[0].ravel()
+        for j in range(n):
+            f[nq + rl.tension + j] = o.ten[0, j]
+        for k in range(n + 1):
+            for i in range(3):
+                f[nq + rl.position + 3 * k + i] = o.pos[0, k, i]
+        cols = o.body.shape[2]
+        for r in range(o.body.shape[1]):
+            for i in range(cols):
+                f[nq + rl.body + cols * r + i] = o.body[0, r, i]
     else:
         evaluate(t, pb.y, pb.dydt, m, dr, wk)
     minimal_accelerations(pb.dydt, basis, lay, f)
@@ -153,7 +160,8 @@ def jacobian(t, y0, basis, m, dr, wk, pb, steps, central, wrap, f0, jac):
             respond(t, y0, basis, z, m, dr, wk, pb, fm)
             d = 2.0 * h
         else:
-            fm[:] = f0
+            for i in range(nf):
+                fm[i] = f0[i]
             d = h
         z[k] = 0.0
         for i in range(nf):
@@ -202,7 +210,7 @@ def _half_load(m, wk, j, u, za, vel_tow, lb, out):
         vel2[1, i] = vel_tow[i]
     node_loads(up1, wk.length[j : j + 1], wk.stretch[j : j + 1], m.link_props[j : j + 1], nb1, m.body_props, m.env,
                m.current, za, pos2, vel2, u1, q2, mass2, mg2, scratch, wk.sea_now[:0])  # fmt: skip
-    out[:] = q2[1]
+    out[0], out[1], out[2] = q2[1, 0], q2[1, 1], q2[1, 2]
 
 
 @njit(cache=True)
@@ -268,7 +276,7 @@ def _solve_link(m, wk, j, other, u, za, vel_tow, lb):
         if bn > 0.3:
             b1, b2 = 0.3 * b1 / bn, 0.3 * b2 / bn
         _turn(u, e1, e2, b1, b2, ut)
-        u[:] = ut
+        u[0], u[1], u[2] = ut[0], ut[1], ut[2]
         if bn < 1e-14:
             break
 
@@ -301,7 +309,8 @@ def _trim(t, m, dr, wk, y, r):
     moved = 0.0
     step = 1e-7
     for _ in range(60):
-        q0[:] = y[kq : kq + 4]
+        for i in range(4):
+            q0[i] = y[kq + i]
         _body_moment(t, m, dr, wk, y, r, m0)
         for k in range(3):
             th[:] = 0.0
@@ -365,7 +374,9 @@ def sweep(t, y, m, dr, wk, max_sweeps, tol):
         node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current, zoff,
                    wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
         contact_loads(t, m, wk, u)  # seabed and anchors at the previous sweep's positions
-        carried[:, :] = wk.q
+        for b in range(n + 1):
+            for i in range(3):
+                carried[b, i] = wk.q[b, i]
         for r in range(nr):
             change = max(change, _trim(t, m, dr, wk, y, r))
         if nr > 0:

@@ -18,7 +18,7 @@ from numba import njit
 
 from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass
 from tocabs.core.bodies import _cross, joint_matrix_rows
-from tocabs.core.compiling import entry, inner
+from tocabs.core.compiling import entry, gated, inner
 from tocabs.core.layout import HARM_AMP, HARM_RAMP, HARM_START, JOINT, RB_ATTACH, TP_SIZE, TP_VEL
 from tocabs.core.motion import tow_point
 from tocabs.core.rhs import evaluate
@@ -56,7 +56,7 @@ def tow_velocity_jump(t, m, dv):
 
 
 @inner
-def apply_jumps_inner(t, y, m, dr, wk):
+def _apply_jumps(t, y, m, dr, wk):
     """Apply the impulse of every ramp-0 harmonic starting at t to the state y (in place).
 
     Leaves the impulsive tensions (N s) and joint impulses (R frame, N s) in wk.t. Returns whether y changed.
@@ -121,6 +121,9 @@ def apply_jumps_inner(t, y, m, dr, wk):
         for i in range(3):
             y[lay.w + 3 * j + i] += (dv[j + 1, i] - dv[a, i]) * inv
     return True
+
+
+apply_jumps_inner = gated("jumps", _apply_jumps, off=False)  # compiled only where a harmonic jumps
 
 
 @entry

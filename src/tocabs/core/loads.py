@@ -152,7 +152,8 @@ def node_loads(
         q[b, 2] += fb2 + wz
         mass[a] += 0.5 * m
         mass[b] += 0.5 * m
-    mass_g[:] = mass
+    for i in range(mass.shape[0]):  # element by element (tocabs.core.compiling: copies)
+        mass_g[i] = mass[i]
     for node in range(n + 1):
         k = node_body[node]
         if k < 0:

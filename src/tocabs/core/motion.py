@@ -7,7 +7,7 @@ import math
 import numpy as np
 from numba import njit
 
-from tocabs.core.compiling import entry
+from tocabs.core.compiling import entry, gated, inner
 from tocabs.core.layout import (
     HARM_AMP,
     HARM_AXIS,
@@ -132,6 +132,34 @@ def tow_point(t, speed_t, speed_v, speed_h, head_t, head_v, head_h, tp0, harm, o
     out[TP_SPEED] = u
 
 
+@inner
+def _vessel_offsets(t, m, out, d0, d1, d2, v0, v1, v2, a0, a1, a2):
+    """The extra tow-point displacement d, velocity v and acceleration a (M axes) with the vessel's motion in the
+    sea from its RAOs (tocabs.core.vessel), ramped in, added (as given without RAOs); out: the tow point's record
+    (TP_*) at t."""
+    if m.rao.shape[0] == 0:
+        return d0, d1, d2, v0, v1, v2, a0, a1, a2
+    e = vessel_motion(t, out[TP_PSI], out[TP_PSIDOT], out[TP_SPEED], m.wave, m.sea, m.track, m.rao, m.rao_hdg,
+                      m.rao_ref, m.tp0, m.rao_grid)  # fmt: skip
+    r, rd, rdd = 1.0, 0.0, 0.0
+    ramp = m.sea[SEA_RAMP]
+    if ramp > 0.0 and t < ramp:
+        r, rd, rdd = smootherstep(max(t, 0.0) / ramp)
+        rd, rdd = rd / ramp, rdd / (ramp * ramp)
+    return (d0 + r * e[0], d1 + r * e[1], d2 + r * e[2],
+            v0 + r * e[3] + rd * e[0], v1 + r * e[4] + rd * e[1], v2 + r * e[5] + rd * e[2],
+            a0 + (r * e[6] + 2.0 * rd * e[3] + rdd * e[0]), a1 + (r * e[7] + 2.0 * rd * e[4] + rdd * e[1]),
+            a2 + (r * e[8] + 2.0 * rd * e[5] + rdd * e[2]))  # fmt: skip
+
+
+def _as_given(*args):
+    """:func:`vessel_offsets` without waves: the offsets d, v, a (its 4th to 12th arguments) as given."""
+    return args[3:]
+
+
+vessel_offsets = gated("waves", _vessel_offsets, off=_as_given)  # only for a model with waves
+
+
 @entry
 def frame_motion(t, m, dr, out):
     """Tow-point kinematics of the model m (tocabs.core.arrays.Arrays) at t with the drive's extra
@@ -145,19 +173,7 @@ def frame_motion(t, m, dr, out):
     v0, v1, v2 = dr.tow[TOW_VEL], dr.tow[TOW_VEL + 1], dr.tow[TOW_VEL + 2]
     a0, a1, a2 = dr.tow[TOW_ACC], dr.tow[TOW_ACC + 1], dr.tow[TOW_ACC + 2]
     du, dud = dr.speed[SPEED_VALUE], dr.speed[SPEED_RATE]
-    if m.rao.shape[0] > 0:  # the vessel's motion in the sea from its RAOs (tocabs.core.vessel), ramped in
-        e = vessel_motion(t, psi, psid, out[TP_SPEED], m.wave, m.sea, m.track, m.rao, m.rao_hdg, m.rao_ref, m.tp0,
-                          m.rao_grid)
-        r, rd, rdd = 1.0, 0.0, 0.0
-        ramp = m.sea[SEA_RAMP]
-        if ramp > 0.0 and t < ramp:
-            r, rd, rdd = smootherstep(max(t, 0.0) / ramp)
-            rd, rdd = rd / ramp, rdd / (ramp * ramp)
-        d0, d1, d2 = d0 + r * e[0], d1 + r * e[1], d2 + r * e[2]
-        v0, v1, v2 = v0 + r * e[3] + rd * e[0], v1 + r * e[4] + rd * e[1], v2 + r * e[5] + rd * e[2]
-        a0 += r * e[6] + 2.0 * rd * e[3] + rdd * e[0]
-        a1 += r * e[7] + 2.0 * rd * e[4] + rdd * e[1]
-        a2 += r * e[8] + 2.0 * rd * e[5] + rdd * e[2]
+    d0, d1, d2, v0, v1, v2, a0, a1, a2 = vessel_offsets(t, m, out, d0, d1, d2, v0, v1, v2, a0, a1, a2)
     # the same moving-frame formulas as tow_point, for the extra displacement d (M axes)
     vm0 = v0 - psid * d1
     vm1 = v1 + psid * d0
@@ -183,10 +199,10 @@ def current_at(z, current, out):
         out[0] = out[1] = out[2] = 0.0
         return
     if z <= current[0, 0] or n == 1:
-        out[:] = current[0, 1:4]
+        out[0], out[1], out[2] = current[0, 1], current[0, 2], current[0, 3]
         return
     if z >= current[n - 1, 0]:
-        out[:] = current[n - 1, 1:4]
+        out[0], out[1], out[2] = current[n - 1, 1], current[n - 1, 2], current[n - 1, 3]
         return
     k = 0
     while current[k + 1, 0] < z:

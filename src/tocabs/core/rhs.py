@@ -18,10 +18,10 @@ from collections import namedtuple
 import numpy as np
 from numba import njit
 
-from tocabs.core.added_mass import apply_inverse_mass, assemble_added_mass, node_added_mass
+from tocabs.core import contact
+from tocabs.core.added_mass import added_mass_accelerations, added_mass_rows
 from tocabs.core.bodies import body_accelerations, body_forces_inner, body_joint_rows
-from tocabs.core.compiling import entry, inner
-from tocabs.core.contact import contact_loads
+from tocabs.core.compiling import entry, gated, inner
 from tocabs.core.layout import (
     RB_OUT,
     RB_OUT_EULER,
@@ -55,6 +55,8 @@ Outputs.__doc__ = (
     "(tocabs.core.contact)."
 )
 
+contact_loads = gated("contact", contact.contact_loads)  # seabed and anchors: compiled only for a model with them
+
 
 def make_outputs(rows: int, n_links: int, n_rigid: int = 0, n_surfaces: int = 0, fill: float = 0.0) -> Outputs:
     """Output arrays of ``rows`` rows for a tree of ``n_links`` links, filled with ``fill``."""
@@ -71,7 +73,7 @@ def make_outputs(rows: int, n_links: int, n_rigid: int = 0, n_surfaces: int = 0,
 def kinematics(up, length, lrate, u, w, vel_tow, pos, vel):
     """Node positions relative to the tow point and node velocities in R (paper Eqs. 1-4), (N+1, 3)."""
     pos[0, :] = 0.0
-    vel[0, :] = vel_tow
+    vel[0, 0], vel[0, 1], vel[0, 2] = vel_tow[0], vel_tow[1], vel_tow[2]
     for j in range(up.shape[0]):
         a = up[j]
         b = j + 1
@@ -109,20 +111,17 @@ def evaluate(t, y, dydt, m, dr, wk):
             wk.lrate[j] = wk.pay_rate[i]
             wk.lacc[j] = wk.pay_acc[i]
             dydt[lay.length + i] = wk.pay_rate[i]
-    any_free = lay.n_slack > 0 and free_lengths(y, m, wk)
+    any_free = free_lengths(y, m, wk)
     frame_motion(t, m, dr, wk.tp)
     kinematics(m.up, wk.length, wk.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
-    if m.wave.shape[0] > 0:
-        sea_state(t, y, m, wk)  # wave kinematics at the links and bodies (tocabs.core.waves)
+    sea_state(t, y, m, wk)  # wave kinematics at the links and bodies (tocabs.core.waves)
     node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
                wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
     contact_loads(t, m, wk, u)  # seabed and anchors (tocabs.core.contact)
     acc_tow = wk.tp[TP_ACC : TP_ACC + 3]
     added = m.am_node.shape[0] > 0
     if added:  # 3x3 node masses with the cable's added mass (tocabs.core.added_mass)
-        node_added_mass(m, wk, u)
-        assemble_added_mass(m.up, wk.length, wk.lacc, u, w, wk.q, wk.minv, acc_tow, m.pos_parent, m.sib, wk.diag,
-                            wk.val, wk.rhs)  # fmt: skip
+        added_mass_rows(m, wk, u, w, acc_tow)
     else:
         assemble(m.up, wk.length, wk.lacc, u, w, wk.q, wk.mass, acc_tow, m.pos_parent, m.sib, wk.diag, wk.val, wk.rhs)
     if m.rb_node.shape[0] > 0:
@@ -144,16 +143,15 @@ def evaluate(t, y, dydt, m, dr, wk):
                 acc[a, i] += ten[j] * u[j, i]
     if m.rb_node.shape[0] > 0:
         body_accelerations(m, wk, y, dydt, ten)
-    acc[0, :] = acc_tow
+    acc[0, 0], acc[0, 1], acc[0, 2] = acc_tow[0], acc_tow[1], acc_tow[2]
     if added:
-        apply_inverse_mass(wk.minv, acc)
+        added_mass_accelerations(m, wk, acc)
     else:
         for b in range(1, n + 1):
             mu = 1.0 / wk.mass[b]
             for i in range(3):
                 acc[b, i] *= mu
-    if lay.n_slack > 0:
-        stretch_rates(m, wk, w, dydt)
+    stretch_rates(m, wk, w, dydt)
     du = dydt[lay.u : lay.w].reshape((n, 3))
     dw = dydt[lay.w : lay.q].reshape((n, 3))
     for j in range(n):
@@ -241,7 +239,8 @@ def sample_inner(t, y, dydt, m, dr, wk, out, i):
             rec[RB_OUT_VEL + k] = wk.rb_vr[r, k]
             rec[RB_OUT_OMEGA + k] = y[m.lay.omega + 3 * r + k]
             rec[RB_OUT_FORCE + k] = wk.rb_fb[r, k]
-    out.defl[i, :] = wk.srf_defl
+    for k in range(wk.srf_defl.shape[0]):
+        out.defl[i, k] = wk.srf_defl[k]
 
 
 @entry

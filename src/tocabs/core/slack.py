@@ -31,7 +31,7 @@ from __future__ import annotations
 
 from numba import njit
 
-from tocabs.core.compiling import entry, inner
+from tocabs.core.compiling import entry, gated, inner
 from tocabs.core.layout import (
     LP_BA,
     LP_EA,
@@ -62,8 +62,8 @@ def free_tension(stretch, rate, ea, ba, length):
     return max(0.0, (ea * stretch + ba * rate) / length)
 
 
-@njit(cache=True, inline="always")
-def free_lengths(y, m, wk):
+@inner
+def _free_lengths(y, m, wk):
     """Chord lengths, stretches and rates of the tension-only links into wk.length, wk.stretch, wk.lrate
     (taut: the link's own length, 0, 0); wk.known is 1 for the free ones, -1 for the locked ones, whose
     wk.lacc is the known part of the chord acceleration (tocabs.core.relock). Returns whether any link is
@@ -88,6 +88,9 @@ def free_lengths(y, m, wk):
             wk.known[j] = 1.0 if free else 0.0
             any_free = any_free or free
     return any_free
+
+
+free_lengths = gated("slack", _free_lengths, off=False)
 
 
 @njit(cache=True, inline="always")
@@ -116,8 +119,8 @@ def known_rows(row_ptr, row_idx, known, diag, val, rhs, t):
             rhs[i] = t[i]
 
 
-@njit(cache=True, inline="always")
-def release(y, m, wk):
+@inner
+def _release(y, m, wk):
     """Set the free links' known tensions, and the locked links' compliance (tocabs.core.relock), in the
     assembled tension system (wk.diag, wk.val, wk.rhs)."""
     lay = m.lay
@@ -135,8 +138,11 @@ def release(y, m, wk):
         known_rows(m.row_ptr, m.row_idx, wk.known, wk.diag, wk.val, wk.rhs, wk.t)
 
 
-@njit(cache=True, inline="always")
-def stretch_rates(m, wk, w, dydt):
+release = gated("slack", _release)
+
+
+@inner
+def _stretch_rates(m, wk, w, dydt):
     """The slack block of dydt; the free links' chord accelerations into wk.lacc (needs the node
     accelerations wk.acc). w: link direction rates (N, 3)."""
     lay = m.lay
@@ -163,8 +169,11 @@ def stretch_rates(m, wk, w, dydt):
             dydt[k + SL_RATE] = 0.0
 
 
+stretch_rates = gated("slack", _stretch_rates)
+
+
 @inner
-def after_step_inner(t, h, y, m, wk):
+def _after_step(t, h, y, m, wk):
     """After an accepted step to time t of length h: when a taut or locked tension-only link's tension (wk.t,
     from the step's last stage, evaluated at t) turned negative, free every one that is not free (module
     docstring; a locked one keeps its chord, rate and natural length); else, when the free ones are taut and the
@@ -219,6 +228,9 @@ def after_step_inner(t, h, y, m, wk):
             rec[SREC_EPISODES] += 1.0
         rec[SREC_NOW] = 1.0 if slack else 0.0
     return changed
+
+
+after_step_inner = gated("slack", _after_step, off=False)
 
 
 @entry

@@ -24,6 +24,7 @@ import math
 import numpy as np
 from numba import njit
 
+from tocabs.core.compiling import gated, inner
 from tocabs.core.layout import (
     LP_AREA,
     RB_ATTACH,
@@ -241,8 +242,8 @@ def _sea_now(t, wave, sea, pts, nodes, stats, now):
             now[p, SN_ETA] *= r
 
 
-@njit(cache=True, inline="always")
-def sea_state(t, y, m, wk):
+@inner
+def _sea_state(t, y, m, wk):
     """The sea at every kinematics point at time t into wk.sea_now (P, SN_SIZE) (layout SN_*, ramp applied).
 
     Needs wk.pos, wk.vel and wk.tp of this evaluation. With SEA_INTERVAL = h > 0 the grid times are kept in the
@@ -253,6 +254,9 @@ def sea_state(t, y, m, wk):
     _points(t, y, m.lay.q, m.up, m.node_body, m.body_props.shape[0], m.rb_node, m.rb_vec, m.track, m.sea, wk.tp,
             wk.pos, wk.vel, wk.sea_pts)  # fmt: skip
     _sea_now(t, m.wave, m.sea, wk.sea_pts, wk.sea_node, wk.sea_t, wk.sea_now)
+
+
+sea_state = gated("waves", _sea_state)  # compiled only for a model with waves
 
 
 @njit(cache=True, inline="always")
