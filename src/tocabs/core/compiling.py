@@ -1,9 +1,9 @@
 """How tocabs compiles its kernels, and one line on the ``tocabs`` logger when that takes over a second.
 
 The first run after an install (or after the core's sources changed) compiles the kernels, a few
-minutes with nothing else to show (a fresh ``tocabs demo``: 179-191 s of CPU, 171-184 s of it compiling,
-on a loaded 2-core machine, in two runs of benchmarks/bench_compile.py; 9 s from the cache); later runs
-load them from the on-disk cache.
+minutes with nothing else to show (a fresh ``tocabs demo``: 98 s of CPU, 90 s of it compiling, on a
+loaded 2-core machine, in benchmarks/bench_compile.py; 8 s from the cache); later runs load them from
+the on-disk cache.
 numba announces each compilation that the cache could not serve as a ``numba:compile`` event (a cache
 hit sends none), so a listener starts a one-second timer at the first such event of a tocabs kernel
 and, if compiling still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
@@ -41,7 +41,8 @@ in the *type* of the model: its field ``features`` is a :class:`Features` (the m
 uses, tocabs.core.arrays.used_features), whose numba type (:class:`FeaturesType`) names them. A
 kernel calls an optional mechanism through :func:`gated`, which numba resolves while typing the
 caller: to the mechanism's kernel where the model's type has the feature, else to a no-op (or a
-constant), so a case without it neither types nor compiles that kernel. Each feature set is a type
+constant), so a case without it neither types nor compiles that kernel (the kernels keep their run-time
+tests, so a model typed with a feature it does not use runs as before). Each feature set is a type
 of its own: the kernels taking the model compile once per feature set that runs (and numba's cache
 keeps each).
 

@@ -111,10 +111,11 @@ def evaluate(t, y, dydt, m, dr, wk):
             wk.lrate[j] = wk.pay_rate[i]
             wk.lacc[j] = wk.pay_acc[i]
             dydt[lay.length + i] = wk.pay_rate[i]
-    any_free = free_lengths(y, m, wk)
+    any_free = lay.n_slack > 0 and free_lengths(y, m, wk)
     frame_motion(t, m, dr, wk.tp)
     kinematics(m.up, wk.length, wk.lrate, u, w, wk.tp[TP_VEL : TP_VEL + 3], wk.pos, wk.vel)
-    sea_state(t, y, m, wk)  # wave kinematics at the links and bodies (tocabs.core.waves)
+    if m.wave.shape[0] > 0:
+        sea_state(t, y, m, wk)  # wave kinematics at the links and bodies (tocabs.core.waves)
     node_loads(m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
                wk.tp[TP_POS + 2], wk.pos, wk.vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
     contact_loads(t, m, wk, u)  # seabed and anchors (tocabs.core.contact)
@@ -151,7 +152,8 @@ def evaluate(t, y, dydt, m, dr, wk):
             mu = 1.0 / wk.mass[b]
             for i in range(3):
                 acc[b, i] *= mu
-    stretch_rates(m, wk, w, dydt)
+    if lay.n_slack > 0:
+        stretch_rates(m, wk, w, dydt)
     du = dydt[lay.u : lay.w].reshape((n, 3))
     dw = dydt[lay.w : lay.q].reshape((n, 3))
     for j in range(n):
