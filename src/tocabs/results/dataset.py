@@ -6,6 +6,8 @@ from dataclasses import dataclass
 
 import numpy as np
 import xarray as xr
+from xarray.core.indexes import PandasIndex
+from xarray.core.variable import calculate_dimensions
 
 from tocabs._version import __version__
 from tocabs.core.layout import (
@@ -201,7 +203,24 @@ def make_dataset(
     for name in names:  # coordinates get no fill value
         if variables[name].dtype.kind == "f":
             variables[name].encoding["_FillValue"] = None
-    return xr.Dataset(variables, attrs=attrs).set_coords(names)
+    return assemble(variables, names, attrs)
+
+
+def assemble(variables: dict[str, xr.Variable], coord_names: list[str], attrs: dict) -> xr.Dataset:
+    """``xr.Dataset(variables, attrs=attrs).set_coords(coord_names)`` for variables whose sizes agree and
+    whose only indexes are the default ones of the dimension coordinates (a variable named as its one
+    dimension), without the constructor's merge and alignment and set_coords' copy (most of the cost of a
+    short run's result). The same dataset: variables in this order, default pandas indexes, encodings."""
+    variables = dict(variables)
+    indexes = {}
+    for name, var in variables.items():
+        if var.dims == (name,):
+            index = PandasIndex.from_variables({name: var}, options={})
+            indexes[name] = index
+            variables.update(index.create_variables({name: var}))
+    return xr.Dataset._construct_direct(
+        variables, set(coord_names) | set(indexes), calculate_dimensions(variables), attrs, indexes
+    )
 
 
 def spec_variables(data: dict[str, tuple]) -> dict[str, xr.Variable]:
