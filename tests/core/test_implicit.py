@@ -8,6 +8,7 @@ Tests marked *self-consistency* compare with tocabs' own explicit dopri5 at a ti
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from pathlib import Path
 
@@ -23,6 +24,7 @@ from tocabs import (
     Cable,
     CableType,
     Environment,
+    Harmonic,
     InitialState,
     Payout,
     PointBody,
@@ -33,7 +35,9 @@ from tocabs import (
     SimulationSettings,
     System,
 )
+from tocabs.analysis.simulate import Run
 from tocabs.core.implicit import GAMMA, W_A, W_ALPHA, W_C, W_E, W_M
+from tocabs.core.rhs import make_outputs, sample
 from tocabs.model.seabed import Seabed
 
 HORIZONTAL = InitialState(np.array([[1.0, 0.0, 0.0]]), np.zeros((1, 3)))
@@ -254,3 +258,30 @@ def test_drop_on_a_slack_rope_agrees_with_dopri5() -> None:
         depth = run.dataset.body_depth.values[:, 0]
         assert np.max(np.abs(depth - ref)) < 2.5e-6
         assert depth.max() - floor == pytest.approx(ref.max() - floor, rel=1e-3)
+
+
+def test_steps_at_the_cap_end_at_outputs_recorded_from_their_own_evaluation() -> None:
+    """Steps at the step cap (here every step: fixed steps of the output interval, 0.1 s) end at the output
+    times, after at most one shorter step following each breakpoint of the heave's ramp (which is not on
+    the output grid here: it starts at 0.05 s), and each output is recorded from the evaluation that starts
+    the next step: four evaluations per step and two at the start (the sample at t = 0 and the first step's
+    derivative), none for the other outputs. The last output
+    equals a fresh sample of the final state (tocabs.core.rhs.sample), bit for bit."""
+    system = heave_system(20, duration=3.0)
+    start = tocabs.steady_state(system).initial_state
+    ramp = Harmonic("z", 1.0, 6.0, start=0.05)
+    system = dataclasses.replace(system, ship=dataclasses.replace(system.ship, tow_point_motion=(ramp,)))
+    run = Run(system.with_settings(**fixed_steps(0.1)), initial=start)
+    result = run.execute()
+    assert result.ok, result.status
+    stops = len(run.stops)
+    assert stops >= 1 and np.all(np.abs(run.stops / 0.1 - np.round(run.stops / 0.1)) > 1e-6)
+    assert result.stats["n_steps"] <= 30 + 2 * stops  # each off-grid breakpoint: one shorter step each side
+    assert result.stats["n_rhs"] == 4 * result.stats["n_steps"] + 2
+    lay = run.pr.layout
+    out = make_outputs(1, lay.n_links, lay.n_rigid, run.pr.n_surfaces)
+    sample(run.t, run.y.copy(), np.empty_like(run.y), run.pr.arrays, run.pr.drive, run.pr.work, out, 0)
+    ds = result.dataset
+    assert run.t == ds.time.values[-1]
+    np.testing.assert_array_equal(out.ten[0], ds.link_tension.values[-1])
+    np.testing.assert_array_equal(np.linalg.norm(out.tow[0]), ds.tow_tension.values[-1])

@@ -23,7 +23,10 @@ with g = 1 / (h gamma), L = diag(l), D = diag(T): symmetric positive definite on
 matrix's tree pattern, so it is factored leaf to root in O(N) (no dense Jacobian). Rigid-body
 attitudes, pay-out lengths and free (slack) links' stretches are treated explicitly (J_W = 0 there).
 Steps cross output times: outputs come from the cubic Hermite interpolant of the step's end states
-and derivatives (3rd order, as the method), then :func:`tocabs.core.rhs.sample`. Steps end at the
+and derivatives (3rd order, as the method), then :func:`tocabs.core.rhs.sample`; but a step at the
+step cap (at most the output interval) ends at the next output time it reaches, so that, after at
+most one shorter step following a breakpoint, the steps run from output to output and each output
+is recorded from the evaluation that starts the next step (:func:`tocabs.core.rhs.record_inner`). Steps end at the
 breakpoints of the prescribed motion, at feed-mode remeshing and at events the caller names (control
 times, the run's end), never at the end of a chunk of output times: the last step of a chunk runs on
 and is kept for the next call, so the steps do not depend on the chunking. Link directions are
@@ -64,6 +67,7 @@ from tocabs.core.stepper import (
     MEM_STEP,
     MEM_T,
     MEM_T0,
+    MEM_WK,
     NONFINITE,
     OK,
     REMESH,
@@ -293,6 +297,15 @@ def _records(m, wk, mem, kappa, vf):
     drag_rates(m, wk, kappa, mem.damp, vf)
 
 
+@inner
+def _sample_at(t_o, t, y, r, m, dr, wk, out, i, stats, sc):
+    """Sample the state y at time t into row i at the output time t_o <= t (:func:`sample_checked`), from the
+    evaluation wk holds where it is that of y at t (sc[MEM_WK] set, t_o = t); then wk holds it."""
+    ok = sample_checked(t_o, y, r, m, dr, wk, out, i, stats, sc, t_o == t and sc[MEM_WK] > 0.0)
+    sc[MEM_WK] = 1.0 if t_o == t and m.lay.n_slack == 0 else 0.0
+    return ok
+
+
 @entry(nogil=True)
 def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, mem):
     """Integrate y from t through every time of t_out with ROS34PW2, sampling outputs there.
@@ -335,15 +348,16 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         while i_out < n_out and t_out[i_out] < t:
             _hermite(sc[MEM_T0], sc[MEM_H], mem.ya, mem.fa, mem.yb, mem.fb, t_out[i_out], ytmp)
             project(ytmp, lay)
+            sc[MEM_WK] = 0.0
             if not sample_checked(t_out[i_out], ytmp, r, m, dr, wk, out, i_out, stats, sc):
                 return NONFINITE, t, h, i_out
             i_out += 1
     if sc[MEM_JUMP] > 0.0 and i_out < n_out:  # the kept step's outputs are sampled: its end's impulses
         sc[MEM_JUMP] = 0.0
         if apply_jumps_inner(t, y, m, dr, wk):
-            sc[MEM_F] = 0.0
+            sc[MEM_F] = sc[MEM_WK] = 0.0
     while i_out < n_out and t_out[i_out] <= t:
-        if not sample_checked(t_out[i_out], y, r, m, dr, wk, out, i_out, stats, sc):
+        if not _sample_at(t_out[i_out], t, y, r, m, dr, wk, out, i_out, stats, sc):
             return NONFINITE, t, h, i_out
         i_out += 1
     if i_out == n_out:
@@ -373,6 +387,10 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         last = hs * 1.01 >= t_end - t
         if last:
             hs = t_end - t
+        t_snap = t_out[i_out]  # a step at the cap ends at the next output it reaches (module docstring)
+        snap = not last and hs >= meth.max_step and t_snap <= t + hs * (1.0 + 1e-9)
+        if snap:
+            hs = t_snap - t
         if hs < 1e-10 * max(1.0, abs(t)):
             return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
         t_lim = t_end - 1e-12 * max(1.0, abs(t_end)) if t_end < math.inf else math.inf
@@ -395,6 +413,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
                     r[i] = acc
             w_solve(m, g, mem.length, mu, dten, diag, val, r, stage[st], fnode, z)
         stats[STAT_RHS] += 3
+        sc[MEM_WK] = 0.0
         err = 0.0
         for i in range(ny):
             acc = y[i]
@@ -413,15 +432,16 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             h = hs * fac
             continue
         nan_seen = False
-        h = max(h, hs * fac) if last else hs * fac
+        h = max(h, hs * fac) if last or snap else hs * fac
         code = accept(ynew, lay, stats)
         if code != OK:
             return code, t, h, i_out
-        t_new = t_end if last else t + hs
+        t_new = t_end if last else (t_snap if snap else t + hs)
         evaluate(t_new, ynew, f1, m, dr, wk)  # the next step's first stage, and the interpolant's end slope
         stats[STAT_RHS] += 1
         _records(m, wk, mem, kappa, vf)
         changed = lay.n_slack > 0 and after_step_inner(t_new, hs, ynew, m, wk)
+        sc[MEM_WK] = 0.0 if lay.n_slack > 0 else 1.0  # wk holds the evaluation of the step's end
         mem.ya[:] = y  # the step, for outputs inside it (this call's, or the next call's)
         mem.fa[:] = f0
         mem.yb[:] = ynew
@@ -430,6 +450,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         while i_out < n_out and t_out[i_out] < t_new:  # outputs inside the step, from the interpolant
             _hermite(t, hs, mem.ya, mem.fa, ynew, f1, t_out[i_out], ytmp)
             project(ytmp, lay)
+            sc[MEM_WK] = 0.0
             if not sample_checked(t_out[i_out], ytmp, r, m, dr, wk, out, i_out, stats, sc):
                 return NONFINITE, t, h, i_out
             i_out += 1
@@ -440,12 +461,15 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             sc[MEM_JUMP] = 1.0
         elif last and apply_jumps_inner(t, y, m, dr, wk):  # a ramp-0 harmonic starting here: its velocity jump
             changed = True
+            sc[MEM_WK] = 0.0
         have_f0 = not changed
         while i_out < n_out and t_out[i_out] <= t:
-            if not sample_checked(t_out[i_out], y, r, m, dr, wk, out, i_out, stats, sc):
+            if not _sample_at(t_out[i_out], t, y, r, m, dr, wk, out, i_out, stats, sc):
                 return NONFINITE, t, h, i_out
             i_out += 1
         if feed and _remesh_due(y, m) and t_out[n_out - 1] >= t:  # else: after the next call's first outputs
             return REMESH, t, h, i_out
     sc[MEM_F] = 1.0 if have_f0 and t < t_event else 0.0
+    if not t < t_event:  # controllers act here, between calls
+        sc[MEM_WK] = 0.0
     return OK, t, h, i_out

@@ -176,6 +176,12 @@ def sample_inner(t, y, dydt, m, dr, wk, out, i):
     Body angles: z-y-x yaw, pitch, roll of the body axes relative to M (the paper's Eqs. 7-9 angles).
     """
     evaluate(t, y, dydt, m, dr, wk)
+    record_inner(y, m, wk, out, i)
+
+
+@inner
+def record_inner(y, m, wk, out, i):
+    """The outputs of :func:`sample_inner` into row i of out from the evaluation of y that wk holds."""
     n = m.lay.n_links
     u = wk.un
     psi = wk.tp[TP_PSI]

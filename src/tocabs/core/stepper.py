@@ -23,7 +23,7 @@ from numba import njit
 from tocabs.core.compiling import entry, inlined
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
-from tocabs.core.rhs import evaluate, sample_inner
+from tocabs.core.rhs import evaluate, record_inner, sample_inner
 from tocabs.core.slack import after_step_inner
 
 OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH, INTERRUPTED = 0, 1, 2, 3, 4, 5  # tocabs.analysis.status
@@ -42,9 +42,10 @@ Memory.__doc__ = (
     "and its records are valid, MEM_ROWS the outputs written by the current call and MEM_T the time of the step "
     "or sample under way (what a failure inside the kernels reports), MEM_JUMP 1 when the impulses of ramp-0 "
     "harmonics at the current time wait for the kept step's outputs to be sampled, MEM_ERR the error norm of the "
-    "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor)."
+    "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor), MEM_WK 1 when the work "
+    "record holds the evaluation of the current state (ros34pw2 records an output there without evaluating again)."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
 
 
 def make_memory(ny: int, n_links: int) -> Memory:
@@ -184,12 +185,17 @@ def accept(ynew, lay, stats):
 
 
 @inlined
-def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc):
+def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc, evaluated=False):
     """:func:`tocabs.core.rhs.sample_inner` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
-    and i + 1 rows after. Returns False when a tension came out non-finite."""
+    and i + 1 rows after. evaluated: wk holds the evaluation of y at t already (a step's end), whose
+    outputs are recorded without evaluating again (tocabs.core.rhs.record_inner). Returns False when a
+    tension came out non-finite."""
     sc[MEM_T] = t
-    sample_inner(t, y, dydt, m, dr, wk, out, i)
-    stats[STAT_RHS] += 1
+    if evaluated:
+        record_inner(y, m, wk, out, i)
+    else:
+        sample_inner(t, y, dydt, m, dr, wk, out, i)
+        stats[STAT_RHS] += 1
     for j in range(m.lay.n_links):
         if not math.isfinite(out.ten[i, j]):
             return False
