@@ -214,8 +214,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
     INTERRUPTED at once. t_event: a time a step must end at (the next control time, the run's end),
     always an output time or the last of t_out, which end every explicit step anyway. mem: the
-    :data:`Memory` (here only its record sc: the rows written, the time under way, the last error). Runs
-    without the interpreter lock.
+    :data:`Memory` (here its record sc: the rows written, the time under way, the last error, and f, the
+    derivative at the state a call ends at: a sample's evaluation there is the next step's first stage,
+    in this call or the next, unless the call ended at t_event). Runs without the interpreter lock.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
@@ -234,7 +235,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     rec[MEM_ROWS] = 0.0
     ist = 0
     nan_seen = False
-    have_k0 = False
+    have_k0 = rec[MEM_F] > 0.0  # the derivative at (t, y) from the last call's last sample
+    if have_k0:
+        k[0, :] = mem.f
     rejected = False
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
@@ -314,4 +317,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
                     return REMESH, t, h, i_out
         if not sample_checked(t, y, ytmp, m, dr, wk, out, i_out, stats, rec):
             return NONFINITE, t, h, i_out
+        if not have_k0:  # the sample evaluated the state the next step starts from: that step's first stage
+            k[0, :] = ytmp
+            have_k0 = True
+    mem.f[:] = k[0]
+    rec[MEM_F] = 1.0 if have_k0 and t < t_event else 0.0  # controllers act at t_event, between calls
     return OK, t, h, t_out.shape[0]
