@@ -24,6 +24,31 @@ ros34pw2 1e-3 fails at 40 links (1.46 %, 2.62 % at 100 m) however tight its tole
 output-interval cap (0.1 s) with rtol 1e-3 to 3e-4, and at that step its error is the method's, not the
 interpolant's (steps ending at the outputs: 1.55 %), falling as h^2 (tow tension 100, 31, 7 N and node
 positions 434, 113, 25 mm at steps 0.1, 0.05, 0.025 s; bs32 1e-4: 16 N, 0.65 mm), below the method's order 3.
+
+Why (a convergence study, 500 m / 40 links, 10 s at fixed steps 0.1, 0.05, 0.025 s, ROS34PW2 in numpy with dense
+finite-difference Jacobians; node-position error at 10 s against dopri5 1e-11): the method's coefficients are
+order 3 for any W (checked on a small ODE with the exact, a zero and a random W: orders 3.0), and on the tow
+tocabs' W gives 68, 12.9, 2.2 mm (orders 2.4, 2.6); each link's stiffness projected normal to the link: the same to
+3 digits; the exact Jacobian: 16, 1.6, 0.14 mm (3.3, 3.6); the exact d(rates')/d(rates) with tocabs' stiffness: the
+same as the exact Jacobian; the exact d(rates')/d(directions) with tocabs' damping: the same as tocabs'. So the
+order is lost in W's drag terms: tocabs damps each link's rate by itself, while each node's velocity sums the
+rates of the links above it, so that every link's acceleration depends on the rates above it (the last link's on
+the first link's, 22 1/s across the flow, beside its own 16 1/s); the exact columns of the top two links alone
+restore order 3.6. Not the fix: W in node velocities with isotropic node drag rates (O(N) on the node tree): 19,
+4.6, 1.2 mm (order 2) and a worse duel (2.40 % at 500 m / 40): in the flow's plane that coupling is carried by the
+tensions (exact entries near 0 there), which isotropic node damping misses; an O(N) W with 3x3 node damping and
+the tensions' response is what remains to build.
+
+Measured 2026-12-17 (same machine, load 4-5; tocabs.simulate CPU best of 20, main 7e55fe4 and this branch,
+alternately, twice each): 500 m / 20, ros34pw2 1e-3: main 42.4 / 43.0 ms, here 37.0 / 38.7 ms (3010 -> 2410 rhs:
+steps at the cap end at outputs, each output recorded from the evaluation that starts the next step; error 0.92
+-> 0.97 %; the result dataset built directly, 7.3 -> 4.9 ms of it); bench_duel itself, the same code twice:
+43.7x / 40.2x (main), 27.9x / 50.5x (here): the spread between runs under this load. The explicit steppers
+reuse each output sample's evaluation as the next step's first stage (results bit-identical): 500 m / 40 bs32
+1e-3 4822 -> 4222 rhs, simulate best of 20 main 99.4 / 76.6 ms, here 74.1 / 71.5 ms; bench_duel once each (load
+5.7-5.9): 500 m / 40 bs32 1e-3 main 93.2x, here 68.1x (noise); 100 m / 20 bs32 1e-3 0.39 %, 3691 -> 3091 rhs,
+48.7x -> 59.7x; 100 m / 40 bs32 1e-4 0.04 %, 4993 -> 4393 rhs, 86.0x -> 108.3x. ros34pw2 1e-3 at 100 m / 20: 1.99 %
+(fails; 1e-4 1.04 %).
 """
 
 from __future__ import annotations
