@@ -26,18 +26,18 @@ interpolant's (steps ending at the outputs: 1.55 %), falling as h^2 (tow tension
 positions 434, 113, 25 mm at steps 0.1, 0.05, 0.025 s; bs32 1e-4: 16 N, 0.65 mm), below the method's order 3.
 
 Why (benchmarks/bench_w_jacobian.py: 500 m / 40 links, 10 s at fixed steps 0.1, 0.05, 0.025 s, ROS34PW2 in numpy
-with dense finite-difference Jacobians; node-position error at 10 s against dopri5 1e-11): the method's
-coefficients are order 3 for any W (checked on a small ODE with the exact, a zero and a random W: orders 3.0), and
-on the tow tocabs' W (each link's rate damped by its own exact 3x3 block) gives 68, 12.9, 2.2 mm (orders 2.4,
-2.6); each link's stiffness projected normal to the link: the same to 3 digits; the exact Jacobian: 16, 1.6, 0.14 mm (3.3, 3.6); the exact d(rates')/d(rates) with tocabs' stiffness: the
-same as the exact Jacobian; the exact d(rates')/d(directions) with tocabs' damping: the same as tocabs'. So the
-order is lost in W's drag terms: tocabs damps each link's rate by itself, while each node's velocity sums the
-rates of the links above it, so that every link's acceleration depends on the rates above it (the last link's on
-the first link's, 22 1/s across the flow, beside its own 16 1/s); the exact columns of the top two links alone
-restore order 3.6 (28, 2.35, 0.157 mm). Not the fix: W in node velocities with isotropic node drag rates (O(N) on the node tree): 19,
-4.6, 1.2 mm (order 2) and a worse duel (2.40 % at 500 m / 40): in the flow's plane that coupling is carried by the
-tensions (exact entries near 0 there), which isotropic node damping misses; an O(N) W with 3x3 node damping and
-the tensions' response is what remains to build.
+with dense finite-difference Jacobians; node-position error at 10 s against dopri5 1e-11): the method's coefficients
+are order 3 for any W (checked on a small ODE with the exact, a zero and a random W: orders 3.0), and on the tow
+tocabs' W (each link's rate damped by its own exact 3x3 block) gives 68, 12.9, 2.2 mm (orders 2.4, 2.6); each link's
+stiffness projected normal to the link: the same to 3 digits; the exact Jacobian: 16, 1.6, 0.14 mm (3.3, 3.6); the
+exact d(rates')/d(rates) with tocabs' stiffness: the same as the exact Jacobian; the exact d(rates')/d(directions)
+with tocabs' damping: the same as tocabs'. So the order is lost in W's drag terms: tocabs damps each link's rate by
+itself, while each node's velocity sums the rates of the links above it, so that every link's acceleration depends
+on the rates above it (the last link's on the first link's, 22 1/s across the flow, beside its own 16 1/s); the
+exact columns of the top two links alone restore order 3.6 (28, 2.35, 0.157 mm). Not the fix: W in node velocities
+with isotropic node drag rates (O(N) on the node tree): 19, 4.6, 1.2 mm (order 2) and a worse duel (2.40 % at 500 m
+/ 40): in the flow's plane that coupling is carried by the tensions (exact entries near 0 there), which isotropic
+node damping misses; an O(N) W with 3x3 node damping and the tensions' response is what remains to build.
 
 Measured 2026-12-17 (same machine, load 4-5; tocabs.simulate CPU best of 20, main 7e55fe4 and this branch,
 alternately, twice each): 500 m / 20, ros34pw2 1e-3: main 42.4 / 43.0 ms, here 37.0 / 38.7 ms (3010 -> 2410 rhs:
