@@ -48,7 +48,10 @@ reuse each output sample's evaluation as the next step's first stage (results bi
 1e-3 4822 -> 4222 rhs, simulate best of 20 main 99.4 / 76.6 ms, here 74.1 / 71.5 ms; bench_duel once each (load
 5.7-5.9): 500 m / 40 bs32 1e-3 main 93.2x, here 68.1x (noise); 100 m / 20 bs32 1e-3 0.39 %, 3691 -> 3091 rhs,
 48.7x -> 59.7x; 100 m / 40 bs32 1e-4 0.04 %, 4993 -> 4393 rhs, 86.0x -> 108.3x. ros34pw2 1e-3 at 100 m / 20: 1.99 %
-(fails; 1e-4 1.04 %).
+(fails; 1e-4 1.04 %). 500 m / 80, measured once (MoorDyn's cheapest passing setting, searched here: Euler, EA 1e8 N,
+dtM 0.5 ms, coupling 5 ms, 0.66 %, 27-29 s CPU): this branch bs32 1e-4 0.14 %, 166 ms, 166.4x (4636 rhs), bs32 1e-3
+0.37 %, 136.2x (4327 rhs), ros34pw2 1e-3 1.87 % (fails); beside main, once each (load 2-3): bs32 1e-4 main 234.5 ms,
+114.7x (5236 rhs), here 213.9 ms, 135.9x.
 """
 
 from __future__ import annotations
