@@ -23,7 +23,7 @@ from numba import njit
 from tocabs.core.compiling import entry, inlined
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import LIM_FEED, LIM_MAX, LIM_MIN, STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
-from tocabs.core.rhs import evaluate, sample_inner
+from tocabs.core.rhs import evaluate, record_inner, sample_inner
 from tocabs.core.slack import after_step_inner
 
 OK, NONFINITE, STEP_TOO_SMALL, CONSTRAINT_BLOWUP, REMESH, INTERRUPTED = 0, 1, 2, 3, 4, 5  # tocabs.analysis.status
@@ -42,9 +42,10 @@ Memory.__doc__ = (
     "and its records are valid, MEM_ROWS the outputs written by the current call and MEM_T the time of the step "
     "or sample under way (what a failure inside the kernels reports), MEM_JUMP 1 when the impulses of ramp-0 "
     "harmonics at the current time wait for the kept step's outputs to be sampled, MEM_ERR the error norm of the "
-    "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor)."
+    "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor), MEM_WK 1 when the work "
+    "record holds the evaluation of the current state (ros34pw2 records an output there without evaluating again)."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
 
 
 def make_memory(ny: int, n_links: int) -> Memory:
@@ -184,12 +185,17 @@ def accept(ynew, lay, stats):
 
 
 @inlined
-def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc):
+def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc, evaluated=False):
     """:func:`tocabs.core.rhs.sample_inner` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
-    and i + 1 rows after. Returns False when a tension came out non-finite."""
+    and i + 1 rows after. evaluated: wk holds the evaluation of y at t already (a step's end), whose
+    outputs are recorded without evaluating again (tocabs.core.rhs.record_inner). Returns False when a
+    tension came out non-finite."""
     sc[MEM_T] = t
-    sample_inner(t, y, dydt, m, dr, wk, out, i)
-    stats[STAT_RHS] += 1
+    if evaluated:
+        record_inner(y, m, wk, out, i)
+    else:
+        sample_inner(t, y, dydt, m, dr, wk, out, i)
+        stats[STAT_RHS] += 1
     for j in range(m.lay.n_links):
         if not math.isfinite(out.ten[i, j]):
             return False
@@ -208,8 +214,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
     INTERRUPTED at once. t_event: a time a step must end at (the next control time, the run's end),
     always an output time or the last of t_out, which end every explicit step anyway. mem: the
-    :data:`Memory` (here only its record sc: the rows written, the time under way, the last error). Runs
-    without the interpreter lock.
+    :data:`Memory` (here its record sc: the rows written, the time under way, the last error, and f, the
+    derivative at the state a call ends at: a sample's evaluation there is the next step's first stage,
+    in this call or the next, unless the call ended at t_event). Runs without the interpreter lock.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
@@ -228,7 +235,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     rec[MEM_ROWS] = 0.0
     ist = 0
     nan_seen = False
-    have_k0 = False
+    have_k0 = rec[MEM_F] > 0.0  # the derivative at (t, y) from the last call's last sample
+    if have_k0:
+        k[0, :] = mem.f
     rejected = False
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
@@ -308,4 +317,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
                     return REMESH, t, h, i_out
         if not sample_checked(t, y, ytmp, m, dr, wk, out, i_out, stats, rec):
             return NONFINITE, t, h, i_out
+        if not have_k0:  # the sample evaluated the state the next step starts from: that step's first stage
+            k[0, :] = ytmp
+            have_k0 = True
+    mem.f[:] = k[0]
+    rec[MEM_F] = 1.0 if have_k0 and t < t_event else 0.0  # controllers act at t_event, between calls
     return OK, t, h, t_out.shape[0]
