@@ -65,8 +65,9 @@ def test_prepare_builds_read_only_model_arrays_and_a_mutable_drive() -> None:
     pr = prepare(_system())
     assert pr.layout == state_layout(10, 1, pr.arrays.pay_idx.shape[0])
     for name, value in pr.arrays._asdict().items():
-        if name != "lay":
+        if name not in ("lay", "features"):
             assert not value.flags.writeable, name
+    assert isinstance(pr.arrays.features, frozenset)  # the mechanisms the model uses: immutable too
     with pytest.raises(ValueError, match="read-only"):
         pr.arrays.length[0] = 1.0
     pr.drive.tow[0] = 1.0  # the drive is meant to change
