@@ -17,14 +17,16 @@ checks of examples/kamman_huston_fig6.toml (whose assumed data its comments list
 from __future__ import annotations
 
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 import pytest
 import xarray as xr
+from matplotlib.backends.backend_agg import FigureCanvasAgg
 from typer.testing import CliRunner
 
 import tocabs
-from tocabs.cli.demo import BODY, FT, RATES, paid_out, paper_case, run_rates, with_rate
+from tocabs.cli.demo import BODY, FT, LBF, RATES, figures, paid_out, paper_case, run_rates, with_rate
 from tocabs.cli.main import app
 from tocabs.model import RigidBody
 
@@ -152,6 +154,19 @@ def test_faster_payout_larger_overshoot_longer_settling(runs: dict[float, xr.Dat
     for key in overshoot:
         assert np.all(np.diff(overshoot[key]) > 0), (key, overshoot[key])
         assert np.all(np.diff(settling[key]) > 0), (key, settling[key])
+
+
+def test_fig7_axes_name_the_units_the_tension_is_drawn_in(runs: dict[float, xr.Dataset]) -> None:
+    """The tension peaks above 1e4 N, so plot_timeseries draws it in kN: the left axis says kN and the
+    paper's lbf axis converts from kN (both once read N, ticks 4-10 against 1-2.2 lbf: 1000x off)."""
+    fig = figures({rate: SimpleNamespace(dataset=ds) for rate, ds in runs.items()}, STOP)["fig7_tow_tension"]
+    FigureCanvasAgg(fig).draw()
+    (ax,) = fig.axes
+    (paper,) = ax.child_axes  # the secondary axis
+    peak = max(float(ds["tow_tension"].max()) for ds in runs.values())
+    assert peak > 1e4 and ax.get_ylabel() == "tension (kN)" and paper.get_ylabel() == "tension (lbf)"
+    assert max(line.get_ydata().max() for line in ax.get_lines()) == pytest.approx(peak / 1e3)
+    np.testing.assert_allclose(paper.get_ylim(), np.array(ax.get_ylim()) * 1e3 / LBF, rtol=1e-12)
 
 
 @pytest.mark.slow

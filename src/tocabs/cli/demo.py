@@ -22,6 +22,7 @@ from tocabs.case import load_case_text
 from tocabs.model import System
 from tocabs.plot import plot_timeseries
 from tocabs.plot.figures import AXIS_LABELS, draw_shape, upper_nodes
+from tocabs.plot.style import display_scale
 
 DEMO_CASE = "kamman_huston_fig6.toml"
 RATES = (2.0, 4.0, 6.0)  # ft/s, the paper's three pay-out speeds
@@ -88,11 +89,12 @@ def figures(runs: Mapping[float, Result], stop: float) -> dict[str, Figure]:
         plot_timeseries(datasets, var, select=select, labels=labels, ax=ax)
         ax.axvspan(0.0, stop, color="0.93", zorder=0)
         ax.text(stop / 2, 0.03, "pay-out", transform=ax.get_xaxis_transform(), ha="center", color="0.35")
-        units = datasets[0][var].attrs["units"]
+        scale, units = display_scale([ds[var].sel(select) for ds in datasets])  # as plot_timeseries drew them
         ax.set(title=title, xlabel="time since the pay-out started (s)", ylabel=f"{what} ({units})")
         ax.legend(title="pay-out speed (paid out)")
         if paper is not None:
             unit, k = paper
+            k /= scale  # from the drawn unit to the paper's
             ax.secondary_yaxis("right", functions=(lambda v, k=k: v * k, lambda v, k=k: v / k)).set_ylabel(
                 f"{what} ({unit})"
             )

@@ -17,7 +17,7 @@ from matplotlib.axes import Axes
 from matplotlib.collections import LineCollection
 from matplotlib.figure import Figure
 
-from tocabs.plot.style import force_scale, payout_periods, short_label
+from tocabs.plot.style import display_scale, payout_periods, short_label
 from tocabs.results.ncfile import open_result as read_result
 
 Source = xr.Dataset | str | Path
@@ -54,9 +54,7 @@ def plot_timeseries(
     names = list(labels) if labels is not None else [name for _, name in opened]
     fig, ax = _figure(ax)
     selected = [_select(ds, var, select or {}, name) for (ds, _), name in zip(opened, names, strict=True)]
-    factor, unit = force_scale(np.concatenate([d.values.ravel() for d in selected]))
-    if selected[0].attrs.get("units") != "N":
-        factor, unit = 1.0, selected[0].attrs.get("units", "")
+    factor, unit = display_scale(selected)
     single = all(d.sizes["time"] == 1 for d in selected)
     style = {"marker": "o"} if single else {}
     for da, name in zip(selected, names, strict=True):

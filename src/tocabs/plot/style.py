@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 import numpy as np
 import xarray as xr
 
@@ -33,6 +35,15 @@ def force_scale(values: np.ndarray) -> tuple[float, str]:
     finite = np.abs(np.asarray(values, dtype=float))
     peak = float(np.nanmax(finite)) if np.isfinite(finite).any() else 0.0
     return (1.0e-3, "kN") if peak > KILO_ABOVE else (1.0, "N")
+
+
+def display_scale(arrays: Sequence[xr.DataArray]) -> tuple[float, str]:
+    """(factor from the file's unit, unit) in which the series ``arrays`` (one variable) are drawn: forces
+    in N or kN (:func:`force_scale`, over all of them), anything else in its own unit."""
+    units = arrays[0].attrs.get("units", "")
+    if units != "N":
+        return 1.0, units
+    return force_scale(np.concatenate([np.ravel(a.values) for a in arrays]))
 
 
 SHORT_NAMES = {
