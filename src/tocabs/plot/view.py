@@ -1,7 +1,7 @@
 """Interactive 3D replay of a result in one self-contained HTML file (``tocabs view``).
 
 The page draws the scene with the browser's Canvas 2D API and a small projection and orbit camera of
-its own (``assets/view.html``, about 20 KB): no library, no WebGL, no network. A cable is a few
+its own (``assets/view.html``, about 30 KB, 27 KB of it script): no library, no WebGL, no network. A cable is a few
 hundred line segments and a body a few hundred shaded triangles per frame, which Canvas 2D draws in
 well under a millisecond, so no 3D library is needed (three.js would add 600 KB, plotly.js 3.5 MB).
 
