@@ -105,6 +105,7 @@ def test_a_branched_tree_with_a_free_end() -> None:
     assert [(c.origin.cable, c.origin.arc_length) for c in system.cables[1:]] == [("line1", 30.0)] * 2
     assert system.bodies[0].name == "point3" and system.bodies[0].volume == 0.5
     assert system.ship.tow_point == (0.0, 0.0, 50.0)
+    assert "-0.0" not in case  # MoorDyn's y and z turned to tocabs' axes: zeros stay 0.0
     assert any("EA = 1e8" in n for n in notes)
     chain = system.cable_types[0]  # MoorDyn's Ca and CaAx are the cable's added-mass coefficients
     assert (chain.normal_added_mass, chain.tangential_added_mass) == (1.0, 0.0)

@@ -144,7 +144,8 @@ def _parse(text: str) -> _Input:
 
 
 def _g(value: float) -> str:
-    return repr(float(value))
+    """A number as the case file gets it (exact; 0.0 for -0.0, which a sign flip of z up to z down makes)."""
+    return repr(float(value) + 0.0)
 
 
 def _name(prefix: str, ident: str) -> str:

@@ -516,7 +516,7 @@ def demo(
         if not quiet:
             typer.echo(f"wrote {output_dir / f'{name}.png'}")
     if not quiet:
-        typer.echo(f"the paper's example in {time.perf_counter() - started:.2g} s: results and figures in {output_dir}")
+        typer.echo(f"the paper's example in {time.perf_counter() - started:.3g} s: results and figures in {output_dir}")
 
 
 @app.command()
