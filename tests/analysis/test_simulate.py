@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 
 import numpy as np
@@ -10,8 +11,9 @@ import xarray as xr
 
 import tocabs
 from _support.systems import G, one_cable_tow, pendulum
-from tocabs import CableType, Harmonic, InitialState, ModelError, PointBody, Ship, System
+from tocabs import CableType, Harmonic, InitialState, ModelError, PointBody, Schedule, Ship, System
 from tocabs import SimulationSettings as Settings
+from tocabs.analysis.simulate import step_stops
 from tocabs.analysis.status import Failure, Outcome
 
 
@@ -128,3 +130,33 @@ def test_results_written_while_running(tmp_path) -> None:
         assert back.attrs["n_steps"] == result.stats["n_steps"]
     finally:
         back.close()
+
+
+def test_kinks_a_rounding_away_from_an_output_are_taken_at_it() -> None:
+    """Blend windows' ends computed as 0.8999999999999999 beside the output at 9 x 0.1 = 0.9, and 0.3 beside
+    3 x 0.1 = 0.30000000000000004 (0.5 at 0.5), are dropped, as is a kink a rounding after another; the others
+    stay."""
+    times = np.arange(11) * 0.1
+    kinks = {0.15, 0.44999999999999996, 0.5, 0.8999999999999999, 0.3, 0.25, 0.25000000000000006, 1.0, 0.0}
+    assert step_stops(kinks, times).tolist() == [0.15, 0.25, 0.44999999999999996]
+
+
+@pytest.mark.parametrize(
+    ("times", "settings"),
+    [
+        ((0.3, 0.7), {"method": "dopri5"}),
+        ((0.3, 0.7), {"method": "bs32"}),
+        ((0.3, 0.7), {"method": "rk4", "step": 0.01}),
+        ((0.6, 0.8), {"method": "ros34pw2", "max_step": 0.001}),
+    ],
+)
+def test_a_kink_a_rounding_before_an_output_does_not_stop_the_run(times: tuple[float, float], settings: dict) -> None:
+    """A speed change whose blend window ends one rounding before an output time: the step between them
+    (1e-16 s) was below the smallest step, and every method failed there ("adaptive step fell below 1e-10 s")."""
+    speed = Schedule((0.0, *times), (3.0, 3.0, 3.3))
+    system = _towed(duration=1.0, output_interval=0.1, **settings)
+    system = dataclasses.replace(system, ship=dataclasses.replace(system.ship, speed=speed))
+    near = [b for b in system.ship.breakpoints() for t in np.arange(11) * 0.1 if 0 < abs(b - t) < 1e-15]
+    assert near, system.ship.breakpoints()  # the case has the near miss it is about
+    result = tocabs.simulate(system)
+    assert result.ok, result.status

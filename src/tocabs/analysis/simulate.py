@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import logging
 import time as wallclock
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -142,6 +142,25 @@ def simulate(
         return run.execute(output=output, progress=progress)
 
 
+STOP_MERGE = 1e-9  # s per s of time: a kink this close to an output time, or to the kink before it, is taken there
+
+
+def step_stops(kinks: Iterable[float], times: np.ndarray) -> np.ndarray:
+    """The times (S,), s, increasing, that steps end at besides the output times ``times`` (T,): the kinks of
+    the prescribed motion (tocabs.model.Ship.breakpoints, pay-out schedule times) inside the run, less each
+    within STOP_MERGE * max(1, t) of an output time or of the kink kept before it. A blend window's end
+    computed as 0.49999999999999994 beside the output at 0.5 would otherwise leave a step of 1e-16 s between
+    them, below the steppers' smallest step, and the run would fail there."""
+    kept: list[float] = []
+    for k in sorted(k for k in kinks if times[0] < k < times[-1]):
+        tol = STOP_MERGE * max(1.0, abs(k))
+        i = int(np.searchsorted(times, k))  # times[i - 1] < k <= times[i]
+        if min(k - times[i - 1], times[i] - k) <= tol or (kept and k - kept[-1] <= tol):
+            continue
+        kept.append(k)
+    return np.asarray(kept, dtype=np.float64)
+
+
 class Run:
     """One dynamic run of ``system``: the prepared problem, the state, the samples and the pieces of
     the loop (:meth:`advance_chunk`, :meth:`remesh`, :meth:`control`, :meth:`write`), which
@@ -171,7 +190,7 @@ class Run:
         slack.check_resolution(self.pr, self.y)
         self.times = np.arange(n_out + 1) * cfg.output_interval
         kinks = set(system.ship.breakpoints()) | (set(system.payout.rate.times) if system.payout else set())
-        self.stops = np.asarray(sorted(s for s in kinks if 0.0 < s < cfg.duration), dtype=np.float64)
+        self.stops = step_stops(kinks, self.times)
         self.stepper, self.method = select_stepper(cfg.method, cfg.rtol, cfg.atol, cfg.max_step, cfg.output_interval)
         self.samples = Samples.empty(self.times, self.slots.n_links, lay.n_rigid, self.pr.n_surfaces)
         self.stats = np.zeros(STAT_SIZE)
