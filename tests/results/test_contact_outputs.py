@@ -64,6 +64,25 @@ def test_no_contact_gives_nan_touchdown_and_zero_length() -> None:
     assert np.isnan(v["touchdown_arc"][1][0, 0]) and np.isnan(v["touchdown_position"][1][0, 0]).all()
 
 
+def test_each_row_is_the_same_whether_computed_alone_or_among_others() -> None:
+    """The file written while running builds each commit's variables from that commit's rows: a row computed
+    alone must equal the same row among many, bit for bit (numpy's pairwise sum over a K-row array rounded
+    otherwise than over one row: contact_length 3.6e-15 m off in the file of a moored buoy)."""
+    rng = np.random.default_rng(7)
+    k, n = 40, 57
+    bed = np.zeros((k, n + 1, 5))
+    bed[:, :, 3] = rng.uniform(-0.2, 0.3, (k, n + 1))
+    bed[:, :, 0] = np.where(bed[:, :, 3] > 0, 100.0, 0.0)
+    pos = rng.normal(size=(k, n + 1, 3))
+    lengths = rng.uniform(0.5, 2.0, (k, n))
+    up = np.arange(n)
+    many = contact_variables(bed, pos, lengths, up, (np.arange(n),))
+    for i in range(k):
+        one = contact_variables(bed[i : i + 1], pos[i : i + 1], lengths[i : i + 1], up, (np.arange(n),))
+        for name, (_, values, *_) in one.items():
+            np.testing.assert_array_equal(values[0], many[name][1][i], err_msg=name)
+
+
 def test_a_result_without_seabed_has_no_contact_outputs() -> None:
     """Contact variables come only with seabed contact (water_depth given, contact on)."""
     cable = CableType("wire", 0.02, 1.0, normal_drag=1.2, tangential_drag=0.01)

@@ -60,7 +60,7 @@ def contact_variables(
     for c, links in enumerate(cable_links):
         length = np.nan_to_num(lengths[:, links])
         f = frac[:, links]
-        contact_length[:, c] = (f * length).sum(axis=1)
+        contact_length[:, c] = np.cumsum(f * length, axis=1)[:, -1]  # in order: a row sums alike in any chunk
         s, j = _touchdown(f, on_node[:, up[links]])
         top = np.cumsum(length, axis=1) - length  # arc length of each link's upper end
         rows = np.flatnonzero(np.isfinite(s))
