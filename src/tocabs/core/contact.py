@@ -207,7 +207,7 @@ def _seabed(t, m, wk, u, n, sb, bed):
     ztow = wk.tp[TP_POS + 2]
     zb, nx, ny, nz, inv, ci, cj = seabed_below(sb, gxs, gys, gcs, ox, oy, -1, -1)  # a flat or plane seabed's normal
     bed[0, :] = 0.0
-    bed[0, 3] = ztow - zb
+    bed[0, 3] = (ztow - zb) * inv  # along the normal, as every node's
     grid = sb[SB_SHAPE] == SB_GRID
     d0, g_x, g_y = sb[SB_DEPTH], sb[SB_GX], sb[SB_GY]  # a plane's coefficients, read once
     mu_a, mu_l, vreg = sb[SB_MU_AXIAL], sb[SB_MU_LATERAL], sb[SB_VREG]
