@@ -128,10 +128,11 @@ def bilinear_inner(gx, gy, gc, x, y, i, j):
 def _cell(axis, x, guess):
     """The cell c of x on the increasing axis (X,): axis[c] < x <= axis[c + 1], the first (last) cell below
     (beyond) the axis; ``guess`` (a cell of the axis, or -1: none) is returned where it is that cell, else
-    it is searched for (as is x at or below the axis' first point)."""
-    if guess >= 0 and axis[guess] < x <= axis[guess + 1]:
+    it is searched for (as is x at or below the axis' first point, and a guess that is no cell)."""
+    last = axis.shape[0] - 2
+    if 0 <= guess <= last and axis[guess] < x <= axis[guess + 1]:
         return guess
-    return min(max(np.searchsorted(axis, x) - 1, 0), axis.shape[0] - 2)
+    return min(max(np.searchsorted(axis, x) - 1, 0), last)
 
 
 @inlined
