@@ -19,18 +19,25 @@ def _public(ds: xr.Dataset) -> xr.Dataset:
     return xr.Dataset(variables, attrs=ds.attrs).set_coords(list(ds.coords))
 
 
-def _same(a: xr.Dataset, b: xr.Dataset) -> None:
-    assert a.identical(b)
-    assert list(a.variables) == list(b.variables) and list(a.coords) == list(b.coords)
-    assert list(a.dims) == list(b.dims)
-    assert list(a.xindexes) == list(b.xindexes)
+def _differences(a: xr.Dataset, b: xr.Dataset) -> list[str]:
+    """What differs between ``a`` and ``b``: contents, the order of variables, coordinates and dimensions,
+    the indexes and their dtypes, each variable's class, dtype and encoding, and the netCDF bytes."""
+    out = [] if a.identical(b) else ["contents (identical)"]
+    if (list(a.variables), list(a.coords), list(a.dims)) != (list(b.variables), list(b.coords), list(b.dims)):
+        out.append("order of variables, coordinates or dimensions")
+    if list(a.xindexes) != list(b.xindexes):
+        out.append("indexes")
     for name in a.xindexes:
-        assert type(a.xindexes[name]) is type(b.xindexes[name]) and a.xindexes[name].equals(b.xindexes[name])
-        assert a.indexes[name].dtype == b.indexes[name].dtype
+        ia, ib = a.xindexes[name], b.xindexes[name]
+        if type(ia) is not type(ib) or not ia.equals(ib) or a.indexes[name].dtype != b.indexes[name].dtype:
+            out.append(f"index {name}")
     for name, v in a.variables.items():
-        assert type(v) is type(b.variables[name]) and v.dtype == b.variables[name].dtype, name
-        assert v.encoding == b.variables[name].encoding, name
-    assert bytes(a.to_netcdf()) == bytes(b.to_netcdf())
+        w = b.variables[name]
+        if type(v) is not type(w) or v.dtype != w.dtype or v.encoding != w.encoding:
+            out.append(f"variable {name}: class, dtype or encoding")
+    if bytes(a.to_netcdf()) != bytes(b.to_netcdf()):
+        out.append("netCDF bytes")
+    return out
 
 
 @pytest.mark.parametrize(
@@ -43,7 +50,7 @@ def _same(a: xr.Dataset, b: xr.Dataset) -> None:
 )
 def test_result_dataset_is_the_public_constructors(run) -> None:
     ds = run()
-    _same(ds, _public(ds))
+    assert _differences(ds, _public(ds)) == []
 
 
 def test_conflicting_sizes_are_refused() -> None:
