@@ -8,14 +8,19 @@ by numpy and the link directions projected after each step, from bench_all's ste
 position error at the end against dopri5 (rtol 1e-11) and the observed orders. J_W variants (u: directions,
 w: their rates; exact parts by central differences of the right-hand side):
 
-- tocabs: tocabs' J_W (d u'/d w = I, d w_j'/d u_k = -S_jk T_k / l_j I), each link's rate damped by its own exact
-  3x3 block d w_j'/d w_j (tocabs uses a scalar rate there: tocabs.core.implicit.drag_rates);
+- link: tocabs' former J_W (d u'/d w = I, d w_j'/d u_k = -S_jk T_k / l_j I, S the tension matrix with unit
+  direction cosines), each link's rate damped by its own exact 3x3 block d w_j'/d w_j (tocabs used a scalar
+  rate there);
 - projected: the same with each link's stiffness projected normal to the link (T_k (I - u_k u_k^T));
 - exact: the whole Jacobian;
 - exact_rates: tocabs' stiffness, the exact d w'/d w;
 - exact_directions: the exact d w'/d u, tocabs' damping;
-- top_two: tocabs' J_W with the exact columns d w'/d w of the two links at the tow point.
-Measured 2026-12-17 (40 links, 10 s, steps 0.1, 0.05, 0.025 s): in bench_duel.py's docstring.
+- top_two: the link J_W with the exact columns d w'/d w of the two links at the tow point;
+- node: tocabs' J_W (tocabs.core.implicit), dense: in node coordinates x' = v, v' = -P M^-1 (K x + C v) with
+  the node drag blocks C by central differences of tocabs.core.loads.node_loads, mapped to the links by B.
+Measured 2026-12-17 (40 links, 10 s, steps 0.1, 0.05, 0.025 s): link to top_two in bench_duel.py's docstring;
+node 14.4, 1.69, 0.156 mm (orders 3.09, 3.44), as tocabs' compiled W gives (14.39, 1.691, 0.156 mm through
+tocabs.simulate at fixed steps).
 """
 
 from __future__ import annotations
@@ -33,9 +38,11 @@ import bench_all as ba  # noqa: E402
 from _support import moordyn_cases as mc  # noqa: E402
 from tocabs.analysis.simulate import Run  # noqa: E402
 from tocabs.core.implicit import GAMMA, W_A, W_ALPHA, W_C, W_M  # noqa: E402
+from tocabs.core.layout import TP_POS  # noqa: E402
+from tocabs.core.loads import node_loads  # noqa: E402
 from tocabs.core.rhs import evaluate  # noqa: E402
 
-VARIANTS = ("tocabs", "projected", "exact", "exact_rates", "exact_directions", "top_two")
+VARIANTS = ("link", "projected", "exact", "exact_rates", "exact_directions", "top_two", "node")
 EPS = 1e-7  # central-difference step on the state
 
 
@@ -76,6 +83,8 @@ class Problem:
             cols = self.columns(t, y, range(ny))
             return np.column_stack([cols[c] for c in range(ny)])
         self.f(t, y)  # tensions, masses and lengths at the step's start
+        if variant == "node":
+            return self.node_jacobian(y)
         ten, mass, length = np.array(self.wk.t[:n]), np.array(self.wk.mass), np.array(self.wk.length)
         mu = np.zeros(n + 1)
         mu[1:] = 1.0 / mass[1:]
@@ -105,6 +114,61 @@ class Problem:
             dirs = self.columns(t, y, range(U, U + 3 * n))
             for c in range(U, U + 3 * n):
                 jw[W : W + 3 * n, c] = dirs[c][W : W + 3 * n]
+        return jw
+
+    def node_drag(self) -> np.ndarray:
+        """C (N+1, 3, 3): -d q_b / d v_b of each node's fluid loads (central differences of node_loads)."""
+        m, wk = self.m, self.wk
+        c = np.zeros((self.n + 1, 3, 3))
+        q = np.zeros((self.n + 1, 3))
+
+        def args(vel: np.ndarray) -> tuple:
+            return (m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
+                    wk.tp[TP_POS + 2], wk.pos, vel, wk.un, q, np.zeros(self.n + 1), np.zeros(self.n + 1), np.zeros(9),
+                    wk.sea_now)  # fmt: skip
+
+        vel0 = np.array(wk.vel)
+        for i in range(3):
+            vp, vm = vel0.copy(), vel0.copy()
+            vp[:, i] += 1e-6
+            vm[:, i] -= 1e-6
+            node_loads(*args(vp))
+            qp = q.copy()
+            node_loads(*args(vm))
+            c[:, :, i] = -(qp - q) / 2e-6
+        return c
+
+    def node_jacobian(self, y: np.ndarray) -> np.ndarray:
+        """J_W from node coordinates: x' = v, v' = -P M^-1 (K_g x + C v), P the constraints' projector, K_g the
+        tensions' geometric stiffness, C the node drag blocks; in links u = B^-1 x, w = B^-1 v."""
+        n, U, W = self.n, self.lay.u, self.lay.w
+        ny = y.shape[0]
+        ten, mass, length = np.array(self.wk.t[:n]), np.array(self.wk.mass), np.array(self.wk.length)
+        u = np.array(self.wk.un)
+        c = self.node_drag()
+        e0 = np.zeros((n, n))  # links x nodes 1..n
+        e0[np.arange(n), np.arange(n)] = 1.0
+        for j in range(n):
+            if self.up[j] > 0:
+                e0[j, self.up[j] - 1] = -1.0
+        e = np.kron(e0, np.eye(3))
+        b = np.linalg.solve(e, np.kron(np.diag(length), np.eye(3)))
+        g = np.zeros((n, 3 * n))
+        for j in range(n):
+            g[j, 3 * j : 3 * j + 3] = u[j]
+            if self.up[j] > 0:
+                g[j, 3 * (self.up[j] - 1) : 3 * self.up[j]] = -u[j]
+        minv = np.kron(np.diag(1.0 / mass[1:]), np.eye(3))
+        p = np.eye(3 * n) - minv @ g.T @ np.linalg.solve(g @ minv @ g.T, g)
+        kg = np.kron(e0.T @ np.diag(ten / length) @ e0, np.eye(3))
+        cm = np.zeros((3 * n, 3 * n))
+        for k in range(n):
+            cm[3 * k : 3 * k + 3, 3 * k : 3 * k + 3] = c[k + 1]
+        binv = np.linalg.inv(b)
+        jw = np.zeros((ny, ny))
+        jw[U : U + 3 * n, W : W + 3 * n] = np.eye(3 * n)
+        jw[W : W + 3 * n, U : U + 3 * n] = -binv @ p @ minv @ kg @ b
+        jw[W : W + 3 * n, W : W + 3 * n] = -binv @ p @ minv @ cm @ b
         return jw
 
     def project(self, y: np.ndarray) -> np.ndarray:

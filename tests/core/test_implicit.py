@@ -17,6 +17,7 @@ import pytest
 from scipy.special import ellipj, ellipk
 
 import tocabs
+from _support import moordyn_cases as mc
 from _support.systems import RHO, G, half_lumped_chain, one_cable_tow
 from _support.systems import heave_tow as heave_system
 from _support.systems import pendulum as shared_pendulum
@@ -101,6 +102,28 @@ def test_order_three_on_a_towed_cable() -> None:
         assert r.ok, r.status
         errors.append(float(np.max(np.abs(r.dataset.node_position.values[-1] - ref.dataset.node_position.values[-1]))))
     np.testing.assert_allclose(orders(errors), 3.0, atol=0.3)
+
+
+def test_order_three_on_the_towed_benchmark_at_its_own_steps() -> None:
+    """The 500 m tow of benchmarks/bench_duel.py at 20 links (heaving 1.5 m at 8 s, in a current), 10 s from
+    its steady state at fixed steps 0.1, 0.05, 0.025 s, the steps its duel takes: node positions at 10 s
+    against dopri5 at 1e-11 converge at order >= 2.7, the coarsest within 30 mm. Observed 14.4, 1.69, 0.156 mm
+    (orders 3.09, 3.44; the same at 40 links). The W that damped each link's rate by its own drag alone
+    (before W had the node-drag coupling and the tensions' response) gave 36.6, 8.7, 1.87 mm (orders 2.07,
+    2.22) here: the bound 2.7 lies between, below the asymptotic 3 by what the pre-asymptotic first ratio
+    may lose."""
+    case = mc.bench_tow(20)
+    start = tocabs.steady_state(mc.tocabs_system(case, motion=False)).initial_state
+    system = mc.tocabs_system(case, 10.0, 0.1)
+    ref = tocabs.simulate(system, initial=start, rtol=1e-11, atol=1e-11).dataset.node_position.values[-1]
+    errors = []
+    for h in (0.1, 0.05, 0.025):
+        r = tocabs.simulate(system, initial=start, **fixed_steps(h))
+        assert r.ok, r.status
+        assert r.stats["n_steps"] == round(10.0 / h)
+        errors.append(float(np.max(np.abs(r.dataset.node_position.values[-1] - ref))))
+    assert errors[0] < 0.03, errors
+    assert np.all(orders(errors) >= 2.7), (errors, orders(errors))
 
 
 def test_link_lengths_kept_to_round_off() -> None:
@@ -190,8 +213,11 @@ def test_heave_case_agrees_with_dopri5() -> None:
 def test_paper_example_agrees_with_dopri5() -> None:
     """Self-consistency: the paper's example (rigid winged body with quaternion attitude, pay-out in the
     paper's mode, a branch, faired links with lift), 20 s, ros34pw2 at rtol 1e-4 against dopri5 at 1e-8:
-    tow tension within 1.5e-3 of its mean (measured 5.0e-4), body depth within 2.5 cm (8.3 mm), body
-    Euler angles within 0.15 deg (0.048 deg); 205 steps against dopri5's 387 at rtol 1e-6."""
+    tow tension within 4e-3 of its mean (measured 1.9e-3, at t = 1 s where the pay-out's ramp ends; 3.0e-4
+    at rtol 3e-5), body depth within 2.5 cm (2.0 mm), body Euler angles within 0.15 deg (0.011 deg); 205
+    steps against dopri5's 387 at rtol 1e-6. With W's node-drag coupling (tocabs.core.implicit) the tension's
+    peak error at 1 s rose from 1.2e-3 and the body's depth and attitude errors fell from 7.4 mm, 0.045 deg:
+    the same steps, the error constants of another W."""
     system = tocabs.load_case(Path(tocabs.__file__).parent / "examples" / "kamman_huston_fig6.toml")
     ref = tocabs.simulate(system, duration=20.0, rtol=1e-8, atol=1e-8).dataset
     r = tocabs.simulate(system, duration=20.0, method="ros34pw2", rtol=1e-4, atol=1e-4)
@@ -200,7 +226,7 @@ def test_paper_example_agrees_with_dopri5() -> None:
     ten = np.max(np.abs(ds.tow_tension.values - ref.tow_tension.values)) / float(ref.tow_tension.mean())
     depth = np.max(np.abs(ds.body_depth.values - ref.body_depth.values))
     euler = np.max(np.abs(ds.body_euler.values - ref.body_euler.values))
-    assert ten < 1.5e-3, ten
+    assert ten < 4e-3, ten
     assert depth < 0.025, depth
     assert euler < 0.15, euler
 

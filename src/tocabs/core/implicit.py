@@ -4,24 +4,38 @@ The explicit methods of :mod:`tocabs.core.stepper` take steps below 2/omega_max,
 frequency of the chain's fastest transverse mode, which grows as the links shorten (cost ~ N^2 for a
 given cable). A Rosenbrock-W method solves each stage with a matrix W = (I/(h gamma) - J_W), J_W any
 approximation of the Jacobian: its order (3, embedded 2: Rang & Angermann, BIT 45, 2005) holds for
-every J_W, and its stability for the stiff modes J_W contains. tocabs' J_W is the Jacobian of the
-link directions' accelerations with respect to the directions at frozen tensions and node masses,
-the part that sets the transverse modes: with u_j, w_j = u_j' the link's direction and rate,
+every J_W, and its stability for the stiff modes J_W contains; but its error constants grow with
+what J_W leaves out of the stiff part (on the 500 m tow a W that damped each link's rate by its own
+drag alone lost the order to h^2 at the steps the tow takes: benchmarks/bench_w_jacobian.py).
+tocabs' J_W is that of the node masses under the tensions' geometric stiffness at frozen tensions,
+their drag and the link constraints, written in node coordinates: node positions x = B u and
+velocities v = B w relative to the tow point, B the path sums of l_k times the links' directions
+u_k and rates w_k above a node,
 
-    d w_j' / d u_k = -(1 / l_j) S_jk T_k I_3,     d u_j' / d w_j = I_3,
+    x' = v,    v' = -P M^-1 (K x + C v),    P = I - M^-1 G^T (G M^-1 G^T)^-1 G,
 
-where S = G0 M^-1 G0^T is the tension matrix of :mod:`tocabs.core.tension` with every direction
-cosine replaced by 1 (G0 the tree's link-node incidence, M the node masses; a node with a rigid
-body is held in W) and T_k the tensions at the step's start, floored at 1e-9 of the largest and at
-1e-9 m_k l_k g^2 (m_k the reduced mass of the link's end nodes, g below), the tension whose stiffness
-over the step is 1e-9 of the link's inertia: a slack link drops out, and every term of W stays finite
-however slack the line and short the step. Eliminating the rates leaves, for each of the three components,
+with M the node masses, C_b the 3x3 derivative of node b's drag with respect to its velocity
+(:func:`node_drag`), K = G0^T diag(T / l) G0 the geometric stiffness of the tensions T at the
+step's start (G0 the tree's link-node incidence; T floored at 1e-9 of the largest and at
+1e-9 m_j l_j g^2, m_j the reduced mass of the link's end nodes, g below: a slack link drops out, and
+every term of W stays finite however slack the line and short the step) and G the constraint rows
+u_j^T (x_b - x_a) of the links (P: the tensions' response, which keeps the accelerations on the
+constraints). Each node's velocity sums the rates of the links above it, so that every link's
+acceleration depends on the rates above it; the drag acts along the flow, the tensions carry it
+across the links: both are in W. With g = 1 / (h gamma), x_u = (r_u + x_w) / g and X = B x_w, a
+stage (g I - J_W) x = r is the saddle-point system
 
-    (L g^2 D^-1 + S) z = L g r_w - S D r_u,    x_w = D^-1 z,    x_u = (r_u + x_w) / g,
+    (g^2 M + g C + K) X + G^T mu = g M B r_w - G0^T D r_u,    G X = G B r_w / g,
 
-with g = 1 / (h gamma), L = diag(l), D = diag(T): symmetric positive definite on the tension
-matrix's tree pattern, so it is factored leaf to root in O(N) (no dense Jacobian). Rigid-body
-attitudes, pay-out lengths and free (slack) links' stretches are treated explicitly (J_W = 0 there).
+(D = diag(T)), whose unknowns (X_b, mu_j) for node b = j + 1 and its link j couple only to those of
+the node above (through -T_j / l_j and -u_j): it is eliminated leaf to root in O(N) with one 3x3
+block per node (:func:`w_matrix`, :func:`w_solve`; no dense Jacobian), then x_w = B^-1 X. The tow
+point and the rigid bodies' nodes are held in W (their X is B r_w / g: J_W = 0 there), and so is a
+free (slack) link's length (no constraint row). On the 500 m / 40-link tow (10 s at fixed steps 0.1,
+0.05, 0.025 s) the node-position errors are 14.4, 1.69, 0.156 mm (orders 3.1, 3.4), as with the
+dense exact Jacobian (16, 1.6, 0.14 mm), against 68, 12.9, 2.2 mm (2.4, 2.6) with each link's rate
+damped alone. Rigid-body attitudes, pay-out lengths and free links' stretches are treated
+explicitly (J_W = 0 there).
 Steps cross output times: outputs come from the cubic Hermite interpolant of the step's end states
 and derivatives (3rd order, as the method), then :func:`tocabs.core.rhs.sample`; but a step at the
 step cap (at most the output interval) ends at the next output time it reaches, so that, after at
@@ -44,6 +58,7 @@ from numba import njit
 from tocabs.core.compiling import entry, inner
 from tocabs.core.impulse import apply_jumps_inner
 from tocabs.core.layout import (
+    BP_CDA,
     ENV_RHO,
     LIM_FEED,
     LIM_MAX,
@@ -131,130 +146,218 @@ def select_stepper(
     return advance, TABLEAUS[name].method(rtol, atol, max_step)
 
 
-@njit(cache=True)
-def _factor(row_ptr, row_idx, upd_ptr, upd, n, diag, val):
-    """L D L^T of the first n unknowns of the tension pattern, leaf to root, in place (diag, val)."""
-    for j in range(n - 1, -1, -1):
-        dj = diag[j]
-        for k in range(upd_ptr[j], upd_ptr[j + 1]):
-            pa, pb, pq = upd[k, 0], upd[k, 1], upd[k, 2]
-            val[pq] -= val[pa] * val[pb] / dj
-        for k in range(row_ptr[j], row_ptr[j + 1]):
-            v = val[k]
-            diag[row_idx[k]] -= v * v / dj
-            val[k] = v / dj
-
-
-@njit(cache=True)
-def _solve3(row_ptr, row_idx, n, diag, val, x):
-    """Solve the factored system for the three columns of x (n, 3), in place."""
-    for j in range(n - 1, -1, -1):
-        for k in range(row_ptr[j], row_ptr[j + 1]):
-            p = row_idx[k]
-            for i in range(3):
-                x[p, i] -= val[k] * x[j, i]
-    for j in range(n):
-        for i in range(3):
-            x[j, i] /= diag[j]
-        for k in range(row_ptr[j], row_ptr[j + 1]):
-            p = row_idx[k]
-            for i in range(3):
-                x[j, i] -= val[k] * x[p, i]
+DRAG_BLOCK = 6  # a node's drag block in mem.damp: xx, yy, zz, xy, xz, yz (N s/m)
 
 
 @inner
-def drag_rates(m, wk, kappa, rate, vf):
-    """Linearised drag damping of each link's rate, 1/s, into rate (N,), from the evaluation in wk.
+def node_drag(m, wk, damp, vf):
+    """Each node's drag block C_b = -d q_b / d v_b (N s/m) from the evaluation in wk into damp (DRAG_BLOCK (N+1),).
 
-    Each half-link's drag (tocabs.core.loads) has the derivative rho d l/2 (Cn |v_n| + Ct pi |v_t|) with
-    respect to its node's velocity (in the flow's plane; half that across it); kappa (N+1,) receives
-    its sum over a node's half-links divided by the node's mass. d w_j' / d w_j is -kappa_b for a
-    link from the tow point (its upper end prescribed) and about -(kappa_a + kappa_b) / 2 otherwise.
-    vf (3,) scratch.
+    A half-link of length l/2 at a node moving at v relative to the fluid (velocity at the link's midpoint; its
+    normal part v_n, tangential v_t along u) drags -0.25 rho d l (Cn |v_n| v_n + Ct pi |v_t| v_t u)
+    (tocabs.core.loads), of derivative 0.25 rho d l (Cn (|v_n| (I - u u^T) + v_n v_n^T / |v_n|) + 2 Ct pi |v_t| u u^T);
+    a point body's drag 0.5 rho CdA |v| v, 0.5 rho CdA (|v| I + v v^T / |v|). Lift, waves and the free surface
+    are left out (W needs no exact Jacobian). vf (3,) scratch.
     """
     n = m.lay.n_links
     rho = m.env[ENV_RHO]
-    kappa[:] = 0.0
+    damp[: DRAG_BLOCK * (n + 1)] = 0.0
     zoff = wk.tp[TP_POS + 2]
+    vel = wk.vel
     for j in range(n):
         a, b = m.up[j], j + 1
         current_at(zoff + 0.5 * (wk.pos[a, 2] + wk.pos[b, 2]), m.current, vf)
-        vt = vn2 = 0.0
-        for i in range(3):
-            vt += (0.5 * (wk.vel[a, i] + wk.vel[b, i]) - vf[i]) * wk.un[j, i]
-        for i in range(3):
-            vn = 0.5 * (wk.vel[a, i] + wk.vel[b, i]) - vf[i] - vt * wk.un[j, i]
-            vn2 += vn * vn
         lp = m.link_props[j]
-        k = 0.5 * rho * lp[LP_D] * wk.length[j] * (lp[LP_CN] * math.sqrt(vn2) + lp[LP_CT] * math.pi * abs(vt))
-        kappa[a] += k
-        kappa[b] += k
-    for b in range(1, n + 1):
-        kappa[b] /= wk.mass[b]
-    for j in range(n):
-        a, b = m.up[j], j + 1
-        rate[j] = kappa[b] if a == 0 else 0.5 * (kappa[a] + kappa[b])
+        h = 0.25 * rho * lp[LP_D] * wk.length[j]
+        u0, u1, u2 = wk.un[j, 0], wk.un[j, 1], wk.un[j, 2]
+        for e in range(2):
+            node = a if e == 0 else b
+            v0, v1, v2 = vel[node, 0] - vf[0], vel[node, 1] - vf[1], vel[node, 2] - vf[2]
+            vt = v0 * u0 + v1 * u1 + v2 * u2
+            n0, n1, n2 = v0 - vt * u0, v1 - vt * u1, v2 - vt * u2
+            vn = math.sqrt(n0 * n0 + n1 * n1 + n2 * n2)
+            cn = h * lp[LP_CN] * vn
+            ct = 2.0 * h * lp[LP_CT] * math.pi * abs(vt) - cn  # along u: the tangential term less the normal one's I
+            if vn > 0.0:
+                n0, n1, n2 = n0 / vn, n1 / vn, n2 / vn
+            k = DRAG_BLOCK * node
+            damp[k] += cn * (1.0 + n0 * n0) + ct * u0 * u0
+            damp[k + 1] += cn * (1.0 + n1 * n1) + ct * u1 * u1
+            damp[k + 2] += cn * (1.0 + n2 * n2) + ct * u2 * u2
+            damp[k + 3] += cn * n0 * n1 + ct * u0 * u1
+            damp[k + 4] += cn * n0 * n2 + ct * u0 * u2
+            damp[k + 5] += cn * n1 * n2 + ct * u1 * u2
+    for node in range(1, n + 1):
+        kb = m.node_body[node]
+        if kb < 0:
+            continue
+        current_at(zoff + wk.pos[node, 2], m.current, vf)
+        v0, v1, v2 = vel[node, 0] - vf[0], vel[node, 1] - vf[1], vel[node, 2] - vf[2]
+        sp = math.sqrt(v0 * v0 + v1 * v1 + v2 * v2)
+        if sp > 0.0:
+            c = 0.5 * rho * m.body_props[kb, BP_CDA]
+            k = DRAG_BLOCK * node
+            damp[k] += c * (sp + v0 * v0 / sp)
+            damp[k + 1] += c * (sp + v1 * v1 / sp)
+            damp[k + 2] += c * (sp + v2 * v2 / sp)
+            damp[k + 3] += c * v0 * v1 / sp
+            damp[k + 4] += c * v0 * v2 / sp
+            damp[k + 5] += c * v1 * v2 / sp
 
 
 @inner
-def w_matrix(m, mass, length, ten, damp, g, mu, dten, diag, val):
-    """Factor (L g (g + C) D^-1 + S) for the step's g = 1/(h gamma) (module docstring) into diag (N,), val.
+def w_matrix(m, y, mass, length, ten, damp, g, free, dten, un, hinv, hu, sinv, held):
+    """Factor the stage system of W (module docstring) for the step's g = 1/(h gamma), leaf to root.
 
-    mass (N+1,): node masses, length, ten, damp (N,): link lengths (m), tensions (N) and drag rates C
-    (1/s, :func:`drag_rates`) at the step's start. Leaves the inverse node masses of W in mu (N+1,)
-    and the floored tensions in dten (N,).
+    mass (N+1,): node masses, length, ten (N,): link lengths (m) and tensions (N), damp: the node drag
+    blocks (:func:`node_drag`), free (N,): 1 for a link without its length constraint (a free tension-only
+    link), all at the step's start; y the state there. Leaves the floored tensions in dten (N,), the unit
+    directions in un (N, 3), and per node b = j + 1 the inverse of its reduced block H_b in hinv (N+1, 3, 3),
+    hu = H_b^-1 u_j (N+1, 3), sinv = 1 / (u_j^T H_b^-1 u_j) (N+1,; 0 where link j has no constraint) and
+    held (N+1,): 1 for the tow point and the rigid bodies' nodes, held in W.
     """
-    n = m.lay.n_links
+    lay = m.lay
+    n = lay.n_links
     tmax = 0.0
     for j in range(n):
         tmax = max(tmax, ten[j])
     floor = 1e-9 * tmax
-    mu[0] = 0.0
-    for b in range(1, n + 1):
-        mu[b] = 1.0 / mass[b]
+    held[:] = 0.0
+    held[0] = 1.0
     for r in range(m.rb_node.shape[0]):
-        mu[m.rb_node[r]] = 0.0
-    val[:] = 0.0
+        held[m.rb_node[r]] = 1.0
+    hmat = hinv  # H_b is reduced in place, then inverted
+    hmat[:, :, :] = 0.0
     for j in range(n):
-        a = m.up[j]
-        s = mu[a] + mu[j + 1]
+        a, b = m.up[j], j + 1
+        k = lay.u + 3 * j
+        inv = 1.0 / math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2)
+        for i in range(3):
+            un[j, i] = y[k + i] * inv
+        mua = 0.0 if held[a] > 0.0 else 1.0 / mass[a]
+        mub = 0.0 if held[b] > 0.0 else 1.0 / mass[b]
+        s = mua + mub
         # a link whose tension stiffness over the step is below 1e-9 of its inertia, T < 1e-9 m l g^2 with m its
         # ends' reduced mass, is slack in W: every term stays finite however slack the line and short the step
-        inertia = length[j] * g * g * (1.0 / s if s > 0.0 else mass[j + 1])
+        inertia = length[j] * g * g * (1.0 / s if s > 0.0 else mass[b])
         tj = max(ten[j], floor, 1e-9 * inertia)
         dten[j] = tj
-        diag[j] = length[j] * g * (g + damp[j]) / tj + mu[a] + mu[j + 1]
-        if a > 0:
-            val[m.pos_parent[j]] = -mu[a]
-    for k in range(m.sib.shape[0]):
-        val[m.sib[k, 2]] = mu[m.up[m.sib[k, 0]]]
-    _factor(m.row_ptr, m.row_idx, m.upd_ptr, m.upd, n, diag, val)
+        kj = tj / length[j]
+        c = DRAG_BLOCK * b
+        for i in range(3):
+            hmat[b, i, i] += g * g * mass[b] + g * damp[c + i] + kj
+            hmat[a, i, i] += kj
+        hmat[b, 0, 1] += g * damp[c + 3]
+        hmat[b, 0, 2] += g * damp[c + 4]
+        hmat[b, 1, 2] += g * damp[c + 5]
+    for j in range(n - 1, -1, -1):
+        a, b = m.up[j], j + 1
+        sinv[b] = 0.0
+        if held[b] > 0.0:  # X_b is known: link j keeps only its stiffness on node a
+            continue
+        h = hmat[b]
+        h[1, 0], h[2, 0], h[2, 1] = h[0, 1], h[0, 2], h[1, 2]
+        _inverse3(h)
+        u0, u1, u2 = un[j, 0], un[j, 1], un[j, 2]
+        for i in range(3):
+            hu[b, i] = h[i, 0] * u0 + h[i, 1] * u1 + h[i, 2] * u2
+        if free[j] == 0.0:
+            sinv[b] = 1.0 / (u0 * hu[b, 0] + u1 * hu[b, 1] + u2 * hu[b, 2])
+        if held[a] > 0.0:
+            continue
+        kj = dten[j] / length[j]
+        si = sinv[b]
+        for p in range(3):  # H_a -= C^T D^-1 C: the subtree below a, eliminated with link j's constraint
+            for q in range(p, 3):
+                d = kj * kj * (h[p, q] - hu[b, p] * hu[b, q] * si)
+                d += (kj * (hu[b, p] * un[j, q] + un[j, p] * hu[b, q]) - un[j, p] * un[j, q]) * si
+                hmat[a, p, q] -= d
+
+
+@njit(cache=True)
+def _inverse3(h):
+    """Invert the symmetric 3x3 matrix h in place (cofactors)."""
+    c00 = h[1, 1] * h[2, 2] - h[1, 2] * h[1, 2]
+    c01 = h[0, 2] * h[1, 2] - h[0, 1] * h[2, 2]
+    c02 = h[0, 1] * h[1, 2] - h[0, 2] * h[1, 1]
+    c11 = h[0, 0] * h[2, 2] - h[0, 2] * h[0, 2]
+    c12 = h[0, 1] * h[0, 2] - h[0, 0] * h[1, 2]
+    c22 = h[0, 0] * h[1, 1] - h[0, 1] * h[0, 1]
+    d = 1.0 / (h[0, 0] * c00 + h[0, 1] * c01 + h[0, 2] * c02)
+    h[0, 0], h[1, 1], h[2, 2] = c00 * d, c11 * d, c22 * d
+    h[0, 1] = h[1, 0] = c01 * d
+    h[0, 2] = h[2, 0] = c02 * d
+    h[1, 2] = h[2, 1] = c12 * d
 
 
 @inner
-def w_solve(m, g, length, mu, dten, diag, val, r, x, fnode, z):
-    """x = (g I - J_W)^-1 r for one stage (r, x: (lay.size,)); fnode (N+1, 3), z (N, 3) scratch."""
+def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xnode):
+    """x = W^-1 r for one stage (r, x: (lay.size,)) on the factors of :func:`w_matrix`; fnode, xnode (N+1, 3)
+    scratch (the node right-hand sides F and the node velocity increments X)."""
     lay = m.lay
     n = lay.n_links
-    fnode[:, :] = 0.0
-    for j in range(n):  # S D r_u through node sums: G0^T, M^-1, G0
+    for i in range(3):
+        xnode[0, i] = 0.0
+        fnode[0, i] = 0.0
+    for j in range(n):  # path sums B r_w (held in xnode), then F = g M B r_w - G0^T D r_u
+        a, b = m.up[j], j + 1
+        for i in range(3):
+            xnode[b, i] = xnode[a, i] + length[j] * r[lay.w + 3 * j + i]
+            fnode[b, i] = g * mass[b] * xnode[b, i]
+    for j in range(n):
         a, b = m.up[j], j + 1
         for i in range(3):
             v = dten[j] * r[lay.u + 3 * j + i]
-            fnode[b, i] += v
-            fnode[a, i] -= v
+            fnode[b, i] -= v
+            fnode[a, i] += v
+    for j in range(n - 1, -1, -1):  # leaf to root: F_a += k p + u q, or k X_b for a held node b
+        a, b = m.up[j], j + 1
+        if held[a] > 0.0:
+            continue
+        kj = dten[j] / length[j]
+        if held[b] > 0.0:
+            for i in range(3):
+                fnode[a, i] += kj * xnode[b, i] / g
+            continue
+        u0, u1, u2 = un[j, 0], un[j, 1], un[j, 2]
+        c = length[j] * (u0 * r[lay.w + 3 * j] + u1 * r[lay.w + 3 * j + 1] + u2 * r[lay.w + 3 * j + 2]) / g
+        _block(hinv[b], hu[b], sinv[b], un[j], fnode[b], c, kj, fnode[a])
+    for j in range(n):  # root to leaf: X_b = D^-1 (F_b + k X_a, c + u.X_a), or B r_w / g for a held node b
+        a, b = m.up[j], j + 1
+        if held[b] > 0.0:
+            for i in range(3):
+                xnode[b, i] /= g
+            continue
+        kj = dten[j] / length[j]
+        xa0, xa1, xa2 = xnode[a, 0], xnode[a, 1], xnode[a, 2]
+        f0, f1, f2 = fnode[b, 0] + kj * xa0, fnode[b, 1] + kj * xa1, fnode[b, 2] + kj * xa2
+        u0, u1, u2 = un[j, 0], un[j, 1], un[j, 2]
+        c = length[j] * (u0 * r[lay.w + 3 * j] + u1 * r[lay.w + 3 * j + 1] + u2 * r[lay.w + 3 * j + 2]) / g
+        c += u0 * xa0 + u1 * xa1 + u2 * xa2
+        hb, hv = hinv[b], hu[b]
+        lam = (c - (hv[0] * f0 + hv[1] * f1 + hv[2] * f2)) * sinv[b]
+        for i in range(3):
+            xnode[b, i] = hb[i, 0] * f0 + hb[i, 1] * f1 + hb[i, 2] * f2 + hv[i] * lam
     for j in range(n):
         a, b = m.up[j], j + 1
+        inv = 1.0 / length[j]
         for i in range(3):
-            z[j, i] = length[j] * g * r[lay.w + 3 * j + i] - (mu[b] * fnode[b, i] - mu[a] * fnode[a, i])
-    _solve3(m.row_ptr, m.row_idx, n, diag, val, z)
-    for j in range(n):
-        for i in range(3):
-            xw = z[j, i] / dten[j]
+            xw = (xnode[b, i] - xnode[a, i]) * inv
             x[lay.w + 3 * j + i] = xw
             x[lay.u + 3 * j + i] = (r[lay.u + 3 * j + i] + xw) / g
     for i in range(lay.q, r.shape[0]):
         x[i] = r[i] / g
+
+
+@njit(cache=True, inline="always")
+def _block(hb, hv, si, u, f, c, k, fa):
+    """Eliminate one node's block (X_b and its link's multiplier) into its parent's right-hand side fa (3,):
+    p = H^-1 f + hu (c - hu.f) / s, q = (hu.f - c) / s, fa += k p + u q."""
+    hf = hv[0] * f[0] + hv[1] * f[1] + hv[2] * f[2]
+    q = (hf - c) * si
+    for i in range(3):
+        p = hb[i, 0] * f[0] + hb[i, 1] * f[1] + hb[i, 2] * f[2] - hv[i] * q
+        fa[i] += k * p + u[i] * q
 
 
 @njit(cache=True)
@@ -289,12 +392,17 @@ def _remesh_due(y, m):
 
 
 @inner
-def _records(m, wk, mem, kappa, vf):
-    """Keep the W matrix's inputs from the evaluation just made (wk) in mem (:data:`Memory`)."""
+def _records(m, wk, mem, vf):
+    """Keep the W matrix's inputs from the evaluation just made (wk) in mem (:data:`Memory`): node masses,
+    link lengths and tensions, the node drag blocks (:func:`node_drag`) and, after them, 1 for each free link."""
+    n = m.lay.n_links
     mem.mass[:] = wk.mass
     mem.length[:] = wk.length
-    mem.ten[:] = wk.t[: m.lay.n_links]
-    drag_rates(m, wk, kappa, mem.damp, vf)
+    mem.ten[:] = wk.t[:n]
+    node_drag(m, wk, mem.damp, vf)
+    k = DRAG_BLOCK * (n + 1)
+    for j in range(n):
+        mem.damp[k + j] = 1.0 if m.lay.n_slack > 0 and wk.known[j] > 0.0 else 0.0
 
 
 @inner
@@ -334,14 +442,17 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     r = np.empty(ny)
     ytmp = np.empty(ny)
     ynew = np.empty(ny)
-    kappa = np.empty(lay.n_links + 1)
     vf = np.empty(3)
-    mu = np.empty(lay.n_links + 1)
-    dten = np.empty(lay.n_links)
-    diag = np.empty(lay.n_links)
-    val = np.empty(wk.val.shape[0])
-    fnode = np.empty((lay.n_links + 1, 3))
-    z = np.empty((lay.n_links, 3))
+    nl = lay.n_links
+    free = mem.damp[DRAG_BLOCK * (nl + 1) :]
+    dten = np.empty(nl)
+    un = np.empty((nl, 3))
+    hinv = np.empty((nl + 1, 3, 3))
+    hu = np.empty((nl + 1, 3))
+    sinv = np.empty(nl + 1)
+    held = np.empty(nl + 1)
+    fnode = np.empty((nl + 1, 3))
+    xnode = np.empty((nl + 1, 3))
     n_out = t_out.shape[0]
     i_out = 0
     if sc[MEM_STEP] > 0.0:  # outputs inside the step the last call ended with
@@ -374,7 +485,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         if not have_f0:
             evaluate(t, y, f0, m, dr, wk)
             stats[STAT_RHS] += 1
-            _records(m, wk, mem, kappa, vf)
+            _records(m, wk, mem, vf)
             have_f0 = True
         while ist < stops.shape[0] and stops[ist] <= t:
             ist += 1
@@ -395,7 +506,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
         t_lim = t_end - 1e-12 * max(1.0, abs(t_end)) if t_end < math.inf else math.inf
         g = 1.0 / (hs * GAMMA)
-        w_matrix(m, mem.mass, mem.length, mem.ten, mem.damp, g, mu, dten, diag, val)
+        w_matrix(m, y, mem.mass, mem.length, mem.ten, mem.damp, g, free, dten, un, hinv, hu, sinv, held)
         for st in range(4):
             if st == 0:
                 r[:] = f0
@@ -411,7 +522,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
                     for q in range(st):
                         acc += W_C[st, q] / hs * stage[q, i]
                     r[i] = acc
-            w_solve(m, g, mem.length, mu, dten, diag, val, r, stage[st], fnode, z)
+            w_solve(m, g, mem.mass, mem.length, dten, un, hinv, hu, sinv, held, r, stage[st], fnode, xnode)
         stats[STAT_RHS] += 3
         sc[MEM_WK] = 0.0
         err = 0.0
@@ -439,7 +550,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         t_new = t_end if last else (t_snap if snap else t + hs)
         evaluate(t_new, ynew, f1, m, dr, wk)  # the next step's first stage, and the interpolant's end slope
         stats[STAT_RHS] += 1
-        _records(m, wk, mem, kappa, vf)
+        _records(m, wk, mem, vf)
         changed = lay.n_slack > 0 and after_step_inner(t_new, hs, ynew, m, wk)
         sc[MEM_WK] = 0.0 if lay.n_slack > 0 else 1.0  # wk holds the evaluation of the step's end
         mem.ya[:] = y  # the step, for outputs inside it (this call's, or the next call's)
