@@ -291,25 +291,28 @@ def _inverse3(h):
 
 
 @inner
-def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xnode):
-    """x = W^-1 r for one stage (r, x: (lay.size,)) on the factors of :func:`w_matrix`; fnode, xnode (N+1, 3)
-    scratch (the node right-hand sides F and the node velocity increments X)."""
+def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xnode, cvec):
+    """x = W^-1 r for one stage (r, x: (lay.size,)) on the factors of :func:`w_matrix`; fnode, xnode (N+1, 3),
+    cvec (N,) scratch (the node right-hand sides F, the node velocity increments X, the constraints' G B r_w / g)."""
     lay = m.lay
     n = lay.n_links
     for i in range(3):
         xnode[0, i] = 0.0
         fnode[0, i] = 0.0
-    for j in range(n):  # path sums B r_w (held in xnode), then F = g M B r_w - G0^T D r_u
+    for j in range(n):  # path sums B r_w (held in xnode), F = g M B r_w - G0^T D r_u, and G B r_w / g
         a, b = m.up[j], j + 1
+        kw, ku = lay.w + 3 * j, lay.u + 3 * j
+        lj, tj, gm = length[j], dten[j], g * mass[b]
+        c = 0.0
         for i in range(3):
-            xnode[b, i] = xnode[a, i] + length[j] * r[lay.w + 3 * j + i]
-            fnode[b, i] = g * mass[b] * xnode[b, i]
-    for j in range(n):
-        a, b = m.up[j], j + 1
-        for i in range(3):
-            v = dten[j] * r[lay.u + 3 * j + i]
-            fnode[b, i] -= v
-            fnode[a, i] += v
+            rw = r[kw + i]
+            c += un[j, i] * rw
+            v = xnode[a, i] + lj * rw
+            xnode[b, i] = v
+            d = tj * r[ku + i]
+            fnode[b, i] = gm * v - d
+            fnode[a, i] += d
+        cvec[j] = lj * c / g
     for j in range(n - 1, -1, -1):  # leaf to root: F_a += k p + u q, or k X_b for a held node b
         a, b = m.up[j], j + 1
         if held[a] > 0.0:
@@ -319,32 +322,27 @@ def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xno
             for i in range(3):
                 fnode[a, i] += kj * xnode[b, i] / g
             continue
-        u0, u1, u2 = un[j, 0], un[j, 1], un[j, 2]
-        c = length[j] * (u0 * r[lay.w + 3 * j] + u1 * r[lay.w + 3 * j + 1] + u2 * r[lay.w + 3 * j + 2]) / g
-        _block(hinv[b], hu[b], sinv[b], un[j], fnode[b], c, kj, fnode[a])
+        _block(hinv[b], hu[b], sinv[b], un[j], fnode[b], cvec[j], kj, fnode[a])
     for j in range(n):  # root to leaf: X_b = D^-1 (F_b + k X_a, c + u.X_a), or B r_w / g for a held node b
         a, b = m.up[j], j + 1
-        if held[b] > 0.0:
-            for i in range(3):
-                xnode[b, i] /= g
-            continue
-        kj = dten[j] / length[j]
+        kw, ku = lay.w + 3 * j, lay.u + 3 * j
         xa0, xa1, xa2 = xnode[a, 0], xnode[a, 1], xnode[a, 2]
-        f0, f1, f2 = fnode[b, 0] + kj * xa0, fnode[b, 1] + kj * xa1, fnode[b, 2] + kj * xa2
-        u0, u1, u2 = un[j, 0], un[j, 1], un[j, 2]
-        c = length[j] * (u0 * r[lay.w + 3 * j] + u1 * r[lay.w + 3 * j + 1] + u2 * r[lay.w + 3 * j + 2]) / g
-        c += u0 * xa0 + u1 * xa1 + u2 * xa2
-        hb, hv = hinv[b], hu[b]
-        lam = (c - (hv[0] * f0 + hv[1] * f1 + hv[2] * f2)) * sinv[b]
-        for i in range(3):
-            xnode[b, i] = hb[i, 0] * f0 + hb[i, 1] * f1 + hb[i, 2] * f2 + hv[i] * lam
-    for j in range(n):
-        a, b = m.up[j], j + 1
-        inv = 1.0 / length[j]
-        for i in range(3):
-            xw = (xnode[b, i] - xnode[a, i]) * inv
-            x[lay.w + 3 * j + i] = xw
-            x[lay.u + 3 * j + i] = (r[lay.u + 3 * j + i] + xw) / g
+        if held[b] > 0.0:
+            x0, x1, x2 = xnode[b, 0] / g, xnode[b, 1] / g, xnode[b, 2] / g
+        else:
+            kj = dten[j] / length[j]
+            f0, f1, f2 = fnode[b, 0] + kj * xa0, fnode[b, 1] + kj * xa1, fnode[b, 2] + kj * xa2
+            c = cvec[j] + un[j, 0] * xa0 + un[j, 1] * xa1 + un[j, 2] * xa2
+            hb, hv = hinv[b], hu[b]
+            lam = (c - (hv[0] * f0 + hv[1] * f1 + hv[2] * f2)) * sinv[b]
+            x0 = hb[0, 0] * f0 + hb[0, 1] * f1 + hb[0, 2] * f2 + hv[0] * lam
+            x1 = hb[1, 0] * f0 + hb[1, 1] * f1 + hb[1, 2] * f2 + hv[1] * lam
+            x2 = hb[2, 0] * f0 + hb[2, 1] * f1 + hb[2, 2] * f2 + hv[2] * lam
+        xnode[b, 0], xnode[b, 1], xnode[b, 2] = x0, x1, x2
+        inv = 1.0 / length[j]  # x_w = B^-1 X, x_u = (r_u + x_w) / g
+        xw0, xw1, xw2 = (x0 - xa0) * inv, (x1 - xa1) * inv, (x2 - xa2) * inv
+        x[kw], x[kw + 1], x[kw + 2] = xw0, xw1, xw2
+        x[ku], x[ku + 1], x[ku + 2] = (r[ku] + xw0) / g, (r[ku + 1] + xw1) / g, (r[ku + 2] + xw2) / g
     for i in range(lay.q, r.shape[0]):
         x[i] = r[i] / g
 
@@ -453,6 +451,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     held = np.empty(nl + 1)
     fnode = np.empty((nl + 1, 3))
     xnode = np.empty((nl + 1, 3))
+    cvec = np.empty(nl)
     n_out = t_out.shape[0]
     i_out = 0
     if sc[MEM_STEP] > 0.0:  # outputs inside the step the last call ended with
@@ -522,7 +521,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
                     for q in range(st):
                         acc += W_C[st, q] / hs * stage[q, i]
                     r[i] = acc
-            w_solve(m, g, mem.mass, mem.length, dten, un, hinv, hu, sinv, held, r, stage[st], fnode, xnode)
+            w_solve(m, g, mem.mass, mem.length, dten, un, hinv, hu, sinv, held, r, stage[st], fnode, xnode, cvec)
         stats[STAT_RHS] += 3
         sc[MEM_WK] = 0.0
         err = 0.0
