@@ -140,7 +140,11 @@ def select_stepper(
     most one output interval: its outputs come from a cubic interpolant whose error over a longer step
     (stiff components in the end slopes) exceeds the step's own (measured on the 40-link heave case at
     rtol 1e-4: tow-tension second differences 70 N against 8 N with steps up to 0.3 s, 9.5 N capped at
-    the 0.1 s output interval, for 10 % more steps)."""
+    the 0.1 s output interval, for 10 % more steps). With W's node-drag coupling the method's own error
+    bounds the step too: on the 500 m / 40-link duel (benchmarks/bench_duel.py, rtol 1e-3) steps of 0.2 s
+    ending at every other output gave a tow-tension error of 0.98 % (302 steps, 1810 right-hand sides, an
+    output inside a step costing its sample's evaluation) and 0.3 s steps 3.7 %, against 0.15 % at the
+    0.1 s cap (602 steps, 2410)."""
     if name in IMPLICIT_METHODS:
         return advance_implicit, implicit_method(rtol, atol, min(max_step, output_interval))
     return advance, TABLEAUS[name].method(rtol, atol, max_step)
