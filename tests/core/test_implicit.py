@@ -191,11 +191,12 @@ def test_feed_payout_lowering_tension_exact() -> None:
 
 def test_heave_case_agrees_with_dopri5() -> None:
     """Self-consistency: the 200 m towed body in 1 m / 6 s heave, 40 links, 30 s from its steady state:
-    ros34pw2 at rtol = atol = 1e-4 against dopri5 at 1e-9. Tow tension within 1.5 % of the peak at
-    every output (measured 0.74 %), peak within 0.6 % (measured 0.30 %), body depth within 0.2 m of its
-    85 m (measured 9.5 cm), in fewer steps than dopri5 at rtol 1e-6 (measured 314 against 601 with the
-    cable's default added mass Can = 1, which slows the fastest link modes and so helps dopri5 most; 359
-    against 779 without it): at most 0.6 of them."""
+    ros34pw2 at rtol = atol = 1e-4 against dopri5 at 1e-9. Tow tension within 0.08 % of the peak at
+    every output (measured 0.026 %), peak within 0.006 % (measured 0.002 %), body depth within 12 mm of its
+    85 m (measured 4.0 mm), in fewer steps than dopri5 at rtol 1e-6 (measured 302 against 601 with the
+    cable's default added mass Can = 1, which slows the fastest link modes and so helps dopri5 most):
+    at most 0.6 of them. Before W had the node-drag coupling (tocabs.core.implicit) the errors were
+    0.74 %, 0.30 % and 9.5 cm in 314 steps, within the bounds 1.5 %, 0.6 % and 0.2 m this test then had."""
     system = heave_system(40)
     start = tocabs.steady_state(system).initial_state
     ref = tocabs.simulate(system, initial=start, rtol=1e-9, atol=1e-9).dataset
@@ -204,9 +205,9 @@ def test_heave_case_agrees_with_dopri5() -> None:
     assert run.ok, run.status
     ds = run.dataset
     peak = float(ref.tow_tension.max())
-    assert np.max(np.abs(ds.tow_tension.values - ref.tow_tension.values)) < 0.015 * peak
-    assert abs(float(ds.tow_tension.max()) - peak) < 0.006 * peak
-    assert np.max(np.abs(ds.body_depth.values - ref.body_depth.values)) < 0.2
+    assert np.max(np.abs(ds.tow_tension.values - ref.tow_tension.values)) < 8e-4 * peak
+    assert abs(float(ds.tow_tension.max()) - peak) < 6e-5 * peak
+    assert np.max(np.abs(ds.body_depth.values - ref.body_depth.values)) < 0.012
     assert run.stats["n_steps"] < 0.6 * explicit.stats["n_steps"]
 
 
@@ -233,8 +234,9 @@ def test_paper_example_agrees_with_dopri5() -> None:
 
 def test_heave_harmonic_is_smooth() -> None:
     """The interpolated outputs carry no step-to-step jitter: the tow tension of the 40-link heave case
-    at rtol 1e-4 has second differences within 1.5x those of the dopri5 reference (measured 9.5 N
-    against 7.9 N; 70 N when steps were not capped at the output interval)."""
+    at rtol 1e-4 has second differences within 1.5x those of the dopri5 reference (measured 7.96 N
+    against 7.92 N; 9.5 N before W had the node-drag coupling, 70 N when steps were not capped at the
+    output interval)."""
     system = heave_system(40)
     start = tocabs.steady_state(system).initial_state
     ref = tocabs.simulate(system, initial=start, rtol=1e-9, atol=1e-9).dataset.tow_tension.values
@@ -271,9 +273,10 @@ def slack_drop() -> tuple[System, InitialState]:
 def test_drop_on_a_slack_rope_agrees_with_dopri5() -> None:
     """Self-consistency, every link slack for 0.4 s: the body's depth with ros34pw2 (its default rtol 1e-6,
     and with steps of at most 2e-4 s) against dopri5 at rtol 1e-9, within 2.5e-6 m at every output
-    (measured 7.8e-7 and 4.4e-7 m), its penetration into the seabed (7.55 mm, the contact damper's m v / C)
-    within 0.1 % (measured 1.3e-4 and 1e-5). Before W's tension floor was tied to the links' inertia
-    (1e-300 N when every link is slack) the stage solves lost the link rates' update: 10.4 and 10.8 mm."""
+    (measured 4.1e-7 and 4.9e-7 m; 7.8e-7 and 4.4e-7 before W had the node-drag coupling), its penetration
+    into the seabed (7.55 mm, the contact damper's m v / C) within 0.1 % (measured 5.4e-5 and 6.5e-5).
+    Before W's tension floor was tied to the links' inertia (1e-300 N when every link is slack) the stage
+    solves lost the link rates' update: 10.4 and 10.8 mm."""
     system, initial = slack_drop()
     opts = dict(duration=0.7, output_interval=0.005, initial=initial)
     ref = tocabs.simulate(system, rtol=1e-9, atol=1e-9, **opts).dataset.body_depth.values[:, 0]
