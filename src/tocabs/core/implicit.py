@@ -210,15 +210,16 @@ def node_drag(m, wk, damp, vf):
 
 
 @inner
-def w_matrix(m, y, mass, length, ten, damp, g, free, dten, un, hinv, hu, sinv, held):
+def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, hinv, hu, sinv, held):
     """Factor the stage system of W (module docstring) for the step's g = 1/(h gamma), leaf to root.
 
     mass (N+1,): node masses, length, ten (N,): link lengths (m) and tensions (N), damp: the node drag
     blocks (:func:`node_drag`), free (N,): 1 for a link without its length constraint (a free tension-only
-    link), all at the step's start; y the state there. Leaves the floored tensions in dten (N,), the unit
-    directions in un (N, 3), and per node b = j + 1 the inverse of its reduced block H_b in hinv (N+1, 3, 3),
-    hu = H_b^-1 u_j (N+1, 3), sinv = 1 / (u_j^T H_b^-1 u_j) (N+1,; 0 where link j has no constraint) and
-    held (N+1,): 1 for the tow point and the rigid bodies' nodes, held in W.
+    link), all at the step's start; y the state there. Leaves the floored tensions in dten (N,), 1 / l and
+    the stiffness T / l in lk (N, 2), the unit directions in un (N, 3), and per node b = j + 1 the inverse of
+    its reduced block H_b in hinv (N+1, 3, 3), hu = H_b^-1 u_j (N+1, 3), sinv = 1 / (u_j^T H_b^-1 u_j) (N+1,;
+    0 where link j has no constraint) and held (N+1,): 1 for the tow point and the rigid bodies' nodes,
+    held in W.
     """
     lay = m.lay
     n = lay.n_links
@@ -246,7 +247,9 @@ def w_matrix(m, y, mass, length, ten, damp, g, free, dten, un, hinv, hu, sinv, h
         inertia = length[j] * g * g * (1.0 / s if s > 0.0 else mass[b])
         tj = max(ten[j], floor, 1e-9 * inertia)
         dten[j] = tj
-        kj = tj / length[j]
+        lk[j, 0] = 1.0 / length[j]
+        kj = tj * lk[j, 0]
+        lk[j, 1] = kj
         c = DRAG_BLOCK * b
         for i in range(3):
             hmat[b, i, i] += g * g * mass[b] + g * damp[c + i] + kj
@@ -269,7 +272,7 @@ def w_matrix(m, y, mass, length, ten, damp, g, free, dten, un, hinv, hu, sinv, h
             sinv[b] = 1.0 / (u0 * hu[b, 0] + u1 * hu[b, 1] + u2 * hu[b, 2])
         if held[a] > 0.0:
             continue
-        kj = dten[j] / length[j]
+        kj = lk[j, 1]
         si = sinv[b]
         for p in range(3):  # H_a -= C^T D^-1 C: the subtree below a, eliminated with link j's constraint
             for q in range(p, 3):
@@ -295,11 +298,12 @@ def _inverse3(h):
 
 
 @inner
-def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xnode, cvec):
+def w_solve(m, g, mass, length, dten, lk, un, hinv, hu, sinv, held, r, x, fnode, xnode, cvec):
     """x = W^-1 r for one stage (r, x: (lay.size,)) on the factors of :func:`w_matrix`; fnode, xnode (N+1, 3),
     cvec (N,) scratch (the node right-hand sides F, the node velocity increments X, the constraints' G B r_w / g)."""
     lay = m.lay
     n = lay.n_links
+    gi = 1.0 / g
     for i in range(3):
         xnode[0, i] = 0.0
         fnode[0, i] = 0.0
@@ -316,15 +320,15 @@ def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xno
             d = tj * r[ku + i]
             fnode[b, i] = gm * v - d
             fnode[a, i] += d
-        cvec[j] = lj * c / g
+        cvec[j] = lj * c * gi
     for j in range(n - 1, -1, -1):  # leaf to root: F_a += k p + u q, or k X_b for a held node b
         a, b = m.up[j], j + 1
         if held[a] > 0.0:
             continue
-        kj = dten[j] / length[j]
+        kj = lk[j, 1]
         if held[b] > 0.0:
             for i in range(3):
-                fnode[a, i] += kj * xnode[b, i] / g
+                fnode[a, i] += kj * xnode[b, i] * gi
             continue
         _block(hinv[b], hu[b], sinv[b], un[j], fnode[b], cvec[j], kj, fnode[a])
     for j in range(n):  # root to leaf: X_b = D^-1 (F_b + k X_a, c + u.X_a), or B r_w / g for a held node b
@@ -332,9 +336,9 @@ def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xno
         kw, ku = lay.w + 3 * j, lay.u + 3 * j
         xa0, xa1, xa2 = xnode[a, 0], xnode[a, 1], xnode[a, 2]
         if held[b] > 0.0:
-            x0, x1, x2 = xnode[b, 0] / g, xnode[b, 1] / g, xnode[b, 2] / g
+            x0, x1, x2 = xnode[b, 0] * gi, xnode[b, 1] * gi, xnode[b, 2] * gi
         else:
-            kj = dten[j] / length[j]
+            kj = lk[j, 1]
             f0, f1, f2 = fnode[b, 0] + kj * xa0, fnode[b, 1] + kj * xa1, fnode[b, 2] + kj * xa2
             c = cvec[j] + un[j, 0] * xa0 + un[j, 1] * xa1 + un[j, 2] * xa2
             hb, hv = hinv[b], hu[b]
@@ -343,12 +347,12 @@ def w_solve(m, g, mass, length, dten, un, hinv, hu, sinv, held, r, x, fnode, xno
             x1 = hb[1, 0] * f0 + hb[1, 1] * f1 + hb[1, 2] * f2 + hv[1] * lam
             x2 = hb[2, 0] * f0 + hb[2, 1] * f1 + hb[2, 2] * f2 + hv[2] * lam
         xnode[b, 0], xnode[b, 1], xnode[b, 2] = x0, x1, x2
-        inv = 1.0 / length[j]  # x_w = B^-1 X, x_u = (r_u + x_w) / g
+        inv = lk[j, 0]  # x_w = B^-1 X, x_u = (r_u + x_w) / g
         xw0, xw1, xw2 = (x0 - xa0) * inv, (x1 - xa1) * inv, (x2 - xa2) * inv
         x[kw], x[kw + 1], x[kw + 2] = xw0, xw1, xw2
-        x[ku], x[ku + 1], x[ku + 2] = (r[ku] + xw0) / g, (r[ku + 1] + xw1) / g, (r[ku + 2] + xw2) / g
+        x[ku], x[ku + 1], x[ku + 2] = (r[ku] + xw0) * gi, (r[ku + 1] + xw1) * gi, (r[ku + 2] + xw2) * gi
     for i in range(lay.q, r.shape[0]):
-        x[i] = r[i] / g
+        x[i] = r[i] * gi
 
 
 @njit(cache=True, inline="always")
@@ -448,6 +452,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     nl = lay.n_links
     free = mem.damp[DRAG_BLOCK * (nl + 1) :]
     dten = np.empty(nl)
+    lk = np.empty((nl, 2))
     un = np.empty((nl, 3))
     hinv = np.empty((nl + 1, 3, 3))
     hu = np.empty((nl + 1, 3))
@@ -509,7 +514,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
         t_lim = t_end - 1e-12 * max(1.0, abs(t_end)) if t_end < math.inf else math.inf
         g = 1.0 / (hs * GAMMA)
-        w_matrix(m, y, mem.mass, mem.length, mem.ten, mem.damp, g, free, dten, un, hinv, hu, sinv, held)
+        w_matrix(m, y, mem.mass, mem.length, mem.ten, mem.damp, g, free, dten, lk, un, hinv, hu, sinv, held)
         for st in range(4):
             if st == 0:
                 r[:] = f0
@@ -525,7 +530,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
                     for q in range(st):
                         acc += W_C[st, q] / hs * stage[q, i]
                     r[i] = acc
-            w_solve(m, g, mem.mass, mem.length, dten, un, hinv, hu, sinv, held, r, stage[st], fnode, xnode, cvec)
+            w_solve(m, g, mem.mass, mem.length, dten, lk, un, hinv, hu, sinv, held, r, stage[st], fnode, xnode, cvec)
         stats[STAT_RHS] += 3
         sc[MEM_WK] = 0.0
         err = 0.0
