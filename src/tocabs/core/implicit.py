@@ -210,16 +210,17 @@ def node_drag(m, wk, damp, vf):
 
 
 @inner
-def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, hinv, hu, sinv, held):
+def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, pmat, pvec, emat, evec, held):
     """Factor the stage system of W (module docstring) for the step's g = 1/(h gamma), leaf to root.
 
     mass (N+1,): node masses, length, ten (N,): link lengths (m) and tensions (N), damp: the node drag
     blocks (:func:`node_drag`), free (N,): 1 for a link without its length constraint (a free tension-only
     link), all at the step's start; y the state there. Leaves the floored tensions in dten (N,), 1 / l and
-    the stiffness T / l in lk (N, 2), the unit directions in un (N, 3), and per node b = j + 1 the inverse of
-    its reduced block H_b in hinv (N+1, 3, 3), hu = H_b^-1 u_j (N+1, 3), sinv = 1 / (u_j^T H_b^-1 u_j) (N+1,;
-    0 where link j has no constraint) and held (N+1,): 1 for the tow point and the rigid bodies' nodes,
-    held in W.
+    the stiffness T / l in lk (N, 2), the unit directions in un (N, 3), held (N+1,): 1 for the tow point and
+    the rigid bodies' nodes, held in W, and per node b = j + 1, with H its reduced block, h = H^-1 u_j and
+    s = u_j^T h (1 / s = 0 where link j has no constraint), k = T_j / l_j, v = (u_j - k h) / s: the back
+    substitution's X_b = P f + p c in pmat = H^-1 - h h^T / s (N+1, 3, 3) and pvec = h / s (N+1, 3), and the
+    elimination's F_a += E f - v c in emat = k H^-1 + v h^T (N+1, 3, 3) and evec = v (N+1, 3).
     """
     lay = m.lay
     n = lay.n_links
@@ -231,7 +232,7 @@ def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, hinv, hu, sin
     held[0] = 1.0
     for r in range(m.rb_node.shape[0]):
         held[m.rb_node[r]] = 1.0
-    hmat = hinv  # H_b is reduced in place, then inverted
+    hmat = pmat  # H_b is reduced in place, then replaced by P
     hmat[:, :, :] = 0.0
     for j in range(n):
         a, b = m.up[j], j + 1
@@ -259,26 +260,34 @@ def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, hinv, hu, sin
         hmat[b, 1, 2] += g * damp[c + 5]
     for j in range(n - 1, -1, -1):
         a, b = m.up[j], j + 1
-        sinv[b] = 0.0
         if held[b] > 0.0:  # X_b is known: link j keeps only its stiffness on node a
             continue
         h = hmat[b]
         h[1, 0], h[2, 0], h[2, 1] = h[0, 1], h[0, 2], h[1, 2]
         _inverse3(h)
         u0, u1, u2 = un[j, 0], un[j, 1], un[j, 2]
+        hv = pvec[b]
         for i in range(3):
-            hu[b, i] = h[i, 0] * u0 + h[i, 1] * u1 + h[i, 2] * u2
-        if free[j] == 0.0:
-            sinv[b] = 1.0 / (u0 * hu[b, 0] + u1 * hu[b, 1] + u2 * hu[b, 2])
-        if held[a] > 0.0:
-            continue
+            hv[i] = h[i, 0] * u0 + h[i, 1] * u1 + h[i, 2] * u2
+        si = 1.0 / (u0 * hv[0] + u1 * hv[1] + u2 * hv[2]) if free[j] == 0.0 else 0.0
         kj = lk[j, 1]
-        si = sinv[b]
-        for p in range(3):  # H_a -= C^T D^-1 C: the subtree below a, eliminated with link j's constraint
-            for q in range(p, 3):
-                d = kj * kj * (h[p, q] - hu[b, p] * hu[b, q] * si)
-                d += (kj * (hu[b, p] * un[j, q] + un[j, p] * hu[b, q]) - un[j, p] * un[j, q]) * si
-                hmat[a, p, q] -= d
+        if held[a] == 0.0:
+            for p in range(3):  # H_a -= C^T D^-1 C: the subtree below a, eliminated with link j's constraint
+                for q in range(p, 3):
+                    d = kj * kj * (h[p, q] - hv[p] * hv[q] * si)
+                    d += (kj * (hv[p] * un[j, q] + un[j, p] * hv[q]) - un[j, p] * un[j, q]) * si
+                    hmat[a, p, q] -= d
+        ev = evec[b]
+        for i in range(3):
+            ev[i] = (un[j, i] - kj * hv[i]) * si
+        for p in range(3):
+            for q in range(3):
+                emat[b, p, q] = kj * h[p, q] + ev[p] * hv[q]
+        for p in range(3):
+            for q in range(3):
+                h[p, q] -= hv[p] * hv[q] * si
+        for i in range(3):
+            hv[i] *= si
 
 
 @njit(cache=True)
@@ -298,7 +307,7 @@ def _inverse3(h):
 
 
 @inner
-def w_solve(m, g, mass, length, dten, lk, un, hinv, hu, sinv, held, r, x, fnode, xnode, cvec):
+def w_solve(m, g, mass, length, dten, lk, un, pmat, pvec, emat, evec, held, r, x, fnode, xnode, cvec):
     """x = W^-1 r for one stage (r, x: (lay.size,)) on the factors of :func:`w_matrix`; fnode, xnode (N+1, 3),
     cvec (N,) scratch (the node right-hand sides F, the node velocity increments X, the constraints' G B r_w / g)."""
     lay = m.lay
@@ -321,7 +330,7 @@ def w_solve(m, g, mass, length, dten, lk, un, hinv, hu, sinv, held, r, x, fnode,
             fnode[b, i] = gm * v - d
             fnode[a, i] += d
         cvec[j] = lj * c * gi
-    for j in range(n - 1, -1, -1):  # leaf to root: F_a += k p + u q, or k X_b for a held node b
+    for j in range(n - 1, -1, -1):  # leaf to root: F_a += E F_b - v c, or k X_b for a held node b
         a, b = m.up[j], j + 1
         if held[a] > 0.0:
             continue
@@ -330,8 +339,11 @@ def w_solve(m, g, mass, length, dten, lk, un, hinv, hu, sinv, held, r, x, fnode,
             for i in range(3):
                 fnode[a, i] += kj * xnode[b, i] * gi
             continue
-        _block(hinv[b], hu[b], sinv[b], un[j], fnode[b], cvec[j], kj, fnode[a])
-    for j in range(n):  # root to leaf: X_b = D^-1 (F_b + k X_a, c + u.X_a), or B r_w / g for a held node b
+        e, ev, c = emat[b], evec[b], cvec[j]
+        f0, f1, f2 = fnode[b, 0], fnode[b, 1], fnode[b, 2]
+        for i in range(3):
+            fnode[a, i] += e[i, 0] * f0 + e[i, 1] * f1 + e[i, 2] * f2 - ev[i] * c
+    for j in range(n):  # root to leaf: X_b = P (F_b + k X_a) + p (c + u.X_a), or B r_w / g for a held node b
         a, b = m.up[j], j + 1
         kw, ku = lay.w + 3 * j, lay.u + 3 * j
         xa0, xa1, xa2 = xnode[a, 0], xnode[a, 1], xnode[a, 2]
@@ -341,11 +353,10 @@ def w_solve(m, g, mass, length, dten, lk, un, hinv, hu, sinv, held, r, x, fnode,
             kj = lk[j, 1]
             f0, f1, f2 = fnode[b, 0] + kj * xa0, fnode[b, 1] + kj * xa1, fnode[b, 2] + kj * xa2
             c = cvec[j] + un[j, 0] * xa0 + un[j, 1] * xa1 + un[j, 2] * xa2
-            hb, hv = hinv[b], hu[b]
-            lam = (c - (hv[0] * f0 + hv[1] * f1 + hv[2] * f2)) * sinv[b]
-            x0 = hb[0, 0] * f0 + hb[0, 1] * f1 + hb[0, 2] * f2 + hv[0] * lam
-            x1 = hb[1, 0] * f0 + hb[1, 1] * f1 + hb[1, 2] * f2 + hv[1] * lam
-            x2 = hb[2, 0] * f0 + hb[2, 1] * f1 + hb[2, 2] * f2 + hv[2] * lam
+            pb, pv = pmat[b], pvec[b]
+            x0 = pb[0, 0] * f0 + pb[0, 1] * f1 + pb[0, 2] * f2 + pv[0] * c
+            x1 = pb[1, 0] * f0 + pb[1, 1] * f1 + pb[1, 2] * f2 + pv[1] * c
+            x2 = pb[2, 0] * f0 + pb[2, 1] * f1 + pb[2, 2] * f2 + pv[2] * c
         xnode[b, 0], xnode[b, 1], xnode[b, 2] = x0, x1, x2
         inv = lk[j, 0]  # x_w = B^-1 X, x_u = (r_u + x_w) / g
         xw0, xw1, xw2 = (x0 - xa0) * inv, (x1 - xa1) * inv, (x2 - xa2) * inv
@@ -353,17 +364,6 @@ def w_solve(m, g, mass, length, dten, lk, un, hinv, hu, sinv, held, r, x, fnode,
         x[ku], x[ku + 1], x[ku + 2] = (r[ku] + xw0) * gi, (r[ku + 1] + xw1) * gi, (r[ku + 2] + xw2) * gi
     for i in range(lay.q, r.shape[0]):
         x[i] = r[i] * gi
-
-
-@njit(cache=True, inline="always")
-def _block(hb, hv, si, u, f, c, k, fa):
-    """Eliminate one node's block (X_b and its link's multiplier) into its parent's right-hand side fa (3,):
-    p = H^-1 f + hu (c - hu.f) / s, q = (hu.f - c) / s, fa += k p + u q."""
-    hf = hv[0] * f[0] + hv[1] * f[1] + hv[2] * f[2]
-    q = (hf - c) * si
-    for i in range(3):
-        p = hb[i, 0] * f[0] + hb[i, 1] * f[1] + hb[i, 2] * f[2] - hv[i] * q
-        fa[i] += k * p + u[i] * q
 
 
 @njit(cache=True)
@@ -454,9 +454,10 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     dten = np.empty(nl)
     lk = np.empty((nl, 2))
     un = np.empty((nl, 3))
-    hinv = np.empty((nl + 1, 3, 3))
-    hu = np.empty((nl + 1, 3))
-    sinv = np.empty(nl + 1)
+    pmat = np.empty((nl + 1, 3, 3))
+    pvec = np.empty((nl + 1, 3))
+    emat = np.empty((nl + 1, 3, 3))
+    evec = np.empty((nl + 1, 3))
     held = np.empty(nl + 1)
     fnode = np.empty((nl + 1, 3))
     xnode = np.empty((nl + 1, 3))
@@ -514,7 +515,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
         t_lim = t_end - 1e-12 * max(1.0, abs(t_end)) if t_end < math.inf else math.inf
         g = 1.0 / (hs * GAMMA)
-        w_matrix(m, y, mem.mass, mem.length, mem.ten, mem.damp, g, free, dten, lk, un, hinv, hu, sinv, held)
+        w_matrix(m, y, mem.mass, mem.length, mem.ten, mem.damp, g, free, dten, lk, un, pmat, pvec, emat, evec, held)
         for st in range(4):
             if st == 0:
                 r[:] = f0
@@ -530,7 +531,9 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
                     for q in range(st):
                         acc += W_C[st, q] / hs * stage[q, i]
                     r[i] = acc
-            w_solve(m, g, mem.mass, mem.length, dten, lk, un, hinv, hu, sinv, held, r, stage[st], fnode, xnode, cvec)
+            w_solve(
+                m, g, mem.mass, mem.length, dten, lk, un, pmat, pvec, emat, evec, held, r, stage[st], fnode, xnode, cvec
+            )
         stats[STAT_RHS] += 3
         sc[MEM_WK] = 0.0
         err = 0.0
