@@ -281,6 +281,51 @@ def _solve_link(m, wk, j, other, u, za, vel_tow, lb):
             break
 
 
+@njit(cache=True)
+def lstsq3(a, b, rcond, x):
+    """x = the minimum-norm least-squares solution (3,) of a x = b, a (3, 3), as ``np.linalg.lstsq(a, b, rcond)``.
+
+    One-sided Jacobi SVD (Hestenes: rotate pairs of a's columns until they are orthogonal, a V = U S);
+    singular values at most rcond times the largest are treated as zero. Written out because numba's
+    lstsq (LAPACK gelsd through its helpers) adds some ten seconds to the first run's compiling.
+    """
+    u = a.copy()
+    v = np.eye(3)
+    for _ in range(30):
+        rotated = False
+        for p in range(2):
+            for q in range(p + 1, 3):
+                alpha = u[0, p] ** 2 + u[1, p] ** 2 + u[2, p] ** 2
+                beta = u[0, q] ** 2 + u[1, q] ** 2 + u[2, q] ** 2
+                gamma = u[0, p] * u[0, q] + u[1, p] * u[1, q] + u[2, p] * u[2, q]
+                if abs(gamma) <= 1e-15 * math.sqrt(alpha * beta):
+                    continue
+                rotated = True
+                zeta = (beta - alpha) / (2.0 * gamma)
+                t = math.copysign(1.0, zeta) / (abs(zeta) + math.sqrt(1.0 + zeta * zeta))
+                c = 1.0 / math.sqrt(1.0 + t * t)
+                s = c * t
+                for i in range(3):
+                    up, uq = u[i, p], u[i, q]
+                    u[i, p] = c * up - s * uq
+                    u[i, q] = s * up + c * uq
+                    vp, vq = v[i, p], v[i, q]
+                    v[i, p] = c * vp - s * vq
+                    v[i, q] = s * vp + c * vq
+        if not rotated:
+            break
+    sig2 = np.empty(3)
+    for k in range(3):
+        sig2[k] = u[0, k] ** 2 + u[1, k] ** 2 + u[2, k] ** 2
+    cut = rcond * rcond * max(sig2[0], sig2[1], sig2[2])
+    x[:] = 0.0
+    for k in range(3):
+        if sig2[k] > cut and sig2[k] > 0.0:
+            c = (u[0, k] * b[0] + u[1, k] * b[1] + u[2, k] * b[2]) / sig2[k]  # column k of U S is s_k U_k
+            for i in range(3):
+                x[i] += c * v[i, k]
+
+
 @inlined
 def _body_moment(t, m, dr, wk, y, r, out):
     """Moment (3,) about the attachment point of all loads on rigid body r at rest (body axes)."""
@@ -306,6 +351,7 @@ def _trim(t, m, dr, wk, y, r):
     m1 = np.empty(3)
     jac = np.empty((3, 3))
     th = np.zeros(3)
+    d = np.empty(3)
     moved = 0.0
     step = 1e-7
     for _ in range(60):
@@ -319,7 +365,9 @@ def _trim(t, m, dr, wk, y, r):
             _body_moment(t, m, dr, wk, y, r, m1)
             for i in range(3):
                 jac[i, k] = (m1[i] - m0[i]) / step
-        d = np.linalg.lstsq(jac, -m0, 1e-10)[0]
+        for i in range(3):
+            m1[i] = -m0[i]
+        lstsq3(jac, m1, 1e-10, d)
         dn = math.sqrt(d[0] ** 2 + d[1] ** 2 + d[2] ** 2)
         if dn > 0.5:
             d *= 0.5 / dn
