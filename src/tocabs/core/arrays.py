@@ -89,7 +89,7 @@ ARRAY_FIELDS = (
     "head_v head_h tp0 harm row_ptr row_idx pos_parent sib upd_ptr upd rb_node rb_pos rb_scal rb_vec rb_inertia "
     "rb_ma rb_minv rb_w hyd_ptr hyd_idx hyd_c srf_ptr srf defl_ptr defl_t defl_v pay_idx pay_t pay_v pay_lim slack_idx"
     " seabed sb_link anchor sb_body wave sea track rao rao_hdg rao_ref am_node rao_grid sb_grid_x sb_grid_y sb_grid_c"
-    " sb_track sb_rigid features"
+    " sb_track sb_rigid lone_body features"
 )
 Arrays = record(namedtuple("Arrays", ARRAY_FIELDS), readonly=True)
 Arrays.__doc__ = (
@@ -106,7 +106,9 @@ Arrays.__doc__ = (
     "sb_grid_x (X,), sb_grid_y (Y,), sb_grid_c (X - 1, Y - 1, 4): a bathymetry grid in R, m: its axes and the "
     "coefficients of its cells' bilinear patches of z (tocabs.core.contact.grid_cells; one placeholder cell "
     "without); sb_track (G, TRK_SIZE): the ship's track the seabed is seen from (one row of zeros where the "
-    "seabed is flat, the ship still or the frame steady; tocabs.core.contact); features: the optional mechanisms "
+    "seabed is flat, the ship still or the frame steady; tocabs.core.contact); lone_body (2,): -1, -1, the node_body "
+    "of a link alone (the steady sweep's half-loads, tocabs.core.equilibrium), typed as node_body is, so that "
+    "node_loads compiles once; features: the optional mechanisms "
     "the model uses (used_features), which decide the kernels it compiles (tocabs.core.compiling.gated)."
 )
 
@@ -242,6 +244,7 @@ def build_arrays(system: System, topo: Topology, *, steady: bool = False) -> Arr
             topo.link_props, env.density if env.fluid == "water" else 0.0, topo.n_links + 1,
             np.concatenate([np.flatnonzero(topo.node_body >= 0), topo.rb_node]),
         ),
+        lone_body=np.full(2, -1, dtype=np.int64),
         features=Features(),
     )  # fmt: skip
     for value in arrays[1:-1]:

@@ -406,7 +406,7 @@ def sweep(t, y, m, dr, wk, max_sweeps, tol):
     frame_motion(t, m, dr, wk.tp)
     vel_tow = wk.tp[TP_VEL : TP_VEL + 3]
     zoff = wk.tp[TP_POS + 2]
-    lb = (np.zeros(1, dtype=np.int64), np.full(2, -1, dtype=np.int64), np.zeros((2, 3)), np.zeros((2, 3)),
+    lb = (m.up[:1], m.lone_body, np.zeros((2, 3)), np.zeros((2, 3)),  # up[0] = 0: the lone link's upper node
           np.zeros((1, 3)), np.zeros((2, 3)), np.zeros(2), np.zeros(2), np.zeros(9))  # fmt: skip
     carried = np.zeros((n + 1, 3))
     h_old = np.empty(3)

@@ -17,6 +17,7 @@ import math
 
 from numba import njit
 
+from tocabs.core.compiling import inner
 from tocabs.core.floating import submerged_fraction_of_body
 from tocabs.core.layout import (
     BP_CA,
@@ -86,7 +87,7 @@ def submerged_fraction(za, zb, z_surface):
     return (hi - z_surface) / (hi - lo)
 
 
-@njit(cache=True, inline="always")
+@inner(shared=True)  # evaluate, the steady sweep and its one-link half-loads: compiled once
 def node_loads(
     up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass, mass_g, scratch,
     sea,
