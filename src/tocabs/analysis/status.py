@@ -36,7 +36,7 @@ class Failure(Enum):
 
     NONFINITE = "the state became non-finite (NaN or infinite); try a smaller step or tolerance"
     STEP_TOO_SMALL = (
-        "the adaptive step fell below 1e-10 s; the motion is too violent or stiff to follow: look for jumps in "
+        "the step fell below 1e-10 s; the motion is too violent or stiff to follow: look for jumps in "
         "the inputs (speed, heading, pay-out rate, tow-point motion) and for links far shorter than their neighbours"
     )
     CONSTRAINT_BLOWUP = (
