@@ -104,6 +104,9 @@ from tocabs.core.prepared import prepare
 DEPTH = 150.0
 SHAPES = ("flat", "slope", "grid")
 PARTS = ("frictionless", "above")  # the flat seabed's cost split: contact with no friction, and no node touching
+ROUNDS = 45  # paired rounds per chain length
+CHUNK = 0.01  # s of CPU time per timed loop
+INSTANCES = 3  # chains prepared per case (rhs_ratios)
 
 
 def grounded_chain(n_links: int, seabed: bool, shape: str = "flat") -> System:
@@ -148,52 +151,80 @@ def _contact_loop(count, m, wk):
     return wk.bed[1, 0]
 
 
-def rhs_costs(
-    n_links: int, shapes: tuple[str, ...] = SHAPES + PARTS, rounds: int = 7
-) -> tuple[dict[str, float], dict[str, float], dict[str, int]]:
-    """CPU seconds per right-hand side (process_time, the median of ``rounds`` rounds, the cases interleaved
-    in each round so that they share the machine's load, each round starting one case later) of the chain
-    with no seabed ("free"), on each seabed shape and, a control of the measurement, with no seabed again
-    ("again", prepared anew); the same of the contact kernel alone (contact_loads in a compiled loop, timed
-    after each right-hand side); and the nodes in contact in each shape."""
-    cases = {"free": _prepared(n_links, False)[0]}
+def _median_spread(values: list[float]) -> tuple[float, float, float]:
+    """(median, 25th, 75th percentile) of ``values``."""
+    lo, mid, hi = np.percentile(values, [25, 50, 75])
+    return float(mid), float(lo), float(hi)
+
+
+def rhs_ratios(
+    n_links: int, shapes: tuple[str, ...] = SHAPES + PARTS, rounds: int = ROUNDS, chunk: float = CHUNK
+) -> tuple[dict[str, tuple[float, float, float]], dict[str, tuple[float, float, float]], float, dict[str, int]]:
+    """The cost of each seabed case over the chain with no seabed, paired: in each of ``rounds`` rounds each
+    case's right-hand side (evaluate in a compiled loop, ``chunk`` s of CPU time) is timed beside the
+    no-seabed chain's (the pair's order alternating from round to round, the cases' order rotating), and
+    the ratio of the two taken; per case the (median, 25th, 75th percentile) of the ratios less 1, the same
+    for the contact kernel alone (contact_loads in a compiled loop at the state its right-hand side left,
+    over the no-seabed chain's kernel, in parts of the no-seabed right-hand side), the no-seabed right-hand
+    side's median CPU seconds, and the nodes in contact in each shape. Each case is prepared INSTANCES times
+    and the rounds cycle through them (a prepared chain's memory placement can shift its cost by a few
+    per cent for the whole run: "again", the no-seabed chain itself, shows it)."""
+    free = [_prepared(n_links, False)[0] for _ in range(INSTANCES)]
+    cases: dict[str, list[tuple]] = {}
     touching = {}
     for shape in shapes:
-        cases[shape], touching[shape] = _prepared(n_links, True, shape)
-    cases["again"] = _prepared(n_links, False)[0]
-    count = max(200, int(1e6 / n_links))
-    times: dict[str, list[float]] = {k: [] for k in cases}
+        cases[shape] = []
+        for _ in range(INSTANCES):
+            args, touching[shape] = _prepared(n_links, True, shape)
+            cases[shape].append(args)
+    cases["again"] = [_prepared(n_links, False)[0] for _ in range(INSTANCES)]
+    t0 = time.process_time()
+    _rhs_loop(1000, *free[0])
+    count = max(20, int(chunk * 1000 / (time.process_time() - t0)))
+    whole: dict[str, list[float]] = {k: [] for k in cases}
     alone: dict[str, list[float]] = {k: [] for k in cases}
+    base: list[float] = []
     names = list(cases)
     for r in range(rounds):
         for k in names[r % len(names) :] + names[: r % len(names)]:
-            args = cases[k]
-            t0 = time.process_time()
-            _rhs_loop(count, *args)
-            times[k].append((time.process_time() - t0) / count)
-            t0 = time.process_time()
-            _contact_loop(count, args[2], args[4])
-            alone[k].append((time.process_time() - t0) / count)
-    median = lambda d: {k: float(np.median(v)) for k, v in d.items()}  # noqa: E731
-    return median(times), median(alone), touching
+            pair = (free[r % INSTANCES], cases[k][(r // INSTANCES) % INSTANCES])
+            rhs, kernel = {}, {}
+            for i in (0, 1) if r % 2 == 0 else (1, 0):
+                args = pair[i]
+                t0 = time.process_time()
+                _rhs_loop(count, *args)
+                rhs[i] = (time.process_time() - t0) / count
+                t0 = time.process_time()
+                _contact_loop(count, args[2], args[4])
+                kernel[i] = (time.process_time() - t0) / count
+            whole[k].append(rhs[1] / rhs[0] - 1.0)
+            alone[k].append((kernel[1] - kernel[0]) / rhs[0])
+            base.append(rhs[0])
+    spread = lambda d: {k: _median_spread(v) for k, v in d.items()}  # noqa: E731
+    return spread(whole), spread(alone), float(np.median(base)), touching
+
+
+def _cell(ratio: tuple[float, float, float]) -> str:
+    """'+15 (+13..+17)': a ratio's median and quartiles, in %."""
+    mid, lo, hi = (100.0 * v for v in ratio)
+    return f"{mid:+4.0f} ({lo:+.0f}..{hi:+.0f})"
 
 
 def main() -> None:
-    print(f"load average {os.getloadavg()[0]:.1f}; CPU time per right-hand side, us; added: over no seabed")
+    print(f"load average {os.getloadavg()[0]:.1f}; {ROUNDS} rounds of paired CPU times (module docstring)")
     shown = (*SHAPES, *PARTS, "again")
-    print(f"{'links':>6} {'no seabed':>10} {'in contact':>11} " + " ".join(f"{s:>14}" for s in shown))
+    head = f"{'links':>6} {'no seabed':>10} {'in contact':>11} " + " ".join(f"{s:>15}" for s in shown)
     kernel = {}
+    print("whole right-hand side (evaluate): added over no seabed, %, median (25th..75th percentile); no seabed, us")
+    print(head)
     for n in (10, 100, 1000):
-        cost, kernel[n], touching = rhs_costs(n)
+        whole, kernel[n], base, touching = rhs_ratios(n)
         assert all(touching[s] == n for s in SHAPES + PARTS[:1]) and touching["above"] == 0, touching
-        cols = " ".join(f"{cost[s] * 1e6:7.1f} {cost[s] / cost['free'] - 1:+6.0%}" for s in shown)
-        print(f"{n:6d} {cost['free'] * 1e6:10.1f} {n:11d} {cols}")
-        kernel[n]["rhs"] = cost["free"]
-    print("the contact kernel alone, us; added: over its cost with no seabed, in % of the no-seabed right-hand side")
-    print(f"{'links':>6} {'no seabed':>10} {'':>11} " + " ".join(f"{s:>14}" for s in shown))
+        print(f"{n:6d} {base * 1e6:10.1f} {n:11d} " + " ".join(f"{_cell(whole[s]):>15}" for s in shown))
+    print("the contact kernel alone: added over its cost with no seabed, in % of the no-seabed right-hand side")
+    print(head)
     for n, k in kernel.items():
-        cols = " ".join(f"{k[s] * 1e6:7.2f} {(k[s] - k['free']) / k['rhs']:+6.0%}" for s in shown)
-        print(f"{n:6d} {k['free'] * 1e6:10.2f} {'':>11} {cols}")
+        print(f"{n:6d} {'':>10} {'':>11} " + " ".join(f"{_cell(k[s]):>15}" for s in shown))
     print(f"load average {os.getloadavg()[0]:.1f}")
 
 

@@ -46,6 +46,14 @@ tests, so a model typed with a feature it does not use runs as before). Each fea
 of its own: the kernels taking the model compile once per feature set that runs (and numba's cache
 keeps each).
 
+Borrowed arrays. A kernel reading an array from a record (``wk.pos``) takes a reference to it: an atomic
+increment of its count there and an atomic decrement where the variable dies, some 20 cycles each, which
+numba's reference-count pruning removes only where both lie in one basic block (a loop or a branch between
+them keeps both). :func:`borrowed` is a view of an array holding no reference (its meminfo null), for
+kernels that read many arrays per call on short runs (seabed contact at 10 links: some 50 of these atomic
+operations per call, a sixth of the right-hand side); the record keeps the arrays alive for the call, so a
+borrowed view must not outlive it (be returned or stored).
+
 Copies. A slice assignment of an array (``a[i:j] = b``) compiles numba's shape check with its error
 path (raise_with_shape_context: some 2 s of CPU in each kernel that has one), so the kernels copy
 arrays element by element.
@@ -434,3 +442,19 @@ def gated(feature: str, kernel, off=None):
         return on if _has(feature, args, name) else no
 
     return stub
+
+
+@intrinsic
+def borrowed(typingctx, array):
+    """``array`` (any numba array) as a view of the same data holding no reference to its memory (module
+    docstring): only for use during the call, while its owner (a record) keeps it alive."""
+    if not isinstance(array, types.Array):
+        return None
+
+    def codegen(context, builder, signature, args):
+        view = context.make_array(array)(context, builder, args[0])
+        view.meminfo = cgutils.get_null_value(view.meminfo.type)  # no reference counted: NRT skips a null one
+        view.parent = cgutils.get_null_value(view.parent.type)
+        return view._getvalue()
+
+    return array(array), codegen
