@@ -1,89 +1,72 @@
-"""Seabed contact cost: one right-hand side of a chain lying wholly on the seabed (every node in
-contact, with friction) against the same chain with no seabed, 10 to 1000 links.
+"""Seabed contact cost: the right-hand side of a chain lying wholly on the seabed (every node in contact, with
+friction) against the same chain with no seabed, 10, 100 and 1000 links.
 
-Run: python benchmarks/bench_contact.py   (prints a table; nothing here is a unit test)
+Run: python benchmarks/bench_contact.py   (prints two tables in about a minute, once compiled; not a unit test)
 
-Issue 15 asks that contact add at most 30 % to the right-hand-side cost where every node touches. CPU time
-(process_time), the cases interleaved in each of 7 rounds and the median taken, on a 2-core machine at load
-3 (other jobs running): before the contact kernel was one pass (a lumping pass over the links into a scratch
-array, then a per-node lookup of the seabed through a shared function), flat +48 %, +52 %, +64 % at 10, 100
-and 1000 links, slope +54 %, +32 %, +57 %, grid +55 %, +74 %, +75 %; after (each node's stiffness and
-tangent from the link ending there and those leaving it, a flat or plane seabed's normal computed once, the
-grid looked up in a pass of its own): flat +37 %, +34 %, +15 %, slope +45 %, +40 %, +17 %, grid +47 %,
-+52 %, +42 %; with the kernel then inlined into the right-hand side (no call passing the model's arrays),
-another run at load 2.5: flat +33 %, +28 %, +26 %, slope +33 %, +28 %, +20 %, grid +39 %, +39 %, +44 %
-(the two runs differ by up to 11 points: that is the noise at this load). The kernel alone (timed in a
-compiled loop) went from 54-59 % of a free right-hand side to 21 % at 1000 links. The target holds on a
-flat or sloped seabed from 100 links, about (+33 %) at 10, and not on a grid (the bilinear lookup per node,
-+40 %). The same chain on a 1 deg slope (lying
-along its contour) and on that slope written as a 5 x 5 bathymetry grid (each node's depth and normal
-interpolated, a cell found by bisection): the slope and grid columns.
+Issue 15 asks that contact add at most 30 % to the right-hand side's cost where every node touches. What is
+measured is that: the whole right-hand side, tocabs.core.rhs.evaluate (kinematics, loads, seabed contact,
+tension solve, accelerations), called in a compiled loop (bench_core._rhs_loop) for CHUNK s of CPU time
+(time.process_time), of the chain on the seabed, over the same loop of the same chain prepared without a
+seabed. The two are timed one beside the other in each of ROUNDS rounds (the pair's order alternating, the
+cases' order rotating), and each round gives one ratio; the table shows, per case, the median of the
+ratios less 1 and, in brackets, their 25th and 75th percentiles (a loaded machine's bursts widen the upper
+quartile more than they move the median). Each case is prepared INSTANCES times and the rounds cycle
+through the pairs of instances: one prepared chain can run a few per cent slower than another for a whole
+process (its arrays' placement in memory), which a single pair would read as a cost of contact.
 
-Two columns split the flat seabed's cost: "frictionless" (every node touching, no friction) and "above"
-(the seabed 10 m below the chain: no node touches, the kernel only finds each node's penetration); a third,
-"again", is the no-seabed chain prepared anew, a control of the measurement (each round now starting one
-case later). At load 4.5 to 8 (the grid now looking first in the cell of the node before), at 10, 100 and
-1000 links: flat +47 %, +28 %, +24 %, slope +54 %, +32 %, +30 %, grid +58 %, +47 %, +48 %, frictionless
-+63 %, +28 %, +16 %, above +49 %, +16 %, +3 %, again +13 %, -2 %, -1 % (the noise: about 13 points at 10
-links). At 10 links the chain with no node touching costs as much as contact with friction: the excess
-there is a cost per call, not the contact law. The kernel timed alone in a compiled loop (contact_loads,
-10 links): about 2 us per call with the seabed off (the zeroing of wk.bed and two tests), 5 us with it on
-and no node touching (the kernels' records then passed by value: numba counted references to their ~110
-arrays). With the records by reference (tocabs.core.compiling.record; load 2.3-2.6, one run, control -10 %,
-+10 %, 0 %): flat +17 %, +22 %, +25 %, slope +18 %, +23 %, +34 %, grid +43 %, +29 %, +65 %, frictionless
-+18 %, +10 %, +33 %, above -1 %, +9 %, +6 %.
+Columns: flat, slope (1 deg, the chain along its contour) and grid (that slope as a 5 x 5 bathymetry grid:
+each node's depth, normal and cell looked up) are the criterion's cases; frictionless (flat, no friction)
+and above (the seabed 10 m below the chain: no node touches, the kernel only finds each node's penetration)
+split the flat seabed's cost; again (the no-seabed chain prepared anew) is the control, whose reading is
+the measurement's own noise. The second table times the contact kernel alone (contact_loads in a compiled
+loop, at the state its right-hand side left) beside the no-seabed chain's, in % of the no-seabed right-hand
+side: the part of the cost inside the kernel, steadier than the whole.
 
-A second table times the contact kernel alone (contact_loads in a compiled loop after each right-hand side,
-at its state): its cost over the no-seabed chain's kernel, in % of the no-seabed right-hand side. It is
-steadier than the difference of two right-hand sides (its runs agree within 2 points here, 11 on main,
-where those differ by up to 25). With the grid's bilinear patches precomputed per cell
-(tocabs.core.contact.grid_cells: z = a + b dx + c dy + d dx dy, no division per node) and its lookup back in
-the node loop (no wk.bed_below to store and read back), measured beside main before it (2026-12-17, this
-script run on main's sources and on these, alternately, two runs each, load 2.4-3.0), at 10, 100 and 1000
-links:
-    right-hand side  before  grid +47/+46 %, +72/+48 %, +48/+41 %   flat +22/+19 %, +36/+18 %, +46/+21 %
-                             control (again) +11/-3 %, +4/-4 %, -7/+5 %
-                     after   grid +24/+26 %, +42/+38 %, +34/+39 %   flat +22/+47 %, +21/+28 %, +21/+21 %
-                             control (again) -1/0 %, -1/+9 %, +2/0 %
-    kernel alone     before  grid +38/+28 %, +50/+39 %, +50/+42 %   flat +22/+17 %, +20/+19 %, +24/+19 %
-                     after   grid +21/+23 %, +28/+28 %, +27/+27 %   flat +16/+19 %, +20/+19 %, +19/+21 %
-(a third run of main at load 3.7-4.9: grid +50 %, +49 %, +87 %, kernel alone +39 %, +45 %, +59 %, its control
--2 %, 0 %, +25 %). The grid now costs 15-30 ns per node more than a plane (the normal's square root and
-division, the cell test and the clamping to the grid), 4-8 points of the right-hand side. The kernel alone
-meets the 30 % on the grid at every size (27-28 % at 100 and 1000 links: within the noise of it, not beyond);
-the right-hand side measured whole does not at 100 and 1000 links (+34 to +42 %), about 10 points above the
-kernel alone there (the flat seabed's gap is smaller: 0-9 points); flat and slope stay at 16-24 % alone.
-Tried and dropped, the kernel alone no faster within the noise (or slower): the lookup in a pass of its own
-(into wk.bed's columns), a loop for each shape (grid 102 us against 83 us at 1000 links), the next node's
-lookup issued one node ahead, the cell index from a uniform axis's spacing (a multiply and a truncation:
-twice as slow as the neighbour's cell tried first), and _seabed compiled apart (@inner) instead of inlined.
+Measured 2026-12-17, 10:28-10:31 UTC, load 3.0-3.5 on 2 cores (other sessions' jobs running): this script
+run on the branch point's sources (main 5fed4c3, "before") and on these ("now") alternately, two runs
+each; medians, run 1 / run 2, at 10, 100 and 1000 links:
+    whole right-hand side  before  flat +24/+28, +22/+23, +23/+22 %   grid +28/+34, +32/+32, +30/+31 %
+                                   above +19/+22, +10/+13, +5/+6 %     again +2/+1, +1/+1, +1/+1 %
+                           now     flat +20/+19, +20/+21, +24/+19 %   grid +21/+19, +24/+26, +27/+26 %
+                                   above +11/+9, +9/+5, +10/+5 %       again +3/-0, +1/+1, +0/+1 %
+    kernel alone           before  flat +18/+18, +19/+18, +19/+19 %   grid +23/+23, +27/+27, +27/+27 %
+                           now     flat +9/+9, +16/+16, +18/+18 %     grid +12/+12, +23/+23, +24/+25 %
+(slope within 5 points of flat, frictionless within 4; quartiles at 10 links now: flat +14..+34 and
++14..+27, grid +14..+35 and +14..+31 %; before: flat +22..+36, +23..+45, grid +23..+40, +26..+52 %.) An
+earlier pair of runs (10:09-10:14, load 5.5-6.0, before the grid's guessed-cell path below): now flat
++16/+16, +21/+20, +21/+29 %, grid +21/+20, +27/+28, +26/+30 %; before flat +25/+27, grid +30/+29, +29/+31,
++30/+32 %. At 10 links the criterion is now met with a margin (medians flat +16 to +20 %, grid +19 to
++21 %; before +24 to +34 %); at 100 and 1000 links the grid went from +29 to +32 % to +24 to +30 % (the
+kernel alone 27 -> 23-25 %) and flat stays at +19 to +29 %: within 30 % by every median, by 0 to 6 points
+on the grid, the upper quartiles above it. (The earlier figures of +10 to +27 % came from the
+medians of 7 unpaired rounds, whose control swung by up to 20 points.)
 
-Where the time went (2026-12-17; the node loop copied into a standalone compiled loop on the 1000-link chain,
-variants timed against it in 15 interleaved rounds, the median of the ratios): friction about 40 % of the grid
-kernel and 60 % of the flat one, the grid's lookup about 35 % (the cell test 10-15 %, the normal's square root
-and division 5 %, the clamping 4 %). The loop is bound by each node's chain of dependent operations (square
-roots, divisions, multiply-add pairs), not by the records (no reference counting inside the loop; each array
-is read from the records once, before it). Since: friction takes each part's speed along the unnormalised
-axis and lateral (one division per part, no unit vector; the loop 0.86-0.89 of before), the cell test is one
-comparison pair where the guess is a cell, wk.bed is written row by row in the node loop (no zeroing pass
-with the seabed on), and contact_loads is compiled with fast-math "contract" only (a * b + c fused, one
-rounding for two: 0.81-0.82 of the loop without it). dydt and wk.bed of these cases, at rest and with random
-link rates, equal main's within 4.8e-15 of their largest value. Tried and dropped: one reciprocal for both
-friction parts (slower), the regularised law by selects with no division (no gain), one test for both axes'
-cells (as two pairs). The kernel alone, main's and this one in one process on the same records (9
-interleaved rounds, load 4.4-5.2): 0.77, 0.72, 0.73 of main's on the grid at 10, 100 and 1000 links, 0.82,
-0.70, 0.64 flat; over the no-seabed kernel, in % of the no-seabed right-hand side, grid +17, +20, +22 %
-(main +23, +29, +30 %), flat +14, +14, +14 % (main +16, +21, +23 %). This script, on main's sources and on
-these alternately, two runs each (load 5.0-5.9), at 10, 100 and 1000 links:
-    right-hand side  main  grid +34/+36 %, +41/+8 %, +28/+44 %    flat +33/+33 %, +41/-6 %, +25/+29 %
-                           control (again) +12/+3 %, +9/-19 %, -5/-1 %
-                     now   grid +26/+32 %, +20/+28 %, +36/+28 %   flat +20/+19 %, +12/+12 %, +11/+18 %
-                           control (again) -4/+9 %, -6/-2 %, -6/+1 %
-    kernel alone     main  grid +24/+26 %, +30/+26 %, +28/+32 %   flat +22/+21 %, +23/+18 %, +20/+20 %
-                     now   grid +20/+21 %, +22/+21 %, +27/+24 %   flat +15/+14 %, +16/+15 %, +19/+18 %
-At this load the whole right-hand side's differences swing by up to 20 points (the controls), so they show
-the target neither met nor missed; the kernel alone, steadier, now meets it on the grid by 3-10 points and
-on a flat seabed by 11-16.
+Where the 10-link cost went. The kernel read some 15 arrays from the records (wk.pos, m.sb_link, ...); each
+read counts a reference (an atomic increment, and an atomic decrement where the variable dies), and numba's
+reference-count pruning leaves them where a loop or a branch lies between: 24 increment and 28 decrement calls
+in contact_loads' compiled code, some 0.2 us per call, as much as the contact law of 10 nodes. The kernel now
+reads them as borrowed views (tocabs.core.compiling.borrowed: no reference held), which left 5 and 6 (the
+arguments'). Timed with scratch variants of the kernel in the whole right-hand side (fresh numba caches,
+paired as here, load 3-4): flat +23 -> +15 %, grid +31 -> +19 %, no node touching +17 -> +8 % at 10 links; the
+kernel alone 0.43 -> 0.23 us per call flat, 0.54 -> 0.32 us grid, 0.30 -> 0.10 us with nothing touching. The
+same variants located the rest: a kernel doing nothing, or only zeroing wk.bed, costs nothing measurable (-2
+to +1 %); before the change, without the node loop +16-18 % (the fixed cost), without the tow point's track
+and heading (_origin) no change, without friction 0-5 points. What remains at 10 links: the contact law, some
+15 ns per node (flat; the grid's lookup 7-8 ns more: the cell test, the clamping, the normal's square root and
+division), 9 % (flat) and 12-13 % (grid) of the right-hand side in the kernel, and 7-11 points outside it,
+in evaluate around the call (not the writes to wk.q: the kernel without them reads the same). dydt and wk.bed of
+the bench chains (10 and 100 links, every shape, at rest and with random link rates, at t = 0 and 3.7 s) are
+the old kernel's bit for bit. The grid's lookup then evaluates the patch straight away where the node lies in
+the cell of the node before (no clamping, no search; bit for bit the same): its contact cost at 1000 links
+0.93 of before (kernel alone +26/+26 % against +28 %, scratch variants at load 3.1-3.4). Tried and dropped:
+one division for both friction parts (10 links +14/+19 % against +16/+19 % flat/grid, within the noise; 1000
+links no gain), the arrays passed to the node loop as arguments instead of the records (1 point of the kernel
+alone at 10 links: within the noise).
+
+Before (this file's history in git): the kernel was made one pass over the nodes, the records passed by
+reference (tocabs.core.compiling.record), the grid's bilinear patches precomputed per cell, friction given
+one division per part, and contact_loads compiled with fast-math "contract"; the right-hand side's cost over
+the no-seabed chain went from +48 to +75 % to the "before" figures above.
 """
 
 from __future__ import annotations

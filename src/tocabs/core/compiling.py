@@ -47,12 +47,12 @@ of its own: the kernels taking the model compile once per feature set that runs 
 keeps each).
 
 Borrowed arrays. A kernel reading an array from a record (``wk.pos``) takes a reference to it: an atomic
-increment of its count there and an atomic decrement where the variable dies, some 20 cycles each, which
-numba's reference-count pruning removes only where both lie in one basic block (a loop or a branch between
-them keeps both). :func:`borrowed` is a view of an array holding no reference (its meminfo null), for
-kernels that read many arrays per call on short runs (seabed contact at 10 links: some 50 of these atomic
-operations per call, a sixth of the right-hand side); the record keeps the arrays alive for the call, so a
-borrowed view must not outlive it (be returned or stored).
+increment of its count there and an atomic decrement where the variable dies (lock-prefixed instructions,
+some 20 cycles each), which numba's reference-count pruning removes within a basic block and across simple
+branches, not across a loop. :func:`borrowed` is a view of an array holding no reference (its meminfo
+null), for kernels that read many arrays per call on short runs (seabed contact at 10 links kept 24
+increments and 28 decrements in its code, a tenth of the right-hand side's time); the record keeps the
+arrays alive for the call, so a borrowed view must not outlive it (be returned or stored).
 
 Copies. A slice assignment of an array (``a[i:j] = b``) compiles numba's shape check with its error
 path (raise_with_shape_context: some 2 s of CPU in each kernel that has one), so the kernels copy
