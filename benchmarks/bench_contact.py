@@ -53,15 +53,19 @@ same variants located the rest: a kernel doing nothing, or only zeroing wk.bed, 
 to +1 %); before the change, without the node loop +16-18 % (the fixed cost), without the tow point's track
 and heading (_origin) no change, without friction 0-5 points. What remains at 10 links: the contact law, some
 15 ns per node (flat; the grid's lookup 7-8 ns more: the cell test, the clamping, the normal's square root and
-division), 9 % (flat) and 12-13 % (grid) of the right-hand side in the kernel, and 7-11 points outside it,
-in evaluate around the call (not the writes to wk.q: the kernel without them reads the same). dydt and wk.bed of
-the bench chains (10 and 100 links, every shape, at rest and with random link rates, at t = 0 and 3.7 s) are
-the old kernel's bit for bit. The grid's lookup then evaluates the patch straight away where the node lies in
-the cell of the node before (no clamping, no search; bit for bit the same): its contact cost at 1000 links
-0.93 of before (kernel alone +26/+26 % against +28 %, scratch variants at load 3.1-3.4). Tried and dropped:
-one division for both friction parts (10 links +14/+19 % against +16/+19 % flat/grid, within the noise; 1000
-links no gain), the arrays passed to the node loop as arguments instead of the records (1 point of the kernel
-alone at 10 links: within the noise).
+division), 9 % (flat) and 12-13 % (grid) of the right-hand side in the kernel, and 7-11 points outside it, in
+the first call of each right-hand side: the kernel called twice per right-hand side (scratch, load 3.1-3.7)
+adds only the kernel alone's cost for the second call (flat +18 -> +26 %, grid +20 -> +36 %; the kernel alone
++8 and +13 points a call), so the first call's excess is, most likely, the kernel's code and data going cold
+between right-hand sides (instruction fetch, branch history, the contact arrays: the rest of evaluate runs
+through more code than the caches hold), not the call, the arithmetic or the writes to wk.q (the kernel
+without them reads the same). dydt and wk.bed of the bench chains (10 and 100 links, every shape, at rest and
+with random link rates, at t = 0 and 3.7 s) are the old kernel's bit for bit. The grid's lookup then evaluates
+the patch straight away where the node lies in the cell of the node before (no clamping, no search; bit for
+bit the same): its contact cost at 1000 links 0.93 of before (kernel alone +26/+26 % against +28 %, scratch
+variants at load 3.1-3.4). Tried and dropped: one division for both friction parts (10 links +14/+19 % against
++16/+19 % flat/grid, within the noise; 1000 links no gain), the arrays passed to the node loop as arguments
+instead of the records (1 point of the kernel alone at 10 links: within the noise).
 
 Before (this file's history in git): the kernel was made one pass over the nodes, the records passed by
 reference (tocabs.core.compiling.record), the grid's bilinear patches precomputed per cell, friction given
