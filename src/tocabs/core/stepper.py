@@ -185,6 +185,46 @@ def accept(ynew, lay, stats):
 
 
 @inlined
+def _copy(src, dst):
+    """dst[:] = src, element by element (module docstring of tocabs.core.compiling: no shape check)."""
+    for i in range(src.shape[0]):
+        dst[i] = src[i]
+
+
+@inlined
+def _combine(y, hs, coef, k, stages, out):
+    """out = y + sum over q < stages of (hs coef[q]) k[q] (each (ny,)), the terms added in order of q, stage
+    by stage, so that the loops over the state vectorise (each element's sum is the one of element-wise loops)."""
+    ny = y.shape[0]
+    for i in range(ny):
+        out[i] = y[i]
+    for q in range(stages):
+        c = hs * coef[q]
+        for i in range(ny):
+            out[i] += c * k[q, i]
+
+
+@inlined
+def _error_sum(y, ynew, hs, te, k, rtol, atol, ev):
+    """The sum of squares of the step's scaled error estimates: sum_i (hs e_i / (atol + rtol max(|y_i|,
+    |ynew_i|)))^2 with e = sum_q te[q] k[q] (the embedded pair's difference); ev (ny,) scratch. The
+    element-wise terms go in vectorised loops, the sum in order of i."""
+    ny = y.shape[0]
+    for i in range(ny):
+        ev[i] = 0.0
+    for q in range(te.shape[0]):
+        c = te[q]
+        for i in range(ny):
+            ev[i] += c * k[q, i]
+    for i in range(ny):
+        ev[i] = hs * ev[i] / (atol + rtol * max(abs(y[i]), abs(ynew[i])))
+    err = 0.0
+    for i in range(ny):
+        err += ev[i] ** 2
+    return err
+
+
+@inlined
 def sample_checked(t, y, dydt, m, dr, wk, out, i, stats, sc, evaluated=False):
     """:func:`tocabs.core.rhs.sample_inner` at t into row i, counted in stats; sc (MEM_SIZE,) records t before
     and i + 1 rows after. evaluated: wk holds the evaluation of y at t already (a step's end), whose
@@ -231,13 +271,14 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     k = np.zeros((s, ny))
     ytmp = np.empty(ny)
     ynew = np.empty(ny)
+    ev = np.empty(ny)  # the error estimate's terms
     rec = mem.sc
     rec[MEM_ROWS] = 0.0
     ist = 0
     nan_seen = False
     have_k0 = rec[MEM_F] > 0.0  # the derivative at (t, y) from the last call's last sample
     if have_k0:
-        k[0, :] = mem.f
+        _copy(mem.f, k[0])
     rejected = False
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
@@ -262,27 +303,12 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
                 evaluate(t, y, k[0], m, dr, wk)
                 stats[STAT_RHS] += 1
             for st in range(1, s):
-                for i in range(ny):
-                    acc = y[i]
-                    for q in range(st):
-                        acc += hs * ta[st, q] * k[q, i]
-                    ytmp[i] = acc
+                _combine(y, hs, ta[st], k, st, ytmp)
                 evaluate(min(t + tc[st] * hs, t_lim), ytmp, k[st], m, dr, wk)
             stats[STAT_RHS] += s - 1
-            for i in range(ny):
-                acc = y[i]
-                for q in range(s):
-                    acc += hs * tb[q] * k[q, i]
-                ynew[i] = acc
+            _combine(y, hs, tb, k, s, ynew)
             if adaptive:
-                err = 0.0
-                for i in range(ny):
-                    e = 0.0
-                    for q in range(s):
-                        e += te[q] * k[q, i]
-                    sc = atol + rtol * max(abs(y[i]), abs(ynew[i]))
-                    err += (hs * e / sc) ** 2
-                err = math.sqrt(err / n_norm)
+                err = math.sqrt(_error_sum(y, ynew, hs, te, k, rtol, atol, ev) / n_norm)
                 if not (err <= 1.0):  # rejected, or NaN
                     stats[STAT_REJECTED] += 1
                     have_k0 = True
@@ -300,7 +326,7 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
             code = accept(ynew, lay, stats)
             if code != OK:
                 return code, t, h, i_out
-            y[:] = ynew
+            _copy(ynew, y)
             t = t_end if last else t + hs
             if last:  # a ramp-0 harmonic starting here: its velocity jump by impulse (k[0] is re-evaluated)
                 apply_jumps_inner(t, y, m, dr, wk)
@@ -310,7 +336,7 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
             if lay.n_slack > 0 and after_step_inner(t, hs, y, m, wk):
                 have_k0 = False
             if have_k0:
-                k[0, :] = k[s - 1]
+                _copy(k[s - 1], k[0])
             if feed:  # the tow-point link left its range: Python splits or merges it, then resumes
                 lv = y[lay.length]
                 if lv > m.pay_lim[LIM_MAX] or lv < m.pay_lim[LIM_MIN]:
@@ -318,8 +344,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
         if not sample_checked(t, y, ytmp, m, dr, wk, out, i_out, stats, rec):
             return NONFINITE, t, h, i_out
         if not have_k0:  # the sample evaluated the state the next step starts from: that step's first stage
-            k[0, :] = ytmp
+            _copy(ytmp, k[0])
             have_k0 = True
-    mem.f[:] = k[0]
+    _copy(k[0], mem.f)
     rec[MEM_F] = 1.0 if have_k0 and t < t_event else 0.0  # controllers act at t_event, between calls
     return OK, t, h, t_out.shape[0]

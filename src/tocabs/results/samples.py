@@ -43,13 +43,18 @@ class Samples:
         no contact).
         """
         i0, i1 = self.done, self.done + rows
-        node_slot = np.concatenate([[0], link_slot + 1])
         o = self.out
-        for full, part in ((o.pos, chunk.pos), (o.vel, chunk.vel), (o.bed, chunk.bed)):
-            full[i0:i1] = part[:rows, :1]
-            full[i0:i1, node_slot] = part[:rows]
-        o.ten[i0:i1, link_slot] = chunk.ten[:rows]
-        o.len[i0:i1, link_slot] = chunk.len[:rows]
+        n = len(link_slot)
+        if n == o.ten.shape[1] and np.array_equal(link_slot, np.arange(n)):  # every slot, in order: plain copies
+            for name in ("pos", "vel", "bed", "ten", "len"):
+                getattr(o, name)[i0:i1] = getattr(chunk, name)[:rows]
+        else:
+            node_slot = np.concatenate([[0], link_slot + 1])
+            for full, part in ((o.pos, chunk.pos), (o.vel, chunk.vel), (o.bed, chunk.bed)):
+                full[i0:i1] = part[:rows, :1]
+                full[i0:i1, node_slot] = part[:rows]
+            o.ten[i0:i1, link_slot] = chunk.ten[:rows]
+            o.len[i0:i1, link_slot] = chunk.len[:rows]
         for name in ("tow", "body", "defl", "ship"):
             getattr(o, name)[i0:i1] = getattr(chunk, name)[:rows]
         if commands is not None:
