@@ -18,8 +18,8 @@ def warn_above_surface(system: System, ds: xr.Dataset) -> None:
     env = system.environment
     if env.fluid != "water" or env.free_surface is not None or "body_depth" not in ds or not ds.sizes["time"]:
         return
-    depth = ds["body_depth"].values
-    for k, name in enumerate(ds["body"].values):
+    depth = ds.variables["body_depth"].values  # (the Variables: a DataArray costs some 0.1 ms to make)
+    for k, name in enumerate(ds.variables["body"].values):
         with np.errstate(invalid="ignore"):
             above = np.flatnonzero(depth[:, k] < 0.0)
         if above.size:

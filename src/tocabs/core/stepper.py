@@ -16,6 +16,7 @@ from __future__ import annotations
 import math
 from collections import namedtuple
 from dataclasses import dataclass
+from functools import cached_property
 
 import numpy as np
 from numba import njit
@@ -70,9 +71,9 @@ class Tableau:
     def adaptive(self) -> bool:
         return self.e is not None
 
-    @property
+    @cached_property
     def fsal(self) -> bool:
-        """First same as last: the last stage is the derivative at the new state."""
+        """First same as last: the last stage is the derivative at the new state (worked out once: each run asks)."""
         return bool(np.isclose(self.c[-1], 1.0) and np.allclose(self.a[-1], self.b))
 
     def method(self, rtol: float, atol: float, max_step: float) -> Method:

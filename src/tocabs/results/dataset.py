@@ -5,6 +5,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
+import pandas as pd
 import xarray as xr
 from xarray.core.indexes import PandasIndex
 from xarray.core.variable import calculate_dimensions
@@ -215,12 +216,22 @@ def assemble(variables: dict[str, xr.Variable], coord_names: list[str], attrs: d
     indexes = {}
     for name, var in variables.items():
         if var.dims == (name,):
-            index = PandasIndex.from_variables({name: var}, options={})
+            index = _default_index(name, var)
             indexes[name] = index
             variables.update(index.create_variables({name: var}))
     return xr.Dataset._construct_direct(
         variables, set(coord_names) | set(indexes), calculate_dimensions(variables), attrs, indexes
     )
+
+
+def _default_index(name: str, var: xr.Variable) -> PandasIndex:
+    """``PandasIndex.from_variables({name: var})``: the default index of the dimension coordinate ``var``; for
+    numpy numbers and strings built directly (the same pandas index: values, dtype and name, and coordinate dtype),
+    without from_variables' checks and its two copies of the index (half its time)."""
+    data = var.data
+    if isinstance(data, np.ndarray) and data.dtype.kind in "biufU" and data.dtype != np.float16:
+        return PandasIndex(pd.Index(data, name=name), name, coord_dtype=var.dtype, fastpath=True)
+    return PandasIndex.from_variables({name: var}, options={})
 
 
 def spec_variables(data: dict[str, tuple]) -> dict[str, xr.Variable]:
