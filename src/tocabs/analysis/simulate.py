@@ -11,6 +11,7 @@ end), so a run's steps and outputs are the same however it is chunked.
 from __future__ import annotations
 
 import logging
+import threading
 import time as wallclock
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
@@ -31,6 +32,7 @@ from tocabs.analysis.status import Failure, Outcome, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
+from tocabs.core.arrays import Arrays, build_arrays, make_drive, make_work
 from tocabs.core.implicit import select_stepper
 from tocabs.core.impulse import apply_jumps, jumps_at
 from tocabs.core.layout import (
@@ -48,10 +50,10 @@ from tocabs.core.layout import (
     TP_SIZE,
 )
 from tocabs.core.motion import frame_motion
-from tocabs.core.prepared import prepare
+from tocabs.core.prepared import Prepared, prepare
 from tocabs.core.rhs import Outputs, make_outputs
 from tocabs.core.stepper import INTERRUPTED, MEM_ROWS, MEM_T, OK, REMESH, make_memory
-from tocabs.core.topology import Topology
+from tocabs.core.topology import Topology, build_topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
 from tocabs.results.ncfile import ResultFileError, check_output_path
@@ -63,6 +65,8 @@ log = logging.getLogger("tocabs")
 CHUNK_WALL_TARGET = 0.25  # s of wall time between returns to Python (progress, interrupts)
 CHUNK_WALL_TARGET_WRITING = 1.0  # the same when each chunk is also appended to the results file
 MAX_CHUNK = 1000  # output times per chunk at most
+ARRAYS_KEPT = 2  # models whose kernel arrays runs reuse (:func:`prepare_run`)
+ARRAYS_KEPT_BYTES = 1 << 24  # a model whose arrays are larger is not kept
 NO_OUTPUT_YET = "incomplete: the run stopped without finishing (killed or crashed) before its first output"
 
 
@@ -142,6 +146,35 @@ def simulate(
         return run.execute(output=output, progress=progress)
 
 
+_ARRAYS: dict[tuple[System, str], Arrays] = {}  # (system, repr(system)) -> its arrays, oldest first
+_ARRAYS_LOCK = threading.Lock()  # runs in threads
+
+
+def prepare_run(system: System) -> Prepared:
+    """tocabs.core.prepared.prepare(system) for a run, reusing the kernel arrays of one of the last ARRAYS_KEPT
+    runs whose System was equal to ``system`` (its fields ==) with the same repr (which tells 0.0 from -0.0, equal
+    to ==): the same arrays, built from the same numbers. The arrays are read-only (tocabs.core.arrays), and
+    reusing them reuses their compiled twin (tocabs.core.compiling.compiled): preparing the 20-link tow of
+    benchmarks/bench_duel.py, twins included, 1.14 -> 0.37 ms. The topology (whose arrays a Result hands out),
+    drive and work are new. A System that cannot be hashed, and arrays over ARRAYS_KEPT_BYTES, are not kept."""
+    topo = build_topology(system)
+    try:
+        key = (system, repr(system))
+        hash(key)
+    except TypeError:  # a field that cannot be hashed
+        key = None
+    with _ARRAYS_LOCK:
+        arrays = _ARRAYS.get(key) if key is not None else None
+    if arrays is None:
+        arrays = build_arrays(system, topo)
+        if key is not None and sum(a.nbytes for a in arrays if isinstance(a, np.ndarray)) <= ARRAYS_KEPT_BYTES:
+            with _ARRAYS_LOCK:
+                _ARRAYS[key] = arrays
+                while len(_ARRAYS) > ARRAYS_KEPT:
+                    del _ARRAYS[next(iter(_ARRAYS))]
+    return Prepared(system, topo, arrays, make_drive(arrays.srf.shape[0]), make_work(arrays, len(topo.row_idx)))
+
+
 STOP_MERGE = 1e-9  # s per s of time: a kink this close to an output time, or to the kink before it, is taken there
 
 
@@ -180,7 +213,7 @@ class Run:
         self.system = system
         self.case_text = case_text
         check_model_memory(system)
-        self.pr = prepare(system)
+        self.pr = prepare_run(system)
         lay = self.pr.layout
         n_out = round(cfg.duration / cfg.output_interval)
         self.slots = Slots.for_run(system, self.pr.topology)
