@@ -52,6 +52,20 @@ reuse each output sample's evaluation as the next step's first stage (results bi
 dtM 0.5 ms, coupling 5 ms, 0.66 %, 27-29 s CPU): this branch bs32 1e-4 0.14 %, 166 ms, 166.4x (4636 rhs), bs32 1e-3
 0.37 %, 136.2x (4327 rhs), ros34pw2 1e-3 1.87 % (fails); beside main, once each (load 2-3): bs32 1e-4 main 234.5 ms,
 114.7x (5236 rhs), here 213.9 ms, 135.9x.
+
+Measured 2026-12-17 10:21-10:25 UTC (same machine, load 3-3.5), main 5fed4c3 and the branch that cut the cost
+outside the right-hand side, alternately, twice each: ``bench_duel.py 500 20 ros34pw2:1e-3 bs32:1e-3`` and
+``500 40 bs32:1e-3 bs32:1e-4`` (errors and steps unchanged: results bit-identical). 500 m / 20 (MoorDyn 1.01-1.10 s):
+ros34pw2 1e-3 (0.97 %) main 18.5 / 20.1 ms, 59.3x / 53.4x, branch 16.6 / 16.4 ms, 60.8x / 64.3x; bs32 1e-3 (1.82 %,
+fails) main 21.4 / 19.6 ms, branch 18.4 / 19.0 ms. 500 m / 40 (MoorDyn 3.68-3.84 s): bs32 1e-3 (0.82 %) main 34.3 /
+44.2 ms, 107.9x / 86.9x, branch 30.7 / 33.0 ms, 120.5x / 111.4x; bs32 1e-4 (0.16 %) main 36.3 / 36.7 ms, 102.0x /
+104.7x, branch 32.3 / 38.1 ms, 114.4x / 96.5x. Best of 3 scatters by some 5 ms at this load; run_tocabs best of 25
+(main / branch, twice): 20 ros34pw2 16.1, 15.8 / 16.4, 16.1 ms; 20 bs32 20.6, 19.0 / 16.2, 15.1 ms; 40 bs32 32.9,
+32.3 / 28.9, 26.9 ms. The explicit stepper's kernel alone (the whole run in one chunk, best of 12): 40 bs32 23.1 ->
+20.7 ms (40 dopri5 1e-4 41.6 -> 37.4 ms), ros34pw2 (another stepper) 10.0-10.7 ms on both. Where a warm 20-link
+ros34pw2 run's 15.4 ms of CPU go now: the time loop 11.1 ms (its kernel 10.6 ms, 2410 right-hand sides of 2.8 us
+= 6.8 ms of it), the result 2.1 ms (dataset 1.65 ms), the run's setup 1.3 ms (the model's arrays reused from the
+run before), the interrupt watcher thread 0.5 ms, the rest 0.4 ms.
 """
 
 from __future__ import annotations
