@@ -469,7 +469,7 @@ def _first_nonfinite(out: Outputs, rows: int) -> int | None:
     tow = out.tow[:rows]
     with np.errstate(over="ignore", invalid="ignore"):
         if np.isfinite(out.pos[:rows].sum() + out.ten[:rows].sum() + np.einsum("ij,ij->", tow, tow)):
-            return None  # a sum with a non-finite term is not finite: all are (a finite sum's overflow: checked below)
+            return None  # a sum with a non-finite term is not finite, so all are (finite terms that overflow: below)
         ok = np.isfinite(np.einsum("ij,ij->i", tow, tow))
         ok &= np.isfinite(out.pos[:rows]).all(axis=(1, 2)) & np.isfinite(out.ten[:rows]).all(axis=1)
     bad = np.flatnonzero(~ok)
