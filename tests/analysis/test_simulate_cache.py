@@ -83,6 +83,7 @@ def test_signed_zero_is_another_system() -> None:
     a, b = sim.prepare_run(plus).arrays, sim.prepare_run(minus).arrays
     assert a is not b
     assert np.signbit(b.tp0).any() and not np.signbit(a.tp0).any()
+    assert sim.prepare_run(minus).arrays is b and sim.prepare_run(plus).arrays is not b
 
 
 def test_store_keeps_the_last_runs_only() -> None:
@@ -90,4 +91,4 @@ def test_store_keeps_the_last_runs_only() -> None:
     systems = [_towed(speed=2.0 + 0.1 * k) for k in range(sim.ARRAYS_KEPT + 2)]
     for s in systems:
         sim.prepare_run(s)
-    assert [key[0] for key in sim._ARRAYS] == systems[-sim.ARRAYS_KEPT :]
+    assert [entry[0] for entry in sim._ARRAYS.values()] == systems[-sim.ARRAYS_KEPT :]

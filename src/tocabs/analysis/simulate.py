@@ -32,7 +32,7 @@ from tocabs.analysis.status import Failure, Outcome, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
-from tocabs.core.arrays import Arrays, build_arrays, make_drive, make_work
+from tocabs.core.arrays import build_arrays, make_drive, make_work
 from tocabs.core.implicit import select_stepper
 from tocabs.core.impulse import apply_jumps, jumps_at
 from tocabs.core.layout import (
@@ -146,30 +146,39 @@ def simulate(
         return run.execute(output=output, progress=progress)
 
 
-_ARRAYS: dict[tuple[System, str], Arrays] = {}  # (system, repr(system)) -> its arrays, oldest first
+_ARRAYS: dict[System, list] = {}  # system -> [that system, its arrays, its repr (None: not yet needed)], oldest first
 _ARRAYS_LOCK = threading.Lock()  # runs in threads
 
 
 def prepare_run(system: System) -> Prepared:
     """tocabs.core.prepared.prepare(system) for a run, reusing the kernel arrays of one of the last ARRAYS_KEPT
     runs whose System was equal to ``system`` (its fields ==) with the same repr (which tells 0.0 from -0.0, equal
-    to ==): the same arrays, built from the same numbers. The arrays are read-only (tocabs.core.arrays), and
-    reusing them reuses their compiled twin (tocabs.core.compiling.compiled): preparing the 20-link tow of
-    benchmarks/bench_duel.py, twins included, 1.14 -> 0.37 ms. The topology (whose arrays a Result hands out),
-    drive and work are new. A System that cannot be hashed, and arrays over ARRAYS_KEPT_BYTES, are not kept."""
+    to ==; worked out only for an equal System): the same arrays, built from the same numbers. The arrays are
+    read-only (tocabs.core.arrays), and reusing them reuses their compiled twin (tocabs.core.compiling.compiled):
+    preparing the 20-link tow of benchmarks/bench_duel.py, twins included, 1.14 -> 0.37 ms. The topology (whose
+    arrays a Result hands out), drive and work are new. A System that cannot be hashed, and arrays over
+    ARRAYS_KEPT_BYTES, are not kept."""
     topo = build_topology(system)
+    arrays = None
     try:
-        key = (system, repr(system))
-        hash(key)
+        hash(system)
     except TypeError:  # a field that cannot be hashed
-        key = None
-    with _ARRAYS_LOCK:
-        arrays = _ARRAYS.get(key) if key is not None else None
+        keep = False
+    else:
+        keep = True
+        with _ARRAYS_LOCK:
+            entry = _ARRAYS.get(system)
+            if entry is not None:
+                if entry[2] is None:
+                    entry[2] = repr(entry[0])
+                if entry[2] == repr(system):
+                    arrays = entry[1]
     if arrays is None:
         arrays = build_arrays(system, topo)
-        if key is not None and sum(a.nbytes for a in arrays if isinstance(a, np.ndarray)) <= ARRAYS_KEPT_BYTES:
+        if keep and sum(a.nbytes for a in arrays if isinstance(a, np.ndarray)) <= ARRAYS_KEPT_BYTES:
             with _ARRAYS_LOCK:
-                _ARRAYS[key] = arrays
+                _ARRAYS.pop(system, None)  # (an equal System of another repr: replaced, and last in the order)
+                _ARRAYS[system] = [system, arrays, None]
                 while len(_ARRAYS) > ARRAYS_KEPT:
                     del _ARRAYS[next(iter(_ARRAYS))]
     return Prepared(system, topo, arrays, make_drive(arrays.srf.shape[0]), make_work(arrays, len(topo.row_idx)))
