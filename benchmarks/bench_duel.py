@@ -65,7 +65,9 @@ fails) main 21.4 / 19.6 ms, branch 18.4 / 19.0 ms. 500 m / 40 (MoorDyn 3.68-3.84
 20.7 ms (40 dopri5 1e-4 41.6 -> 37.4 ms), ros34pw2 (another stepper) 10.0-10.7 ms on both. Where a warm 20-link
 ros34pw2 run's 15.4 ms of CPU go now: the time loop 11.1 ms (its kernel 10.6 ms, 2410 right-hand sides of 2.8 us
 = 6.8 ms of it), the result 2.1 ms (dataset 1.65 ms), the run's setup 1.3 ms (the model's arrays reused from the
-run before), the interrupt watcher thread 0.5 ms, the rest 0.4 ms.
+run before), the interrupt watcher thread 0.5 ms, the rest 0.4 ms. The branch's last commit beside main, once each
+at 10:49 UTC (load 2-3): 500 m / 20 ros34pw2 1e-3 main 18.0 ms, 59.1x, branch 15.1 ms, 64.5x; 500 m / 40 bs32 1e-3
+32.1 ms, 112.6x / 29.0 ms, 125.0x, bs32 1e-4 34.3 ms, 105.3x / 32.1 ms, 113.0x.
 """
 
 from __future__ import annotations
