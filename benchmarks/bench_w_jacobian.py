@@ -17,7 +17,7 @@ w: their rates; exact parts by central differences of the right-hand side):
 - exact_directions: the exact d w'/d u, tocabs' damping;
 - top_two: the link J_W with the exact columns d w'/d w of the two links at the tow point;
 - node: tocabs' J_W (tocabs.core.implicit), dense: in node coordinates x' = v, v' = -P M^-1 (K x + C v) with
-  the node drag blocks C by central differences of tocabs.core.loads.node_loads, mapped to the links by B.
+  the node drag blocks C by central differences of the half-links' and the body's drag, mapped to the links by B.
 Measured 2026-12-17 (40 links, 10 s, steps 0.1, 0.05, 0.025 s): link to top_two in bench_duel.py's docstring;
 node 14.4, 1.69, 0.156 mm (orders 3.09, 3.44), as tocabs' compiled W gives (14.39, 1.691, 0.156 mm through
 tocabs.simulate at fixed steps).
@@ -38,8 +38,9 @@ import bench_all as ba  # noqa: E402
 from _support import moordyn_cases as mc  # noqa: E402
 from tocabs.analysis.simulate import Run  # noqa: E402
 from tocabs.core.implicit import GAMMA, W_A, W_ALPHA, W_C, W_M  # noqa: E402
-from tocabs.core.layout import TP_POS  # noqa: E402
-from tocabs.core.loads import node_loads  # noqa: E402
+from tocabs.core.layout import BP_CDA, ENV_RHO, LP_CL, LP_CN, LP_CT, LP_D, TP_POS  # noqa: E402
+from tocabs.core.loads import _link_fluid_force  # noqa: E402
+from tocabs.core.motion import current_at  # noqa: E402
 from tocabs.core.rhs import evaluate  # noqa: E402
 
 VARIANTS = ("link", "projected", "exact", "exact_rates", "exact_directions", "top_two", "node")
@@ -117,25 +118,31 @@ class Problem:
         return jw
 
     def node_drag(self) -> np.ndarray:
-        """C (N+1, 3, 3): -d q_b / d v_b of each node's fluid loads (central differences of node_loads)."""
+        """C (N+1, 3, 3): -d q_b / d v_b of each node's fluid loads, by central differences of each half-link's
+        force (tocabs.core.loads._link_fluid_force, fluid velocity at the link's midpoint) and of the body's drag."""
         m, wk = self.m, self.wk
+        rho, zoff = m.env[ENV_RHO], wk.tp[TP_POS + 2]
         c = np.zeros((self.n + 1, 3, 3))
-        q = np.zeros((self.n + 1, 3))
-
-        def args(vel: np.ndarray) -> tuple:
-            return (m.up, wk.length, wk.stretch, m.link_props, m.node_body, m.body_props, m.env, m.current,
-                    wk.tp[TP_POS + 2], wk.pos, vel, wk.un, q, np.zeros(self.n + 1), np.zeros(self.n + 1), np.zeros(9),
-                    wk.sea_now)  # fmt: skip
-
-        vel0 = np.array(wk.vel)
-        for i in range(3):
-            vp, vm = vel0.copy(), vel0.copy()
-            vp[:, i] += 1e-6
-            vm[:, i] -= 1e-6
-            node_loads(*args(vp))
-            qp = q.copy()
-            node_loads(*args(vm))
-            c[:, :, i] = -(qp - q) / 2e-6
+        vf = np.zeros(3)
+        for j in range(self.n):
+            a, b = self.up[j], j + 1
+            current_at(zoff + 0.5 * (wk.pos[a, 2] + wk.pos[b, 2]), m.current, vf)
+            d, cn, ct, cl = (m.link_props[j, k] for k in (LP_D, LP_CN, LP_CT, LP_CL))
+            for node in (a, b):
+                for i in range(3):
+                    dv = np.zeros(3)
+                    dv[i] = 1e-6
+                    h = 0.5 * wk.length[j]
+                    f = [np.array(_link_fluid_force(rho, *(wk.vel[node] - vf + sg * dv), *wk.un[j], h, d, cn, ct, cl))
+                         for sg in (1.0, -1.0)]  # fmt: skip
+                    c[node, :, i] -= (f[0] - f[1]) / 2e-6
+        for node in range(1, self.n + 1):
+            k = m.node_body[node]
+            if k >= 0:
+                current_at(zoff + wk.pos[node, 2], m.current, vf)
+                v = wk.vel[node] - vf
+                sp = np.linalg.norm(v)
+                c[node] += 0.5 * rho * m.body_props[k, BP_CDA] * (sp * np.eye(3) + np.outer(v, v) / sp)
         return c
 
     def node_jacobian(self, y: np.ndarray) -> np.ndarray:
