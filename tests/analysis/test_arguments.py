@@ -85,6 +85,7 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
 
     for module in (tocabs.analysis.simulate, tocabs.analysis.steady, tocabs.analysis.linearize):
         monkeypatch.setattr(module, "prepare", forbidden)
+    monkeypatch.setattr(tocabs.analysis.simulate, "prepare_run", forbidden)  # a run's arrays (prepare's twin)
     monkeypatch.setattr(tocabs.analysis.linearize, "solve_steady", forbidden)
 
 

@@ -226,6 +226,7 @@ def no_work(monkeypatch):
 
     for module in (sm, st, lz):
         monkeypatch.setattr(module, "prepare", lambda *a, **k: pytest.fail("the work started"))
+    monkeypatch.setattr(sm, "prepare_run", lambda *a, **k: pytest.fail("the work started"))  # a run's arrays
 
 
 @pytest.mark.parametrize(

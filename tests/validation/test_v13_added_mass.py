@@ -18,6 +18,7 @@ from scipy.linalg import eigh
 from scipy.special import jn_zeros
 
 import tocabs
+import tocabs.analysis.simulate as simulate_module
 import tocabs.core.arrays as core_arrays
 from _support.signals import measure_frequency
 from _support.systems import RHO, G
@@ -143,6 +144,8 @@ def test_zero_coefficients_on_the_3x3_path_give_the_scalar_run(monkeypatch: pyte
     heaving tow run through them matches the scalar run to 1e-9 relative (measured 1.0e-13)."""
     scalar = tocabs.simulate(towed()).dataset
     monkeypatch.setattr(core_arrays, "added_mass_nodes", _forced_on)
+    monkeypatch.setattr(simulate_module, "_ARRAYS", {})  # else the run reuses the scalar run's arrays (prepare_run)
+    assert simulate_module.prepare_run(towed()).arrays.am_node.shape[0] > 0  # the forced run takes the 3x3 path
     forced = tocabs.simulate(towed()).dataset
     for name in ("link_tension", "node_position", "tow_tension"):
         a, b = forced[name].values, scalar[name].values
