@@ -32,3 +32,18 @@ def test_lstsq3_is_lapacks_minimum_norm_least_squares(a: np.ndarray) -> None:
     cond = kept[0] / kept[-1] if kept.size else 1.0
     scale = max(np.linalg.norm(expected), 1e-300)
     assert np.linalg.norm(x - expected) <= 1e-14 * cond * scale + 1e-300, (x, expected)
+
+
+@pytest.mark.parametrize("scale", [1e-200, 1e-160, 1e-120, 1e80, 1e100, 1e150, 1e200])
+def test_lstsq3_is_scale_invariant(scale: float) -> None:
+    """a and b scaled alike leave x unchanged, as LAPACK's (which scales too): an unscaled Jacobi sweep lost
+    the answer where the column norms' squares or their products left the floating-point range (relative
+    error 0.86 at 1e100, 1.0 at 1e-200, 0.05 at 1e-160: the rotations skipped or made of underflowed numbers)."""
+    rng = np.random.default_rng(3)
+    a, b = rng.normal(size=(3, 3)), rng.normal(size=3)
+    x, x_scaled = np.empty(3), np.empty(3)
+    lstsq3(a, b, 1e-10, x)
+    lstsq3(a * scale, b * scale, 1e-10, x_scaled)
+    # scaled by a power of 2 the arithmetic is the same but for subnormal intermediates: equal to round-off
+    assert np.allclose(x_scaled, x, rtol=1e-13, atol=0.0), (x_scaled, x)
+    assert np.allclose(x_scaled, np.linalg.lstsq(a * scale, b * scale, rcond=1e-10)[0], rtol=1e-13, atol=0.0)

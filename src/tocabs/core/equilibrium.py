@@ -287,9 +287,20 @@ def lstsq3(a, b, rcond, x):
 
     One-sided Jacobi SVD (Hestenes: rotate pairs of a's columns until they are orthogonal, a V = U S);
     singular values at most rcond times the largest are treated as zero. Written out because numba's
-    lstsq (LAPACK gelsd through its helpers) adds some ten seconds to the first run's compiling.
+    lstsq (LAPACK gelsd through its helpers) adds some ten seconds to the first run's compiling. A matrix
+    whose largest entry lies beyond 2^+-100 is first scaled, with b, by a power of 2 (exact; x is unchanged):
+    the column norms' squares and their products would overflow (entries over ~1e77) or underflow.
     """
     u = a.copy()
+    b0, b1, b2 = b[0], b[1], b[2]
+    big = 0.0
+    for i in range(3):
+        for j in range(3):
+            big = max(big, abs(a[i, j]))
+    if big > 2.0**100 or 0.0 < big < 2.0**-100:
+        f = math.ldexp(1.0, -math.frexp(big)[1])
+        u *= f
+        b0, b1, b2 = b0 * f, b1 * f, b2 * f
     v = np.eye(3)
     for _ in range(30):
         rotated = False
@@ -321,7 +332,7 @@ def lstsq3(a, b, rcond, x):
     x[:] = 0.0
     for k in range(3):
         if sig2[k] > cut and sig2[k] > 0.0:
-            c = (u[0, k] * b[0] + u[1, k] * b[1] + u[2, k] * b[2]) / sig2[k]  # column k of U S is s_k U_k
+            c = (u[0, k] * b0 + u[1, k] * b1 + u[2, k] * b2) / sig2[k]  # column k of U S is s_k U_k
             for i in range(3):
                 x[i] += c * v[i, k]
 
