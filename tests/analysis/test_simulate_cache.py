@@ -4,6 +4,8 @@ Self-consistency checks: each run is compared with the same run from an empty st
 
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 import xarray as xr
@@ -92,3 +94,32 @@ def test_store_keeps_the_last_runs_only() -> None:
     for s in systems:
         sim.prepare_run(s)
     assert [entry[0] for entry in sim._ARRAYS.values()] == systems[-sim.ARRAYS_KEPT :]
+
+
+def test_a_warm_run_does_not_write_out_the_system(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Equal Systems are told apart by their numbers without their reprs (a 300 x 300 bathymetry's repr took
+    some 150 ms per warm run, seven times building its arrays): a System whose repr fails still reuses."""
+    first = _towed()
+    again = first.with_settings(duration=first.simulation.duration)  # equal, built apart, parts shared
+    rebuilt = _towed()  # equal, nothing shared
+    arrays = sim.prepare_run(first).arrays
+
+    def no_repr(self: System) -> str:
+        raise AssertionError("repr written out")
+
+    monkeypatch.setattr(System, "__repr__", no_repr)
+    assert sim.prepare_run(again).arrays is arrays
+    assert sim.prepare_run(rebuilt).arrays is arrays
+
+
+def test_signed_zero_deep_in_a_table_is_another_system() -> None:
+    """-0.0 in a current profile's row (a tuple of tuples in the Environment) keeps its own arrays, as at the top."""
+    plus = _towed().environment.__class__(current=((0.0, 0.3, 0.0, 0.0),))
+    minus = _towed().environment.__class__(current=((0.0, 0.3, -0.0, 0.0),))
+    a_sys = dataclasses.replace(_towed(), environment=plus)
+    b_sys = dataclasses.replace(_towed(), environment=minus)
+    assert a_sys == b_sys
+    a, b = sim.prepare_run(a_sys).arrays, sim.prepare_run(b_sys).arrays
+    assert a is not b
+    assert np.signbit(b.current).any() and not np.signbit(a.current).any()
+    assert sim.prepare_run(b_sys).arrays is b and sim.prepare_run(a_sys).arrays is not b

@@ -11,10 +11,11 @@ end), so a run's steps and outputs are the same however it is chunked.
 from __future__ import annotations
 
 import logging
+import math
 import threading
 import time as wallclock
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields, is_dataclass
 from pathlib import Path
 
 import numpy as np
@@ -146,14 +147,14 @@ def simulate(
         return run.execute(output=output, progress=progress)
 
 
-_ARRAYS: dict[System, list] = {}  # system -> [that system, its arrays, its repr (None: not yet needed)], oldest first
+_ARRAYS: dict[System, list] = {}  # system -> [that system, its arrays], oldest first
 _ARRAYS_LOCK = threading.Lock()  # runs in threads
 
 
 def prepare_run(system: System) -> Prepared:
     """tocabs.core.prepared.prepare(system) for a run, reusing the kernel arrays of one of the last ARRAYS_KEPT
-    runs whose System was equal to ``system`` (its fields ==) with the same repr (which tells 0.0 from -0.0, equal
-    to ==; worked out only for an equal System): the same arrays, built from the same numbers. The arrays are
+    runs whose System was equal to ``system`` (its fields ==) and :func:`_alike` (which tells 0.0 from -0.0, equal
+    to ==): the same arrays, built from the same numbers. The arrays are
     read-only (tocabs.core.arrays), and reusing them reuses their compiled twin (tocabs.core.compiling.compiled):
     preparing the 20-link tow of benchmarks/bench_duel.py, twins included, 1.14 -> 0.37 ms. The topology (whose
     arrays a Result hands out), drive and work are new. A System that cannot be hashed, and arrays over
@@ -168,20 +169,34 @@ def prepare_run(system: System) -> Prepared:
         keep = True
         with _ARRAYS_LOCK:
             entry = _ARRAYS.get(system)
-            if entry is not None:
-                if entry[2] is None:
-                    entry[2] = repr(entry[0])
-                if entry[2] == repr(system):
-                    arrays = entry[1]
+        if entry is not None and _alike(entry[0], system):
+            arrays = entry[1]
     if arrays is None:
         arrays = build_arrays(system, topo)
         if keep and sum(a.nbytes for a in arrays if isinstance(a, np.ndarray)) <= ARRAYS_KEPT_BYTES:
             with _ARRAYS_LOCK:
-                _ARRAYS.pop(system, None)  # (an equal System of another repr: replaced, and last in the order)
-                _ARRAYS[system] = [system, arrays, None]
+                _ARRAYS.pop(system, None)  # (an equal System of other numbers: replaced, and last in the order)
+                _ARRAYS[system] = [system, arrays]
                 while len(_ARRAYS) > ARRAYS_KEPT:
                     del _ARRAYS[next(iter(_ARRAYS))]
     return Prepared(system, topo, arrays, make_drive(arrays.srf.shape[0]), make_work(arrays, len(topo.row_idx)))
+
+
+def _alike(a: object, b: object) -> bool:
+    """Whether a and b, equal (==), hold the same numbers: their reprs would be equal (the same types, and no
+    0.0 where the other has -0.0), found without writing them out: a repr of a 300 x 300 bathymetry table
+    takes some 150 ms, seven times building the arrays; shared parts (``with_settings``) are not walked."""
+    if a is b:
+        return True
+    if type(a) is not type(b):
+        return False
+    if isinstance(a, float):
+        return a != 0.0 or math.copysign(1.0, a) == math.copysign(1.0, b)
+    if isinstance(a, tuple):
+        return all(map(_alike, a, b))
+    if is_dataclass(a):
+        return all(_alike(getattr(a, f.name), getattr(b, f.name)) for f in fields(a))
+    return repr(a) == repr(b)
 
 
 STOP_MERGE = 1e-9  # s per s of time: a kink this close to an output time, or to the kink before it, is taken there
