@@ -16,6 +16,7 @@ tests/analysis/test_linearize.py).
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from tocabs import Cable, CableType, Environment, PointBody, Section, Ship, System
 from tocabs.core.layout import ENV_G
@@ -25,6 +26,14 @@ from tocabs.core.prepared import prepare
 RHO = 1025.0
 D, CN, CT = 0.02, 1.4, 0.012
 N, L = 8, 40.0
+
+
+@njit
+def _node_loads(up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass,
+                mass_g, scratch, sea):  # fmt: skip
+    """node_loads, which only compiled kernels call (a shared kernel with no Python entry), called from one."""
+    node_loads(up, length, stretch, link_props, node_body, body_props, env, current, zoff, pos, vel, u, q, mass,
+               mass_g, scratch, sea)  # fmt: skip
 
 
 def prepared(current: tuple = ()):
@@ -43,7 +52,7 @@ def loads(pr, u: np.ndarray, vel: np.ndarray) -> np.ndarray:
     length = np.full(N, L / N)
     pos = np.zeros((N + 1, 3))
     pos[1:] = np.cumsum(length[:, None] * u, axis=0)
-    node_loads(m.up, length, np.zeros(N), m.link_props, m.node_body, m.body_props, m.env, m.current, 5.0, pos,
+    _node_loads(m.up, length, np.zeros(N), m.link_props, m.node_body, m.body_props, m.env, m.current, 5.0, pos,
                vel, u, wk.q, wk.mass, wk.mass_g, wk.scratch, wk.sea_now)  # fmt: skip
     return wk.q.copy(), pos
 
