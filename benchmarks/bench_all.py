@@ -1,4 +1,4 @@
-"""Every performance target of DESIGN §6 measured in one run, with MoorDyn side by side.
+"""Every performance target of tocabs measured in one run, with MoorDyn side by side.
 
 Run: python benchmarks/bench_all.py            (prints the tables; nothing here is a unit test)
      python benchmarks/bench_all.py --readme   (also writes them into README.md, "## Performance")
@@ -575,7 +575,7 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
         "the end: other jobs shared the machine; figures vary by about 20% with load, timings are best of "
         "3 to 10 except MoorDyn's, run once).",
         "",
-        "| target (DESIGN §6) | measured | target | met |",
+        "| target | measured | target | met |",
         "| --- | --- | --- | --- |",
     ]
     notes = []
@@ -628,7 +628,7 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
             d["tocabs_tried"]["bs32 rtol 0.0001"]["rhs"] / d["tocabs_tried"]["bs32 rtol 0.001"]["rhs"] for d in good
         ]
         notes.append(
-            f"MoorDyn ratio missed: {short}. DESIGN §6 assumed MoorDyn's default RK2 at ~0.5 ms steps, 4000 "
+            f"MoorDyn ratio missed: {short}. The targets assumed MoorDyn's default RK2 at ~0.5 ms steps, 4000 "
             "right-hand sides per simulated second. Within 1% MoorDyn does better: its cheapest passing "
             f"settings ({', '.join(sorted(schemes))}) take {min(m_steps):.2g}-{max(m_steps):.2g} ms steps"
             + (

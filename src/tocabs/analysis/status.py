@@ -27,7 +27,8 @@ class Outcome(Enum):
 
     COMPLETED = "completed"  # every output step was computed
     FAILED = "failed"  # the run could not go on: the status's failure says why and what to try
-    INTERRUPTED = "interrupted"  # by SIGINT (Ctrl-C) or SIGTERM; simulate(system, initial=result.final_state) goes on
+    INTERRUPTED = "interrupted"  # by SIGINT (Ctrl-C) or SIGTERM; simulate(system, initial=result.final_state)
+    # starts a new run from where it stopped (its clock and schedules at t = 0)
     INCOMPLETE = "incomplete"  # the file of a run still going, or of one killed or crashed: rerun to finish
 
 

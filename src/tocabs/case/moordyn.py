@@ -236,7 +236,10 @@ def _types(md: _Input, problems: list[str], notes: list[str]) -> dict[str, dict[
                 problems.append(f"line type {name}: no number for {key.replace('_', ' ')} (column {j + 1})")
             props[key] = value if value is not None else 0.0
         ea = row[col["ea"]] if col["ea"] < len(row) else "?"
-        notes.append(f"line type {name}: EA = {ea} N (tocabs links are rigid until axial stiffness is added)")
+        notes.append(
+            f"line type {name}: EA = {ea} N (not mapped: the links are rigid; a cable type's axial_stiffness makes "
+            "them elastic)"
+        )
         if props["ba"]:
             notes.append(f"line type {name}: BA/-zeta = {_g(props['ba'])} (internal damping of a rigid link)")
         if props["ei"]:
@@ -257,7 +260,7 @@ def _options(md: _Input, folder: Path, problems: list[str], notes: list[str]):
             else:
                 env["gravity" if key in ("g", "gravity") else "density"] = number
         elif key in ("wtrdpth", "depth"):
-            notes.append(f"{name} = {value} m (no seabed in tocabs yet: keep the lines off the bottom)")
+            notes.append(f"{name} = {value} m (not mapped: no seabed; [environment] water_depth adds one)")
         elif key == "currents":
             mode = int(number or 0)
             if mode in (1, 2):

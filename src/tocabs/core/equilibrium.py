@@ -289,7 +289,8 @@ def lstsq3(a, b, rcond, x):
     singular values at most rcond times the largest are treated as zero. Written out because numba's
     lstsq (LAPACK gelsd through its helpers) adds some ten seconds to the first run's compiling. A matrix
     whose largest entry lies beyond 2^+-100 is first scaled, with b, by a power of 2 (exact; x is unchanged):
-    the column norms' squares and their products would overflow (entries over ~1e77) or underflow.
+    the column norms' squares and their products would overflow (entries over ~1e77) or underflow. Unlike
+    numpy's, a non-finite a gives x = 0 (no error): the trim then leaves the body as it is.
     """
     u = a.copy()
     b0, b1, b2 = b[0], b[1], b[2]
