@@ -67,7 +67,10 @@ def winged_tow(speed: Schedule, current: tuple = (), heave: float = 0.0, cable_a
 def test_uniform_current_is_a_reduced_ship_speed() -> None:
     """Ship at 3 m/s slowing to 2 m/s, heaving and swaying, in a 0.8 m/s current along its heading, against the
     ship at 2.2 -> 1.2 m/s in still water, from the same initial state, fixed-step rk4: identical to round-off
-    (measured within 4.4e-14 of each variable's largest value; tolerance 2e-13)."""
+    (measured within 2.5e-13 of each variable's largest value, body_angular_velocity the largest, on an Intel Xeon
+    2026-12-17; 4.4e-14 when written and 1.1e-13 before the steady trim's least squares changed to
+    tocabs.core.equilibrium.lstsq3, whose round-off moves the shared start by ~1e-11 and with it how round-off
+    grows along the run; tolerance 6e-13)."""
     times = (0.0, 15.0, 25.0)
     c = (0.0, CURRENT * math.cos(HEADING), CURRENT * math.sin(HEADING), 0.0)
     moving = winged_tow(Schedule(times, (3.0, 3.0, 2.0)), current=(c,), heave=0.5)
@@ -79,7 +82,7 @@ def test_uniform_current_is_a_reduced_ship_speed() -> None:
     for name in VARIABLES:
         x, y = a.dataset[name].values, b.dataset[name].values
         scale = np.abs(y).max()
-        assert np.abs(x - y).max() <= 2e-13 * scale, f"{name}: {np.abs(x - y).max() / scale:.3g} of its range"
+        assert np.abs(x - y).max() <= 6e-13 * scale, f"{name}: {np.abs(x - y).max() / scale:.3g} of its range"
     # the steady states too, each from its own Newton iteration (to 1e-10 rad; they agree to 1.2e-13 m)
     sa, sb = tocabs.steady_state(moving).dataset, tocabs.steady_state(still).dataset
     assert sa.node_position.values == pytest.approx(sb.node_position.values, abs=1e-10)
