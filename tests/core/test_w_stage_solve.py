@@ -11,9 +11,9 @@ with x = B u the node positions relative to the (held) tow point, K = G0^T diag(
 tensions w_matrix keeps, C the node drag blocks of node_drag and G the rows of the constrained links (a free
 link has none). The case is a branched tree (a branch off a branch, a free end, two point bodies) in a
 sheared current, so that every node's drag block is a full 3x3 and the elimination meets branch nodes.
-Measured: relative difference 4e-16 to 1.2e-15 at g = 1 / (h gamma) for h = 1, 0.1, 1e-3 s with every
-link constrained, the same with two links free; the bound 1e-12 allows the round-off of the dense solve
-(condition numbers up to 26).
+Measured: relative difference 3.8e-16 to 1.15e-15 at g = 1 / (h gamma) for h = 1, 0.1, 1e-3 s with every
+link constrained, 4.0e-16 to 1.13e-15 with links 3 and 12 free; the bound 1e-12 allows the round-off of the
+dense solve (condition numbers up to 30).
 """
 
 from __future__ import annotations
@@ -25,6 +25,9 @@ from numba import njit
 from tocabs import BranchPoint, Cable, CableType, Environment, PointBody, Section, Ship, SimulationSettings, System
 from tocabs.analysis.simulate import Run
 from tocabs.core.implicit import DRAG_BLOCK, GAMMA, node_drag, w_matrix, w_solve
+from tocabs.core.layout import BP_CDA, ENV_RHO, LP_CN, LP_CT, LP_D, TP_POS
+from tocabs.core.loads import _link_fluid_force
+from tocabs.core.motion import current_at
 from tocabs.core.rhs import evaluate
 
 
@@ -109,3 +112,54 @@ def test_stage_solve_is_the_dense_solve_on_a_branched_tree(free_links: tuple[int
         assert np.all(np.abs(damp[DRAG_BLOCK : DRAG_BLOCK + 3]) > 0.0)  # the drag blocks are exercised
         dense = np.linalg.solve(_dense_w(lay, np.asarray(m.up), y, mass, length, dten, damp, free, g), r)
         assert np.linalg.norm(x - dense) < 1e-12 * np.linalg.norm(dense), h
+
+
+@njit(cache=False)
+def _drag_blocks(m, wk):
+    damp = np.zeros(DRAG_BLOCK * (m.lay.n_links + 1))
+    node_drag(m, wk, damp, np.empty(3))
+    return damp
+
+
+def test_node_drag_blocks_are_the_drag_derivatives() -> None:
+    """node_drag's C_b = -d q_b / d v_b against central differences (dv = 1e-6 m/s) of each half-link's drag
+    (tocabs.core.loads._link_fluid_force, the fluid velocity at the link's midpoint, as the loads take it) and
+    of the point bodies' 0.5 rho CdA |v| v, on the tree in its sheared current at a state whose nodes move
+    (a straight start: the links are not yet in their flow; off-diagonal entries up to 26 N s/m of 877). Measured:
+    2.5e-12 of the largest entry; the bound 1e-7 allows the differences' truncation (dv^2 / |v|, relative)."""
+    run = Run(_tree())
+    pr = run.pr
+    m, wk, lay = pr.arrays, pr.work, pr.layout
+    n = lay.n_links
+    y = run.y.copy()
+    evaluate(0.0, y, np.zeros_like(y), m, pr.drive, wk)
+    damp = _drag_blocks(m, wk)
+    up = np.asarray(m.up)
+    rho, zoff = m.env[ENV_RHO], wk.tp[TP_POS + 2]
+    vel, pos, un = np.array(wk.vel), np.array(wk.pos), np.array(wk.un)
+    ref = np.zeros((n + 1, 3, 3))
+    vf = np.zeros(3)
+    eps = 1e-6
+    for j in range(n):
+        a, b = up[j], j + 1
+        current_at(zoff + 0.5 * (pos[a, 2] + pos[b, 2]), m.current, vf)
+        d, cn, ct = (m.link_props[j, k] for k in (LP_D, LP_CN, LP_CT))
+        for node in (a, b):
+            for i in range(3):
+                dv = np.zeros(3)
+                dv[i] = eps
+                fp = _link_fluid_force(rho, *(vel[node] - vf + dv), *un[j], 0.5 * wk.length[j], d, cn, ct, 0.0)
+                fm = _link_fluid_force(rho, *(vel[node] - vf - dv), *un[j], 0.5 * wk.length[j], d, cn, ct, 0.0)
+                ref[node, :, i] -= (np.array(fp) - np.array(fm)) / (2 * eps)
+    for node in range(1, n + 1):
+        k = m.node_body[node]
+        if k >= 0:
+            current_at(zoff + pos[node, 2], m.current, vf)
+            v = vel[node] - vf
+            sp = np.linalg.norm(v)
+            ref[node] += 0.5 * rho * m.body_props[k, BP_CDA] * (sp * np.eye(3) + np.outer(v, v) / sp)
+    blocks = np.array([[[d[0], d[3], d[4]], [d[3], d[1], d[5]], [d[4], d[5], d[2]]]
+                       for d in damp.reshape(n + 1, DRAG_BLOCK)])  # fmt: skip
+    scale = np.abs(ref).max()
+    assert scale > 0.0
+    assert np.abs(blocks[1:] - ref[1:]).max() < 1e-7 * scale, np.abs(blocks[1:] - ref[1:]).max() / scale
