@@ -22,11 +22,22 @@ import numpy as np
 import pytest
 from numba import njit
 
-from tocabs import BranchPoint, Cable, CableType, Environment, PointBody, Section, Ship, SimulationSettings, System
+from tocabs import (
+    BranchPoint,
+    Cable,
+    CableType,
+    Environment,
+    InitialState,
+    PointBody,
+    Section,
+    Ship,
+    SimulationSettings,
+    System,
+)
 from tocabs.analysis.simulate import Run
 from tocabs.core.implicit import DRAG_BLOCK, GAMMA, node_drag, w_matrix, w_solve
-from tocabs.core.layout import BP_CDA, ENV_RHO, LP_CN, LP_CT, LP_D, TP_POS
-from tocabs.core.loads import _link_fluid_force
+from tocabs.core.layout import BP_CDA, ENV_RHO, ENV_RHO_AIR, LP_CN, LP_CT, LP_D, TP_POS
+from tocabs.core.loads import _link_fluid_force, submerged_fraction
 from tocabs.core.motion import current_at
 from tocabs.core.rhs import evaluate
 
@@ -121,35 +132,31 @@ def _drag_blocks(m, wk):
     return damp
 
 
-def test_node_drag_blocks_are_the_drag_derivatives() -> None:
-    """node_drag's C_b = -d q_b / d v_b against central differences (dv = 1e-6 m/s) of each half-link's drag
-    (tocabs.core.loads._link_fluid_force, the fluid velocity at the link's midpoint, as the loads take it) and
-    of the point bodies' 0.5 rho CdA |v| v, on the tree in its sheared current at a state whose nodes move
-    (a straight start: the links are not yet in their flow; off-diagonal entries up to 26 N s/m of 877). Measured:
-    2.5e-12 of the largest entry; the bound 1e-7 allows the differences' truncation (dv^2 / |v|, relative)."""
-    run = Run(_tree())
-    pr = run.pr
-    m, wk, lay = pr.arrays, pr.work, pr.layout
-    n = lay.n_links
-    y = run.y.copy()
-    evaluate(0.0, y, np.zeros_like(y), m, pr.drive, wk)
-    damp = _drag_blocks(m, wk)
+def _finite_difference_blocks(m, wk, surface: float | None) -> np.ndarray:
+    """-d q_b / d v_b (N+1, 3, 3) by central differences (dv = 1e-6 m/s) of each half-link's drag
+    (tocabs.core.loads._link_fluid_force, the fluid velocity at the link's midpoint, as the loads take it; below a
+    free surface at z = surface the water's density for the link's submerged fraction, the air's for the rest)
+    and of the point bodies' 0.5 rho CdA |v| v."""
+    n = m.lay.n_links
     up = np.asarray(m.up)
-    rho, zoff = m.env[ENV_RHO], wk.tp[TP_POS + 2]
+    rho, rho_air, zoff = m.env[ENV_RHO], m.env[ENV_RHO_AIR], wk.tp[TP_POS + 2]
     vel, pos, un = np.array(wk.vel), np.array(wk.pos), np.array(wk.un)
     ref = np.zeros((n + 1, 3, 3))
     vf = np.zeros(3)
     eps = 1e-6
     for j in range(n):
         a, b = up[j], j + 1
-        current_at(zoff + 0.5 * (pos[a, 2] + pos[b, 2]), m.current, vf)
+        za, zb = zoff + pos[a, 2], zoff + pos[b, 2]
+        current_at(0.5 * (za + zb), m.current, vf)
+        frac = 1.0 if surface is None else submerged_fraction(za, zb, surface)
+        dens = frac * rho + (1.0 - frac) * rho_air
         d, cn, ct = (m.link_props[j, k] for k in (LP_D, LP_CN, LP_CT))
         for node in (a, b):
             for i in range(3):
                 dv = np.zeros(3)
                 dv[i] = eps
-                fp = _link_fluid_force(rho, *(vel[node] - vf + dv), *un[j], 0.5 * wk.length[j], d, cn, ct, 0.0)
-                fm = _link_fluid_force(rho, *(vel[node] - vf - dv), *un[j], 0.5 * wk.length[j], d, cn, ct, 0.0)
+                fp = _link_fluid_force(dens, *(vel[node] - vf + dv), *un[j], 0.5 * wk.length[j], d, cn, ct, 0.0)
+                fm = _link_fluid_force(dens, *(vel[node] - vf - dv), *un[j], 0.5 * wk.length[j], d, cn, ct, 0.0)
                 ref[node, :, i] -= (np.array(fp) - np.array(fm)) / (2 * eps)
     for node in range(1, n + 1):
         k = m.node_body[node]
@@ -158,8 +165,46 @@ def test_node_drag_blocks_are_the_drag_derivatives() -> None:
             v = vel[node] - vf
             sp = np.linalg.norm(v)
             ref[node] += 0.5 * rho * m.body_props[k, BP_CDA] * (sp * np.eye(3) + np.outer(v, v) / sp)
+    return ref
+
+
+def _blocks_error(system: System, surface: float | None, initial: InitialState | None = None) -> float:
+    """Largest difference of node_drag's blocks from the differences', over the largest entry, at the start."""
+    run = Run(system, initial=initial)
+    pr = run.pr
+    m, wk = pr.arrays, pr.work
+    y = run.y.copy()
+    evaluate(0.0, y, np.zeros_like(y), m, pr.drive, wk)
+    damp = _drag_blocks(m, wk)
+    ref = _finite_difference_blocks(m, wk, surface)
     blocks = np.array([[[d[0], d[3], d[4]], [d[3], d[1], d[5]], [d[4], d[5], d[2]]]
-                       for d in damp.reshape(n + 1, DRAG_BLOCK)])  # fmt: skip
-    scale = np.abs(ref).max()
-    assert scale > 0.0
-    assert np.abs(blocks[1:] - ref[1:]).max() < 1e-7 * scale, np.abs(blocks[1:] - ref[1:]).max() / scale
+                       for d in damp.reshape(m.lay.n_links + 1, DRAG_BLOCK)])  # fmt: skip
+    return float(np.abs(blocks[1:] - ref[1:]).max() / np.abs(ref).max())
+
+
+def test_node_drag_blocks_are_the_drag_derivatives() -> None:
+    """node_drag's C_b = -d q_b / d v_b against central differences of the loads' drag (_finite_difference_blocks)
+    on the tree in its sheared current at a state whose nodes move (a straight start: the links are not yet in
+    their flow; off-diagonal entries up to 26 N s/m of 877). Measured: 2.5e-12 of the largest entry; the bound
+    1e-7 allows the differences' truncation (dv^2 / |v|, relative)."""
+    assert _blocks_error(_tree(), None) < 1e-7
+
+
+def test_node_drag_takes_the_air_above_a_free_surface() -> None:
+    """A tow point 25 m above a free surface (z = 0), 60 m of cable in 30 links to a 300 kg body at 2 m/s, no
+    current, the links straight at 45 degrees down and aft (18 of 31 nodes in air, one link across the surface):
+    the blocks follow the loads' densities, the water's for each link's submerged fraction and the air's for the
+    rest. Measured 5.6e-12 of the largest entry; with the water's density for every link (tocabs before this
+    test) the air links' blocks were 837 times too large, an error of 0.043 of the largest entry. Bound as above."""
+    wire = CableType("w", 0.02, 1.5, normal_drag=1.2, tangential_drag=0.01)
+    system = System(
+        cables=(Cable("c", (Section("w", 60.0, 30),), body="b"),),
+        cable_types=(wire,),
+        bodies=(PointBody("b", 300.0, volume=0.05, drag_area=0.4),),
+        environment=Environment(fluid="water", free_surface=0.0),
+        ship=Ship(speed=2.0, tow_point=(0.0, 0.0, -25.0)),
+        simulation=SimulationSettings(start="straight"),
+    )
+    direction = np.array([-1.0, 0.0, 1.0]) / np.sqrt(2.0)
+    initial = InitialState(np.tile(direction, (30, 1)), np.zeros((30, 3)))
+    assert _blocks_error(system, 0.0, initial) < 1e-7
