@@ -12,6 +12,18 @@ damping's rate c/m limits an explicit step, as k^-1/2 where its frequency does);
 steps falling towards the smallest step, or rejections piling up. Columns: steps, rejected steps,
 right-hand sides, the mean step (duration / steps) and the CPU time of the run after compilation
 (time.process_time, the first run of each case and method not timed), with its real-time factor.
+
+Measured 2026-12-17 (main dc95920, load 1.6, other jobs beside; steps and rejections do not vary):
+- bottom_sled at the defaults: dopri5 7377 steps (4.1 ms mean, 129x real time), bs32 9692 (3.1 ms, 195x),
+  ros34pw2 12373 with 2191 rejected (2.4 ms, 74x); 10x softer 656 / 841 / 1268 steps, 10x stiffer 74536 /
+  98034 / 123302. The step scales as 1/c: the contact's damping rate c/m, 3e4 N s/m^2 over 28.4 kg/m, about
+  1000 1/s, holds the explicit step (its stiffness's 103 rad/s would allow ~30 ms). No collapse: the
+  explicit methods reject 2-3 steps of 7000-98000 and run 129-195x faster than real time at the defaults.
+- mooring_catenary at the defaults: 20935 / 27542 / 36373 steps (2.9 / 2.2 / 1.7 ms, 75x / 111x / 36x);
+  10x softer 10002 / 13080 / 16395 (the cable's own modes share the limit). 10x stiffer it has no steady
+  state: the Newton iteration stops at a residual of 0.0088 1/s^2 after 30 iterations.
+- ros34pw2 treats contact explicitly (its W holds no contact terms): 16-22 % of its steps are rejected on
+  both cases, and at the defaults it is the slowest of the three here.
 """
 
 from __future__ import annotations
