@@ -16,6 +16,7 @@ from typer.testing import CliRunner
 
 from tocabs.cli import main
 from tocabs.cli.demo import DEMO_CASE
+from tocabs.cli.errors import typed_seconds
 from tocabs.cli.main import app
 from tocabs.results import open_result
 
@@ -104,6 +105,27 @@ def test_bad_override_exits_2(flag: str, value: str, named: str, tmp_path: Path)
     result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "3 s", flag, value)
     assert result.exit_code == 2, result.output
     assert named in result.output and "Traceback" not in result.output
+
+
+def test_a_bare_number_on_the_command_line_is_seconds(tmp_path: Path) -> None:
+    """A shell passes 2 and "2" alike, so a time typed on the command line may be a bare number, in s (a case
+    file refuses a quoted number without its unit); it was refused here with advice a shell cannot follow."""
+    result = _run("run", TOWED, "-o", tmp_path / "a.nc", "--duration", "2", "--output-interval", "0.5")
+    assert result.exit_code == 0, result.output
+    with xr.open_dataset(tmp_path / "a.nc") as ds:
+        assert ds.time.values.tolist() == [0.0, 0.5, 1.0, 1.5, 2.0]
+
+
+@pytest.mark.parametrize(("text", "seconds"), [("30", 30.0), ("1.5e1", 15.0), ("30 s", 30.0), ("2 min", 120.0)])
+def test_typed_seconds(text: str, seconds: float) -> None:
+    assert typed_seconds(text) == seconds
+
+
+@pytest.mark.parametrize(("text", "why"), [("nan", "not finite"), ("inf", "not finite"), ("5 kg", "kg"),
+                                           ("soon", "cannot read")])  # fmt: skip
+def test_typed_seconds_refuses_what_is_no_time(text: str, why: str) -> None:
+    with pytest.raises(ValueError, match=why):
+        typed_seconds(text)
 
 
 def test_missing_case_file_exits_2(tmp_path: Path) -> None:

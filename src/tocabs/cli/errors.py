@@ -29,6 +29,19 @@ def failed(message: str) -> typer.Exit:
 Force = Annotated[bool, typer.Option("--force", "-f", help="replace the output file if it exists")]
 
 
+def typed_seconds(text: str) -> float:
+    """A time typed on the command line, in s: a number and a unit ("30 s", "2 min") or a bare number, read in
+    s. A shell passes 30 and "30" alike, so the case file's rule that a quoted number needs its unit cannot
+    apply here. Raises ValueError saying why, as tocabs.case.to_si does."""
+    from tocabs.case import to_si
+
+    try:
+        number = float(text)
+    except ValueError:
+        return to_si(text, "s")
+    return to_si(number, "s")
+
+
 def check_output(output: Path, force: bool) -> None:
     """Exit 2 when ``output`` exists (without ``force``), is a folder, or its folder is missing or
     cannot be written: checked before any work (the overwrite policy of every command)."""

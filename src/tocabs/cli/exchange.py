@@ -12,9 +12,9 @@ from typing import Annotated
 
 import typer
 
-from tocabs.case import CaseError, load_case_text, to_si
+from tocabs.case import CaseError, load_case_text
 from tocabs.case.errors import show
-from tocabs.cli.errors import Force, bad_input, check_folder, check_output
+from tocabs.cli.errors import Force, bad_input, check_folder, check_output, typed_seconds
 from tocabs.cli.main import _open_results, _read_text
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 
@@ -53,7 +53,7 @@ def view(
     start = None
     if at is not None:
         try:
-            start = to_si(at, "s")
+            start = typed_seconds(at)
         except ValueError as e:
             raise bad_input(f'--at: got {show(at)}, expected a time such as "30 s": {e}') from None
     ds = _open_results([result])[0][0]

@@ -30,7 +30,7 @@ from tocabs.analysis.interrupt import Interrupts
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.analysis.status import SimulationError
 from tocabs.analysis.steady import SteadyStateError, steady_state
-from tocabs.case import CaseError, case_schema, load_case_text, load_controllers, to_si
+from tocabs.case import CaseError, case_schema, load_case_text, load_controllers
 from tocabs.case.errors import show
 from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
@@ -46,6 +46,7 @@ from tocabs.cli.errors import (
     failed,
     file_name,
     make_folder,
+    typed_seconds,
 )
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.control import Controller
@@ -210,7 +211,7 @@ def _override(value: str | None, flag: str) -> float | None:
     if value is None:
         return None
     try:
-        return to_si(value, "s")
+        return typed_seconds(value)
     except ValueError as e:
         raise bad_input(f"{flag}: got {show(value)}, expected {describe('s', gt=0)}: {e}.") from None
 

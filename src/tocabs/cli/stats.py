@@ -18,9 +18,8 @@ from typing import Annotated
 import typer
 import xarray as xr
 
-from tocabs.case import to_si
 from tocabs.case.errors import show
-from tocabs.cli.errors import bad_input, failed
+from tocabs.cli.errors import bad_input, failed, typed_seconds
 from tocabs.cli.messages import Verbose, setup_logging
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.results.statistics import DEFAULT_VARIABLES, STATISTICS, statistics
@@ -174,7 +173,7 @@ def _seconds(value: str | None, option: str) -> float | None:
     if value is None:
         return None
     try:
-        return to_si(value, "s")
+        return typed_seconds(value)
     except ValueError as error:
         raise bad_input(f'{option}: got {show(value)}, expected a time such as "3 h": {error}') from None
 

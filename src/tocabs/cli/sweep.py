@@ -17,9 +17,18 @@ import typer
 from rich.console import Console
 from rich.progress import BarColumn, MofNCompleteColumn, Progress, TextColumn, TimeRemainingColumn
 
-from tocabs.case import CaseError, to_si
+from tocabs.case import CaseError
 from tocabs.case.errors import show
-from tocabs.cli.errors import EXIT_FAILED, Force, bad_input, check_folder, check_output, file_name, make_folder
+from tocabs.cli.errors import (
+    EXIT_FAILED,
+    Force,
+    bad_input,
+    check_folder,
+    check_output,
+    file_name,
+    make_folder,
+    typed_seconds,
+)
 from tocabs.cli.messages import Quiet, Verbose, setup_logging
 from tocabs.results.ncfile import ResultReadError, open_result
 from tocabs.sweeps.evaluate import COMPLETED, COMPUTES
@@ -46,7 +55,7 @@ def _seconds(value: str | None, option: str) -> float | None:
     if value is None:
         return None
     try:
-        return to_si(value, "s")
+        return typed_seconds(value)
     except ValueError as e:
         raise bad_input(f'{option}: got {show(value)}, expected a time such as "60 s": {e}') from None
 
