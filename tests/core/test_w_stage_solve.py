@@ -35,11 +35,12 @@ from tocabs import (
     System,
 )
 from tocabs.analysis.simulate import Run
-from tocabs.core.implicit import DRAG_BLOCK, GAMMA, node_drag, w_matrix, w_solve
+from tocabs.core.implicit import GAMMA, node_drag, w_matrix, w_solve
 from tocabs.core.layout import BP_CDA, ENV_RHO, ENV_RHO_AIR, LP_CN, LP_CT, LP_D, TP_POS
 from tocabs.core.loads import _link_fluid_force, submerged_fraction
 from tocabs.core.motion import current_at
 from tocabs.core.rhs import evaluate
+from tocabs.core.stepper import DRAG_BLOCK
 
 
 @njit(cache=False)

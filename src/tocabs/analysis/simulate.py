@@ -33,7 +33,6 @@ from tocabs.analysis.status import Failure, Outcome, Status
 from tocabs.analysis.steady import steady_state
 from tocabs.control.base import Controller, ControllerError
 from tocabs.control.runtime import ControlRuntime
-from tocabs.core.arrays import build_arrays, make_drive, make_work
 from tocabs.core.implicit import select_stepper
 from tocabs.core.impulse import apply_jumps, jumps_at
 from tocabs.core.layout import (
@@ -54,7 +53,7 @@ from tocabs.core.motion import frame_motion
 from tocabs.core.prepared import Prepared, prepare
 from tocabs.core.rhs import Outputs, make_outputs
 from tocabs.core.stepper import INTERRUPTED, MEM_ROWS, MEM_T, OK, REMESH, make_memory
-from tocabs.core.topology import Topology, build_topology
+from tocabs.core.topology import Topology
 from tocabs.model import RigidBody, System
 from tocabs.results.dataset import Layout, make_dataset
 from tocabs.results.ncfile import ResultFileError, check_output_path
@@ -159,8 +158,7 @@ def prepare_run(system: System) -> Prepared:
     preparing the 20-link tow of benchmarks/bench_duel.py, twins included, 1.14 -> 0.37 ms. The topology (whose
     arrays a Result hands out), drive and work are new. A System that cannot be hashed, and arrays over
     ARRAYS_KEPT_BYTES, are not kept."""
-    topo = build_topology(system)
-    arrays = None
+    kept = None
     try:
         hash(system)
     except TypeError:  # a field that cannot be hashed
@@ -170,16 +168,15 @@ def prepare_run(system: System) -> Prepared:
         with _ARRAYS_LOCK:
             entry = _ARRAYS.get(system)
         if entry is not None and _alike(entry[0], system):
-            arrays = entry[1]
-    if arrays is None:
-        arrays = build_arrays(system, topo)
-        if keep and sum(a.nbytes for a in arrays if isinstance(a, np.ndarray)) <= ARRAYS_KEPT_BYTES:
-            with _ARRAYS_LOCK:
-                _ARRAYS.pop(system, None)  # (an equal System of other numbers: replaced, and last in the order)
-                _ARRAYS[system] = [system, arrays]
-                while len(_ARRAYS) > ARRAYS_KEPT:
-                    del _ARRAYS[next(iter(_ARRAYS))]
-    return Prepared(system, topo, arrays, make_drive(arrays.srf.shape[0]), make_work(arrays, len(topo.row_idx)))
+            kept = entry[1]
+    pr = prepare(system, arrays=kept)
+    if kept is None and keep and sum(a.nbytes for a in pr.arrays if isinstance(a, np.ndarray)) <= ARRAYS_KEPT_BYTES:
+        with _ARRAYS_LOCK:
+            _ARRAYS.pop(system, None)  # (an equal System of other numbers: replaced, and last in the order)
+            _ARRAYS[system] = [system, pr.arrays]
+            while len(_ARRAYS) > ARRAYS_KEPT:
+                del _ARRAYS[next(iter(_ARRAYS))]
+    return pr
 
 
 def _alike(a: object, b: object) -> bool:

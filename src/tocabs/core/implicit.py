@@ -78,6 +78,7 @@ from tocabs.core.motion import current_at
 from tocabs.core.rhs import evaluate
 from tocabs.core.slack import after_step_inner
 from tocabs.core.stepper import (
+    DRAG_BLOCK,
     INTERRUPTED,
     MEM_F,
     MEM_H,
@@ -152,9 +153,6 @@ def select_stepper(
     if name in IMPLICIT_METHODS:
         return advance_implicit, implicit_method(rtol, atol, min(max_step, output_interval))
     return advance, TABLEAUS[name].method(rtol, atol, max_step)
-
-
-DRAG_BLOCK = 6  # a node's drag block in mem.damp: xx, yy, zz, xy, xz, yz (N s/m)
 
 
 @inner

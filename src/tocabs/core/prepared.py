@@ -36,13 +36,16 @@ class Prepared:
         return self.arrays.srf.shape[0]
 
 
-def prepare(system: System, *, steady: bool = False) -> Prepared:
+def prepare(system: System, *, steady: bool = False, arrays: Arrays | None = None) -> Prepared:
     """Build everything the kernels need for ``system``.
 
     steady: freeze the ship's speed and heading at their t = 0 values and remove the tow-point
     harmonics and the pay-out (lengths stay as the sections give them): the uniformly moving frame
-    of the steady state and the linearisation.
+    of the steady state and the linearisation. arrays: the (read-only) model arrays of an earlier
+    prepare of an equal system in the same frame, reused instead of built again
+    (tocabs.analysis.simulate.prepare_run); the topology, drive and work are new.
     """
     topo = build_topology(system)
-    arrays = build_arrays(system, topo, steady=steady)
+    if arrays is None:
+        arrays = build_arrays(system, topo, steady=steady)
     return Prepared(system, topo, arrays, make_drive(arrays.srf.shape[0]), make_work(arrays, len(topo.row_idx)), steady)
