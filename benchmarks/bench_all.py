@@ -16,9 +16,12 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
    tolerances; MoorDyn over EA (1e8 N and the softer 1e7 N), time scheme (LEuler, Euler, RK2, RK4;
    Heun and AB2-AB4 diverged at once from a loaded state), time step (1.2 to 0.4 of the crossing
    time) and coupling interval (5 ms, 1 ms). The gap between the two converged answers
-   (the lumping difference of tests/crosscheck, ~1/N^2) is reported beside them. Wall times are the
-   time loops only, after compilation: tocabs ``stats["wall_time"]``, best of 3; MoorDyn's
-   ``moordyn.Step`` loop from Python, once (the Python cost per call is measured and reported).
+   (the lumping difference of tests/crosscheck, ~1/N^2) is reported beside them. Times are CPU time
+   (``time.process_time``) of each code's whole call after compilation, side by side in one process
+   (:class:`Duel`): tocabs' System, ``simulate`` and its result's series, best of 3; MoorDyn's
+   ``moordyn.Step`` loop from Python, once, right after tocabs' (the Python cost per call is measured
+   and reported). MoorDyn's converged answer and cheapest setting are kept in DUEL_CACHE under the
+   moordyn version, case and search grid (``--duel-cache``); ``benchmarks/bench_duel.py`` runs one duel.
 2b. A slack case (tests/crosscheck/moordyn_cases.py ``slack_heave``: a 500 kg body below a tow point
    heaving at ~2 g, the cable slack and snapping every cycle), 25 s with 10 and 20 links: each code at
    the cheapest setting whose peak tensions (top and body link) are within 1% and slack fractions
@@ -45,7 +48,7 @@ eigen-solvers time erratically.
 from __future__ import annotations
 
 import argparse
-import itertools
+import json
 import logging
 import os
 import platform
@@ -102,6 +105,7 @@ SCALING_SETTINGS = (("ros34pw2", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-5), 
 SECTIONS = ("slack", "core", "duel", "paper", "analyses", "sweeps", "start", "scaling", "deep")
 DUEL_TARGET = {20: 50.0}  # issue 17: >= 50x MoorDyn at 20 links, >= 100x at 40 and 80
 DUEL_TARGET_DEFAULT = 100.0
+DUEL_CACHE = Path(tempfile.gettempdir()) / "tocabs_duel"  # MoorDyn's searches (Duel.moordyn_reference)
 
 
 def machine() -> str:
@@ -123,14 +127,6 @@ def moordyn_version() -> str:
         return version("moordyn")
     except Exception:
         return "not installed"
-
-
-def tension_error(series: mc.Series, ref: mc.Series) -> float:
-    """max |T - T_ref| / mean(T_ref) of the tow-point tension after t = 0 (inf if it failed)."""
-    if series.status != "completed":
-        return np.inf
-    err = np.abs(series.tow_tension[1:] - ref.tow_tension[1:])
-    return float(np.max(err) / np.mean(ref.tow_tension[1:])) if np.all(np.isfinite(err)) else np.inf
 
 
 def start_state(case: mc.CrossCase) -> tocabs.InitialState:
@@ -189,77 +185,122 @@ def cheapest_moordyn(trial, cost: str) -> dict | None:
     return best
 
 
-def versus_moordyn(cable: str, make, links: int, log) -> dict:
-    """Cheapest tocabs and MoorDyn settings within ACCURACY of their own converged answers on
-    make(links), and the gap between the two converged answers."""
-    case = make(links)
-    state = start_state(case)
-    nodes = mc.state_nodes(case, state)
-    ten = mc.state_tensions(case, state, current=False)
-    ref = mc.run_tocabs(case, state, DURATION, OUTPUT, rtol=1e-10, atol=1e-10)
-    best_t = None
-    tried: dict[str, dict] = {}
+def tension_gap(tow: np.ndarray, ref: np.ndarray) -> float:
+    """max |T - T_ref| / mean(T_ref) of two tow-point tension series (K,) N after t = 0 (inf if not finite)."""
+    err = np.abs(tow[1:] - ref[1:])
+    return float(np.max(err) / np.mean(ref[1:])) if np.all(np.isfinite(err)) else np.inf
+
+
+def tow_error(series: mc.Series, ref: np.ndarray) -> float:
+    """:func:`tension_gap` of a run's tow tension against ``ref`` (K,) N; inf if the run failed."""
+    return tension_gap(series.tow_tension, ref) if series.status == "completed" else np.inf
+
+
+class Duel:
+    """One duel's case and its two codes, each run timed in ``time.process_time`` of its whole call: tocabs'
+    ``tests/_support/moordyn_cases.py run_tocabs`` (System, simulate, the result's series), MoorDyn's
+    ``moordyn.Step`` loop from Python. On a shared machine a process's own CPU time is what compares, and
+    only ratios measured in one process are reported."""
+
+    def __init__(self, cable: str, make, links: int) -> None:
+        self.cable, self.links = cable, links
+        self.case = make(links)
+        self.state = start_state(self.case)
+        self.nodes = mc.state_nodes(self.case, self.state)
+        self.tensions = mc.state_tensions(self.case, self.state, current=False)
+
+    def tocabs(self, method: str, value: float, repeat: int = 3) -> dict:
+        """tocabs at one setting (rk4: its step in s; else rtol = atol): the run of the best CPU time of ``repeat``,
+        with its time loop's wall time ("loop")."""
+        opts = dict(step=value) if method == "rk4" else dict(rtol=value, atol=value)
+        cpu, run = np.inf, None
+        for _ in range(repeat):
+            c0 = time.process_time()
+            this = mc.run_tocabs(self.case, self.state, DURATION, OUTPUT, method=method, **opts)
+            if time.process_time() - c0 < cpu:
+                cpu, run = time.process_time() - c0, this
+        stats = run.extra["result"].stats
+        name = f"rk4 step {value:g} s" if method == "rk4" else f"{method} rtol {value:g}"
+        return dict(setting=name, run=run, cpu=cpu, loop=run.wall, rhs=stats["n_rhs"], steps=stats["n_steps"],
+                    rejected=stats["n_rejected"])  # fmt: skip
+
+    def moordyn(self, ea: float, factor: float, coupling: float, scheme: str) -> dict:
+        """MoorDyn at one setting (dtM = ``factor`` of a segment's axial crossing time, coupling 0: every step)."""
+        dtm, dtc = mc.moordyn_steps(self.case, ea=ea, factor=factor, coupling=coupling)
+        c0 = time.process_time()
+        run = mc.run_moordyn(self.case, self.nodes, self.tensions, DURATION, OUTPUT, ea=ea, dtm=dtm, coupling=dtc,
+                             scheme=scheme)  # fmt: skip
+        cpu = time.process_time() - c0
+        return dict(ea=ea, factor=factor, coupling=coupling, scheme=scheme, run=run, cpu=cpu, dtm=dtm,
+                    setting=f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms",
+                    rhs_rate=MOORDYN_RHS_PER_STEP[scheme] / dtm)  # fmt: skip
+
+    def search_key(self) -> str:
+        """What MoorDyn's search depends on: its version, the case, the search grid and the run."""
+        return repr((moordyn_version(), self.case, MOORDYN_EA, MOORDYN_SCHEMES, MOORDYN_FACTORS, MOORDYN_COUPLING,
+                     ACCURACY, DURATION, OUTPUT))  # fmt: skip
+
+    def moordyn_reference(self, cache: Path | None, log) -> tuple[np.ndarray, dict | None]:
+        """MoorDyn's converged tow tension (K,) N (EA 1e8 N, RK2 at 0.2 of the crossing time, coupled every
+        step) and its cheapest setting within ACCURACY of it (:func:`cheapest_moordyn` by CPU time: ea, factor,
+        coupling, scheme), kept in ``cache`` under this moordyn version, case and search grid: the search runs
+        MoorDyn at some 10-20 settings (minutes at 80 links), and its answer depends on nothing of tocabs'."""
+        key = self.search_key()
+        path = cache / f"{self.cable.split()[0]}_{self.links}_moordyn_search.json" if cache else None
+        if path is not None and path.exists():
+            kept = json.loads(path.read_text())
+            if kept["key"] == key:
+                log(f"  MoorDyn {self.links:3d} links: converged answer and cheapest setting from {path}")
+                return np.array(kept["converged"]), kept["best"]
+        conv = self.moordyn(mc.EA_DEFAULT, 0.2, 0.0, "RK2")["run"].tow_tension
+
+        def trial(ea: float, factor: float, coupling: float, scheme: str) -> dict:
+            row = self.moordyn(ea, factor, coupling, scheme)
+            row["err"], row["failed"] = tow_error(row["run"], conv), row["run"].status != "completed"
+            log(f"  MoorDyn {self.links:3d} links {row['setting']}: error {row['err']:.2e}, {row['cpu']:.3f} s CPU")
+            return row
+
+        found = cheapest_moordyn(trial, "cpu")
+        best = None if found is None else {k: found[k] for k in ("ea", "factor", "coupling", "scheme")}
+        if path is not None:
+            path.parent.mkdir(parents=True, exist_ok=True)
+            path.write_text(json.dumps(dict(key=key, converged=conv.tolist(), best=best)))
+        return conv, best
+
+
+def versus_moordyn(cable: str, make, links: int, log, cache: Path | None = DUEL_CACHE) -> dict:
+    """Cheapest tocabs and MoorDyn settings within ACCURACY of their own converged answers on one duel, timed
+    side by side (MoorDyn's cheapest setting runs again right after tocabs' settings), and the gap between the
+    two converged answers."""
+    duel = Duel(cable, make, links)
+    ref = mc.run_tocabs(duel.case, duel.state, DURATION, OUTPUT, rtol=1e-10, atol=1e-10).tow_tension
+    conv, best = duel.moordyn_reference(cache, log)
     quiet = logging.getLogger("tocabs")
     level = quiet.level
     quiet.setLevel(logging.CRITICAL)  # an rk4 step past its stability limit fails loudly: expected here
+    tried: dict[str, dict] = {}
     try:
         for method, value in TOCABS_SETTINGS:
-            opts = dict(step=value) if method == "rk4" else dict(rtol=value, atol=value)
-            name = f"rk4 step {value:g} s" if method == "rk4" else f"{method} rtol {value:g}"
-            runs = [mc.run_tocabs(case, state, DURATION, OUTPUT, method=method, **opts) for _ in range(3)]
-            wall = min(r.wall for r in runs)
-            err = tension_error(runs[0], ref)
-            log(f"  tocabs {links:3d} links {name}: error {err:.2e}, {wall:.4f} s, {runs[0].steps} rhs")
-            tried[name] = dict(err=err, wall=wall, rhs=runs[0].steps)
-            if err <= ACCURACY and (best_t is None or wall < best_t["wall"]):
-                rate = runs[0].steps / DURATION
-                best_t = dict(setting=name, err=err, wall=wall, rhs_rate=rate, step=TOCABS_RHS_PER_STEP[method] / rate)
+            row = duel.tocabs(method, value)
+            row["err"] = tow_error(row.pop("run"), ref)
+            row["rhs_rate"] = row["rhs"] / DURATION
+            tried[row["setting"]] = row
+            log(f"  tocabs {links:3d} links {row['setting']}: error {row['err']:.2e}, {row['cpu'] * 1e3:.1f} ms CPU "
+                f"(time loop {row['loop'] * 1e3:.1f} ms wall), {row['rhs']} rhs")  # fmt: skip
     finally:
         quiet.setLevel(level)
-    overhead = moordyn_call_overhead(case)
-    done: dict[tuple[float, float, float], dict] = {}
-
-    def moordyn_run(ea: float, factor: float, coupling: float, against: mc.Series | None, scheme: str = "RK2") -> dict:
-        dtm, dtc = mc.moordyn_steps(case, ea=ea, factor=factor, coupling=coupling)
-        key = (ea, dtm, dtc, scheme)
-        if key in done:
-            return done[key]
-        run = mc.run_moordyn(case, nodes, ten, DURATION, OUTPUT, ea=ea, dtm=dtm, coupling=dtc, scheme=scheme)
-        calls = round(DURATION / dtc)
-        row = dict(
-            setting=f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms",
-            err=tension_error(run, against) if against is not None else 0.0,
-            wall=run.wall,
-            core=run.wall - calls * overhead,
-            series=run,
-            failed=run.status != "completed",
-            rhs_rate=MOORDYN_RHS_PER_STEP[scheme] / dtm,
-            dtm=dtm,
-        )
-        done[key] = row
-        log(f"  MoorDyn {links:3d} links {row['setting']}: error {row['err']:.2e}, {run.wall:.3f} s")
-        return row
-
-    # MoorDyn's converged answer: the inextensible stand-in EA of V7, RK2 at a fifth of the axial
-    # crossing time, coupled at every step
-    conv = moordyn_run(mc.EA_DEFAULT, 0.2, 0.0, None)
-    gap = tension_error(conv["series"], ref)
-    log(f"  converged answers of tocabs and MoorDyn differ by {gap:.2e} of the mean tension")
-    best_m = cheapest_moordyn(lambda ea, f, c, scheme: moordyn_run(ea, f, c, conv["series"], scheme), "wall")
-    default = moordyn_run(mc.EA_DEFAULT, 0.6, 5e-4, conv["series"])  # the settings of the agreement tests
-    soft = [r["err"] for (ea, *_), r in done.items() if ea != mc.EA_DEFAULT and np.isfinite(r["err"])]
-    return dict(
-        cable=cable,
-        links=links,
-        tocabs_tried=tried,
-        segment=case.link_length,
-        tocabs=best_t,
-        moordyn=best_m,
-        moordyn_default=default,
-        overhead=overhead,
-        gap=gap,
-        soft_error=min(soft, default=np.nan),
-    )
+    passing = [r for r in tried.values() if r["err"] <= ACCURACY]
+    best_t = min(passing, key=lambda r: r["cpu"], default=None)
+    best_m = None
+    if best is not None:
+        best_m = duel.moordyn(best["ea"], best["factor"], best["coupling"], best["scheme"])
+        best_m["err"] = tow_error(best_m.pop("run"), conv)
+        log(f"  MoorDyn {links:3d} links {best_m['setting']}: error {best_m['err']:.2e}, {best_m['cpu']:.3f} s CPU")
+    default = duel.moordyn(mc.EA_DEFAULT, 0.6, 5e-4, "RK2")  # the settings of the agreement tests
+    default["err"] = tow_error(default.pop("run"), conv)
+    return dict(cable=cable, links=links, segment=duel.case.link_length, tocabs=best_t, tocabs_tried=tried,
+                moordyn=best_m, moordyn_default=default, overhead=moordyn_call_overhead(duel.case),
+                gap=tension_gap(conv, ref))  # fmt: skip
 
 
 SLACK_DURATION = 25.0
@@ -437,17 +478,6 @@ def _yes(ok: bool) -> str:
     return "yes" if ok else "**no**"
 
 
-def crossover(duel: list[dict], target: float) -> tuple[float, bool] | None:
-    """Links at which the MoorDyn/tocabs wall-time ratio of one cable reaches ``target`` (log-log
-    interpolation, or extrapolation from the last two points: then the flag is True)."""
-    pts = [(d["links"], d["moordyn"]["wall"] / d["tocabs"]["wall"]) for d in duel if d["tocabs"] and d["moordyn"]]
-    for (n0, r0), (n1, r1) in itertools.pairwise(pts):
-        if r0 < target <= r1 or (n1 == pts[-1][0] and r1 < target and r1 > r0):
-            at = float(np.exp(np.log(n0) + (np.log(target) - np.log(r0)) * np.log(n1 / n0) / np.log(r1 / r0)))
-            return at, at > n1
-    return None
-
-
 def sweep_figures(log) -> dict:
     """benchmarks/bench_sweep.py: 1000 steady points on 2 workers, 8 dynamic points on 2 workers against 1."""
     bench_sweep.warm()
@@ -599,56 +629,19 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
         if t is None or m is None:
             lines.append(f"| {what} | no setting within 1% | >= {target:.0f}x | **no** |")
             continue
-        ratio = m["wall"] / t["wall"]
+        ratio = m["cpu"] / t["cpu"]
         lines.append(
-            f"| {what}, 60 s at 1% | tocabs {t['wall'] * 1e3:.0f} ms, MoorDyn {m['wall']:.2f} s: "
-            f"{fmt_ratio(ratio)} | >= {target:.0f}x | {_yes(ratio >= target)} |"
+            f"| {what}, 60 s at 1%, CPU of each whole call | tocabs {t['cpu'] * 1e3:.1f} ms ({t['setting']}, "
+            f"{t['err'] * 100:.2f}%), MoorDyn {m['cpu']:.2f} s ({m['setting']}): {fmt_ratio(ratio)} | "
+            f">= {target:.0f}x | {_yes(ratio >= target)} |"
         )
-    missed = [d for d in duel if d["tocabs"] and d["moordyn"] and d["moordyn"]["wall"] / d["tocabs"]["wall"] < 50]
-    if missed:
-        short = ", ".join(
-            f"{d['cable']} at {d['links']} links by {50 / (d['moordyn']['wall'] / d['tocabs']['wall']):.1f}x"
-            for d in missed
-        )
-        where = []
-        for cable, _, _ in DUELS:
-            cross = crossover([d for d in duel if d["cable"] == cable], 50.0)
-            if cross is not None:
-                where.append(f"the {cable} tow near {cross[0]:.0f} links{' (extrapolated)' if cross[1] else ''}")
-        good = [d for d in duel if d["tocabs"] and d["moordyn"]]
-        m_steps = [d["moordyn"]["dtm"] * 1e3 for d in good]
-        m_rate = [d["moordyn"]["rhs_rate"] for d in good]
-        t_rate = [d["tocabs"]["rhs_rate"] for d in good]
-        m_cost = [d["moordyn"]["wall"] / (d["moordyn"]["rhs_rate"] * DURATION) / (d["links"] + 1) * 1e6 for d in good]
-        t_cost = [d["tocabs"]["wall"] / (d["tocabs"]["rhs_rate"] * DURATION) / d["links"] * 1e6 for d in good]
-        soft = [d for d in good if not d["moordyn"]["setting"].split(", ")[1].startswith("EA 1e+08")]
-        t_step = [d["tocabs"]["step"] * 1e3 for d in good]
-        schemes = {d["moordyn"]["setting"].split(",")[0] for d in good}
-        bs_more = [
-            d["tocabs_tried"]["bs32 rtol 0.0001"]["rhs"] / d["tocabs_tried"]["bs32 rtol 0.001"]["rhs"] for d in good
-        ]
-        notes.append(
-            f"MoorDyn ratio missed: {short}. The targets assumed MoorDyn's default RK2 at ~0.5 ms steps, 4000 "
-            "right-hand sides per simulated second. Within 1% MoorDyn does better: its cheapest passing "
-            f"settings ({', '.join(sorted(schemes))}) take {min(m_steps):.2g}-{max(m_steps):.2g} ms steps"
-            + (
-                f" (with EA = 1e7 N on {len(soft)} of the {len(good)} cases, where the softer line's 3x longer "
-                "steps still stay within 1%)"
-                if soft
-                else ""
+        if ratio < target:
+            notes.append(
+                f"MoorDyn ratio missed on the {d['cable']} tow at {d['links']} links: {fmt_ratio(ratio)} against "
+                f"{target:.0f}x. tocabs' call took {t['cpu'] * 1e3:.1f} ms of CPU, {t['loop'] * 1e3:.1f} ms of it "
+                f"(wall) its time loop of {t['steps']} steps and {t['rhs']} right-hand sides; the rest is the "
+                "run's setup and its result dataset."
             )
-            + f", {min(m_rate):.0f}-{max(m_rate):.0f} right-hand sides per simulated second, at "
-            f"{min(m_cost):.2f}-{max(m_cost):.2f} us per node. tocabs needs {min(t_rate):.0f}-{max(t_rate):.0f} "
-            f"right-hand sides per second at {min(t_cost):.2f}-{max(t_cost):.2f} us per link (the cost per call "
-            f"dominates at 20 links); its steps ({min(t_step):.0f}-{max(t_step):.0f} ms) are held by the "
-            "stability of the explicit integrators on the chain's fastest transverse modes, which also quicken "
-            "as links shorten, more than by accuracy (bs32 needs "
-            f"{min(bs_more):.2f}-{max(bs_more):.2f}x the right-hand sides at rtol 1e-4 as at 1e-3), so the "
-            "ratio grows only slowly with N"
-            + (f"; it reaches 50x on {', '.join(where)}" if where else "")
-            + ". Reaching 50x at 20-40 links needs fewer tocabs right-hand sides per second (an integrator not "
-            "bound by the fastest link modes) or a cheaper right-hand side at small N."
-        )
     if paper is not None:
         call, loop = paper
         lines.append(
@@ -714,28 +707,31 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
             "EA 1e8 N, RK2 at 0.2 of a segment's axial crossing time, coupled every step), searched over "
             "integrators and tolerances (tocabs) and over EA 1e8/1e7 N, schemes LEuler/Euler/RK2/RK4, steps "
             "1.2-0.4 of the crossing time and coupling 5/1 ms (MoorDyn). 'gap': the largest difference "
-            "between the two converged answers (the lumping difference of tests/crosscheck, ~1/N^2). Wall "
-            "times: time loops after compilation; MoorDyn's includes "
-            f"{duel[0]['overhead'] * 1e6:.1f} us of Python per `moordyn.Step` call (measured), under 1% here.",
+            "between the two converged answers (the lumping difference of tests/crosscheck, ~1/N^2). "
+            "Times: CPU time (`time.process_time`) of each code's whole call, side by side in one process: tocabs' "
+            "System, `simulate` and its result's series (best of 3), "
+            "MoorDyn's `moordyn.Step` loop from Python (once, right after tocabs' runs), which includes "
+            f"{duel[0]['overhead'] * 1e6:.1f} us of Python per call (measured). MoorDyn's converged answer and "
+            f"cheapest setting are searched once per moordyn version and kept in {DUEL_CACHE}.",
             "",
-            "| cable | links | tocabs setting | error | rhs/s | wall s | MoorDyn setting | error | rhs/s | wall s "
-            "| ratio | gap | MoorDyn as in the tests |",
+            "| cable | links | tocabs setting | error | rhs/s | CPU s | MoorDyn setting | error | rhs/s "
+            "| CPU s | ratio | gap | MoorDyn as in the tests |",
             "| --- | ---: | --- | ---: | ---: | ---: | --- | ---: | ---: | ---: | ---: | ---: | --- |",
         ]
         for d in duel:
             t, m, m0 = d["tocabs"], d["moordyn"], d["moordyn_default"]
             ts = (
-                f"{t['setting']} | {t['err'] * 100:.2f}% | {t['rhs_rate']:.0f} | {t['wall']:.4f}"
+                f"{t['setting']} | {t['err'] * 100:.2f}% | {t['rhs_rate']:.0f} | {t['cpu']:.4f}"
                 if t
                 else "none | - | - | -"
             )
             ms = (
-                f"{m['setting']} | {m['err'] * 100:.2f}% | {m['rhs_rate']:.0f} | {m['wall']:.3f}"
+                f"{m['setting']} | {m['err'] * 100:.2f}% | {m['rhs_rate']:.0f} | {m['cpu']:.3f}"
                 if m
                 else "none | - | - | -"
             )
-            ratio = fmt_ratio(m["wall"] / t["wall"]) if t and m else "-"
-            m0s = f"{m0['setting']}: {m0['err'] * 100:.2f}%, {m0['wall']:.2f} s"
+            ratio = fmt_ratio(m["cpu"] / t["cpu"]) if t and m else "-"
+            m0s = f"{m0['setting']}: {m0['err'] * 100:.2f}%, {m0['cpu']:.2f} s"
             lines.append(f"| {d['cable']} | {d['links']} | {ts} | {ms} | {ratio} | {d['gap'] * 100:.2f}% | {m0s} |")
     elif moordyn_version() == "not installed":
         lines += ["", "(moordyn is not installed: `pip install moordyn` for the comparison)"]
@@ -761,6 +757,7 @@ def main() -> None:
     parser.add_argument("--readme", action="store_true", help="write the tables into README.md")
     parser.add_argument("--quiet", action="store_true", help="only the final tables")
     parser.add_argument("--slack-only", action="store_true", help="only the slack case (no README update)")
+    parser.add_argument("--duel-cache", type=Path, default=DUEL_CACHE, help="MoorDyn's searches (section 2)")
     parser.add_argument("--only", default=",".join(SECTIONS), help=f"comma-separated sections of {', '.join(SECTIONS)}")
     args = parser.parse_args()
     only = set(args.only.split(","))
@@ -793,7 +790,7 @@ def main() -> None:
     duel = []
     if moordyn and "duel" in only:
         log("tocabs versus MoorDyn")
-        duel = [versus_moordyn(cable, make, n, log) for cable, make, links in DUELS for n in links]
+        duel = [versus_moordyn(cable, make, n, log, args.duel_cache) for cable, make, links in DUELS for n in links]
 
     def section(name: str, title: str, measure, skipped):
         """``measure(log)`` when the section was asked for, else ``skipped`` (what report takes for none)."""

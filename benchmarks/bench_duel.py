@@ -2,14 +2,15 @@
 
 Run: python benchmarks/bench_duel.py 500 20 ros34pw2:1e-3 bs32:1e-3    (cable 500 or 100 m, links, settings)
 
-The case, references and accuracy test are bench_all's (section 2): tocabs' converged answer (dopri5 rtol
-1e-10) and MoorDyn's (EA 1e8 N, RK2 at 0.2 of the axial crossing time, coupled every step), the tow-point
-tension series within ACCURACY of the mean. MoorDyn's cheapest passing setting is searched as bench_all
-does (EA, scheme, step, coupling) and kept with both references in ``--cache`` (default
-/tmp/tocabs_duel), so that later runs only time it again beside tocabs' candidate settings. Times are
-``time.process_time`` of each code's whole call (tocabs: ``tocabs.simulate``, best of 3, its time loop's
-wall time beside it; MoorDyn: its ``moordyn.Step`` loop from Python, once): on a shared machine a
-process's own CPU time is what compares, and only the ratio measured in one process is reported.
+The case, references, accuracy test and timing are bench_all's (section 2, :class:`bench_all.Duel`): tocabs'
+converged answer (dopri5 rtol 1e-10, computed each run) and MoorDyn's (EA 1e8 N, RK2 at 0.2 of the axial
+crossing time, coupled every step), the tow-point tension series within ACCURACY of the mean. MoorDyn's
+converged answer and cheapest passing setting are searched as bench_all does (EA, scheme, step, coupling) and
+kept in ``--cache`` (default bench_all.DUEL_CACHE, shared with bench_all), so that later runs only time
+MoorDyn's cheapest setting again beside tocabs' settings. Times are ``time.process_time`` of each code's whole
+call (tocabs: its System, ``tocabs.simulate`` and the result's series, best of 3, its time loop's wall time
+beside it; MoorDyn: its ``moordyn.Step`` loop from Python, once): on a shared machine a process's own CPU time
+is what compares, and only the ratio measured in one process is reported.
 
 Measured 2026-12-17 on the shared 2-core machine (load 3-4, other duels running beside), main cdf23a6 beside
 the explicit stepper's PI step-size control (tocabs.core.stepper.pi_factor), each twice, alternately; the
@@ -73,28 +74,15 @@ at 10:49 UTC (load 2-3): 500 m / 20 ros34pw2 1e-3 main 18.0 ms, 59.1x, branch 15
 from __future__ import annotations
 
 import argparse
-import json
 import logging
 import sys
-import time
 from pathlib import Path
-
-import numpy as np
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "benchmarks"))
-sys.path.insert(0, str(ROOT / "tests"))
 
-import bench_all as ba  # noqa: E402
+import bench_all as ba  # noqa: E402  (puts tests/ on the path)
 from _support import moordyn_cases as mc  # noqa: E402
-
-
-def error(series: mc.Series, ref: np.ndarray) -> float:
-    """max |T - T_ref| / mean(T_ref) of the tow-point tension after t = 0 (inf if the run failed)."""
-    if series.status != "completed":
-        return np.inf
-    err = np.abs(series.tow_tension[1:] - ref[1:])
-    return float(np.max(err) / np.mean(ref[1:])) if np.all(np.isfinite(err)) else np.inf
 
 
 def main() -> None:
@@ -104,62 +92,28 @@ def main() -> None:
     parser.add_argument(
         "settings", nargs="*", default=["ros34pw2:1e-3", "bs32:1e-3", "bs32:1e-4"], help="method:rtol (rk4:step)"
     )
-    parser.add_argument("--cache", type=Path, default=Path("/tmp/tocabs_duel"))
+    parser.add_argument("--cache", type=Path, default=ba.DUEL_CACHE)
     args = parser.parse_args()
-    args.cache.mkdir(parents=True, exist_ok=True)
-    case = (mc.bench_tow if args.cable == "500" else mc.TOWED_HEAVE.with_links)(args.links)
-    state = ba.start_state(case)
-    nodes = mc.state_nodes(case, state)
-    ten = mc.state_tensions(case, state, current=False)
-    refs = args.cache / f"{args.cable}_{args.links}.npz"
-    if refs.exists():
-        z = np.load(refs)
-        ref, conv = z["ref"], z["conv"]
-    else:
-        ref = mc.run_tocabs(case, state, ba.DURATION, ba.OUTPUT, rtol=1e-10, atol=1e-10).tow_tension
-        dtm, dtc = mc.moordyn_steps(case, factor=0.2, coupling=0.0)
-        conv = mc.run_moordyn(case, nodes, ten, ba.DURATION, ba.OUTPUT, dtm=dtm, coupling=dtc).tow_tension
-        np.savez(refs, ref=ref, conv=conv)
-
-    def moordyn(ea: float, factor: float, coupling: float, scheme: str) -> dict:
-        dtm, dtc = mc.moordyn_steps(case, ea=ea, factor=factor, coupling=coupling)
-        c0 = time.process_time()
-        run = mc.run_moordyn(case, nodes, ten, ba.DURATION, ba.OUTPUT, ea=ea, dtm=dtm, coupling=dtc, scheme=scheme)
-        cpu = time.process_time() - c0
-        err = error(run, conv)
-        name = f"{scheme}, EA {ea:.0e} N, dtM {dtm * 1e3:.3g} ms, coupling {dtc * 1e3:.3g} ms"
-        return dict(ea=ea, factor=factor, coupling=coupling, scheme=scheme, err=err, cpu=cpu, name=name,
-                    failed=not np.isfinite(err))  # fmt: skip
-
-    def trial(ea: float, factor: float, coupling: float, scheme: str) -> dict:
-        row = moordyn(ea, factor, coupling, scheme)
-        print(f"  MoorDyn {row['name']}: error {row['err']:.2e}, CPU {row['cpu']:.3f} s", flush=True)
-        return row
-
-    found = args.cache / f"{args.cable}_{args.links}_moordyn.json"
-    if found.exists():
-        best = json.loads(found.read_text())
-    else:  # bench_all's search (cheapest_moordyn), in CPU time
-        best = ba.cheapest_moordyn(trial, "cpu")
-        found.write_text(json.dumps(best))
+    cable, make, _ = next(d for d in ba.DUELS if d[0] == f"{args.cable} m")
+    duel = ba.Duel(cable, make, args.links)
+    ref = mc.run_tocabs(duel.case, duel.state, ba.DURATION, ba.OUTPUT, rtol=1e-10, atol=1e-10).tow_tension
+    conv, best = duel.moordyn_reference(args.cache, lambda msg: print(msg, flush=True))
+    if best is None:
+        raise SystemExit(f"{cable} / {args.links} links: no MoorDyn setting within {ba.ACCURACY:.0%}")
     logging.getLogger("tocabs").setLevel(logging.CRITICAL)  # an rk4 step past its stability limit fails loudly
     rows = []
     for setting in args.settings:
         method, value = setting.split(":")
-        opts = dict(step=float(value)) if method == "rk4" else dict(rtol=float(value), atol=float(value))
-        cpus, loops = [], []
-        for _ in range(3):
-            c0 = time.process_time()
-            run = mc.run_tocabs(case, state, ba.DURATION, ba.OUTPUT, method=method, **opts)
-            cpus.append(time.process_time() - c0)
-            loops.append(run.wall)
-        rows.append((setting, error(run, ref), min(cpus), min(loops), run.extra["result"].stats))
-    final = moordyn(best["ea"], best["factor"], best["coupling"], best["scheme"])
-    err, cpu, name = final["err"], final["cpu"], final["name"]
-    print(f"{args.cable} m, {args.links} links; MoorDyn {name}: error {err:.2%}, CPU {cpu:.3f} s")
-    for setting, e, c, w, st in rows:
-        print(f"  tocabs {setting}: error {e:.2%}, CPU {c * 1e3:.1f} ms (time loop {w * 1e3:.1f} ms wall), "
-              f"{cpu / c:.1f}x; {st['n_steps']} steps, {st['n_rejected']} rejected, {st['n_rhs']} rhs")  # fmt: skip
+        row = duel.tocabs(method, float(value))
+        row["err"] = ba.tow_error(row.pop("run"), ref)
+        rows.append(row)
+    m = duel.moordyn(best["ea"], best["factor"], best["coupling"], best["scheme"])
+    print(f"{cable}, {args.links} links; MoorDyn {m['setting']}: error {ba.tow_error(m['run'], conv):.2%}, "
+          f"CPU {m['cpu']:.3f} s")  # fmt: skip
+    for r in rows:
+        print(f"  tocabs {r['setting']}: error {r['err']:.2%}, CPU {r['cpu'] * 1e3:.1f} ms (time loop "
+              f"{r['loop'] * 1e3:.1f} ms wall), {m['cpu'] / r['cpu']:.1f}x; {r['steps']} steps, {r['rejected']} "
+              f"rejected, {r['rhs']} rhs")  # fmt: skip
 
 
 if __name__ == "__main__":
