@@ -38,6 +38,8 @@ Run: python benchmarks/bench_all.py            (prints the tables; nothing here 
 8. The 6000 m deep tow (:func:`deep_tow`, 600 links of 10 m) in heave, 60 s from the steady state:
    real-time factor (simulated time over CPU time) of the cheapest of SCALING_SETTINGS within 1% of
    dopri5 at rtol 1e-8.
+9. The first ``tocabs demo`` on a fresh install (:func:`first_demo`: empty numba, matplotlib and pint caches),
+   wall and CPU time, and its second run.
 
 ``--only core,duel,...`` runs only the named sections (SECTIONS), e.g. the cheap ones on a loaded machine.
 
@@ -102,7 +104,7 @@ MOORDYN_FACTORS = (1.2, 1.0, 0.8, 0.6, 0.4)  # time step / axial crossing time o
 MOORDYN_COUPLING = (5e-3, 1e-3)
 SCALING_LINKS = (20, 40, 80, 160, 320, 640)
 SCALING_SETTINGS = (("ros34pw2", 1e-3), ("ros34pw2", 1e-4), ("ros34pw2", 1e-5), ("dopri5", 1e-6))
-SECTIONS = ("slack", "core", "duel", "paper", "analyses", "sweeps", "start", "scaling", "deep")
+SECTIONS = ("slack", "core", "duel", "paper", "analyses", "sweeps", "start", "scaling", "deep", "first")
 DUEL_TARGET = {20: 50.0}  # issue 17: >= 50x MoorDyn at 20 links, >= 100x at 40 and 80
 DUEL_TARGET_DEFAULT = 100.0
 DUEL_CACHE = Path(tempfile.gettempdir()) / "tocabs_duel"  # MoorDyn's searches (Duel.moordyn_reference)
@@ -470,6 +472,30 @@ def second_start(log) -> dict[str, float]:
     return dict(total=total, loop=loop, **{f"part_{k}": v for k, v in parts.items()})
 
 
+def first_demo(log) -> dict[str, float]:
+    """Section 9: the first ``tocabs demo`` on a fresh install (issue 17: under 30 s in all): a subprocess with
+    empty numba, matplotlib and pint caches (NUMBA_CACHE_DIR, MPLCONFIGDIR and XDG_CACHE_HOME in a temporary
+    folder), its wall time and its CPU time (user + system, from the children's resource usage), and the same
+    command's second run from the caches it left."""
+    import resource
+
+    exe = Path(sys.executable).with_name("tocabs")
+    cmd = [str(exe)] if exe.exists() else [sys.executable, "-m", "tocabs"]
+    times = {}
+    with tempfile.TemporaryDirectory() as tmp:
+        env = dict(os.environ, NUMBA_CACHE_DIR=f"{tmp}/numba", MPLCONFIGDIR=f"{tmp}/mpl", XDG_CACHE_HOME=f"{tmp}/xdg")
+        for run in ("first", "second"):
+            before = resource.getrusage(resource.RUSAGE_CHILDREN)
+            t0 = time.perf_counter()
+            subprocess.run([*cmd, "demo", "-o", f"{tmp}/demo", "--force"], check=True, capture_output=True, env=env)
+            wall = time.perf_counter() - t0
+            after = resource.getrusage(resource.RUSAGE_CHILDREN)
+            cpu = after.ru_utime - before.ru_utime + after.ru_stime - before.ru_stime
+            times[f"{run}_wall"], times[f"{run}_cpu"] = wall, cpu
+            log(f"  {run} tocabs demo: {wall:.1f} s wall, {cpu:.1f} s CPU")
+    return times
+
+
 def fmt_ratio(x: float) -> str:
     return f"{x:.0f}x" if x >= 10 else f"{x:.1f}x"
 
@@ -597,7 +623,7 @@ def scaling_rows(rows: list[dict], deep_row: dict | None) -> tuple[list[str], li
     return lines, detail
 
 
-def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scale=(), deep_row=None) -> str:
+def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scale=(), deep_row=None, first=None) -> str:
     sizes, costs, p = core or ([], [], np.nan)
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = [
@@ -662,6 +688,12 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
         lines += sweep_rows(sweeps)
     scale_lines, scale_detail = scaling_rows(list(scale), deep_row)
     lines += scale_lines
+    if first:
+        lines.append(
+            f"| first `tocabs demo` on a fresh install (empty numba, matplotlib and pint caches) | "
+            f"{first['first_wall']:.1f} s wall, {first['first_cpu']:.1f} s CPU (the second run: "
+            f"{first['second_wall']:.1f} s wall) | < 30 s | {_yes(first['first_wall'] < 30)} |"
+        )
     if start:
         total, loop = start["total"], start["loop"]
         lines.append(
@@ -805,7 +837,8 @@ def main() -> None:
     start = section("start", "second start of tocabs run", second_start, None)
     scale = section("scaling", "whole run versus links (heave tow)", scaling, [])
     deep_row = section("deep", "6000 m deep tow", deep, None)
-    table = report(core, rtf, duel, paper, ana, start, machine(), slack, sweeps, scale, deep_row)
+    first = section("first", "first tocabs demo on a fresh install", first_demo, None)
+    table = report(core, rtf, duel, paper, ana, start, machine(), slack, sweeps, scale, deep_row, first)
     print(table)
     if args.readme:
         write_readme(table)
