@@ -57,3 +57,18 @@ def test_conflicting_sizes_are_refused() -> None:
     variables = {"a": xr.Variable(("time",), [1.0, 2.0]), "b": xr.Variable(("time",), [1.0, 2.0, 3.0])}
     with pytest.raises(ValueError, match="conflicting sizes for dimension 'time'"):
         assemble(variables, [], {})
+
+
+def test_runs_share_default_indexes_and_stay_the_public_constructors() -> None:
+    """Two runs of one model reuse the indexes of its links, nodes, axes and times (results.dataset._default_index),
+    which pandas keeps read-only; each dataset stays the public constructor's, and a run of another length gets
+    its own time index (self-consistency)."""
+    system = tocabs.load_case(ROOT / "examples" / "helicopter_tow.toml")
+    first, second = (tocabs.simulate(system, duration=0.5).dataset for _ in range(2))
+    other = tocabs.simulate(system, duration=0.3).dataset
+    for name in ("link", "node", "axis", "time"):
+        assert second.xindexes[name] is first.xindexes[name]
+    assert other.xindexes["time"] is not first.xindexes["time"] and other.xindexes["link"] is first.xindexes["link"]
+    assert not first.indexes["time"].values.flags.writeable
+    for ds in (first, second, other):
+        assert _differences(ds, _public(ds)) == []

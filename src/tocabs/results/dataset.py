@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import threading
 from dataclasses import dataclass
 
 import numpy as np
@@ -196,7 +197,7 @@ def make_dataset(
         "slack_links": int(_went_slack(slack, episodes).sum()),
         **stats,
     }
-    coords = {name: xr.Variable(*spec) for name, spec in coords.items()}
+    coords = {name: variable(*spec) for name, spec in coords.items()}
     scene_attrs, scene_vars, scene_coords = scene(system, times, topo.body_names, link_cable, topo.link_arc, case_text)
     attrs.update(scene_attrs)
     variables = variables | coords | scene_vars  # the order of the file's variables
@@ -224,23 +225,50 @@ def assemble(variables: dict[str, xr.Variable], coord_names: list[str], attrs: d
     )
 
 
+INDEXES_KEPT = 64  # default indexes kept for reuse (:func:`_default_index`)
+INDEX_KEPT_SIZE = 4096  # values of the largest index kept
+_INDEXES: dict[tuple, PandasIndex] = {}  # (name, dtype, values' bytes) -> its index, oldest first
+_INDEXES_LOCK = threading.Lock()  # datasets are built in threads
+
+
 def _default_index(name: str, var: xr.Variable) -> PandasIndex:
     """``PandasIndex.from_variables({name: var})``: the default index of the dimension coordinate ``var``; for
     numpy numbers and strings built directly (the same pandas index: values, dtype and name, and coordinate dtype),
-    without from_variables' checks and its two copies of the index (half its time)."""
+    without from_variables' checks and its two copies of the index (half its time), and for at most
+    INDEX_KEPT_SIZE values one of the last INDEXES_KEPT built of the same name and values (dtype and bytes): a
+    pandas index is immutable (its values read-only), and datasets share indexes (xarray's own copies and
+    selections do), so each run of a model does not build again the indexes of its links, nodes, axes and times
+    (a quarter of building the dataset of the 20-link tow of benchmarks/bench_duel.py)."""
     data = var.data
-    if isinstance(data, np.ndarray) and data.dtype.kind in "biufU" and data.dtype != np.float16:
-        return PandasIndex(pd.Index(data, name=name), name, coord_dtype=var.dtype, fastpath=True)
-    return PandasIndex.from_variables({name: var}, options={})
+    if not (isinstance(data, np.ndarray) and data.dtype.kind in "biufU" and data.dtype != np.float16):
+        return PandasIndex.from_variables({name: var}, options={})
+    key = (name, data.dtype.str, data.shape, data.tobytes()) if data.size <= INDEX_KEPT_SIZE else None
+    index = _INDEXES.get(key) if key is not None else None
+    if index is None:
+        index = PandasIndex(pd.Index(data, name=name), name, coord_dtype=var.dtype, fastpath=True)
+        if key is not None:
+            with _INDEXES_LOCK:
+                _INDEXES[key] = index
+                while len(_INDEXES) > INDEXES_KEPT:
+                    del _INDEXES[next(iter(_INDEXES))]
+    return index
 
 
 def spec_variables(data: dict[str, tuple]) -> dict[str, xr.Variable]:
     """Variables of ``data``: name -> (dims, values, unit, long name) (a run's data, its sea state, a
     sweep's summaries)."""
     return {
-        name: xr.Variable(dims, values, {"units": unit, "long_name": long})
+        name: variable(dims, values, {"units": unit, "long_name": long})
         for name, (dims, values, unit, long) in data.items()
     }
+
+
+def variable(dims: str | tuple[str, ...], values: object, attrs: dict | None = None) -> xr.Variable:
+    """``xr.Variable(dims, values, attrs)``; a plain numpy array of numbers, booleans or strings (the
+    arrays of a result) goes in as it is, without the constructor's conversions, which leave such an
+    array unchanged (xarray.core.variable.as_compatible_data) and cost twice the rest of the constructor."""
+    fast = type(values) is np.ndarray and values.dtype.kind not in "OMm"
+    return xr.Variable(dims, values, attrs, fastpath=fast)
 
 
 CF_VERSION = "CF-1.10"
@@ -295,15 +323,13 @@ def scene(
         else:
             length[k] = diameter[k] = sphere
     variables = {
-        "body_length": xr.Variable("body", length, {"units": "m", "long_name": "body length (drawn as a spheroid)"}),
-        "body_diameter": xr.Variable(
-            "body", diameter, {"units": "m", "long_name": "body diameter (drawn as a spheroid)"}
-        ),
-        "body_attachment": xr.Variable(
+        "body_length": variable("body", length, {"units": "m", "long_name": "body length (drawn as a spheroid)"}),
+        "body_diameter": variable("body", diameter, {"units": "m", "long_name": "body diameter (drawn as a spheroid)"}),
+        "body_attachment": variable(
             ("body", "axis"), attach, {"units": "m", "long_name": "cable joint from the mass centre, body axes"}
         ),
     }
-    variables["body_shape"] = xr.Variable(
+    variables["body_shape"] = variable(
         "body", shapes, {"long_name": "what views draw: spheroid, sphere or vertical_cylinder"}
     )
     sea, sea_attrs = sea_variables(system, times)
@@ -315,7 +341,7 @@ def scene(
         mine = np.flatnonzero(link_cable == cable.name)
         if cable.body is not None and mine.size:
             link_body[mine[np.argmax(arc[mine])]] = cable.body
-    variables["link_body"] = xr.Variable(
+    variables["link_body"] = variable(
         "link", link_body.astype(str), {"long_name": "body at the link's lower end, or empty"}
     )
     return extra, variables, ("body_shape", "link_body")
