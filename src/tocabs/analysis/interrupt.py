@@ -10,13 +10,22 @@ Inside :func:`tocabs.simulate` a signal is therefore never an exception: it is r
 KeyboardInterrupt only at the points that check the flag.
 
 The stepper runs without the interpreter lock, and Python runs its signal handlers only between
-bytecodes of the main thread, so the signal's wake-up byte (signal.set_wakeup_fd) is read by a small
-watcher thread, which sets the flag at once. Outside the main thread nothing is installed (the flag
-then stays 0). Entering while another :class:`Interrupts` is active shares its flag.
+bytecodes of the main thread, so the flag is set at once by the signal's wake-up byte, which
+Python's C-level handler writes to the file given to signal.set_wakeup_fd: where the platform has
+memory files (os.memfd_create, Linux), that file is one page mapped into memory, and the flag lives
+at its start (offset 0, where the first byte goes), so the byte is the flag, set inside the signal
+handler itself; elsewhere a small watcher thread per run reads the byte from a socket and sets the
+flag. The page is made once per process (again in a forked child, whose inherited one is its
+parent's): a thread started and joined per run cost some 0.1-0.35 ms of CPU time, the page 0.01 ms.
+Outside the main thread nothing is installed (the flag then stays 0). Entering while another
+:class:`Interrupts` is active shares its flag; on leaving, the outermost keeps a copy of its flag
+(the page is the next run's).
 """
 
 from __future__ import annotations
 
+import mmap
+import os
 import signal
 import socket
 import threading
@@ -36,6 +45,7 @@ class Interrupts:
         self.signum: int | None = None
         self._old: dict[int, object] = {}
         self._thread: threading.Thread | None = None
+        self._installed = False
         self._outer: Interrupts | None = None
 
     @property
@@ -68,12 +78,21 @@ class Interrupts:
             self._outer = Interrupts._active
             self.flag = self._outer.flag
             return self
-        self._r, self._w = socket.socketpair()
-        self._w.setblocking(False)
+        page = _wakeup_page()
+        if page is not None:
+            fd, self.flag = page
+            self.flag[0] = 0
+            os.lseek(fd, 0, os.SEEK_SET)  # the next signal's byte goes into the flag
+        else:
+            self._r, self._w = socket.socketpair()
+            self._w.setblocking(False)
+            fd = self._w.fileno()
         self._old = {s: signal.signal(s, self._handler) for s in SIGNALS}
-        self._old_fd = signal.set_wakeup_fd(self._w.fileno(), warn_on_full_buffer=False)
-        self._thread = threading.Thread(target=self._watch, args=(self._r,), daemon=True, name="tocabs-interrupts")
-        self._thread.start()
+        self._old_fd = signal.set_wakeup_fd(fd, warn_on_full_buffer=False)
+        if page is None:
+            self._thread = threading.Thread(target=self._watch, args=(self._r,), daemon=True, name="tocabs-interrupts")
+            self._thread.start()
+        self._installed = True
         Interrupts._active = self
         return self
 
@@ -81,18 +100,41 @@ class Interrupts:
         if self._outer is not None:
             self.signum = self._outer.signum
             return
-        if self._thread is None:
+        if not self._installed:
             return
+        self._installed = False
         Interrupts._active = None
         signal.set_wakeup_fd(self._old_fd)
         for s, old in self._old.items():
-            signal.signal(s, old)
-        self._w.close()
-        self._thread.join()
-        self._r.close()
-        self._thread = None
+            signal.signal(s, old)  # (signal.signal first runs the handlers of signals that came)
+        if self._thread is not None:
+            self._w.close()
+            self._thread.join()
+            self._r.close()
+            self._thread = None
+        self.flag = self.flag.copy()  # (the page is the next run's)
         if self.signum is None and self.flag[0]:
-            self.signum = int(self.flag[0])
+            self.signum = int(self.flag.view(np.uint8)[0]) or 1  # the signal's number: the first wake-up byte
+
+
+_PAGE: tuple[int, int, np.ndarray] | None = None  # (process id, memory file, flag (1,) int64 on its page)
+
+
+def _wakeup_page() -> tuple[int, np.ndarray] | None:
+    """(file descriptor, flag) of this process's wake-up page: a memory file of one page, non-blocking as
+    signal.set_wakeup_fd needs, mapped into memory, the flag (1,) int64 at its start; None where the platform
+    has no memory files (os.memfd_create)."""
+    global _PAGE
+    if not hasattr(os, "memfd_create"):
+        return None
+    if _PAGE is None or _PAGE[0] != os.getpid():
+        if _PAGE is not None:  # a forked child: the inherited file is the parent's (its mapping is shared)
+            os.close(_PAGE[1])
+        fd = os.memfd_create("tocabs-interrupts", os.MFD_CLOEXEC)
+        os.ftruncate(fd, mmap.PAGESIZE)  # (a mapping past the file's end would fault)
+        os.set_blocking(fd, False)
+        _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1)
+    return _PAGE[1], _PAGE[2]
 
 
 def raise_if_interrupted() -> None:

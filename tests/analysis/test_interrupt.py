@@ -1,0 +1,86 @@
+"""A SIGINT or SIGTERM sent to this process while tocabs.simulate integrates stops the run within the time loop
+(status "interrupted", the samples up to then kept), with the flag set from inside the signal handler (the
+wake-up page of tocabs.analysis.interrupt) and with the watcher thread used where there is no such page."""
+
+from __future__ import annotations
+
+import os
+import signal
+import threading
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tocabs
+from tocabs.analysis import interrupt
+from tocabs.analysis.interrupt import Interrupts
+from tocabs.analysis.simulate import Run
+from tocabs.core.stepper import INTERRUPTED
+
+ROOT = Path(__file__).parents[2]
+
+
+def _strike_during_the_loop(sig: int) -> tocabs.Result:
+    """A run of the towed body far longer than the test, signalled from another thread once its time loop has
+    returned a chunk (progress called)."""
+    system = tocabs.load_case(ROOT / "examples" / "towed_body.toml")
+    tocabs.simulate(system, duration=1.0)  # the kernels loaded before the strike
+    sent = threading.Event()
+
+    def progress(t: float, duration: float) -> None:
+        if not sent.is_set():
+            sent.set()
+            threading.Timer(0.05, os.kill, (os.getpid(), sig)).start()
+
+    old = signal.signal(signal.SIGTERM, signal.default_int_handler)
+    try:
+        return tocabs.simulate(system, duration=20000.0, progress=progress)
+    finally:
+        signal.signal(signal.SIGTERM, old)
+
+
+@pytest.mark.parametrize("page", [True, False], ids=["wake-up page", "watcher thread"])
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_in_the_time_loop_interrupts_the_run(monkeypatch, page: bool, sig: int) -> None:
+    if not page:
+        monkeypatch.setattr(interrupt, "_wakeup_page", lambda: None)
+    elif interrupt._wakeup_page() is None:
+        pytest.skip("no memory files on this platform")
+    result = _strike_during_the_loop(sig)
+    assert result.status.outcome is tocabs.Outcome.INTERRUPTED, result.status
+    t = result.dataset.time.values
+    assert 0.0 < t[-1] < 20000.0 and np.isfinite(result.dataset.tow_tension.values).all()
+    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handlers are given back
+    assert signal.set_wakeup_fd(-1) == -1
+
+
+def test_the_page_serves_the_next_run_and_each_keeps_its_flag() -> None:
+    """After a signal the outermost keeps its flag (a copy); the next one starts unset, on the same page
+    (self-consistency)."""
+    if interrupt._wakeup_page() is None:
+        pytest.skip("no memory files on this platform")
+    with Interrupts() as first:
+        signal.raise_signal(signal.SIGINT)
+        with Interrupts() as inner:
+            assert inner.stopped and inner.flag is first.flag
+    assert first.signum == signal.SIGINT and first.flag[0] == signal.SIGINT and inner.signum == signal.SIGINT
+    with Interrupts() as second:
+        assert not second.stopped and second.flag[0] == 0
+        assert np.shares_memory(second.flag, interrupt._wakeup_page()[1])
+    assert first.stopped and not second.stopped
+
+
+@pytest.mark.parametrize("page", [True, False], ids=["wake-up page", "watcher thread"])
+def test_the_flag_is_set_while_the_kernel_runs(monkeypatch, page: bool) -> None:
+    """One call of the stepper over a whole 2000 s run (some 10 s of computing) returns at the step after a
+    SIGINT sent 0.2 s into it: Python's own handler cannot run before the call returns, so only the wake-up
+    byte (page or watcher thread) can have set the flag."""
+    if not page:
+        monkeypatch.setattr(interrupt, "_wakeup_page", lambda: None)
+    run = Run(tocabs.load_case(ROOT / "examples" / "towed_body.toml").with_settings(duration=2000.0))
+    run.advance_chunk(run.times[:0])  # the kernels loaded first
+    with Interrupts() as stop:
+        threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
+        code, k, _ = run.advance_chunk(run.times, stop.flag)
+    assert code == INTERRUPTED and 0 < k < len(run.times) and stop.signum == signal.SIGINT
