@@ -130,10 +130,12 @@ class InitialState:
         r = r + psi_rate * np.stack([-d[:, 1], d[:, 0], np.zeros(n_links)], axis=1)
         c, s = math.cos(psi), math.sin(psi)
         rot = np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
-        att = att / qn[:, None]
-        q_r = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, math.sin(psi / 2)]), att)
-        # body angular velocity in R-terms adds M's turn rate, expressed in body axes: R_bM^T (0, 0, psi')
-        w_b = brate + psi_rate * quaternion_matrix(att)[:, 2, :]
+        q_r, w_b = att, brate  # (none: the same empty arrays, without the quaternion products' some 0.05 ms)
+        if n_rigid:
+            att = att / qn[:, None]
+            q_r = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, math.sin(psi / 2)]), att)
+            # body angular velocity in R-terms adds M's turn rate, expressed in body axes: R_bM^T (0, 0, psi')
+            w_b = brate + psi_rate * quaternion_matrix(att)[:, 2, :]
         lv = np.zeros(lay.n_variable) if lengths is None else np.asarray(lengths, dtype=np.float64)
         if self.variable_lengths is not None:
             given = np.asarray(self.variable_lengths, dtype=np.float64)
@@ -169,8 +171,10 @@ class InitialState:
         d = directions(y, lay) @ rot
         w = rates(y, lay) @ rot
         w = w - psi_rate * np.stack([-d[:, 1], d[:, 0], np.zeros(n)], axis=1)
-        att = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)]), quaternions(y, lay))
-        w_b = body_rates(y, lay) - psi_rate * quaternion_matrix(att)[:, 2, :]
+        att, w_b = quaternions(y, lay).copy(), body_rates(y, lay).copy()  # (empty without rigid bodies)
+        if lay.n_rigid:
+            att = quaternion_multiply(np.array([math.cos(psi / 2), 0.0, 0.0, -math.sin(psi / 2)]), att)
+            w_b = w_b - psi_rate * quaternion_matrix(att)[:, 2, :]
         lv = variable_lengths(y, lay).copy() if lay.n_variable else None
         sl = slack_states(y, lay).copy() if lay.n_slack else None
         return cls(d, w, att, w_b, lv, sl)

@@ -255,6 +255,21 @@ class Run:
             ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
         )
         self.actuators = Actuators(system)
+        self._slots: tuple[Topology, np.ndarray] | None = None
+        self._layout: tuple[Topology, Layout] | None = None
+
+    def link_slots(self) -> np.ndarray:
+        """(N,) the result's slot of each link of the current topology (feed.Slots.link_slots), made once per
+        topology."""
+        if self._slots is None or self._slots[0] is not self.pr.topology:
+            self._slots = self.pr.topology, self.slots.link_slots(self.pr.topology)
+        return self._slots[1]
+
+    def layout(self) -> Layout:
+        """The result's numbering for the current topology (feed.Slots.layout), made once per topology."""
+        if self._layout is None or self._layout[0] is not self.pr.topology:
+            self._layout = self.pr.topology, self.slots.layout(self.pr.topology)
+        return self._layout[1]
 
     def _initial_state(self, initial: InitialState | None) -> np.ndarray:
         pr, cfg = self.pr, self.system.simulation
@@ -326,8 +341,8 @@ class Run:
 
     def dataset(self, i0: int, i1: int, status: str, stats: dict) -> xr.Dataset:
         """The dataset of sample rows i0:i1."""
-        layout = self.slots.layout(self.pr.topology)
-        self.samples.slack = slack.link_record(self.pr, self.slots.link_slots(self.pr.topology), layout.n_links)
+        layout = self.layout()
+        self.samples.slack = slack.link_record(self.pr, self.link_slots(), layout.n_links)
         return make_dataset(self.pr.system, layout, self.samples.rows(i0, i1), status, stats, self.case_text)
 
     def statistics(self, wall: float) -> dict[str, float]:
@@ -394,7 +409,7 @@ class Run:
             except KernelError as error:  # a division by zero in the kernels: keep the outputs before it
                 failed, k, out = error.time, error.rows, error.out
             commands = self.controls.command if self.controls is not None else None
-            samples.store(out, min(k, rows), self.slots.link_slots(self.pr.topology), commands)
+            samples.store(out, min(k, rows), self.link_slots(), commands)
             bad = _first_nonfinite(out, min(k, rows))
             if bad is not None:
                 samples.done -= min(k, rows) - bad
@@ -452,8 +467,7 @@ class Run:
         wall0 = getattr(self, "wall0", wallclock.perf_counter())
         stats = self.statistics(wallclock.perf_counter() - wall0)
         done = self.samples.done
-        layout = self.slots.layout(self.pr.topology)
-        _report_slack(self.times[:done], self.samples.out.ten[:done], layout)
+        _report_slack(self.times[:done], self.samples.out.ten[:done], self.layout())
         ds = self.dataset(0, done, str(status), stats)
         if writer is not None:
             try:
