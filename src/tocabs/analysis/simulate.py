@@ -255,15 +255,27 @@ class Run:
             ControlRuntime(system, list(controllers), _surface_names(system)) if controllers else None
         )
         self.actuators = Actuators(system)
-        self._slots: tuple[Topology, np.ndarray] | None = None
+        self._slots: tuple[Topology, np.ndarray, bool] | None = None
         self._layout: tuple[Topology, Layout] | None = None
 
     def link_slots(self) -> np.ndarray:
         """(N,) the result's slot of each link of the current topology (feed.Slots.link_slots), made once per
         topology."""
-        if self._slots is None or self._slots[0] is not self.pr.topology:
-            self._slots = self.pr.topology, self.slots.link_slots(self.pr.topology)
+        topo = self.pr.topology
+        if self._slots is None or self._slots[0] is not topo:
+            slots = self.slots.link_slots(topo)
+            in_order = len(slots) == self.slots.n_links and np.array_equal(slots, np.arange(len(slots)))
+            self._slots = topo, slots, in_order
         return self._slots[1]
+
+    def in_place(self, t_list: np.ndarray, rows: int) -> bool:
+        """Whether the chunk of output times t_list (``rows`` of them outputs) is sampled into the samples in
+        place (tocabs.results.samples.Samples.room): where each time is an output (no control time), the links
+        are numbered as the result's (every slot, in order) and no controller sees the rows (its sensor record
+        holds views of them). A chunk sampled into new arrays and copied cost some 0.25 ms per run of the 20-link
+        tow of benchmarks/bench_duel.py."""
+        self.link_slots()
+        return self._slots[2] and rows == len(t_list) and self.controls is None
 
     def layout(self) -> Layout:
         """The result's numbering for the current topology (feed.Slots.layout), made once per topology."""
@@ -292,16 +304,21 @@ class Run:
         return tp
 
     def advance_chunk(
-        self, t_list: np.ndarray, stop: np.ndarray | None = None, t_event: float | None = None
+        self,
+        t_list: np.ndarray,
+        stop: np.ndarray | None = None,
+        t_event: float | None = None,
+        out: Outputs | None = None,
     ) -> tuple[int, int, Outputs]:
-        """Integrate through the times t_list, sampling there, until the flag stop (1,) int64 is set
+        """Integrate through the times t_list, sampling there (into ``out``, rows as t_list, set to 0; default:
+        new arrays), until the flag stop (1,) int64 is set
         (tocabs.analysis.interrupt): (stepper status, outputs written, outputs). A step ends at t_event
         (default: the last of t_list); the last step may end past the last of t_list otherwise
         (ros34pw2), and the next call goes on from there. A division by zero in the kernels raises
         :class:`KernelError` with the outputs written before it."""
         pr = self.pr
         lay = pr.layout
-        out = make_outputs(len(t_list), lay.n_links, lay.n_rigid, pr.n_surfaces)
+        out = make_outputs(len(t_list), lay.n_links, lay.n_rigid, pr.n_surfaces) if out is None else out
         stop = np.zeros(1, np.int64) if stop is None else stop
         t_event = float(t_list[-1]) if t_event is None and len(t_list) else t_event
         try:
@@ -404,12 +421,14 @@ class Run:
             t_list, rows, t_ctrl = self.next_times(chunk)
             c0 = wallclock.perf_counter()
             failed = None
+            in_place = self.in_place(t_list, rows)
             try:
-                code, k, out = self.advance_chunk(t_list, stop.flag, self.event_time(t_ctrl))
+                room = samples.room(rows) if in_place else None
+                code, k, out = self.advance_chunk(t_list, stop.flag, self.event_time(t_ctrl), room)
             except KernelError as error:  # a division by zero in the kernels: keep the outputs before it
                 failed, k, out = error.time, error.rows, error.out
             commands = self.controls.command if self.controls is not None else None
-            samples.store(out, min(k, rows), self.link_slots(), commands)
+            samples.store(out, min(k, rows), self.link_slots(), commands, in_place)
             bad = _first_nonfinite(out, min(k, rows))
             if bad is not None:
                 samples.done -= min(k, rows) - bad
