@@ -38,8 +38,8 @@ def main() -> None:
     inputs: list[tuple] = []
     in_stepper = [0.0]
 
-    def recording(*a, **k):  # the run's own call, its inputs kept to time the build again
-        inputs.append((a, k))
+    def recording(*a, **k):  # the run's own call, its inputs kept (the last only) to time the build again
+        inputs[:] = [(a, k)]
         return make_dataset(*a, **k)
 
     def timed_stepper(*a, **k):  # the run's stepper, the CPU time of its calls added up
