@@ -84,3 +84,20 @@ def test_the_flag_is_set_while_the_kernel_runs(monkeypatch, page: bool) -> None:
         threading.Timer(0.2, os.kill, (os.getpid(), signal.SIGINT)).start()
         code, k, _ = run.advance_chunk(run.times, stop.flag)
     assert code == INTERRUPTED and 0 < k < len(run.times) and stop.signum == signal.SIGINT
+
+
+def test_a_refused_memory_file_falls_back_to_the_watcher_thread(monkeypatch) -> None:
+    """Where os.memfd_create fails (an old kernel, a sandbox), runs use the watcher thread and are not asked to
+    make the page again in that process."""
+    calls = []
+
+    def refuse(*args):
+        calls.append(args)
+        raise OSError(38, "Function not implemented")
+
+    monkeypatch.setattr(interrupt, "_PAGE", None)
+    monkeypatch.setattr(interrupt.os, "memfd_create", refuse, raising=False)
+    for _ in range(2):
+        with Interrupts() as stop:
+            assert stop._thread is not None and stop._thread.is_alive()
+    assert len(calls) == 1 and not stop.stopped  # (monkeypatch gives the process its page back)

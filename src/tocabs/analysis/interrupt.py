@@ -117,24 +117,31 @@ class Interrupts:
             self.signum = int(self.flag.view(np.uint8)[0]) or 1  # the signal's number: the first wake-up byte
 
 
-_PAGE: tuple[int, int, np.ndarray] | None = None  # (process id, memory file, flag (1,) int64 on its page)
+_PAGE: tuple[int, int, np.ndarray | None] | None = None  # (process id, memory file, flag (1,) int64 on its page)
 
 
 def _wakeup_page() -> tuple[int, np.ndarray] | None:
     """(file descriptor, flag) of this process's wake-up page: a memory file of one page, non-blocking as
     signal.set_wakeup_fd needs, mapped into memory, the flag (1,) int64 at its start; None where the platform
-    has no memory files (os.memfd_create)."""
+    has no memory files (os.memfd_create) or refuses one (then not asked again in this process)."""
     global _PAGE
     if not hasattr(os, "memfd_create"):
         return None
     if _PAGE is None or _PAGE[0] != os.getpid():
-        if _PAGE is not None:  # a forked child: the inherited file is the parent's (its mapping is shared)
+        if _PAGE is not None and _PAGE[1] >= 0:  # a forked child: the inherited file is the parent's (shared)
             os.close(_PAGE[1])
-        fd = os.memfd_create("tocabs-interrupts", os.MFD_CLOEXEC)
-        os.ftruncate(fd, mmap.PAGESIZE)  # (a mapping past the file's end would fault)
-        os.set_blocking(fd, False)
-        _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1)
-    return _PAGE[1], _PAGE[2]
+        fd = -1
+        try:
+            fd = os.memfd_create("tocabs-interrupts", os.MFD_CLOEXEC)
+            os.ftruncate(fd, mmap.PAGESIZE)  # (a mapping past the file's end would fault)
+            os.set_blocking(fd, False)
+            _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1)
+        except OSError:  # (a kernel without memfd, a sandbox that forbids it): the watcher thread
+            if fd >= 0:
+                os.close(fd)
+            _PAGE = os.getpid(), -1, None
+    flag = _PAGE[2]
+    return None if flag is None else (_PAGE[1], flag)
 
 
 def raise_if_interrupted() -> None:
