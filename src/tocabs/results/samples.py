@@ -58,7 +58,7 @@ class Samples:
         i0, i1 = self.done, self.done + rows
         o = self.out
         n = len(link_slot)
-        if in_place:
+        if in_place:  # (rows that :meth:`room` gave the stepper: written there already)
             pass
         elif n == o.ten.shape[1] and np.array_equal(link_slot, np.arange(n)):  # every slot, in order: plain copies
             for a, b in zip(o, chunk, strict=True):
