@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import math
 
-import numpy as np
 from numba import njit
 
 from tocabs.core.compiling import entry, gated, inner
@@ -32,6 +31,20 @@ from tocabs.core.vessel import vessel_motion
 
 
 @njit(cache=True)
+def bisect(ts, t, right):
+    """np.searchsorted(ts, t, side="right" if right else "left") for ascending ``ts`` (a NaN ``t``
+    after every value, as numpy's): a loop, where numpy's generic search compiles some 0.3 s per caller."""
+    lo, hi = 0, ts.shape[0]
+    while lo < hi:
+        mid = (lo + hi) // 2
+        if (not t < ts[mid]) if right else (not ts[mid] >= t):
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True)
 def piecewise_linear(t, ts, vs):
     """Value and slope at ``t`` of the piecewise-linear schedule (ts, vs), constant beyond the ends."""
     n = ts.shape[0]
@@ -39,7 +52,7 @@ def piecewise_linear(t, ts, vs):
         return vs[0], 0.0
     if t >= ts[n - 1]:
         return vs[n - 1], 0.0
-    k = np.searchsorted(ts, t, side="right") - 1
+    k = bisect(ts, t, True) - 1
     slope = (vs[k + 1] - vs[k]) / (ts[k + 1] - ts[k])
     return vs[k] + slope * (t - ts[k]), slope
 
@@ -63,7 +76,7 @@ def blended(t, ts, vs, hw):
     n = ts.shape[0]
     if n == 1:
         return vs[0], 0.0, 0.0
-    k = np.searchsorted(ts, t)  # the breakpoints nearest t are k - 1 and k
+    k = bisect(ts, t, False)  # the breakpoints nearest t are k - 1 and k
     for b in (k - 1, k):
         if 0 <= b < n and hw[b] > 0.0 and abs(t - ts[b]) < hw[b]:
             s0 = 0.0 if b == 0 else (vs[b] - vs[b - 1]) / (ts[b] - ts[b - 1])
