@@ -32,15 +32,30 @@ def probe(m):
     return doubled(m)
 
 
-def test_a_gated_kernel_runs_only_for_a_model_with_its_feature() -> None:
-    x = np.array([3.0])
-    assert probe(Probe(x, Features({"waves"}))) == 6.0
-    assert _doubled.signatures  # compiled for the model with waves
-    count = len(_doubled.signatures)
-    assert probe(Probe(x, Features())) == -1.0
-    assert probe(Probe(x, Features({"contact", "slack"}))) == -1.0
-    assert len(_doubled.signatures) == count  # not compiled again for the models without
-    assert len(probe.signatures) == 3  # a signature per feature set
+GATED = """
+import sys
+import numpy as np
+sys.path.insert(0, sys.argv[1])
+from test_compiling_features import Features, Probe, _doubled, probe
+x = np.array([3.0])
+assert probe(Probe(x, Features({"waves"}))) == 6.0
+assert _doubled.signatures  # compiled for the model with waves
+count = len(_doubled.signatures)
+assert probe(Probe(x, Features())) == -1.0
+assert probe(Probe(x, Features({"contact", "slack"}))) == -1.0
+assert len(_doubled.signatures) == count  # not compiled again for the models without
+assert len(probe.signatures) == 3  # a signature per feature set
+"""
+
+
+def test_a_gated_kernel_runs_only_for_a_model_with_its_feature(tmp_path: Path) -> None:
+    """In a process of its own with an empty numba cache: what compiles is what this observes, and a kernel
+    loaded from the cache (this module's, from an earlier run) compiles nothing."""
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / "cache")}
+    done = subprocess.run(
+        [sys.executable, "-c", GATED, str(Path(__file__).parent)], env=env, capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
 
 
 def test_features_refuse_unknown_names() -> None:
