@@ -1,9 +1,9 @@
 """How tocabs compiles its kernels, and one line on the ``tocabs`` logger when that takes over a second.
 
-The first run after an install (or after the core's sources changed) compiles the kernels, a few
-minutes with nothing else to show (a fresh ``tocabs demo``: 98 s of CPU, 90 s of it compiling, on a
-loaded 2-core machine, in benchmarks/bench_compile.py; 8 s from the cache); later runs load them from
-the on-disk cache.
+The first run after an install (or after the core's sources changed) compiles the kernels that its
+case uses, tens of seconds with nothing else to show (a fresh ``tocabs demo``: 25-30 s of CPU, most of
+it compiling, on a 2-core machine, in benchmarks/bench_compile.py and bench_all.py section 9; about 3 s
+from the cache); later runs load them from the on-disk cache.
 numba announces each compilation that the cache could not serve as a ``numba:compile`` event (a cache
 hit sends none), so a listener starts a one-second timer at the first such event of a tocabs kernel
 and, if compiling still goes on when it fires, logs "compiling kernels, once ..." at WARNING (the CLI prints it; ``-q``
