@@ -44,17 +44,17 @@ from tocabs.core.stepper import DRAG_BLOCK
 
 
 @njit(cache=False)
-def _compiled_solve(m, wk, y, mass, length, ten, g, free, r):
+def _compiled_solve(m, wk, mass, length, ten, g, free, r):
     """x = W^-1 r by w_matrix and w_solve, with the drag blocks and floored tensions they used."""
     nl = m.lay.n_links
     damp = np.zeros(DRAG_BLOCK * (nl + 1) + nl)
     vf = np.empty(3)
     node_drag(m, wk, damp, vf)
-    dten, lk, un = np.empty(nl), np.empty((nl, 2)), np.empty((nl, 3))
+    dten, lk, un = np.empty(nl), np.empty((nl, 2)), wk.un  # the directions of the evaluation of y in wk
     pmat, pvec = np.empty((nl + 1, 3, 3)), np.empty((nl + 1, 3))
     emat, evec = np.empty((nl + 1, 3, 3)), np.empty((nl + 1, 3))
     held, fnode, xnode, cvec = np.empty(nl + 1), np.empty((nl + 1, 3)), np.empty((nl + 1, 3)), np.empty(nl)
-    w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, pmat, pvec, emat, evec, held)
+    w_matrix(m, mass, length, ten, damp, un, g, free, dten, lk, pmat, pvec, emat, evec, held)
     x = np.zeros_like(r)
     w_solve(m, g, mass, length, dten, lk, un, pmat, pvec, emat, evec, held, r, x, fnode, xnode, cvec)
     return x, damp[: DRAG_BLOCK * (nl + 1)], dten
@@ -120,7 +120,7 @@ def test_stage_solve_is_the_dense_solve_on_a_branched_tree(free_links: tuple[int
     for h in (1.0, 0.1, 1e-3):
         g = 1.0 / (h * GAMMA)
         r = rng.standard_normal(lay.size)
-        x, damp, dten = _compiled_solve(m, wk, y, mass, length, ten, g, free, r)
+        x, damp, dten = _compiled_solve(m, wk, mass, length, ten, g, free, r)
         assert np.all(np.abs(damp[DRAG_BLOCK : DRAG_BLOCK + 3]) > 0.0)  # the drag blocks are exercised
         dense = np.linalg.solve(_dense_w(lay, np.asarray(m.up), y, mass, length, dten, damp, free, g), r)
         assert np.linalg.norm(x - dense) < 1e-12 * np.linalg.norm(dense), h

@@ -36,6 +36,21 @@ free (slack) link's length (no constraint row). On the 500 m / 40-link tow (10 s
 dense exact Jacobian (16, 1.6, 0.14 mm), against 68, 12.9, 2.2 mm (2.4, 2.6) with each link's rate
 damped alone. Rigid-body attitudes, pay-out lengths and free links' stretches are treated
 explicitly (J_W = 0 there).
+One W serves up to W_KEEP = 3 steps (the order holds for any J_W): its inputs (:func:`_records`: node
+masses, link lengths, tensions, drag blocks, free links and directions of the evaluation starting a step)
+and its factors are kept after an accepted step at the step cap whose error lets the next step grow
+(h >= max_step), and formed anew after W_KEEP steps, after any other step (shorter, or followed by a
+shorter one), for the retry of a rejected step (at its own start: one more evaluation), and wherever
+the stepper evaluates a step's start again (slack changes, impulses, the run's end and control times,
+remeshing). Steps whose size varies (seabed contact, snapping slack links) so form W at each step, as
+before: bottom_sled and mooring_catenary (examples/, rtol 1e-3 and 1e-5) take the same steps; slack_heave
+rejects 1952 of 4381 steps for 1897 of 4413 (rtol 1e-3) and 5201 of 16943 for 5030 of 16860 (1e-5; right-
+hand sides +0.2 %, +1 %). Kept whatever the step size (every k steps), the stale W's rejections cost these
+cases 3-7 % more right-hand sides. On the duels of benchmarks/bench_duel.py (ros34pw2 1e-3, 602 steps at
+the 0.1 s cap, 0 rejected) the tow-tension error with W kept 1, 3, 5, 10 steps: 500 m / 20 links 0.148,
+0.156, 0.169, 0.199 %; 500 m / 40 0.149, 0.151, 0.157, 0.184 %; 500 m / 80 0.144, 0.145, 0.163, 0.243 %;
+100 m / 40 0.297, 0.308, 0.353, 0.569 %: 3 keeps the error within 0.011 of W at every step and saves
+two thirds of W's cost (node_drag 1.1 us and w_matrix 1.0 us a step at 20 links, of 19 us).
 Steps cross output times: outputs come from the cubic Hermite interpolant of the step's end states
 and derivatives (3rd order, as the method), then :func:`tocabs.core.rhs.sample`; but a step at the
 step cap (at most the output interval) ends at the next output time it reaches, so that, after at
@@ -87,6 +102,8 @@ from tocabs.core.stepper import (
     MEM_STEP,
     MEM_T,
     MEM_T0,
+    MEM_WAGE,
+    MEM_WG,
     MEM_WK,
     NONFINITE,
     OK,
@@ -128,6 +145,7 @@ def _ros34pw2() -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
 
 GAMMA, W_A, W_C, W_M, W_E, W_ALPHA = _ros34pw2()
 W_ORDER = 3  # the embedded solution's order is 2: the step controller uses err^(-1/3)
+W_KEEP = 3  # steps that one W serves at most (advance_implicit)
 IMPLICIT_METHODS = ("ros34pw2",)
 
 
@@ -219,13 +237,13 @@ def node_drag(m, wk, damp, vf):
 
 
 @inner
-def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, pmat, pvec, emat, evec, held):
+def w_matrix(m, mass, length, ten, damp, un, g, free, dten, lk, pmat, pvec, emat, evec, held):
     """Factor the stage system of W (module docstring) for the step's g = 1/(h gamma), leaf to root.
 
     mass (N+1,): node masses, length, ten (N,): link lengths (m) and tensions (N), damp: the node drag
-    blocks (:func:`node_drag`), free (N,): 1 for a link without its length constraint (a free tension-only
-    link), all at the step's start; y the state there. Leaves the floored tensions in dten (N,), 1 / l and
-    the stiffness T / l in lk (N, 2), the unit directions in un (N, 3), held (N+1,): 1 for the tow point and
+    blocks (:func:`node_drag`), un (N, 3): the unit link directions, free (N,): 1 for a link without its length
+    constraint (a free tension-only link), all of one evaluated state (:func:`_records`). Leaves the floored
+    tensions in dten (N,), 1 / l and the stiffness T / l in lk (N, 2), held (N+1,): 1 for the tow point and
     the rigid bodies' nodes, held in W, and per node b = j + 1, with H its reduced block, h = H^-1 u_j and
     s = u_j^T h (1 / s = 0 where link j has no constraint), k = T_j / l_j, v = (u_j - k h) / s: the back
     substitution's X_b = P f + p c in pmat = H^-1 - h h^T / s (N+1, 3, 3) and pvec = h / s (N+1, 3), and the
@@ -245,10 +263,6 @@ def w_matrix(m, y, mass, length, ten, damp, g, free, dten, lk, un, pmat, pvec, e
     hmat[:, :, :] = 0.0
     for j in range(n):
         a, b = m.up[j], j + 1
-        k = lay.u + 3 * j
-        inv = 1.0 / math.sqrt(y[k] ** 2 + y[k + 1] ** 2 + y[k + 2] ** 2)
-        for i in range(3):
-            un[j, i] = y[k + i] * inv
         mua = 0.0 if held[a] > 0.0 else 1.0 / mass[a]
         mub = 0.0 if held[b] > 0.0 else 1.0 / mass[b]
         s = mua + mub
@@ -409,7 +423,8 @@ def _remesh_due(y, m):
 @inner
 def _records(m, wk, mem, vf):
     """Keep the W matrix's inputs from the evaluation just made (wk) in mem (:data:`Memory`): node masses,
-    link lengths and tensions, the node drag blocks (:func:`node_drag`) and, after them, 1 for each free link."""
+    link lengths and tensions, the node drag blocks (:func:`node_drag`) and, after them, 1 for each free link
+    and the link directions (N, 3) (:func:`_directions`); their age (mem.sc[MEM_WAGE], in steps) is 0."""
     n = m.lay.n_links
     mem.mass[:] = wk.mass
     mem.length[:] = wk.length
@@ -418,6 +433,18 @@ def _records(m, wk, mem, vf):
     k = DRAG_BLOCK * (n + 1)
     for j in range(n):
         mem.damp[k + j] = 1.0 if m.lay.n_slack > 0 and wk.known[j] > 0.0 else 0.0
+    k += n
+    for j in range(n):
+        for i in range(3):
+            mem.damp[k + 3 * j + i] = wk.un[j, i]
+    mem.sc[MEM_WAGE] = 0.0
+
+
+@inner
+def _directions(mem, n):
+    """The link directions (N, 3) that :func:`_records` keeps in mem.damp (a view)."""
+    k = (DRAG_BLOCK + 1) * n + DRAG_BLOCK
+    return mem.damp[k : k + 3 * n].reshape((n, 3))
 
 
 @inner
@@ -459,10 +486,10 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     ynew = np.empty(ny)
     vf = np.empty(3)
     nl = lay.n_links
-    free = mem.damp[DRAG_BLOCK * (nl + 1) :]
+    free = mem.damp[DRAG_BLOCK * (nl + 1) : DRAG_BLOCK * (nl + 1) + nl]
+    un = _directions(mem, nl)
     dten = np.empty(nl)
     lk = np.empty((nl, 2))
-    un = np.empty((nl, 3))
     pmat = np.empty((nl + 1, 3, 3))
     pvec = np.empty((nl + 1, 3))
     emat = np.empty((nl + 1, 3, 3))
@@ -496,6 +523,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     ist = 0
     nan_seen = False
     have_f0 = sc[MEM_F] > 0.0
+    wfac = False  # pmat, pvec, emat, evec factor W for mem's inputs and g = sc[MEM_WG]
     while i_out < n_out:
         if stop[0] != 0:
             return INTERRUPTED, t, h, i_out
@@ -504,6 +532,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             evaluate(t, y, f0, m, dr, wk)
             stats[STAT_RHS] += 1
             _records(m, wk, mem, vf)
+            wfac = False
             have_f0 = True
         while ist < stops.shape[0] and stops[ist] <= t:
             ist += 1
@@ -524,43 +553,55 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
             return (NONFINITE if nan_seen else STEP_TOO_SMALL), t, h, i_out
         t_lim = t_end - 1e-12 * max(1.0, abs(t_end)) if t_end < math.inf else math.inf
         g = 1.0 / (hs * GAMMA)
-        w_matrix(m, y, mem.mass, mem.length, mem.ten, mem.damp, g, free, dten, lk, un, pmat, pvec, emat, evec, held)
+        if sc[MEM_WAGE] == 0.0 or abs(g - sc[MEM_WG]) > 1e-6 * g:
+            wfac = wfac and g == sc[MEM_WG]
+            sc[MEM_WG] = g
+        g = sc[MEM_WG]
+        if not wfac:
+            w_matrix(m, mem.mass, mem.length, mem.ten, mem.damp, un, g, free, dten, lk, pmat, pvec, emat, evec, held)
+            wfac = True
         for st in range(4):
             if st == 0:
                 r[:] = f0
-            else:
+            else:  # the stages' sums, one stage at a time: a coefficient per stage, not per entry
                 for i in range(ny):
-                    acc = y[i]
-                    for q in range(st):
-                        acc += W_A[st, q] * stage[q, i]
-                    ytmp[i] = acc
+                    ytmp[i] = y[i]
+                for q in range(st):
+                    a = W_A[st, q]
+                    for i in range(ny):
+                        ytmp[i] += a * stage[q, i]
                 evaluate(min(t + W_ALPHA[st] * hs, t_lim), ytmp, r, m, dr, wk)
-                for i in range(ny):
-                    acc = r[i]
-                    for q in range(st):
-                        acc += W_C[st, q] / hs * stage[q, i]
-                    r[i] = acc
+                for q in range(st):
+                    c = W_C[st, q] / hs
+                    for i in range(ny):
+                        r[i] += c * stage[q, i]
             w_solve(
                 m, g, mem.mass, mem.length, dten, lk, un, pmat, pvec, emat, evec, held, r, stage[st], fnode, xnode, cvec
             )
         stats[STAT_RHS] += 3
         sc[MEM_WK] = 0.0
+        for i in range(ny):  # the new state, and its error estimate in f1 (free until the step's end is evaluated)
+            ynew[i] = y[i]
+            f1[i] = 0.0
+        for q in range(4):
+            wm, we = W_M[q], W_E[q]
+            for i in range(ny):
+                ynew[i] += wm * stage[q, i]
+                f1[i] += we * stage[q, i]
         err = 0.0
         for i in range(ny):
-            acc = y[i]
-            e = 0.0
-            for q in range(4):
-                acc += W_M[q] * stage[q, i]
-                e += W_E[q] * stage[q, i]
-            ynew[i] = acc
-            sc_i = atol + rtol * max(abs(y[i]), abs(acc))
-            err += (e / sc_i) ** 2
+            err += (f1[i] / (atol + rtol * max(abs(y[i]), abs(ynew[i])))) ** 2
         err = math.sqrt(err / n_norm)
         fac = step_factor(err, W_ORDER)
         if not (err <= 1.0):
             stats[STAT_REJECTED] += 1
             nan_seen = err != err
             h = hs * fac
+            if sc[MEM_WAGE] > 0.0:  # W from an earlier state: the retry's is this state's
+                evaluate(t, y, r, m, dr, wk)
+                stats[STAT_RHS] += 1
+                _records(m, wk, mem, vf)
+                wfac = False
             continue
         nan_seen = False
         h = max(h, hs * fac) if last or snap else hs * fac
@@ -570,7 +611,11 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         t_new = t_end if last else (t_snap if snap else t + hs)
         evaluate(t_new, ynew, f1, m, dr, wk)  # the next step's first stage, and the interpolant's end slope
         stats[STAT_RHS] += 1
-        _records(m, wk, mem, vf)
+        if sc[MEM_WAGE] + 1.0 < W_KEEP and hs * (1.0 + 1e-6) >= meth.max_step and h >= meth.max_step:
+            sc[MEM_WAGE] += 1.0
+        else:
+            _records(m, wk, mem, vf)
+            wfac = False
         changed = lay.n_slack > 0 and after_step_inner(t_new, hs, ynew, m, wk)
         sc[MEM_WK] = 0.0 if lay.n_slack > 0 else 1.0  # wk holds the evaluation of the step's end
         mem.ya[:] = y  # the step, for outputs inside it (this call's, or the next call's)

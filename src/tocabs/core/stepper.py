@@ -38,16 +38,20 @@ Memory.__doc__ = (
     "What a stepper keeps from one call to the next (:func:`make_memory`). ya, fa, yb, fb (lay.size,): the last "
     "accepted step's start and end states and derivatives (its interpolant; ros34pw2's steps cross output times "
     "and chunk ends); f (lay.size,) the derivative at the current state and mass (N+1,), length, ten (N,), damp "
-    "(DRAG_BLOCK (N+1) + N,) its node masses, link lengths, tensions, node drag blocks and free links "
-    "(tocabs.core.implicit.w_matrix's inputs); sc (MEM_SIZE,) "
+    "(DRAG_BLOCK (N+1) + 4 N,) its node masses, link lengths, tensions, node drag blocks, free links and link "
+    "directions (tocabs.core.implicit.w_matrix's inputs, recorded at the evaluation of some earlier state: "
+    "ros34pw2 keeps its W for a few steps); sc (MEM_SIZE,) "
     "scalars: MEM_T0, MEM_H the last step's start and length, MEM_STEP 1 when that step is kept, MEM_F 1 when f "
     "and its records are valid, MEM_ROWS the outputs written by the current call and MEM_T the time of the step "
     "or sample under way (what a failure inside the kernels reports), MEM_JUMP 1 when the impulses of ramp-0 "
     "harmonics at the current time wait for the kept step's outputs to be sampled, MEM_ERR the error norm of the "
     "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor), MEM_WK 1 when the work "
-    "record holds the evaluation of the current state (ros34pw2 records an output there without evaluating again)."
+    "record holds the evaluation of the current state (ros34pw2 records an output there without evaluating again), "
+    "MEM_WAGE the steps ros34pw2 has taken since its W's inputs were recorded and MEM_WG the g = 1 / (h gamma) "
+    "of its W."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8, 9
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8, 11
+MEM_WAGE, MEM_WG = 9, 10  # ros34pw2's W (Memory's docstring)
 DRAG_BLOCK = 6  # a node's drag block in Memory.damp: xx, yy, zz, xy, xz, yz (N s/m)
 
 
@@ -55,7 +59,7 @@ def make_memory(ny: int, n_links: int) -> Memory:
     """An empty :data:`Memory` for a state of ny entries and a tree of n_links links."""
     n = n_links
     return Memory(np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(ny), np.zeros(n + 1),
-                  np.zeros(n), np.zeros(n), np.zeros(DRAG_BLOCK * (n + 1) + n), np.zeros(MEM_SIZE))  # fmt: skip
+                  np.zeros(n), np.zeros(n), np.zeros(DRAG_BLOCK * (n + 1) + 4 * n), np.zeros(MEM_SIZE))  # fmt: skip
 
 
 @dataclass(frozen=True)
