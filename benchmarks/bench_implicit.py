@@ -14,13 +14,13 @@ wall ~ N^p is printed per setting.
 --parts: the 500 m tow of benchmarks/bench_duel.py (ros34pw2 rtol 1e-3, 30 s from its steady state, steps at
 the 0.1 s cap) prepared as tocabs.simulate prepares it and run to 3 s; then each kernel of a step, called
 reps times in a compiled loop at that state (CPU per call, best of 5), and the time loop of the remaining
-27 s per step (Run.advance_chunk, CPU). Measured 2026-12-17 12:35 UTC (load 1-3), 20 links (ny = 120), main
-49010fc: evaluate 2.89 us, _records 1.37 us (node_drag 1.12 of it), w_matrix 1.01 us, w_solve 0.61 us,
-record_inner 0.13 us, accept 0.23 us; whole step 19.8 us: 4 evaluations 11.6, 4 stage solves 2.4, W's
-inputs and factors 2.4, the rest (~3.4 us) the stages' sums and the error norm over the state, whose
-loops ran entry by entry with a division by h per entry and stage (and copies, outputs). W kept up to 3
-steps (tocabs.core.implicit, W_KEEP) and the sums taken stage by stage: see the time loop figures of
-this branch's commit.
+27 s per step (Run.advance_chunk, CPU, best of 5 runs). Measured 2026-12-17 (load 1-3), 20 links (ny = 120):
+before W was kept (main 49010fc, the time loop once): evaluate 2.89 us, _records 1.37 us (node_drag 1.12 of
+it), w_matrix 1.01 us, w_solve 0.61 us, record_inner 0.13 us, accept 0.23 us; a step 19.8 us: 4 evaluations
+11.6, 4 stage solves 2.4, W's inputs and factors 2.4, the rest (~3.4 us) mostly the stages' sums and the
+error norm, whose loops ran entry by entry with a division by h per entry and stage. With W kept up to 3
+steps (tocabs.core.implicit.W_KEEP) and those sums taken one stage at a time: evaluate 2.84, _records 1.00,
+w_matrix 0.97, w_solve 0.61 us; a step 15.1 us (best of 5).
 """
 
 from __future__ import annotations
@@ -113,12 +113,16 @@ def parts(links: int) -> None:
     dten, lk, pmat, pvec, emat, evec, held = factors
     solve = (m, g, mem, dten, lk, un, pmat, pvec, emat, evec, held, f, x, *scratch)
     print(f"  w_solve   {_per_call(_w_solve_loop, *solve):6.2f} us")
-    steps0 = run.stats[STAT_STEPS]
-    c0 = time.process_time()
-    run.advance_chunk(run.times[31:])
-    cpu = time.process_time() - c0
-    steps = run.stats[STAT_STEPS] - steps0
-    print(f"  time loop {1e6 * cpu / steps:6.2f} us a step ({steps:.0f} steps, {1e3 * cpu:.2f} ms)")
+    cpu = np.inf
+    for _ in range(5):
+        run = Run(system, initial=ba.start_state(case))
+        run.advance_chunk(run.times[:31])
+        steps0 = run.stats[STAT_STEPS]
+        c0 = time.process_time()
+        run.advance_chunk(run.times[31:])
+        cpu = min(cpu, time.process_time() - c0)
+        steps = run.stats[STAT_STEPS] - steps0
+    print(f"  time loop {1e6 * cpu / steps:6.2f} us a step ({steps:.0f} steps, {1e3 * cpu:.2f} ms; best of 5)")
 
 
 def main() -> None:

@@ -109,8 +109,9 @@ def test_order_three_on_a_towed_cable() -> None:
 def test_order_three_on_the_towed_benchmark_at_its_own_steps() -> None:
     """The 500 m tow of benchmarks/bench_duel.py at 20 links (heaving 1.5 m at 8 s, in a current), 10 s from
     its steady state at fixed steps 0.1, 0.05, 0.025 s, the steps its duel takes: node positions at 10 s
-    against dopri5 at 1e-11 converge at order >= 2.7, the coarsest within 30 mm. Observed 14.4, 1.69, 0.156 mm
-    (orders 3.09, 3.44; the same at 40 links). The W that damped each link's rate by its own drag alone
+    against dopri5 at 1e-11 converge at order >= 2.7, the coarsest within 30 mm. Observed 14.35, 1.688, 0.1555 mm
+    (orders 3.09, 3.44; the same at 40 links) with one W kept for up to W_KEEP steps, 14.41, 1.693, 0.1559 mm
+    with W formed at every step. The W that damped each link's rate by its own drag alone
     (before W had the node-drag coupling and the tensions' response) gave 36.6, 8.7, 1.87 mm (orders 2.07,
     2.22) here: the bound 2.7 lies between, below the asymptotic 3 by what the pre-asymptotic first ratio
     may lose."""
