@@ -38,15 +38,17 @@ damped alone. Rigid-body attitudes, pay-out lengths and free links' stretches ar
 explicitly (J_W = 0 there).
 One W serves up to W_KEEP = 3 steps (the order holds for any J_W): its inputs (:func:`_records`: node
 masses, link lengths, tensions, drag blocks, free links and directions of the evaluation starting a step)
-and its factors are kept after an accepted step at the step cap whose error lets the next step grow
-(h >= max_step), and formed anew after W_KEEP steps, after any other step (shorter, or followed by a
-shorter one), for the retry of a rejected step (at its own start: one more evaluation), and wherever
-the stepper evaluates a step's start again (slack changes, impulses, the run's end and control times,
-remeshing). Steps whose size varies (seabed contact, snapping slack links) so form W at each step, as
-before: bottom_sled and mooring_catenary (examples/, rtol 1e-3 and 1e-5) take the same steps; slack_heave
-rejects 1952 of 4381 steps for 1897 of 4413 (rtol 1e-3) and 5201 of 16943 for 5030 of 16860 (1e-5; right-
-hand sides +0.2 %, +1 %). Kept whatever the step size (every k steps), the stale W's rejections cost these
-cases 3-7 % more right-hand sides. On the duels of benchmarks/bench_duel.py (ros34pw2 1e-3, 602 steps at
+and its factors are kept after an accepted step at the step cap whose error norm is at most ERR_KEEP =
+0.2 (and the next step not shorter), and formed anew after W_KEEP steps, after any other step, for the
+retry of a rejected step (at its own start: one more evaluation), and wherever the stepper evaluates a
+step's start again (slack changes, impulses, the run's end and control times, remeshing). Steps whose
+size varies (seabed contact, snapping slack links) so form W at each step, as before: bottom_sled,
+mooring_catenary and moored_buoy (examples/, rtol 1e-3 and 1e-5) take the same steps and right-hand
+sides. Kept whatever the step size (every k steps), the stale W's rejections cost these 3-7 % more right-
+hand sides; kept at the cap up to an error norm of 1 (rtol 1e-3), tethered_buoy rejected 9 steps (0 with
+W at every step; right-hand sides +6 %), helicopter_tow 24 (17), survey_tow_sea_state 14 (6); at 0.2: 4,
+18 and 6 (+2.5 %, +0.3 %, 0 %), while the 500 m duels below keep W as often (errors unchanged) and
+100 m / 40 less often (0.304 %). On the duels of benchmarks/bench_duel.py (ros34pw2 1e-3, 602 steps at
 the 0.1 s cap, 0 rejected) the tow-tension error with W kept 1, 3, 5, 10 steps: 500 m / 20 links 0.148,
 0.156, 0.169, 0.199 %; 500 m / 40 0.149, 0.151, 0.157, 0.184 %; 500 m / 80 0.144, 0.145, 0.163, 0.243 %;
 100 m / 40 0.297, 0.308, 0.353, 0.569 %: 3 keeps the error within 0.011 of W at every step and saves
@@ -146,6 +148,7 @@ def _ros34pw2() -> tuple[float, np.ndarray, np.ndarray, np.ndarray, np.ndarray, 
 GAMMA, W_A, W_C, W_M, W_E, W_ALPHA = _ros34pw2()
 W_ORDER = 3  # the embedded solution's order is 2: the step controller uses err^(-1/3)
 W_KEEP = 3  # steps that one W serves at most (advance_implicit)
+ERR_KEEP = 0.2  # the largest error norm (of 1) of a step after which W is kept (advance_implicit)
 IMPLICIT_METHODS = ("ros34pw2",)
 
 
@@ -611,7 +614,8 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         t_new = t_end if last else (t_snap if snap else t + hs)
         evaluate(t_new, ynew, f1, m, dr, wk)  # the next step's first stage, and the interpolant's end slope
         stats[STAT_RHS] += 1
-        if sc[MEM_WAGE] + 1.0 < W_KEEP and hs * (1.0 + 1e-6) >= meth.max_step and h >= meth.max_step:
+        keep = hs * (1.0 + 1e-6) >= meth.max_step and h >= meth.max_step and err <= ERR_KEEP
+        if keep and sc[MEM_WAGE] + 1.0 < W_KEEP:
             sc[MEM_WAGE] += 1.0
         else:
             _records(m, wk, mem, vf)
