@@ -20,7 +20,10 @@ it), w_matrix 1.01 us, w_solve 0.61 us, record_inner 0.13 us, accept 0.23 us; a 
 11.6, 4 stage solves 2.4, W's inputs and factors 2.4, the rest (~3.4 us) mostly the stages' sums and the
 error norm, whose loops ran entry by entry with a division by h per entry and stage. With W kept up to 3
 steps (tocabs.core.implicit.W_KEEP) and those sums taken one stage at a time: evaluate 2.84, _records 1.00,
-w_matrix 0.97, w_solve 0.61 us; a step 15.1 us (best of 5).
+w_matrix 0.97, w_solve 0.61 us; a step 15.1 us (best of 5). The whole tocabs.simulate call of the duel
+(ros34pw2 rtol 1e-3, CPU best of 20, 13:27 UTC, load 1.9-2.0), main d9707a1 and this branch merged with it,
+alternately, twice: 500 m / 20 links 14.2, 14.4 -> 12.8, 12.7 ms; 100 m / 20 14.0, 14.4 -> 12.7, 12.7 ms;
+500 m / 40 21.6, 24.1 -> 20.0, 20.3 ms.
 """
 
 from __future__ import annotations
