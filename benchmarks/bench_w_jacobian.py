@@ -20,7 +20,8 @@ w: their rates; exact parts by central differences of the right-hand side):
   the node drag blocks C by central differences of the half-links' and the body's drag, mapped to the links by B.
 Measured 2026-12-17 (40 links, 10 s, steps 0.1, 0.05, 0.025 s): link to top_two in bench_duel.py's docstring;
 node 14.4, 1.69, 0.156 mm (orders 3.09, 3.44), as tocabs' compiled W gives (14.39, 1.691, 0.156 mm through
-tocabs.simulate at fixed steps).
+tocabs.simulate at fixed steps with W formed at every step; 14.32, 1.686, 0.1555 mm with one W kept for up to
+3 steps, tocabs.core.implicit.W_KEEP, 2026-12-17).
 """
 
 from __future__ import annotations
