@@ -75,10 +75,12 @@ def pendulum_exact(t: float) -> np.ndarray:
 
 def test_order_three_on_the_pendulum() -> None:
     """Fixed steps h, h/2, h/4 on the 1 m, 90-degree pendulum in vacuum over 2 s: observed order 3 +- 0.3
-    (a W-method keeps its order whatever the approximate Jacobian). Observed errors 3.3e-6, 4.4e-7,
-    5.7e-8 m; orders 2.91, 2.96 (at h = 1/32 s the order is still 2.4: not yet asymptotic)."""
+    (a W-method keeps its order whatever the approximate Jacobian, here one W kept for up to W_KEEP steps).
+    Observed errors 3.65e-7, 5.23e-8, 6.95e-9 m at h = 1/256, 1/512, 1/1024 s: orders 2.80, 2.91 (from 1/128 s:
+    2.07e-6 m, order 2.51, not yet asymptotic; with W formed at every step 3.3e-6, 4.4e-7, 5.7e-8 m from 1/128 s,
+    orders 2.91, 2.96)."""
     errors = []
-    for h in (1 / 128, 1 / 256, 1 / 512):
+    for h in (1 / 256, 1 / 512, 1 / 1024):
         r = tocabs.simulate(shared_pendulum(1.0, 1.0), duration=2.0, output_interval=2.0, initial=HORIZONTAL,
                             **fixed_steps(h))  # fmt: skip
         assert r.ok, r.status
@@ -107,8 +109,9 @@ def test_order_three_on_a_towed_cable() -> None:
 def test_order_three_on_the_towed_benchmark_at_its_own_steps() -> None:
     """The 500 m tow of benchmarks/bench_duel.py at 20 links (heaving 1.5 m at 8 s, in a current), 10 s from
     its steady state at fixed steps 0.1, 0.05, 0.025 s, the steps its duel takes: node positions at 10 s
-    against dopri5 at 1e-11 converge at order >= 2.7, the coarsest within 30 mm. Observed 14.4, 1.69, 0.156 mm
-    (orders 3.09, 3.44; the same at 40 links). The W that damped each link's rate by its own drag alone
+    against dopri5 at 1e-11 converge at order >= 2.7, the coarsest within 30 mm. Observed 14.35, 1.688, 0.1555 mm
+    (orders 3.09, 3.44; the same at 40 links) with one W kept for up to W_KEEP steps, 14.41, 1.693, 0.1559 mm
+    with W formed at every step. The W that damped each link's rate by its own drag alone
     (before W had the node-drag coupling and the tensions' response) gave 36.6, 8.7, 1.87 mm (orders 2.07,
     2.22) here: the bound 2.7 lies between, below the asymptotic 3 by what the pre-asymptotic first ratio
     may lose."""
