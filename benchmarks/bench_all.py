@@ -627,9 +627,9 @@ def report(core, rtf, duel, paper, ana, start, host, slack=(), sweeps=None, scal
     sizes, costs, p = core or ([], [], np.nan)
     load = ", ".join(f"{x:.1f}" for x in os.getloadavg())
     lines = [
-        f"`python benchmarks/bench_all.py --readme` on {host}, BLAS on one thread (load average {load} at "
-        "the end: other jobs shared the machine; figures vary by about 20% with load, timings are best of "
-        "3 to 10 except MoorDyn's, run once).",
+        f"`python benchmarks/bench_all.py --readme` of {time.strftime('%Y-%m-%d')} on {host}, BLAS on one thread "
+        f"(load average {load} at the end; figures vary by about 20% with the load; tocabs' timings are best of "
+        "3 to 10, MoorDyn's runs once; CPU time where a row says so, else wall time).",
         "",
         "| target | measured | target | met |",
         "| --- | --- | --- | --- |",
