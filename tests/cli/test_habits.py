@@ -104,6 +104,9 @@ def test_quiet_and_verbose_on_sweep_and_chart(tmp_path: Path) -> None:
     ("args", "says"),
     [
         (("view", "{result}", "-o", "{tmp}/r.html", "--at", "soon"), '--at: got "soon"'),
+        (("view", "{result}", "-o", "{tmp}/r.html", "--at", "500 s"), "expected a time of the result, 0 s to 4 s"),
+        (("view", "{result}", "-o", "{tmp}/r.html", "--at", "-5 s"), "expected a time of the result, 0 s to 4 s"),
+        (("animate", "{result}", "-o", "{tmp}/a.mp4"), '--output: got "a.mp4", expected a .gif file'),
         (("view", "{toml}", "-o", "{tmp}/r.html"), "is not a readable netCDF file"),
         (("view", "{tmp}/none.nc", "-o", "{tmp}/r.html"), "does not exist"),
         (("export", "{result}"), "give --vtk DIR, --csv FILE or both"),

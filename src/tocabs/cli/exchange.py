@@ -57,6 +57,9 @@ def view(
         except ValueError as e:
             raise bad_input(f'--at: got {show(at)}, expected a time such as "30 s": {e}') from None
     ds = _open_results([result])[0][0]
+    t0, t1 = float(ds.time.values[0]), float(ds.time.values[-1])
+    if start is not None and not t0 <= start <= t1:
+        raise bad_input(f"--at: got {show(at)}, expected a time of the result, {t0:g} s to {t1:g} s")
     try:
         path = write_view(ds, output, max_frames=frames, start_time=start)
         shown = len(frame_indices(ds.sizes["time"], frames))

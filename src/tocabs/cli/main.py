@@ -633,6 +633,8 @@ def animate(
 
     if view not in ("side", "top"):
         raise bad_input(f'--view: got {show(view)}, expected "side" or "top"')
+    if output.suffix.lower() != ".gif":
+        raise bad_input(f"--output: got {show(output.name)}, expected a .gif file (the animation is a GIF)")
     setup_logging(quiet, verbose)
     check_output(output, force)
     ds = _open_results([result_file])[0][0]
