@@ -78,7 +78,10 @@ from numba.experimental import structref
 
 log = logging.getLogger("tocabs")
 DELAY = 1.0  # s of compiling before the line is logged
-MESSAGE = "compiling kernels, once (up to a minute or two for what this case uses; later runs load them from the cache)"
+MESSAGE = (
+    "compiling kernels, once for the mechanisms this case uses (up to a minute or two; later runs of cases "
+    "like it load them from the cache)"
+)
 
 
 class _Notice(event.Listener):
