@@ -80,6 +80,9 @@ from tocabs.core.layout import (
     ENV_RHO,
     ENV_RHO_AIR,
     ENV_Z_SURFACE,
+    HARM_AMP,
+    HARM_RAMP,
+    HARM_START,
     LIM_FEED,
     LIM_MAX,
     LIM_MIN,
@@ -417,6 +420,19 @@ def _hermite(t0, h, y0, f0, y1, f1, tau, yout):
 
 
 @inner
+def _next_jump(harm, t):
+    """The earliest start after t (s) of a ramp-0 harmonic with an amplitude (harm (H, HARM_SIZE)), whose impulse
+    ends a step (inf: none). The run's stops leave out such a start at an output time, where the explicit
+    steppers end a step anyway but ros34pw2's steps may cross it or, at the cap, end there as a plain step."""
+    t_j = math.inf
+    for k in range(harm.shape[0]):
+        s = harm[k, HARM_START]
+        if harm[k, HARM_RAMP] == 0.0 and harm[k, HARM_AMP] != 0.0 and t < s < t_j:
+            t_j = s
+    return t_j
+
+
+@inner
 def _remesh_due(y, m):
     """Whether the tow-point link of a feed-mode pay-out has left its length range (Python remeshes)."""
     lv = y[m.lay.length]
@@ -542,6 +558,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         t_end = t_event
         if ist < stops.shape[0] and stops[ist] < t_end:
             t_end = stops[ist]
+        t_end = min(t_end, _next_jump(m.harm, t))
         hs = min(h, meth.max_step)
         if feed:  # end the step soon after the tow-point link leaves its range
             hs = min(hs, _feed_limit(y[lay.length], f0[lay.length], m.pay_lim[LIM_MIN], m.pay_lim[LIM_MAX]))
