@@ -52,8 +52,8 @@ def chain_velocities() -> np.ndarray:
 def test_impulse_at_an_output_time(method: str, rtol: float, interval: float) -> None:
     """The heave starts at 1 s, an output time (every 0.5 s: ros34pw2's steps at the cap end there; every 0.1 s:
     10 * 0.1 is 1.0 exactly): the sample at 1 s is the state just after the impulse, each node's velocity the
-    hand solution (measured to 1.1e-16 m/s for each method and tolerance here; tolerance 1e-12). Before the fix ros34pw2 gave
-    0.5 m/s along z at every node (dv_2 is 0.13 m/s in x)."""
+    hand solution (measured to 1.1e-16 m/s for each method and tolerance here; tolerance 1e-12). Before the fix
+    ros34pw2 gave 0.5 m/s along z at every node (dv_2 is 0.13 m/s in x)."""
     initial = InitialState(np.array([U0, U1]), np.zeros((2, 3)))
     r = tocabs.simulate(kicked_chain(), duration=2.0, output_interval=interval, initial=initial, method=method,
                         rtol=rtol, atol=rtol)  # fmt: skip
