@@ -481,8 +481,9 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
 
     The contract of :func:`tocabs.core.stepper.advance` (arguments, returns, statuses); meth supplies
     rtol, atol and max_step; stop (1,) int64 is read before every step (nonzero: INTERRUPTED). Steps
-    cross output times and end only at stops, at a feed-mode remesh and at t_event (the next control
-    time or the run's end). The step that crosses the last of t_out runs on: the call returns at its end
+    cross output times and end only at stops, at the start of a ramp-0 harmonic (:func:`_next_jump`), at a
+    feed-mode remesh and at t_event (the next control time or the run's end). The step that crosses the
+    last of t_out runs on: the call returns at its end
     (t beyond the last output) and keeps it in mem (:data:`tocabs.core.stepper.Memory`), with the step
     size and the derivative at its end, so that the next call first samples that step's interpolant
     and then goes on as one call would have: the steps, and so the outputs, do not depend on how the
