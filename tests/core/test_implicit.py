@@ -77,8 +77,8 @@ def test_order_three_on_the_pendulum() -> None:
     """Fixed steps h, h/2, h/4 on the 1 m, 90-degree pendulum in vacuum over 2 s: observed order 3 +- 0.3
     (a W-method keeps its order whatever the approximate Jacobian, here one W kept for up to W_KEEP steps).
     Observed errors 3.65e-7, 5.23e-8, 6.95e-9 m at h = 1/256, 1/512, 1/1024 s: orders 2.80, 2.91 (from 1/128 s:
-    2.07e-6 m, order 2.51, not yet asymptotic; with W formed at every step 3.3e-6, 4.4e-7, 5.7e-8 m from 1/128 s,
-    orders 2.91, 2.96)."""
+    2.07e-6 m, order 2.51, not yet asymptotic; with W formed at every step, 6f04cc4: 2.61e-6, 3.99e-7, 5.44e-8,
+    7.09e-9 m from 1/128 s, orders 2.71, 2.87, 2.94: the kept W is the more accurate at every step)."""
     errors = []
     for h in (1 / 256, 1 / 512, 1 / 1024):
         r = tocabs.simulate(shared_pendulum(1.0, 1.0), duration=2.0, output_interval=2.0, initial=HORIZONTAL,

@@ -39,9 +39,11 @@ explicitly (J_W = 0 there).
 One W serves up to W_KEEP = 3 steps (the order holds for any J_W): its inputs (:func:`_records`: node
 masses, link lengths, tensions, drag blocks, free links and directions of the evaluation starting a step)
 and its factors are kept after an accepted step at the step cap whose error norm is at most ERR_KEEP =
-0.2 (and the next step not shorter), and formed anew after W_KEEP steps, after any other step, for the
-retry of a rejected step (at its own start: one more evaluation), and wherever the stepper evaluates a
-step's start again (slack changes, impulses, the run's end and control times, remeshing). Steps whose
+0.2 (and the controller's next step not shorter; a kept W whose next step a stop, an output time or the
+feed limit shortens is factored again at that step from the kept inputs), and formed anew after W_KEEP
+steps, after any other step, for the retry of a rejected step (at its own start: one more evaluation),
+and wherever the stepper evaluates a step's start again (slack changes, impulses, the run's end and
+control times, remeshing). Steps whose
 size varies (seabed contact, snapping slack links) so form W at each step, as before: bottom_sled,
 mooring_catenary and moored_buoy (examples/, rtol 1e-3 and 1e-5) take the same steps and right-hand
 sides. Kept whatever the step size (every k steps), the stale W's rejections cost these 3-7 % more right-
