@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import xarray as xr
 
@@ -66,9 +67,13 @@ def test_runs_share_default_indexes_and_stay_the_public_constructors() -> None:
     system = tocabs.load_case(ROOT / "examples" / "helicopter_tow.toml")
     first, second = (tocabs.simulate(system, duration=0.5).dataset for _ in range(2))
     other = tocabs.simulate(system, duration=0.3).dataset
+
+    def shared(a: xr.Dataset, b: xr.Dataset, name: str) -> bool:  # (each its own view of a kept index)
+        return np.shares_memory(a.indexes[name].values, b.indexes[name].values)
+
     for name in ("link", "node", "axis", "time"):
-        assert second.xindexes[name] is first.xindexes[name]
-    assert other.xindexes["time"] is not first.xindexes["time"] and other.xindexes["link"] is first.xindexes["link"]
+        assert shared(second, first, name) and second.indexes[name] is not first.indexes[name]
+    assert not shared(other, first, "time") and shared(other, first, "link")
     assert not first.indexes["time"].values.flags.writeable
     for ds in (first, second, other):
         assert _differences(ds, _public(ds)) == []

@@ -227,7 +227,7 @@ def assemble(variables: dict[str, xr.Variable], coord_names: list[str], attrs: d
 
 INDEXES_KEPT = 64  # default indexes kept for reuse (:func:`_default_index`)
 INDEX_KEPT_SIZE = 4096  # values of the largest index kept
-_INDEXES: dict[tuple, PandasIndex] = {}  # (name, dtype, values' bytes) -> its index, oldest first
+_INDEXES: dict[tuple, pd.Index] = {}  # (name, dtype, values' bytes) -> its pandas index, oldest first
 _INDEXES_LOCK = threading.Lock()  # datasets are built in threads
 
 
@@ -238,20 +238,23 @@ def _default_index(name: str, var: xr.Variable) -> PandasIndex:
     INDEX_KEPT_SIZE values one of the last INDEXES_KEPT built of the same name and values (dtype and bytes): a
     pandas index is immutable (its values read-only), and datasets share indexes (xarray's own copies and
     selections do), so each run of a model does not build again the indexes of its links, nodes, axes and times
-    (a quarter of building the dataset of the 20-link tow of benchmarks/bench_duel.py)."""
+    (a quarter of building the dataset of the 20-link tow of benchmarks/bench_duel.py). Each dataset gets its own
+    view of a kept index (Index.view: the same values and hash table, 0.5 us): its name can be set in place
+    (``ds.get_index("link").name = ...``), which on a shared index renamed it in every run's dataset and made
+    later runs' datasets fail or take the new name as a variable's."""
     data = var.data
     if not (isinstance(data, np.ndarray) and data.dtype.kind in "biufU" and data.dtype != np.float16):
         return PandasIndex.from_variables({name: var}, options={})
     key = (name, data.dtype.str, data.shape, data.tobytes()) if data.size <= INDEX_KEPT_SIZE else None
     index = _INDEXES.get(key) if key is not None else None
     if index is None:
-        index = PandasIndex(pd.Index(data, name=name), name, coord_dtype=var.dtype, fastpath=True)
+        index = pd.Index(data, name=name)
         if key is not None:
             with _INDEXES_LOCK:
                 _INDEXES[key] = index
                 while len(_INDEXES) > INDEXES_KEPT:
                     del _INDEXES[next(iter(_INDEXES))]
-    return index
+    return PandasIndex(index.view(), name, coord_dtype=var.dtype, fastpath=True)
 
 
 def spec_variables(data: dict[str, tuple]) -> dict[str, xr.Variable]:
