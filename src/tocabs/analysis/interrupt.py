@@ -20,6 +20,11 @@ parent's): a thread started and joined per run cost some 0.1-0.35 ms of CPU time
 Outside the main thread nothing is installed (the flag then stays 0). Entering while another
 :class:`Interrupts` is active shares its flag; on leaving, the outermost keeps a copy of its flag
 (the page is the next run's).
+
+Python writes the wake-up byte of every signal that has a Python handler (SIGALRM, SIGCHLD, SIGUSR1, those of
+asyncio's loop.add_signal_handler), so the stepper also returns at one of those; only SIGINT and SIGTERM stop
+the run: :attr:`Interrupts.stopped` clears the flag of the others and passes their bytes on to the wake-up file
+that was set before (asyncio's reads them there to call its handlers), and the run goes on.
 """
 
 from __future__ import annotations
@@ -50,6 +55,11 @@ class Interrupts:
 
     @property
     def stopped(self) -> bool:
+        """Whether SIGINT or SIGTERM came (the flag of other signals is cleared here: :meth:`_pass_on`)."""
+        if self._outer is not None:
+            return self._outer.stopped
+        if self.signum is None and self.flag[0] and self._installed and self._thread is None:
+            self._pass_on()
         return self.signum is not None or bool(self.flag[0])
 
     def raise_if_stopped(self) -> None:
@@ -61,6 +71,32 @@ class Interrupts:
         self.signum = signum
         self.flag[0] = signum
 
+    def _pass_on(self) -> int | None:
+        """Sort the wake-up bytes on the page (signals blocked meanwhile, so that none comes between reading and
+        clearing): the first of SIGNALS among them (the flag left set), else None, their bytes written to the
+        wake-up file before ours and the flag cleared."""
+        fd = self._fd
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, signal.valid_signals())
+        try:
+            came = os.pread(fd, os.lseek(fd, 0, os.SEEK_CUR), 0)
+            ours = next((b for b in came if b in SIGNALS), None)
+            if ours is None:
+                os.lseek(fd, 0, os.SEEK_SET)
+                self.flag[0] = 0
+                self._forward(came)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        return ours
+
+    def _forward(self, came: bytes) -> None:
+        """Write the wake-up bytes of signals other than SIGNALS to the wake-up file set before ours."""
+        others = bytes(b for b in came if b not in SIGNALS)
+        if others and self._old_fd >= 0:
+            try:
+                os.write(self._old_fd, others)
+            except OSError:  # (full or closed: as Python's own handler, nothing more to do)
+                pass
+
     def _watch(self, sock: socket.socket) -> None:
         while True:
             try:
@@ -69,7 +105,10 @@ class Interrupts:
                 return
             if not data:
                 return
-            self.flag[0] = data[0] or 1
+            ours = next((b for b in data if b in SIGNALS), None)
+            if ours is not None:
+                self.flag[0] = ours
+            self._forward(data)
 
     def __enter__(self) -> Interrupts:
         if threading.current_thread() is not threading.main_thread():
@@ -81,6 +120,7 @@ class Interrupts:
         page = _wakeup_page()
         if page is not None:
             fd, self.flag = page
+            self._fd = fd
             self.flag[0] = 0
             os.lseek(fd, 0, os.SEEK_SET)  # the next signal's byte goes into the flag
         else:
@@ -102,6 +142,7 @@ class Interrupts:
             return
         if not self._installed:
             return
+        ours = self._pass_on() if self._thread is None and self.flag[0] else None
         self._installed = False
         Interrupts._active = None
         signal.set_wakeup_fd(self._old_fd)
@@ -114,7 +155,7 @@ class Interrupts:
             self._thread = None
         self.flag = self.flag.copy()  # (the page is the next run's)
         if self.signum is None and self.flag[0]:
-            self.signum = int(self.flag.view(np.uint8)[0]) or 1  # the signal's number: the first wake-up byte
+            self.signum = ours or int(self.flag[0])  # the signal's number: its wake-up byte
 
 
 _PAGE: tuple[int, int, np.ndarray | None] | None = None  # (process id, memory file, flag (1,) int64 on its page)

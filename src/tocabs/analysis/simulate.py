@@ -442,7 +442,9 @@ class Run:
                     return Status.failed(self.t, Failure.OUTPUT, str(error)), saved
                 last_write = wallclock.perf_counter()
             if code == INTERRUPTED:
-                break
+                if stop.stopped:
+                    break
+                continue  # (another signal, which stop passed on to its handler)
             if code == REMESH:
                 self.remesh()
                 continue

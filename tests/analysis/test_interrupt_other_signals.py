@@ -1,0 +1,115 @@
+"""Only SIGINT and SIGTERM stop a run (tocabs.analysis.interrupt): Python writes the wake-up byte of every signal
+that has a Python handler, so a SIGUSR1, SIGALRM or SIGCHLD handled elsewhere also sets the stepper's flag on the
+wake-up page; before the fix such a signal ended the run as "interrupted ... stopped by a signal (Ctrl-C: SIGINT,
+or SIGTERM)" (raised KeyboardInterrupt before the time loop), and its byte never reached the wake-up file set
+before the run (asyncio's loop.add_signal_handler never called its callback)."""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import select
+import signal
+import socket
+import threading
+from pathlib import Path
+
+import pytest
+
+import tocabs
+from tocabs.analysis import interrupt
+from tocabs.analysis.interrupt import Interrupts
+
+ROOT = Path(__file__).parents[2]
+MODES = pytest.mark.parametrize("page", [True, False], ids=["wake-up page", "watcher thread"])
+
+
+@pytest.fixture
+def usr1():
+    """SIGUSR1 handled in Python (its calls listed), the handler given back after."""
+    came: list[int] = []
+    old = signal.signal(signal.SIGUSR1, lambda signum, frame: came.append(signum))
+    yield came
+    signal.signal(signal.SIGUSR1, old)
+
+
+def _mode(monkeypatch, page: bool) -> None:
+    if not page:
+        monkeypatch.setattr(interrupt, "_wakeup_page", lambda: None)
+    elif interrupt._wakeup_page() is None:
+        pytest.skip("no memory files on this platform")
+
+
+@MODES
+def test_another_signal_does_not_stop_and_reaches_the_wakeup_file_before(monkeypatch, usr1, page: bool) -> None:
+    _mode(monkeypatch, page)
+    before, reader = socket.socketpair()
+    before.setblocking(False)
+    old_fd = signal.set_wakeup_fd(before.fileno())
+    try:
+        with Interrupts() as stop:
+            signal.raise_signal(signal.SIGUSR1)
+            assert not stop.stopped and stop.flag[0] == 0
+            stop.raise_if_stopped()  # (raised KeyboardInterrupt)
+            signal.raise_signal(signal.SIGINT)
+            assert stop.stopped
+        assert stop.signum == signal.SIGINT and usr1 == [signal.SIGUSR1]
+        assert signal.set_wakeup_fd(old_fd) == before.fileno()  # ours given back
+        assert select.select([reader], [], [], 5.0)[0]
+        assert reader.recv(64) == bytes([signal.SIGUSR1])  # passed on; SIGINT was ours
+    finally:
+        before.close()
+        reader.close()
+
+
+def _towed_body() -> tocabs.System:
+    system = tocabs.load_case(ROOT / "examples" / "towed_body.toml")
+    tocabs.simulate(system, duration=1.0)  # the kernels loaded before the signals
+    return system
+
+
+def _signal_soon(sig: int):
+    """A progress callback that sends ``sig`` to this process 0.05 s after the first chunk, once."""
+    sent = threading.Event()
+
+    def progress(t: float, duration: float) -> None:
+        if not sent.is_set():
+            sent.set()
+            threading.Timer(0.05, os.kill, (os.getpid(), sig)).start()
+
+    return progress, sent
+
+
+@MODES
+def test_a_run_goes_on_through_another_signal(monkeypatch, usr1, page: bool) -> None:
+    _mode(monkeypatch, page)
+    system = _towed_body()
+    progress, _ = _signal_soon(signal.SIGUSR1)
+    result = tocabs.simulate(system, duration=150.0, progress=progress)
+    assert result.ok, result.status  # (was: interrupted at t=69.6 s: stopped by a signal)
+    assert result.dataset.time.values[-1] == 150.0 and usr1 == [signal.SIGUSR1]
+
+
+def test_asyncio_handlers_get_the_signals_that_come_during_a_run() -> None:
+    """tocabs.simulate called in a coroutine: a SIGUSR1 of loop.add_signal_handler that comes during the run
+    neither stops it nor is lost to the loop; the loop's wake-up file is given back."""
+    system = _towed_body()
+
+    async def main() -> tuple[tocabs.Result, list[str]]:
+        loop = asyncio.get_running_loop()
+        came: list[str] = []
+        loop.add_signal_handler(signal.SIGUSR1, came.append, "usr1")
+        try:
+            progress, _ = _signal_soon(signal.SIGUSR1)
+            result = tocabs.simulate(system, duration=150.0, progress=progress)
+            for _ in range(100):  # the loop reads the byte on its next turns
+                if came:
+                    break
+                await asyncio.sleep(0.05)
+            return result, came
+        finally:
+            loop.remove_signal_handler(signal.SIGUSR1)
+
+    result, came = asyncio.run(main())
+    assert result.ok, result.status
+    assert came == ["usr1"]
