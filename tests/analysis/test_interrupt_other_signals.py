@@ -113,3 +113,20 @@ def test_asyncio_handlers_get_the_signals_that_come_during_a_run() -> None:
     result, came = asyncio.run(main())
     assert result.ok, result.status
     assert came == ["usr1"]
+
+
+def test_another_thread_asking_leaves_the_page_to_the_main_thread(usr1) -> None:
+    """raise_if_interrupted may be called from a run in another thread (it reads the main thread's Interrupts):
+    there only Python's handler answers (SIGINT and SIGTERM set signum), and the page's bytes wait for the main
+    thread, whose signals are the ones to block while they are sorted."""
+    if interrupt._wakeup_page() is None:
+        pytest.skip("no memory files on this platform")
+    with Interrupts() as stop:
+        signal.raise_signal(signal.SIGUSR1)
+        assert stop.flag[0] == signal.SIGUSR1  # the byte, on the page
+        seen = []
+        thread = threading.Thread(target=lambda: seen.append((stop.stopped, int(stop.flag[0]))))
+        thread.start()
+        thread.join()
+        assert seen == [(False, signal.SIGUSR1)]
+        assert not stop.stopped and stop.flag[0] == 0

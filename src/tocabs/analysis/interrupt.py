@@ -55,10 +55,14 @@ class Interrupts:
 
     @property
     def stopped(self) -> bool:
-        """Whether SIGINT or SIGTERM came (the flag of other signals is cleared here: :meth:`_pass_on`)."""
+        """Whether SIGINT or SIGTERM came (the flag of other signals is cleared here: :meth:`_pass_on`; asked
+        from another thread, as raise_if_interrupted may be, only Python's handler answers, which runs in the
+        main thread)."""
         if self._outer is not None:
             return self._outer.stopped
         if self.signum is None and self.flag[0] and self._installed and self._thread is None:
+            if threading.current_thread() is not threading.main_thread():
+                return False
             self._pass_on()
         return self.signum is not None or bool(self.flag[0])
 
