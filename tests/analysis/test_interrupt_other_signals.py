@@ -130,3 +130,31 @@ def test_another_thread_asking_leaves_the_page_to_the_main_thread(usr1) -> None:
         thread.join()
         assert seen == [(False, signal.SIGUSR1)]
         assert not stop.stopped and stop.flag[0] == 0
+
+
+@MODES
+def test_a_child_forked_during_a_run_does_not_stop_it(monkeypatch, page: bool) -> None:
+    """A child forked from a progress callback (a plotting process, a multiprocessing worker) and sent SIGTERM
+    (Pool.terminate) dies of it; the parent's run goes on. Before, the child's signal reached the parent's run
+    through the shared page or the watcher's socket: "interrupted at t=0 s"."""
+    _mode(monkeypatch, page)
+    system = _towed_body()
+    ended: list[int] = []
+
+    def progress(t: float, duration: float) -> None:
+        if not ended:
+            pid = os.fork()
+            if pid == 0:  # the child
+                try:
+                    os.kill(os.getpid(), signal.SIGTERM)
+                finally:
+                    os._exit(0)
+            ended.append(os.waitpid(pid, 0)[1])
+
+    old = signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    try:
+        result = tocabs.simulate(system, duration=20.0, progress=progress)
+    finally:
+        signal.signal(signal.SIGTERM, old)
+    assert result.ok, result.status
+    assert os.WIFSIGNALED(ended[0]) and os.WTERMSIG(ended[0]) == signal.SIGTERM  # the child's own default

@@ -162,6 +162,27 @@ class Interrupts:
             self.signum = ours or int(self.flag[0])  # the signal's number: its wake-up byte
 
 
+def _leave_in_child() -> None:
+    """In a child forked during a run (a process of a progress callback or a controller, a multiprocessing
+    worker): the handlers and wake-up file from before the run and a flag of its own, so that a signal to the
+    child (Pool.terminate's SIGTERM) does not stop the parent's run through the page (a shared mapping of a
+    shared file) or the watcher's socket, as it did ("interrupted at t=0 s")."""
+    active = Interrupts._active
+    if active is None:
+        return
+    Interrupts._active = None
+    active._installed = False
+    active._thread = None  # (not in the child)
+    signal.set_wakeup_fd(active._old_fd)
+    for s, old in active._old.items():
+        signal.signal(s, old)
+    active.flag = active.flag.copy()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_leave_in_child)
+
+
 _PAGE: tuple[int, int, np.ndarray | None] | None = None  # (process id, memory file, flag (1,) int64 on its page)
 
 
