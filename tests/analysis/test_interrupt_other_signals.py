@@ -14,6 +14,7 @@ import socket
 import threading
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import tocabs
@@ -158,3 +159,22 @@ def test_a_child_forked_during_a_run_does_not_stop_it(monkeypatch, page: bool) -
         signal.signal(signal.SIGTERM, old)
     assert result.ok, result.status
     assert os.WIFSIGNALED(ended[0]) and os.WTERMSIG(ended[0]) == signal.SIGTERM  # the child's own default
+
+
+def test_a_page_whose_file_another_closed_is_made_again(tmp_path: Path) -> None:
+    """The page's file closed by another (a daemon's close-all) and its number given to a file of the user's:
+    the next run makes a new page, and the user's file is neither moved in, written to nor closed (before:
+    OSError EBADF, then ValueError 'the fd must be in non-blocking mode', in every later run)."""
+    if interrupt._wakeup_page() is None:
+        pytest.skip("no memory files on this platform")
+    os.close(interrupt._PAGE[1])
+    with open(tmp_path / "user.log", "w+") as user:  # (most likely the page's number)
+        user.write("user data")
+        user.flush()
+        with Interrupts() as stop:
+            signal.raise_signal(signal.SIGINT)
+        assert stop.signum == signal.SIGINT and stop.flag[0] == signal.SIGINT
+        assert user.tell() == len("user data") and (tmp_path / "user.log").read_text() == "user data"
+        with Interrupts() as again:
+            assert np.shares_memory(again.flag, interrupt._wakeup_page()[1]) and not again.stopped
+        os.fstat(user.fileno())  # (still open)

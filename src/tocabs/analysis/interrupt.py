@@ -183,7 +183,17 @@ if hasattr(os, "register_at_fork"):
     os.register_at_fork(after_in_child=_leave_in_child)
 
 
-_PAGE: tuple[int, int, np.ndarray | None] | None = None  # (process id, memory file, flag (1,) int64 on its page)
+# (process id, memory file, flag (1,) int64 on its page, the file's (device, inode))
+_PAGE: tuple[int, int, np.ndarray | None, tuple[int, int] | None] | None = None
+
+
+def _still(fd: int, identity: tuple[int, int] | None) -> bool:
+    """Whether the descriptor fd still names the file of (device, inode) ``identity``."""
+    try:
+        st = os.fstat(fd)
+    except OSError:
+        return False
+    return (st.st_dev, st.st_ino) == identity
 
 
 def _wakeup_page() -> tuple[int, np.ndarray] | None:
@@ -193,6 +203,10 @@ def _wakeup_page() -> tuple[int, np.ndarray] | None:
     global _PAGE
     if not hasattr(os, "memfd_create"):
         return None
+    if _PAGE is not None and _PAGE[2] is not None and not _still(_PAGE[1], _PAGE[3]):
+        # its file closed by another (a daemon's close-all; before, every later run failed: EBADF, or ValueError
+        # where the number named a file of the user's since): a new page, and that number left alone
+        _PAGE = None
     if _PAGE is None or _PAGE[0] != os.getpid():
         if _PAGE is not None and _PAGE[1] >= 0:  # a forked child: the inherited file is the parent's (shared)
             os.close(_PAGE[1])
@@ -201,11 +215,12 @@ def _wakeup_page() -> tuple[int, np.ndarray] | None:
             fd = os.memfd_create("tocabs-interrupts", os.MFD_CLOEXEC)
             os.ftruncate(fd, mmap.PAGESIZE)  # (a mapping past the file's end would fault)
             os.set_blocking(fd, False)
-            _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1)
+            st = os.fstat(fd)
+            _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1), (st.st_dev, st.st_ino)
         except OSError:  # (a kernel without memfd, a sandbox that forbids it): the watcher thread
             if fd >= 0:
                 os.close(fd)
-            _PAGE = os.getpid(), -1, None
+            _PAGE = os.getpid(), -1, None, None
     flag = _PAGE[2]
     return None if flag is None else (_PAGE[1], flag)
 
