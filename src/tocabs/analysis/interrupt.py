@@ -20,6 +20,11 @@ parent's): a thread started and joined per run cost some 0.1-0.35 ms of CPU time
 Outside the main thread nothing is installed (the flag then stays 0). Entering while another
 :class:`Interrupts` is active shares its flag; on leaving, the outermost keeps a copy of its flag
 (the page is the next run's).
+
+Python writes the wake-up byte of every signal that has a Python handler (SIGALRM, SIGCHLD, SIGUSR1, those of
+asyncio's loop.add_signal_handler), so the stepper also returns at one of those; only SIGINT and SIGTERM stop
+the run: :attr:`Interrupts.stopped` clears the flag of the others and passes their bytes on to the wake-up file
+that was set before (asyncio's reads them there to call its handlers), and the run goes on.
 """
 
 from __future__ import annotations
@@ -50,6 +55,15 @@ class Interrupts:
 
     @property
     def stopped(self) -> bool:
+        """Whether SIGINT or SIGTERM came (the flag of other signals is cleared here: :meth:`_pass_on`; asked
+        from another thread, as raise_if_interrupted may be, only Python's handler answers, which runs in the
+        main thread)."""
+        if self._outer is not None:
+            return self._outer.stopped
+        if self.signum is None and self.flag[0] and self._installed and self._thread is None:
+            if threading.current_thread() is not threading.main_thread():
+                return False
+            self._pass_on()
         return self.signum is not None or bool(self.flag[0])
 
     def raise_if_stopped(self) -> None:
@@ -61,6 +75,32 @@ class Interrupts:
         self.signum = signum
         self.flag[0] = signum
 
+    def _pass_on(self) -> int | None:
+        """Sort the wake-up bytes on the page (signals blocked meanwhile, so that none comes between reading and
+        clearing): the first of SIGNALS among them (the flag left set), else None, their bytes written to the
+        wake-up file before ours and the flag cleared."""
+        fd = self._fd
+        mask = signal.pthread_sigmask(signal.SIG_BLOCK, signal.valid_signals())
+        try:
+            came = os.pread(fd, os.lseek(fd, 0, os.SEEK_CUR), 0)
+            ours = next((b for b in came if b in SIGNALS), None)
+            if ours is None:
+                os.lseek(fd, 0, os.SEEK_SET)
+                self.flag[0] = 0
+                self._forward(came)
+        finally:
+            signal.pthread_sigmask(signal.SIG_SETMASK, mask)
+        return ours
+
+    def _forward(self, came: bytes) -> None:
+        """Write the wake-up bytes of signals other than SIGNALS to the wake-up file set before ours."""
+        others = bytes(b for b in came if b not in SIGNALS)
+        if others and self._old_fd >= 0:
+            try:
+                os.write(self._old_fd, others)
+            except OSError:  # (full or closed: as Python's own handler, nothing more to do)
+                pass
+
     def _watch(self, sock: socket.socket) -> None:
         while True:
             try:
@@ -69,7 +109,10 @@ class Interrupts:
                 return
             if not data:
                 return
-            self.flag[0] = data[0] or 1
+            ours = next((b for b in data if b in SIGNALS), None)
+            if ours is not None:
+                self.flag[0] = ours
+            self._forward(data)
 
     def __enter__(self) -> Interrupts:
         if threading.current_thread() is not threading.main_thread():
@@ -81,6 +124,7 @@ class Interrupts:
         page = _wakeup_page()
         if page is not None:
             fd, self.flag = page
+            self._fd = fd
             self.flag[0] = 0
             os.lseek(fd, 0, os.SEEK_SET)  # the next signal's byte goes into the flag
         else:
@@ -102,6 +146,7 @@ class Interrupts:
             return
         if not self._installed:
             return
+        ours = self._pass_on() if self._thread is None and self.flag[0] else None
         self._installed = False
         Interrupts._active = None
         signal.set_wakeup_fd(self._old_fd)
@@ -114,10 +159,41 @@ class Interrupts:
             self._thread = None
         self.flag = self.flag.copy()  # (the page is the next run's)
         if self.signum is None and self.flag[0]:
-            self.signum = int(self.flag.view(np.uint8)[0]) or 1  # the signal's number: the first wake-up byte
+            self.signum = ours or int(self.flag[0])  # the signal's number: its wake-up byte
 
 
-_PAGE: tuple[int, int, np.ndarray | None] | None = None  # (process id, memory file, flag (1,) int64 on its page)
+def _leave_in_child() -> None:
+    """In a child forked during a run (a process of a progress callback or a controller, a multiprocessing
+    worker): the handlers and wake-up file from before the run and a flag of its own, so that a signal to the
+    child (Pool.terminate's SIGTERM) does not stop the parent's run through the page (a shared mapping of a
+    shared file) or the watcher's socket, as it did ("interrupted at t=0 s")."""
+    active = Interrupts._active
+    if active is None:
+        return
+    Interrupts._active = None
+    active._installed = False
+    active._thread = None  # (not in the child)
+    signal.set_wakeup_fd(active._old_fd)
+    for s, old in active._old.items():
+        signal.signal(s, old)
+    active.flag = active.flag.copy()
+
+
+if hasattr(os, "register_at_fork"):
+    os.register_at_fork(after_in_child=_leave_in_child)
+
+
+# (process id, memory file, flag (1,) int64 on its page, the file's (device, inode))
+_PAGE: tuple[int, int, np.ndarray | None, tuple[int, int] | None] | None = None
+
+
+def _still(fd: int, identity: tuple[int, int] | None) -> bool:
+    """Whether the descriptor fd still names the file of (device, inode) ``identity``."""
+    try:
+        st = os.fstat(fd)
+    except OSError:
+        return False
+    return (st.st_dev, st.st_ino) == identity
 
 
 def _wakeup_page() -> tuple[int, np.ndarray] | None:
@@ -127,6 +203,10 @@ def _wakeup_page() -> tuple[int, np.ndarray] | None:
     global _PAGE
     if not hasattr(os, "memfd_create"):
         return None
+    if _PAGE is not None and _PAGE[2] is not None and not _still(_PAGE[1], _PAGE[3]):
+        # its file closed by another (a daemon's close-all; before, every later run failed: EBADF, or ValueError
+        # where the number named a file of the user's since): a new page, and that number left alone
+        _PAGE = None
     if _PAGE is None or _PAGE[0] != os.getpid():
         if _PAGE is not None and _PAGE[1] >= 0:  # a forked child: the inherited file is the parent's (shared)
             os.close(_PAGE[1])
@@ -135,11 +215,12 @@ def _wakeup_page() -> tuple[int, np.ndarray] | None:
             fd = os.memfd_create("tocabs-interrupts", os.MFD_CLOEXEC)
             os.ftruncate(fd, mmap.PAGESIZE)  # (a mapping past the file's end would fault)
             os.set_blocking(fd, False)
-            _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1)
+            st = os.fstat(fd)
+            _PAGE = os.getpid(), fd, np.frombuffer(mmap.mmap(fd, mmap.PAGESIZE), np.int64, 1), (st.st_dev, st.st_ino)
         except OSError:  # (a kernel without memfd, a sandbox that forbids it): the watcher thread
             if fd >= 0:
                 os.close(fd)
-            _PAGE = os.getpid(), -1, None
+            _PAGE = os.getpid(), -1, None, None
     flag = _PAGE[2]
     return None if flag is None else (_PAGE[1], flag)
 
