@@ -50,8 +50,8 @@ Memory.__doc__ = (
     "MEM_WAGE the steps ros34pw2 has taken since its W's inputs were recorded and MEM_WG the g = 1 / (h gamma) "
     "of its W."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_SIZE = 0, 1, 2, 3, 4, 5, 6, 7, 8, 11
-MEM_WAGE, MEM_WG = 9, 10  # ros34pw2's W (Memory's docstring)
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_WAGE, MEM_WG = range(11)
+MEM_SIZE = MEM_WG + 1
 DRAG_BLOCK = 6  # a node's drag block in Memory.damp: xx, yy, zz, xy, xz, yz (N s/m)
 
 
