@@ -264,8 +264,7 @@ class Run:
         topo = self.pr.topology
         if self._slots is None or self._slots[0] is not topo:
             slots = self.slots.link_slots(topo)
-            in_order = len(slots) == self.slots.n_links and np.array_equal(slots, np.arange(len(slots)))
-            self._slots = topo, slots, in_order
+            self._slots = topo, slots, self.samples.in_order(slots)
         return self._slots[1]
 
     def in_place(self, t_list: np.ndarray, rows: int) -> bool:

@@ -46,6 +46,12 @@ class Samples:
             a.fill(0.0)
         return views
 
+    def in_order(self, link_slot: np.ndarray) -> bool:
+        """Whether links in the slots link_slot (N,) fill every slot of the samples, in order: numbered as the
+        samples are."""
+        n = len(link_slot)
+        return n == self.out.ten.shape[1] and np.array_equal(link_slot, np.arange(n))
+
     def store(
         self, chunk: Outputs, rows: int, link_slot: np.ndarray, commands: np.ndarray | None, in_place: bool = False
     ) -> None:
@@ -57,10 +63,9 @@ class Samples:
         """
         i0, i1 = self.done, self.done + rows
         o = self.out
-        n = len(link_slot)
         if in_place:  # (rows that :meth:`room` gave the stepper: written there already)
             pass
-        elif n == o.ten.shape[1] and np.array_equal(link_slot, np.arange(n)):  # every slot, in order: plain copies
+        elif self.in_order(link_slot):  # plain copies
             for a, b in zip(o, chunk, strict=True):
                 a[i0:i1] = b[:rows]
         else:
