@@ -14,9 +14,11 @@ import pytest
 
 import tocabs
 from tocabs.analysis import interrupt
+from tocabs.analysis import simulate as simulate_module
 from tocabs.analysis.interrupt import Interrupts
 from tocabs.analysis.simulate import Run
 from tocabs.core.stepper import INTERRUPTED
+from tocabs.results import open_result
 
 ROOT = Path(__file__).parents[2]
 
@@ -101,3 +103,26 @@ def test_a_refused_memory_file_falls_back_to_the_watcher_thread(monkeypatch) -> 
         with Interrupts() as stop:
             assert stop._thread is not None and stop._thread.is_alive()
     assert len(calls) == 1 and not stop.stopped  # (monkeypatch gives the process its page back)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["SIGINT", "SIGTERM"])
+def test_a_signal_as_the_results_file_is_made_keeps_the_first_output(monkeypatch, tmp_path: Path, sig: int) -> None:
+    """A signal while the results file is being created (the last instant before the time loop: its creation
+    takes tens of ms, so real strikes land there; CI's hunt met one) stops the run at t = 0 with the first
+    output, the state it starts from, in the file and the result; before, the file held no sample at all and
+    `tocabs run` said "no results" of a file that existed."""
+    made = simulate_module.IncrementalWriter
+
+    def struck(*args, **kwargs):
+        writer = made(*args, **kwargs)
+        signal.raise_signal(sig)  # (its handler: the run's, which only sets the flag)
+        return writer
+
+    monkeypatch.setattr(simulate_module, "IncrementalWriter", struck)
+    out = tmp_path / "struck.nc"
+    result = tocabs.simulate(tocabs.load_case(ROOT / "examples" / "towed_body.toml"), duration=100.0, output=out)
+    assert str(result.status).startswith("interrupted at t=0 s"), result.status
+    assert result.dataset.sizes["time"] == 1 and result.saved_until == 0.0
+    ds = open_result(out)
+    assert ds.attrs["status"] == str(result.status) and ds.time.values.tolist() == [0.0]
+    assert np.isfinite(ds.tow_tension.values).all() and float(ds.tow_tension[0]) > 0.0

@@ -123,10 +123,10 @@ def simulate(
     second of computing, so a killed run still leaves every output step up to the last commit (its
     status then reads "incomplete ..."); a write that fails (disk full) ends the run as failed.
     Ctrl-C or SIGTERM during the time loop stops it within one integration step (result status
-    "interrupted"); before the loop (steady start, compilation) it raises KeyboardInterrupt, leaving
-    no file; after the last output (the final write) it changes nothing: the run and its file are
-    complete, status "completed" (``tocabs run`` then exits 1 saying so). From the call on, signals
-    only set a flag (tocabs.analysis.interrupt), so none is lost.
+    "interrupted", with at least the first output, the state at t = 0); before the loop (steady start,
+    compilation) it raises KeyboardInterrupt, leaving no file; after the last output (the final write)
+    it changes nothing: the run and its file are complete, status "completed" (``tocabs run`` then exits
+    1 saying so). From the call on, signals only set a flag (tocabs.analysis.interrupt), so none is lost.
     ``controllers`` (tocabs.control) are called at their periods and move the controlled surfaces; an
     exception in one stops the run with its name, the time and the message.
     """
@@ -416,7 +416,8 @@ class Run:
         self.wall0 = wallclock.perf_counter()
         self.written, last_write, saved = 0, -np.inf, None  # rows in the output file; the first chunk goes at once
         chunk = 1
-        while samples.done < len(self.times) and not stop.stopped:
+        while samples.done < len(self.times) and not (samples.done and stop.stopped):  # the first output (the
+            # state the loop starts from, no step taken) even after a signal: an interrupted run keeps at least it
             t_list, rows, t_ctrl = self.next_times(chunk)
             c0 = wallclock.perf_counter()
             failed = None
