@@ -178,3 +178,32 @@ def test_a_page_whose_file_another_closed_is_made_again(tmp_path: Path) -> None:
         with Interrupts() as again:
             assert np.shares_memory(again.flag, interrupt._wakeup_page()[1]) and not again.stopped
         os.fstat(user.fileno())  # (still open)
+
+
+@pytest.mark.parametrize("method", ["dopri5", "ros34pw2"])
+def test_a_run_struck_by_other_signals_takes_the_steps_of_an_unstruck_one(usr1, method: str) -> None:
+    """SIGUSR1 every 2 ms through a 100 s towed-body run: each one returns the stepper mid-chunk (its flag set),
+    and the run goes on from there; the outputs and the step counts are those of the same run with no signal,
+    bit for bit. Before, a call resumed with the derivative at the end of the call before (the stepper had not
+    kept its first stage on that return) and without the explicit stepper's no-growth-after-a-rejection rule:
+    2025 steps where the unstruck run took 2012."""
+    system = _towed_body()
+    quiet = tocabs.simulate(system, duration=100.0, method=method)
+    done = threading.Event()
+
+    def strike() -> None:
+        while not done.wait(0.002):
+            os.kill(os.getpid(), signal.SIGUSR1)
+
+    striker = threading.Thread(target=strike)
+    striker.start()
+    try:
+        struck = tocabs.simulate(system, duration=100.0, method=method)
+    finally:
+        done.set()
+        striker.join()
+    assert struck.ok and len(usr1) >= 20, (struck.status, len(usr1))  # (about 0.3 s of computing: 100+ signals)
+    for key in ("n_steps", "n_rejected", "n_rhs"):
+        assert struck.stats[key] == quiet.stats[key], (key, struck.stats[key], quiet.stats[key])
+    for name, var in quiet.dataset.data_vars.items():
+        assert np.array_equal(struck.dataset[name].values, var.values, equal_nan=True), name

@@ -547,7 +547,8 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     have_f0 = sc[MEM_F] > 0.0
     wfac = False  # pmat, pvec, emat, evec factor W for mem's inputs and g = sc[MEM_WG]
     while i_out < n_out:
-        if stop[0] != 0:
+        if stop[0] != 0:  # f0 is mem.f: valid or not, as the next call should find it
+            sc[MEM_F] = 1.0 if have_f0 else 0.0
             return INTERRUPTED, t, h, i_out
         sc[MEM_T] = t
         if not have_f0:

@@ -47,11 +47,11 @@ Memory.__doc__ = (
     "harmonics at the current time wait for the kept step's outputs to be sampled, MEM_ERR the error norm of the "
     "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor), MEM_WK 1 when the work "
     "record holds the evaluation of the current state (ros34pw2 records an output there without evaluating again), "
-    "MEM_WAGE the steps ros34pw2 has taken since its W's inputs were recorded and MEM_WG the g = 1 / (h gamma) "
-    "of its W."
+    "MEM_WAGE the steps ros34pw2 has taken since its W's inputs were recorded, MEM_WG the g = 1 / (h gamma) "
+    "of its W and MEM_REJECT 1 when the explicit stepper's last try was rejected (its next step may not grow)."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_WAGE, MEM_WG = range(11)
-MEM_SIZE = MEM_WG + 1
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_WAGE, MEM_WG, MEM_REJECT = range(12)
+MEM_SIZE = MEM_REJECT + 1
 DRAG_BLOCK = 6  # a node's drag block in Memory.damp: xx, yy, zz, xy, xz, yz (N s/m)
 
 
@@ -259,7 +259,8 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     (tocabs.core.arrays). out: tocabs.core.rhs.Outputs with at least len(t_out) rows, receiving the
     samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
-    INTERRUPTED at once. t_event: a time a step must end at (the next control time, the run's end),
+    INTERRUPTED at once, keeping in mem what the next call needs to go on as this one would have (the
+    first stage at the current state, a rejection's no-growth rule). t_event: a time a step must end at (the next control time, the run's end),
     always an output time or the last of t_out, which end every explicit step anyway. mem: the
     :data:`Memory` (here its record sc: the rows written, the time under way, the last error, and f, the
     derivative at the state a call ends at: a sample's evaluation there is the next step's first stage,
@@ -286,11 +287,14 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     have_k0 = rec[MEM_F] > 0.0  # the derivative at (t, y) from the last call's last sample
     if have_k0:
         _copy(mem.f, k[0])
-    rejected = False
+    rejected = rec[MEM_REJECT] > 0.0
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
         while t < target:
-            if stop[0] != 0:
+            if stop[0] != 0:  # (another signal than SIGINT or SIGTERM: the run goes on with the next call)
+                _copy(k[0], mem.f)
+                rec[MEM_F] = 1.0 if have_k0 else 0.0
+                rec[MEM_REJECT] = 1.0 if rejected else 0.0
                 return INTERRUPTED, t, h, i_out
             rec[MEM_T] = t
             while ist < stops.shape[0] and stops[ist] <= t:
@@ -355,4 +359,5 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
             have_k0 = True
     _copy(k[0], mem.f)
     rec[MEM_F] = 1.0 if have_k0 and t < t_event else 0.0  # controllers act at t_event, between calls
+    rec[MEM_REJECT] = 1.0 if rejected else 0.0
     return OK, t, h, t_out.shape[0]
