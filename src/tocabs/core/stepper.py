@@ -260,8 +260,9 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
     INTERRUPTED at once, keeping in mem what the next call needs to go on as this one would have (the
-    first stage at the current state, a rejection's no-growth rule). t_event: a time a step must end at (the next control time, the run's end),
-    always an output time or the last of t_out, which end every explicit step anyway. mem: the
+    first stage at the current state, a rejection's no-growth rule). t_event: a time a step must end
+    at (the next control time, the run's end), always an output time or the last of t_out, which end
+    every explicit step anyway. mem: the
     :data:`Memory` (here its record sc: the rows written, the time under way, the last error, and f, the
     derivative at the state a call ends at: a sample's evaluation there is the next step's first stage,
     in this call or the next, unless the call ended at t_event). Runs without the interpreter lock.
