@@ -49,11 +49,12 @@ def test_a_signal_in_the_time_loop_interrupts_the_run(monkeypatch, page: bool, s
         monkeypatch.setattr(interrupt, "_wakeup_page", lambda: None)
     elif interrupt._wakeup_page() is None:
         pytest.skip("no memory files on this platform")
+    before = signal.getsignal(signal.SIGINT)  # (Python's default_int_handler; SIG_IGN in a shell's background job)
     result = _strike_during_the_loop(sig)
     assert result.status.outcome is tocabs.Outcome.INTERRUPTED, result.status
     t = result.dataset.time.values
     assert 0.0 < t[-1] < 20000.0 and np.isfinite(result.dataset.tow_tension.values).all()
-    assert signal.getsignal(signal.SIGINT) is signal.default_int_handler  # the handlers are given back
+    assert signal.getsignal(signal.SIGINT) is before  # the handlers are given back
     assert signal.set_wakeup_fd(-1) == -1
 
 
