@@ -105,6 +105,7 @@ from tocabs.core.stepper import (
     MEM_F,
     MEM_H,
     MEM_JUMP,
+    MEM_NAN,
     MEM_ROWS,
     MEM_STEP,
     MEM_T,
@@ -543,12 +544,13 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     if feed and _remesh_due(y, m):  # the step that ran past the last call's outputs left the link's range
         return REMESH, t, h, i_out
     ist = 0
-    nan_seen = False
+    nan_seen = sc[MEM_NAN] > 0.0  # the last try's error was NaN (a collapse fails as NONFINITE)
     have_f0 = sc[MEM_F] > 0.0
     wfac = False  # pmat, pvec, emat, evec factor W for mem's inputs and g = sc[MEM_WG]
     while i_out < n_out:
         if stop[0] != 0:  # f0 is mem.f: valid or not, as the next call should find it
             sc[MEM_F] = 1.0 if have_f0 else 0.0
+            sc[MEM_NAN] = 1.0 if nan_seen else 0.0
             return INTERRUPTED, t, h, i_out
         sc[MEM_T] = t
         if not have_f0:
@@ -671,6 +673,7 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
         if feed and _remesh_due(y, m) and t_out[n_out - 1] >= t:  # else: after the next call's first outputs
             return REMESH, t, h, i_out
     sc[MEM_F] = 1.0 if have_f0 and t < t_event else 0.0
+    sc[MEM_NAN] = 1.0 if nan_seen else 0.0
     if not t < t_event:  # controllers act here, between calls
         sc[MEM_WK] = 0.0
     return OK, t, h, i_out

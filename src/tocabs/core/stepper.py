@@ -48,10 +48,14 @@ Memory.__doc__ = (
     "explicit stepper's last accepted step (0: none yet; tocabs.core.stepper.pi_factor), MEM_WK 1 when the work "
     "record holds the evaluation of the current state (ros34pw2 records an output there without evaluating again), "
     "MEM_WAGE the steps ros34pw2 has taken since its W's inputs were recorded, MEM_WG the g = 1 / (h gamma) "
-    "of its W and MEM_REJECT 1 when the explicit stepper's last try was rejected (its next step may not grow)."
+    "of its W, MEM_REJECT 1 when the explicit stepper's last try was rejected (its next step may not grow) and "
+    "MEM_NAN 1 when a stepper's last try was rejected on a non-finite error (a step collapse then fails as "
+    "NONFINITE, not STEP_TOO_SMALL)."
 )
-MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_WAGE, MEM_WG, MEM_REJECT = range(12)
-MEM_SIZE = MEM_REJECT + 1
+MEM_T0, MEM_H, MEM_STEP, MEM_F, MEM_ROWS, MEM_T, MEM_JUMP, MEM_ERR, MEM_WK, MEM_WAGE, MEM_WG, MEM_REJECT, MEM_NAN = (
+    range(13)
+)
+MEM_SIZE = MEM_NAN + 1
 DRAG_BLOCK = 6  # a node's drag block in Memory.damp: xx, yy, zz, xy, xz, yz (N s/m)
 
 
@@ -260,12 +264,12 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
     stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
     INTERRUPTED at once, keeping in mem what the next call needs to go on as this one would have (the
-    first stage at the current state, a rejection's no-growth rule). t_event: a time a step must end
-    at (the next control time, the run's end), always an output time or the last of t_out, which end
-    every explicit step anyway. mem: the
-    :data:`Memory` (here its record sc: the rows written, the time under way, the last error, and f, the
-    derivative at the state a call ends at: a sample's evaluation there is the next step's first stage,
-    in this call or the next, unless the call ended at t_event). Runs without the interpreter lock.
+    first stage at the current state, a rejection's no-growth rule, whether the last try was non-finite).
+    t_event: a time a step must end at (the next control time, the run's end), always an output time or
+    the last of t_out, which end every explicit step anyway. mem: the :data:`Memory` (here its record
+    sc: the rows written, the time under way, the last error, and f, the derivative at the state a call
+    ends at: a sample's evaluation there is the next step's first stage, in this call or the next,
+    unless the call ended at t_event). Runs without the interpreter lock.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
@@ -284,7 +288,7 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     rec = mem.sc
     rec[MEM_ROWS] = 0.0
     ist = 0
-    nan_seen = False
+    nan_seen = rec[MEM_NAN] > 0.0  # the last try's error was NaN (a collapse fails as NONFINITE)
     have_k0 = rec[MEM_F] > 0.0  # the derivative at (t, y) from the last call's last sample
     if have_k0:
         _copy(mem.f, k[0])
@@ -296,6 +300,7 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
                 _copy(k[0], mem.f)
                 rec[MEM_F] = 1.0 if have_k0 else 0.0
                 rec[MEM_REJECT] = 1.0 if rejected else 0.0
+                rec[MEM_NAN] = 1.0 if nan_seen else 0.0
                 return INTERRUPTED, t, h, i_out
             rec[MEM_T] = t
             while ist < stops.shape[0] and stops[ist] <= t:
@@ -361,4 +366,5 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     _copy(k[0], mem.f)
     rec[MEM_F] = 1.0 if have_k0 and t < t_event else 0.0  # controllers act at t_event, between calls
     rec[MEM_REJECT] = 1.0 if rejected else 0.0
+    rec[MEM_NAN] = 1.0 if nan_seen else 0.0
     return OK, t, h, t_out.shape[0]

@@ -1,0 +1,77 @@
+"""The stepper's returns at the flag (another signal than SIGINT or SIGTERM: the run goes on with the next call)
+leave the run as it would have been, placed deterministically: the stepper's stop flag is aliased to a counter
+of a private statistics record (a float64 that turns nonzero as the kernel counts), so the stepper returns
+INTERRUPTED at its first check after the counter moves, as if a SIGUSR1 had landed there, and the run loop goes
+on (no SIGINT). Self-consistency: struck and unstruck runs are compared, bit for bit and status for status."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import tocabs
+import tocabs.analysis.simulate as simulate_module
+from tocabs.control import Controller
+from tocabs.core.layout import STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
+from tocabs.core.stepper import INTERRUPTED
+
+ROOT = Path(__file__).parents[2]
+
+
+def _struck_after(monkeypatch: pytest.MonkeyPatch, counter: int) -> list[int]:
+    """Make every later run's stepper return INTERRUPTED at its first check after stats[counter] moves (a
+    rejection: STAT_REJECTED; any try: STAT_RHS); returns the list the strikes are counted in."""
+    real = simulate_module.select_stepper
+    strikes: list[int] = []
+
+    def select(*args):
+        stepper, method = real(*args)
+
+        def struck(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, mem):
+            own = np.zeros_like(stats)
+            own[STAT_DRIFT] = stats[STAT_DRIFT]
+            flag = own.view(np.int64)[counter : counter + 1]  # nonzero once the kernel counts one
+            code, t, h, k = stepper(t, y, h, t_out, stops, meth, m, dr, wk, out, own, flag, t_event, mem)
+            for i in (STAT_STEPS, STAT_REJECTED, STAT_RHS):
+                stats[i] += own[i]
+            stats[STAT_DRIFT] = own[STAT_DRIFT]
+            strikes.extend([1] if code == INTERRUPTED else [])
+            return code, t, h, k
+
+        return struck, method
+
+    monkeypatch.setattr(simulate_module, "select_stepper", select)
+    return strikes
+
+
+def _assert_same(struck: tocabs.Result, quiet: tocabs.Result) -> None:
+    assert str(struck.status) == str(quiet.status)
+    for key in ("n_steps", "n_rejected", "n_rhs"):
+        assert struck.stats[key] == quiet.stats[key], (key, struck.stats[key], quiet.stats[key])
+    for name, var in quiet.dataset.data_vars.items():
+        assert np.array_equal(struck.dataset[name].values, var.values, equal_nan=True), name
+
+
+@pytest.mark.parametrize("method", ["dopri5", "bs32", "ros34pw2"])
+def test_a_strike_after_each_rejection_keeps_a_collapse_on_a_non_finite_state(monkeypatch, method: str) -> None:
+    """On the paper's autopilot case, a control law that commands NaN from t = 1 s makes every try non-finite:
+    the steps shrink until they fall below 1e-10 s, and the run fails on a non-finite state. Struck after each
+    rejection, the run failed instead with "the step fell below 1e-10 s; the motion is too violent or stiff", a
+    wrong diagnosis: the stepper kept that its last try was non-finite in a local (nan_seen) that each call
+    began afresh."""
+    system = tocabs.load_case(ROOT / "examples" / "kamman_huston_autopilot.toml")
+    start = tocabs.steady_state(system).initial_state
+
+    def run() -> tocabs.Result:
+        law = Controller("nan", 0.35, lambda s: {"depressor.wing": math.nan if s.time > 1.0 else 0.0})
+        return tocabs.simulate(system, initial=start, method=method, controllers=[law], duration=3.0)
+
+    quiet = run()
+    assert "non-finite" in str(quiet.status), quiet.status
+    strikes = _struck_after(monkeypatch, STAT_REJECTED)
+    struck = run()
+    assert len(strikes) >= 10, len(strikes)  # (one per rejection of the collapse)
+    _assert_same(struck, quiet)
