@@ -75,3 +75,30 @@ def test_a_strike_after_each_rejection_keeps_a_collapse_on_a_non_finite_state(mo
     struck = run()
     assert len(strikes) >= 10, len(strikes)  # (one per rejection of the collapse)
     _assert_same(struck, quiet)
+
+
+@pytest.mark.parametrize(
+    ("case", "duration", "settings"),
+    [
+        ("towed_body.toml", 10.0, {"method": "dopri5"}),
+        ("towed_body.toml", 10.0, {"method": "bs32"}),
+        ("towed_body.toml", 2.0, {"method": "rk4", "step": 0.002}),
+        ("towed_body.toml", 10.0, {"method": "ros34pw2"}),
+        ("slack_heave.toml", 1.0, {"method": "dopri5"}),
+        ("slack_heave.toml", 1.0, {"method": "ros34pw2"}),
+    ],
+    ids=["dopri5", "bs32", "rk4", "ros34pw2", "slack-dopri5", "slack-ros34pw2"],
+)
+def test_a_strike_at_every_step_leaves_the_run_as_it_was(monkeypatch, case: str, duration: float, settings) -> None:
+    """Every try in a call of its own (the stepper returns at its first check after any evaluation): the steps,
+    the outputs and the status are those of the unstruck run, bit for bit, for every method and with slack links
+    (tension-only links that go slack and snap). A deterministic form of
+    test_interrupt_other_signals.py's SIGUSR1 striker, whose strikes land where the clock puts them: here
+    269-2039 strikes per run (towed_body dopri5: 269 for 270 steps; slack_heave ros34pw2: 2039 for 1919)."""
+    system = tocabs.load_case(ROOT / "examples" / case)
+    quiet = tocabs.simulate(system, duration=duration, **settings)
+    assert quiet.ok, quiet.status
+    strikes = _struck_after(monkeypatch, STAT_RHS)
+    struck = tocabs.simulate(system, duration=duration, **settings)
+    assert len(strikes) >= quiet.stats["n_steps"] // 2, (len(strikes), quiet.stats["n_steps"])  # (about one a try)
+    _assert_same(struck, quiet)
