@@ -102,3 +102,33 @@ def test_a_strike_at_every_step_leaves_the_run_as_it_was(monkeypatch, case: str,
     struck = tocabs.simulate(system, duration=duration, **settings)
     assert len(strikes) >= quiet.stats["n_steps"] // 2, (len(strikes), quiet.stats["n_steps"])  # (about one a try)
     _assert_same(struck, quiet)
+
+
+@pytest.mark.parametrize("method", ["dopri5", "rk4", "ros34pw2"])
+def test_signals_faster_than_a_call_do_not_stall_the_run(monkeypatch, method: str) -> None:
+    """Other signals that come faster than the run loop's round trip (the flag found set at every call's first
+    check) must not stall the run: each call makes at least one try, and the run takes the unstruck run's steps.
+    Before, the stepper returned at its first check, before any try, so a flag set at every call (here, by the
+    wrapper) stalled the run: no try in 1000 calls. (A real SIGUSR1 storm, every 200 us from another process,
+    first met the flag's race in Interrupts.stopped: test_a_signal_after_the_pass_on_is_not_a_stop.)"""
+    system = tocabs.load_case(ROOT / "examples" / "towed_body.toml")
+    settings = {"method": method, "step": 0.005} if method == "rk4" else {"method": method}
+    quiet = tocabs.simulate(system, duration=5.0, **settings)
+    real = simulate_module.select_stepper
+    idle = [0]
+
+    def select(*args):
+        stepper, meth = real(*args)
+
+        def stormed(t, y, h, t_out, stops, m_, m, dr, wk, out, stats, stop, t_event, mem):
+            before = (stats[STAT_STEPS] + stats[STAT_REJECTED], t)
+            code, t1, h1, k = stepper(t, y, h, t_out, stops, m_, m, dr, wk, out, stats, np.ones(1, np.int64),
+                                      t_event, mem)  # fmt: skip
+            idle[0] = idle[0] + 1 if (stats[STAT_STEPS] + stats[STAT_REJECTED], t1) == before and k == 0 else 0
+            assert idle[0] < 1000, "no try in 1000 calls: the run is stalled"
+            return code, t1, h1, k
+
+        return stormed, meth
+
+    monkeypatch.setattr(simulate_module, "select_stepper", select)
+    _assert_same(tocabs.simulate(system, duration=5.0, **settings), quiet)

@@ -483,16 +483,16 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     """Integrate y from t through every time of t_out with ROS34PW2, sampling outputs there.
 
     The contract of :func:`tocabs.core.stepper.advance` (arguments, returns, statuses); meth supplies
-    rtol, atol and max_step; stop (1,) int64 is read before every step (nonzero: INTERRUPTED). Steps
-    cross output times and end only at stops, at the start of a ramp-0 harmonic (:func:`_next_jump`), at a
-    feed-mode remesh and at t_event (the next control time or the run's end). The step that crosses the
-    last of t_out runs on: the call returns at its end
-    (t beyond the last output) and keeps it in mem (:data:`tocabs.core.stepper.Memory`), with the step
-    size and the derivative at its end, so that the next call first samples that step's interpolant
-    and then goes on as one call would have: the steps, and so the outputs, do not depend on how the
-    output times are split into calls. Call with a fresh mem after anything that changes the state or
-    the model between calls (remeshing); reaching t_event leaves the derivative to be evaluated again
-    (controllers act there, between calls).
+    rtol, atol and max_step; stop (1,) int64 is read before every step but a call's first (nonzero:
+    INTERRUPTED). Steps cross output times and end only at stops, at the start of a ramp-0 harmonic
+    (:func:`_next_jump`), at a feed-mode remesh and at t_event (the next control time or the run's end).
+    The step that crosses the last of t_out runs on: the call returns at its end (t beyond the last
+    output) and keeps it in mem (:data:`tocabs.core.stepper.Memory`), with the step size and the
+    derivative at its end, so that the next call first samples that step's interpolant and then goes on
+    as one call would have: the steps, and so the outputs, do not depend on how the output times are
+    split into calls. Call with a fresh mem after anything that changes the state or the model between
+    calls (remeshing); reaching t_event leaves the derivative to be evaluated again (controllers act
+    there, between calls).
     """
     ny = y.shape[0]
     lay = m.lay
@@ -547,11 +547,13 @@ def advance_implicit(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t
     nan_seen = sc[MEM_NAN] > 0.0  # the last try's error was NaN (a collapse fails as NONFINITE)
     have_f0 = sc[MEM_F] > 0.0
     wfac = False  # pmat, pvec, emat, evec factor W for mem's inputs and g = sc[MEM_WG]
+    tried = False  # a try made in this call (the flag is read from the second on: a call makes at least one)
     while i_out < n_out:
-        if stop[0] != 0:  # f0 is mem.f: valid or not, as the next call should find it
+        if tried and stop[0] != 0:  # f0 is mem.f: valid or not, as the next call should find it
             sc[MEM_F] = 1.0 if have_f0 else 0.0
             sc[MEM_NAN] = 1.0 if nan_seen else 0.0
             return INTERRUPTED, t, h, i_out
+        tried = True
         sc[MEM_T] = t
         if not have_f0:
             evaluate(t, y, f0, m, dr, wk)

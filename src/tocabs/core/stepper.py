@@ -262,14 +262,16 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     times the steps must not cross. meth: :data:`Method`. m, dr, wk: model, drive, work
     (tocabs.core.arrays). out: tocabs.core.rhs.Outputs with at least len(t_out) rows, receiving the
     samples. stats (STAT_SIZE,) accumulates steps, rejected steps, right-hand-side evaluations, max drift.
-    stop (1,) int64: read before every step; nonzero (an interrupt, tocabs.analysis.interrupt) returns
-    INTERRUPTED at once, keeping in mem what the next call needs to go on as this one would have (the
-    first stage at the current state, a rejection's no-growth rule, whether the last try was non-finite).
-    t_event: a time a step must end at (the next control time, the run's end), always an output time or
-    the last of t_out, which end every explicit step anyway. mem: the :data:`Memory` (here its record
-    sc: the rows written, the time under way, the last error, and f, the derivative at the state a call
-    ends at: a sample's evaluation there is the next step's first stage, in this call or the next,
-    unless the call ended at t_event). Runs without the interpreter lock.
+    stop (1,) int64: read before every step but a call's first (a call makes at least one try, so that
+    signals coming faster than the run loop's round trip cannot stall a run); nonzero (an interrupt,
+    tocabs.analysis.interrupt) returns INTERRUPTED at once, keeping in mem what the next call needs to
+    go on as this one would have (the first stage at the current state, a rejection's no-growth rule,
+    whether the last try was non-finite). t_event: a time a step must end at (the next control time, the
+    run's end), always an output time or the last of t_out, which end every explicit step anyway. mem:
+    the :data:`Memory` (here its record sc: the rows written, the time under way, the last error, and f,
+    the derivative at the state a call ends at: a sample's evaluation there is the next step's first
+    stage, in this call or the next, unless the call ended at t_event). Runs without the interpreter
+    lock.
     Returns (status, t, h, number of outputs written); status REMESH asks the caller to split or merge
     the tow-point link (feed-mode pay-out) and call again.
     """
@@ -293,15 +295,17 @@ def advance(t, y, h, t_out, stops, meth, m, dr, wk, out, stats, stop, t_event, m
     if have_k0:
         _copy(mem.f, k[0])
     rejected = rec[MEM_REJECT] > 0.0
+    tried = False  # a try made in this call (the flag is read from the second on)
     for i_out in range(t_out.shape[0]):
         target = t_out[i_out]
         while t < target:
-            if stop[0] != 0:  # (another signal than SIGINT or SIGTERM: the run goes on with the next call)
+            if tried and stop[0] != 0:  # (another signal than SIGINT or SIGTERM: the run goes on with the next call)
                 _copy(k[0], mem.f)
                 rec[MEM_F] = 1.0 if have_k0 else 0.0
                 rec[MEM_REJECT] = 1.0 if rejected else 0.0
                 rec[MEM_NAN] = 1.0 if nan_seen else 0.0
                 return INTERRUPTED, t, h, i_out
+            tried = True
             rec[MEM_T] = t
             while ist < stops.shape[0] and stops[ist] <= t:
                 ist += 1
