@@ -7,6 +7,7 @@ on (no SIGINT). Self-consistency: struck and unstruck runs are compared, bit for
 from __future__ import annotations
 
 import math
+import signal
 from pathlib import Path
 
 import numpy as np
@@ -14,6 +15,8 @@ import pytest
 
 import tocabs
 import tocabs.analysis.simulate as simulate_module
+from tocabs.analysis import interrupt
+from tocabs.analysis.interrupt import Interrupts
 from tocabs.control import Controller
 from tocabs.core.layout import STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
 from tocabs.core.stepper import INTERRUPTED
@@ -132,3 +135,53 @@ def test_signals_faster_than_a_call_do_not_stall_the_run(monkeypatch, method: st
 
     monkeypatch.setattr(simulate_module, "select_stepper", select)
     _assert_same(tocabs.simulate(system, duration=5.0, **settings), quiet)
+
+
+class _Sneaky(np.ndarray):
+    """The flag, with a SIGUSR1 raised just after each read of it (its byte lands on the page)."""
+
+    def __getitem__(self, index):
+        value = super().__getitem__(index)
+        signal.raise_signal(signal.SIGUSR1)
+        return value
+
+
+def test_a_signal_after_the_pass_on_is_not_a_stop(monkeypatch) -> None:
+    """Another signal whose wake-up byte lands on the page just after Interrupts.stopped has sorted the bytes
+    (signals are unblocked again: a storm of them) sets the flag again; stopped read that flag as a stop, so
+    the run ended "interrupted ... stopped by a signal (Ctrl-C: SIGINT, or SIGTERM)" for a SIGUSR1, and on
+    leaving, the context took the SIGUSR1 for its signum (tocabs run then exits 1, "interrupted after the run
+    had completed"); stopped also read the flag twice (0, then a byte landed: a stop). Found with SIGUSR1
+    every 200 us from another process: a towed-body run ended "interrupted at t=0 s" after 0.03 s, and, the
+    pass-on fixed, at t=20.4 and 37.6 s (the second read); now its 300 s complete. Here a SIGUSR1 is raised
+    right after each pass-on and after each read of the flag, deterministically."""
+    if interrupt._wakeup_page() is None:
+        pytest.skip("no memory files on this platform")
+    came: list[int] = []
+    old = signal.signal(signal.SIGUSR1, lambda signum, frame: came.append(signum))
+    real = Interrupts._pass_on
+
+    def then_another(self):
+        ours = real(self)
+        signal.raise_signal(signal.SIGUSR1)  # (its byte goes on the page: the flag is set again)
+        return ours
+
+    monkeypatch.setattr(Interrupts, "_pass_on", then_another)
+    try:
+        with Interrupts() as stop:
+            signal.raise_signal(signal.SIGUSR1)
+            assert not stop.stopped
+            assert not stop.stopped
+            stop.flag[0] = 0
+            plain, stop.flag = stop.flag, stop.flag.view(_Sneaky)  # (a SIGUSR1 after each read of the flag)
+            assert not stop.stopped  # (read the flag twice: 0, then the new byte, taken for a stop)
+            stop.flag = plain
+        assert stop.signum is None and not stop.stopped
+        with Interrupts() as stop:
+            signal.raise_signal(signal.SIGUSR1)
+            signal.raise_signal(signal.SIGINT)
+            assert stop.stopped
+        assert stop.signum == signal.SIGINT
+    finally:
+        signal.signal(signal.SIGUSR1, old)
+    assert len(came) >= 3

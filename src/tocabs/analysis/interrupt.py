@@ -60,11 +60,16 @@ class Interrupts:
         main thread)."""
         if self._outer is not None:
             return self._outer.stopped
-        if self.signum is None and self.flag[0] and self._installed and self._thread is None:
-            if threading.current_thread() is not threading.main_thread():
-                return False
-            self._pass_on()
-        return self.signum is not None or bool(self.flag[0])
+        if self.signum is not None:
+            return True
+        if not self._installed or self._thread is not None:  # (the flag is set by SIGNALS alone)
+            return bool(self.flag[0])
+        # the page: what its bytes held decides, the flag read once; a byte that lands after this read or after
+        # the pass-on (signals unblocked again) sets the flag anew and is sorted at the next ask (a SIGUSR1 storm,
+        # every 200 us, was read as a stop)
+        if not self.flag[0] or threading.current_thread() is not threading.main_thread():
+            return False
+        return self._pass_on() is not None or self.signum is not None
 
     def raise_if_stopped(self) -> None:
         """Raise KeyboardInterrupt if a signal came (for the points before and after the time loop)."""
@@ -146,10 +151,10 @@ class Interrupts:
             return
         if not self._installed:
             return
-        ours = self._pass_on() if self._thread is None and self.flag[0] else None
         self._installed = False
         Interrupts._active = None
-        signal.set_wakeup_fd(self._old_fd)
+        signal.set_wakeup_fd(self._old_fd)  # first: no byte reaches the page after the pass-on (a SIGUSR1 there
+        ours = self._pass_on() if self._thread is None and self.flag[0] else None  # was taken for our signum)
         for s, old in self._old.items():
             signal.signal(s, old)  # (signal.signal first runs the handlers of signals that came)
         if self._thread is not None:
