@@ -4,6 +4,7 @@ naturally, one error line and exit code 2 for bad input; CF conventions in the r
 from __future__ import annotations
 
 import re
+import sys
 from pathlib import Path
 
 import pytest
@@ -12,6 +13,7 @@ import typer.completion
 import xarray as xr
 from typer.testing import CliRunner
 
+import tocabs.cli.main as cli_main
 from tocabs._version import __version__
 from tocabs.cli.main import app
 
@@ -136,3 +138,28 @@ def test_result_files_follow_cf_conventions(result: Path) -> None:
     with xr.open_dataset(result) as ds:
         missing = [name for name, var in ds.data_vars.items() if "units" not in var.attrs]
     assert missing == []
+
+
+@pytest.mark.parametrize("debug", [False, True], ids=["plain", "--debug"])
+def test_an_internal_error_is_one_line_and_debug_adds_its_traceback(monkeypatch, capsys, tmp_path, debug) -> None:
+    """A defect of tocabs (here a RuntimeError planted in the case's reading) ends as exit 1 and one line that
+    names it; --debug (anywhere on the line, listed in tocabs --help) prints its traceback before that line."""
+
+    def broken(path: Path) -> str:
+        raise RuntimeError("a planted defect")
+
+    monkeypatch.setattr(cli_main, "_read_text", broken)
+    args = ["run", str(TOWED), "-o", str(tmp_path / "x.nc"), *(["--debug"] if debug else [])]
+    monkeypatch.setattr(sys, "argv", ["tocabs", *args])
+    with pytest.raises(SystemExit) as done:
+        cli_main.main()
+    err = capsys.readouterr().err
+    advice = "; run again with --debug for the traceback"
+    assert done.value.code == 1
+    last = err.rstrip().splitlines()[-1]
+    if debug:
+        assert "Traceback" in err and "RuntimeError: a planted defect" in err, err
+        assert last == "error: internal error (RuntimeError: a planted defect)", err
+    else:
+        assert err == f"error: internal error (RuntimeError: a planted defect){advice}\n", err
+    assert "--debug" in _run("--help").output

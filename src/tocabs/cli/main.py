@@ -66,7 +66,8 @@ app = typer.Typer(
     "Examples:\n\n"
     "  tocabs demo -o demo\n\n"
     "  tocabs run examples/towed_body.toml -o towed.nc\n\n"
-    "  tocabs plot towed.nc -o figures",
+    "  tocabs plot towed.nc -o figures\n\n"
+    "Any command takes --debug: a failure's traceback as well as its message.",
     no_args_is_help=True,
     add_completion=True,
     rich_markup_mode=None,
@@ -126,8 +127,8 @@ def _command(debug: bool) -> int:
     except OSError as e:
         return _fail(EXIT_FAILED, f"{e}", debug)
     except Exception as e:  # a defect of tocabs: say so in one paragraph
-        return _fail(EXIT_FAILED, f"internal error ({type(e).__name__}: {e}); run again with --debug for the traceback",
-                     debug)  # fmt: skip
+        advice = "" if debug else "; run again with --debug for the traceback"
+        return _fail(EXIT_FAILED, f"internal error ({type(e).__name__}: {e}){advice}", debug)
     if code == 0 and SIGNALS.came:
         return _fail(EXIT_FAILED, INTERRUPTED_AFTER, False)
     return code
