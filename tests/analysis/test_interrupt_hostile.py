@@ -16,6 +16,7 @@ import pytest
 import tocabs
 import tocabs.analysis.simulate as simulate_module
 from tocabs.analysis import interrupt
+from tocabs.analysis.actuators import Actuators
 from tocabs.analysis.interrupt import Interrupts
 from tocabs.control import Controller
 from tocabs.core.layout import STAT_DRIFT, STAT_REJECTED, STAT_RHS, STAT_STEPS
@@ -60,16 +61,22 @@ def _assert_same(struck: tocabs.Result, quiet: tocabs.Result) -> None:
 
 @pytest.mark.parametrize("method", ["dopri5", "bs32", "ros34pw2"])
 def test_a_strike_after_each_rejection_keeps_a_collapse_on_a_non_finite_state(monkeypatch, method: str) -> None:
-    """On the paper's autopilot case, a control law that commands NaN from t = 1 s makes every try non-finite:
-    the steps shrink until they fall below 1e-10 s, and the run fails on a non-finite state. Struck after each
-    rejection, the run failed instead with "the step fell below 1e-10 s; the motion is too violent or stiff", a
-    wrong diagnosis: the stepper kept that its last try was non-finite in a local (nan_seen) that each call
-    began afresh."""
+    """On the paper's autopilot case, a wing deflection of NaN from t = 1 s (planted in the actuators: a
+    controller's NaN is refused before, tocabs.control.runtime) makes every try non-finite: the steps shrink until
+    they fall below 1e-10 s, and the run fails on a non-finite state. Struck after each rejection, the run failed
+    instead with "the step fell below 1e-10 s; the motion is too violent or stiff", a wrong diagnosis: the
+    stepper kept that its last try was non-finite in a local (nan_seen) that each call began afresh."""
     system = tocabs.load_case(ROOT / "examples" / "kamman_huston_autopilot.toml")
     start = tocabs.steady_state(system).initial_state
+    apply = Actuators.apply
+
+    def planted(self, srf_cmd, k, value, t, period) -> None:
+        apply(self, srf_cmd, k, math.nan if t > 1.0 else value, t, period)
+
+    monkeypatch.setattr(Actuators, "apply", planted)
 
     def run() -> tocabs.Result:
-        law = Controller("nan", 0.35, lambda s: {"depressor.wing": math.nan if s.time > 1.0 else 0.0})
+        law = Controller("zero", 0.35, lambda s: {"depressor.wing": 0.0})
         return tocabs.simulate(system, initial=start, method=method, controllers=[law], duration=3.0)
 
     quiet = run()

@@ -166,6 +166,20 @@ def test_commands_for_wrong_surfaces_are_refused(settled: tocabs.Result, surface
     assert reason in result.status.reason and "controller 'bad'" in result.status.reason
 
 
+@pytest.mark.parametrize("value", [math.nan, -math.inf, "0.1 rad", None], ids=["nan", "-inf", "text", "None"])
+def test_a_command_that_is_not_a_finite_deflection_stops_the_run(settled: tocabs.Result, value: object) -> None:
+    """Before, a NaN reached the dynamics and the run failed as a non-finite state, with the advice of a smaller
+    step or tolerance; an infinity was clamped to the saturation without a word; a text or None escaped simulate
+    as a ValueError or TypeError (an internal error of tocabs run)."""
+    law = Controller("odd", 0.1, lambda s: {"fish.wing": value if s.time > 0.45 else 0.0})
+    result = tocabs.simulate(_system(0.0, 1.0), initial=settled.final_state, controllers=[law])
+    status = result.status
+    assert not result.ok and status.failure is Failure.CONTROLLER and status.time == pytest.approx(0.5), status
+    assert f"controller 'odd' raised at t=0.5 s: ValueError: surface 'fish.wing': got {value!r}, expected a finite " \
+           "deflection in rad" in status.reason, status.reason  # fmt: skip
+    assert result.dataset.time.values[-1] == pytest.approx(0.5)  # the outputs up to the command are kept
+
+
 def test_sensor_delay_and_snapshot_contents(settled: tocabs.Result) -> None:
     """With delay = 2 the law sees the snapshot of two periods earlier; the snapshot carries depth,
     attitude (rad), rates and tensions of each body."""

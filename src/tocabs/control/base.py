@@ -149,10 +149,10 @@ class Controller:
 
 
 class ControllerError(RuntimeError):
-    """A controller failed during a run (it raised, or commanded an unknown or uncontrolled surface):
-    carries its name, the time and the original exception. The run stops with a failed status
-    (tocabs.analysis.status.Failure.CONTROLLER) whose reason is this message; bad arguments to
-    :class:`Controller` raise TypeError or ValueError when it is built."""
+    """A controller failed during a run (it raised, or commanded an unknown or uncontrolled surface, or a
+    value that is not a finite deflection): carries its name, the time and the original exception. The run
+    stops with a failed status (tocabs.analysis.status.Failure.CONTROLLER) whose reason is this message; bad
+    arguments to :class:`Controller` raise TypeError or ValueError when it is built."""
 
     def __init__(self, name: str, time: float, error: BaseException) -> None:
         self.name, self.time, self.error = name, time, error

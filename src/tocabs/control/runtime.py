@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import copy
+import math
 from typing import NamedTuple
 
 import numpy as np
@@ -54,7 +55,7 @@ class ControlRuntime:
             except Exception as error:  # the user's code: report it with the controller and time
                 raise ControllerError(c.name, t, error) from error
             for name, value in commands.items():
-                out.append(Command(self._surface(c, name, t), float(value), c.period))
+                out.append(Command(self._surface(c, name, t), _deflection(c, name, value, t), c.period))
                 self.command[out[-1].surface] = out[-1].value
             self.next[i] = t + c.period
         return out
@@ -91,3 +92,18 @@ def _own_copy(controller: Controller) -> Controller:
             f"controller {controller.name!r}: cannot be copied for this run ({type(error).__name__}: {error}); "
             "each run works on its own copy of its controllers, so that runs side by side never share state"
         ) from None
+
+
+def _deflection(c: Controller, name: str, value: object, t: float) -> float:
+    """The command ``value`` of controller c for surface ``name`` at t as a finite deflection (rad); anything
+    else stops the run naming the controller, the surface and the value (a NaN reached the dynamics and
+    failed the run as a non-finite state, whose advice, a smaller step, hid the cause; an infinity was
+    clamped to the saturation; a text raised from float() as an internal error)."""
+    try:
+        number = float(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        number = math.nan
+    if not math.isfinite(number):
+        expected = "expected a finite deflection in rad"
+        raise ControllerError(c.name, t, ValueError(f"surface {name!r}: got {value!r}, {expected}"))
+    return number
