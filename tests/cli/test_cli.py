@@ -107,6 +107,28 @@ def test_bad_override_exits_2(flag: str, value: str, named: str, tmp_path: Path)
     assert named in result.output and "Traceback" not in result.output
 
 
+def test_the_checks_of_the_case_see_the_duration_typed(tmp_path: Path) -> None:
+    """A reel-in at 20 ft/s from 1 s, in feed mode, holds for a run of 10 s (57.9 m of the 89.3 m above the
+    minimum length) but not for the file's 120 s: --duration "10 s" runs it; before, the case was checked for
+    the file's duration first and refused with the same figure ("728.472 m reeled in") whatever was typed."""
+    text = TOWED.read_text() + (
+        '\n[payout]\ncable = "main"\nmode = "feed"\nrate = [["0 s", "0 ft/s"], ["1 s", "-20 ft/s"]]\n'
+        'min_length = "1 ft"\nmax_length = "10 ft"\n'
+    )
+    case = tmp_path / "reel.toml"
+    case.write_text(text)
+    refused = _run("run", case, "-o", tmp_path / "a.nc")
+    assert refused.exit_code == 2 and 'payout.rate: got "728.472 m reeled in", expected at most 89.3064 m' in (
+        refused.output
+    ), refused.output
+    longer = _run("run", case, "-o", tmp_path / "b.nc", "--duration", "20 s")  # 118.9 m: refused for 20 s
+    assert longer.exit_code == 2 and 'got "118.872 m reeled in"' in longer.output, longer.output
+    done = _run("run", case, "-o", tmp_path / "c.nc", "--duration", "10 s", "-q")
+    assert done.exit_code == 0, done.output
+    with xr.open_dataset(tmp_path / "c.nc") as ds:
+        assert ds.attrs["status"] == "completed" and float(ds.time[-1]) == 10.0
+
+
 def test_a_bare_number_on_the_command_line_is_seconds(tmp_path: Path) -> None:
     """A shell passes 2 and "2" alike, so a time typed on the command line may be a bare number, in s (a case
     file refuses a quoted number without its unit); it was refused here with advice a shell cannot follow."""

@@ -30,19 +30,24 @@ def load_case(path: str | Path) -> System:
     return load_case_text(_read(Path(path)), source=str(path))
 
 
-def load_controllers(case: str | Path, source: str | None = None) -> list[Controller]:
+def load_controllers(case: str | Path | Mapping[str, Any], source: str | None = None) -> list[Controller]:
     """The controllers (tocabs.control autopilots) of a case's ``[[controllers]]`` tables, for
     ``tocabs.simulate(system, controllers=...)``; an empty list for a case without any.
 
-    ``case`` is the path of a case file, or its TOML text (a str with a line break: every case has
-    several lines). The whole case is validated as :func:`load_case` does (without logging its
-    warnings again); raises :class:`CaseError` for a bad case. ``source`` names the case in messages.
+    ``case`` is the path of a case file, its TOML text (a str with a line break: every case has
+    several lines) or its parsed tables (:func:`read_tables`). The whole case is validated as
+    :func:`load_case` does (without logging its warnings again); raises :class:`CaseError` for a bad
+    case. ``source`` names the case in messages.
     """
-    if isinstance(case, Path) or "\n" not in case:
-        text, source = _read(Path(case)), source or str(case)
+    if isinstance(case, Mapping):
+        data, source = case, source or "case"
+    elif isinstance(case, Path) or "\n" not in case:
+        source = source or str(case)
+        data = read_tables(_read(Path(case)), source)
     else:
-        text, source = case, source or "case"
-    model = _validate(read_tables(text, source), source)
+        source = source or "case"
+        data = read_tables(case, source)
+    model = _validate(data, source)
     to_system(model, source)
     return to_controllers(model, source)
 
@@ -67,14 +72,30 @@ def read_tables(text: str, source: str = "case") -> dict[str, Any]:
         raise CaseError.single("", f"not valid TOML: {e}", source) from None
 
 
-def load_case_data(data: Mapping[str, Any], source: str = "case") -> System:
-    """Validate and convert a case given as parsed TOML tables (nested dicts and lists)."""
+def load_case_data(
+    data: Mapping[str, Any], source: str = "case", settings: Mapping[str, float] | None = None
+) -> System:
+    """Validate and convert a case given as parsed TOML tables (nested dicts and lists). ``settings``
+    (e.g. ``{"duration": 60.0}``, numbers in SI units) replace the case's [simulation] values before
+    every check (a pay-out's reeling over the duration: :func:`with_simulation`); the warnings about
+    doubtful values are those of the case as written (a schedule that goes on past a shorter run given
+    on the command line is what its user asked for)."""
     case = _validate(data, source)
-    system = to_system(case, source)
-    check_controllers(case, source)
+    run = _validate(with_simulation(data, settings), source) if settings else case
+    system = to_system(run, source)
+    check_controllers(run, source)
     warn_doubtful(case, data)
     warn_sea(system)
     return system
+
+
+def with_simulation(data: Mapping[str, Any], settings: Mapping[str, float] | None) -> Mapping[str, Any]:
+    """The tables ``data`` with ``settings`` in place of their [simulation] values (``data`` itself if none,
+    or if its [simulation] is not a table: the case's own error then)."""
+    simulation = data.get("simulation", {})
+    if not settings or not isinstance(simulation, Mapping):
+        return data
+    return {**data, "simulation": {**simulation, **settings}}
 
 
 def _validate(data: Mapping[str, Any], source: str) -> CaseModel:

@@ -30,8 +30,9 @@ from tocabs.analysis.interrupt import Interrupts
 from tocabs.analysis.simulate import Result, simulate
 from tocabs.analysis.status import SimulationError
 from tocabs.analysis.steady import SteadyStateError, steady_state
-from tocabs.case import CaseError, case_schema, load_case_text, load_controllers
+from tocabs.case import CaseError, case_schema, load_case_data, load_case_text, load_controllers, read_tables
 from tocabs.case.errors import show
+from tocabs.case.load import with_simulation
 from tocabs.case.units import describe
 from tocabs.cli import stats as stats_command
 from tocabs.cli import sweep as sweep_command
@@ -217,6 +218,22 @@ def _override(value: str | None, flag: str) -> float | None:
         raise bad_input(f"{flag}: got {show(value)}, expected {describe('s', gt=0)}: {e}.") from None
 
 
+def _load_with_options(text: str, source: str, given: dict[str, str | None]) -> tuple[System, list[Controller]]:
+    """The case of file ``text`` and its controllers, with the settings given on the command line
+    (``given``: setting name -> the text typed) in place of the file's, so that every check of the case sees
+    the run's values (a pay-out's reeling over the duration was refused for the file's duration). A value
+    that is not a positive time, or that the case's other settings refuse, is bad input naming the option
+    (:func:`_with_overrides`)."""
+    values = {k: _override(v, OPTIONS[k]) for k, v in given.items() if v is not None}
+    try:
+        data = read_tables(text, source)
+        return load_case_data(data, source, values), load_controllers(with_simulation(data, values), source)
+    except CaseError as e:
+        if e.path.removeprefix("simulation.") in values:  # refused with the file's other settings: say so
+            _with_overrides(_load(text, source), given)  # of the option typed, not the case key it replaces
+        raise bad_input(str(e)) from None
+
+
 def _with_overrides(system: System, given: dict[str, str | None]) -> System:
     """``system`` with the settings given on the command line (``given``: setting name -> the text typed);
     a refused value is bad input naming the option, not the case key it replaces."""
@@ -374,9 +391,8 @@ def run(
     check_output(output, force)
     with Interrupts() as stop:  # from here on a signal is a flag that simulate reads: never lost
         text = _read_text(case)
-        system = _load(text, str(case))
-        controllers = load_controllers(text, str(case))  # the case is valid: _load checked it
-        system = _with_overrides(system, {"duration": duration, "output_interval": output_interval})
+        given = {"duration": duration, "output_interval": output_interval}
+        system, controllers = _load_with_options(text, str(case), given)
         try:
             stop.raise_if_stopped()
             _simulate_and_save(system, text, output, quiet, controllers, force)
