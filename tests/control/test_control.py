@@ -180,6 +180,25 @@ def test_a_command_that_is_not_a_finite_deflection_stops_the_run(settled: tocabs
     assert result.dataset.time.values[-1] == pytest.approx(0.5)  # the outputs up to the command are kept
 
 
+@pytest.mark.parametrize("returned", [None, 0.1, "fish.wing"], ids=["None", "a number", "a text"])
+def test_a_law_that_returns_no_commands_stops_the_run_saying_what_was_expected(
+    settled: tocabs.Result, returned: object
+) -> None:
+    """Before: "TypeError: 'NoneType' object is not iterable" (or 'float' ...), as if the law had raised it."""
+    law = Controller("odd", 0.1, lambda s: returned)
+    result = tocabs.simulate(_system(0.0, 1.0), initial=settled.final_state, controllers=[law])
+    assert not result.ok and result.status.failure is Failure.CONTROLLER
+    assert f"controller 'odd' raised at t=0 s: TypeError: returned {returned!r}, expected a dict of surface name -> " \
+           "deflection (rad)" in result.status.reason, result.status.reason  # fmt: skip
+
+
+def test_an_unknown_surface_is_answered_with_the_controlled_ones(settled: tocabs.Result) -> None:
+    """The list offered held every surface, some of which cannot be commanded (fish.tail: not controlled)."""
+    law = Controller("bad", 0.1, lambda s: {"fish.wong": 0.1})
+    result = tocabs.simulate(_system(0.0, 1.0), initial=settled.final_state, controllers=[law])
+    assert "unknown surface 'fish.wong'; the controlled surfaces: fish.wing\"" in result.status.reason, result.status
+
+
 def test_sensor_delay_and_snapshot_contents(settled: tocabs.Result) -> None:
     """With delay = 2 the law sees the snapshot of two periods earlier; the snapshot carries depth,
     attitude (rad), rates and tensions of each body."""

@@ -28,7 +28,7 @@ from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 from tocabs._version import __version__
 from tocabs.analysis.interrupt import Interrupts
 from tocabs.analysis.simulate import Result, simulate
-from tocabs.analysis.status import SimulationError
+from tocabs.analysis.status import Outcome, SimulationError
 from tocabs.analysis.steady import SteadyStateError, steady_state
 from tocabs.case import CaseError, case_schema, load_case_data, load_case_text, load_controllers, read_tables
 from tocabs.case.errors import show
@@ -283,7 +283,8 @@ def _simulate_and_save(
     if not result.ok:
         saved = result.saved_until
         where = f"results up to t={saved:g} s saved in {output}" if saved is not None else f"no results in {output}"
-        raise failed(f"the run {result.status}; {where}")
+        verb = "was " if result.status.outcome is Outcome.INTERRUPTED else ""  # "the run was interrupted at t=..."
+        raise failed(f"the run {verb}{result.status}; {where}")
     if not quiet:
         typer.echo(_summary(result, output))
     return result

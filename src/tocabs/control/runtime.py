@@ -51,9 +51,14 @@ class ControlRuntime:
             if self.next[i] > t + EPS:
                 continue
             try:
-                commands = dict(c(sensors))
+                returned = c(sensors)
             except Exception as error:  # the user's code: report it with the controller and time
                 raise ControllerError(c.name, t, error) from error
+            try:
+                commands = dict(returned)
+            except (TypeError, ValueError):  # (was: "'NoneType' object is not iterable")
+                expected = "expected a dict of surface name -> deflection (rad)"
+                raise ControllerError(c.name, t, TypeError(f"returned {returned!r}, {expected}")) from None
             for name, value in commands.items():
                 out.append(Command(self._surface(c, name, t), _deflection(c, name, value, t), c.period))
                 self.command[out[-1].surface] = out[-1].value
@@ -65,7 +70,9 @@ class ControlRuntime:
             declared = ", ".join(c.surfaces)
             raise ControllerError(c.name, t, KeyError(f"surface {name!r} is not among its surfaces ({declared})"))
         if name not in self.names:
-            raise ControllerError(c.name, t, KeyError(f"unknown surface {name!r}; surfaces: {', '.join(self.names)}"))
+            controlled = ", ".join(n for n, on in zip(self.names, self.controlled, strict=True) if on)
+            error = KeyError(f"unknown surface {name!r}; the controlled surfaces: {controlled}")
+            raise ControllerError(c.name, t, error)
         k = self.names.index(name)
         if not self.controlled[k]:
             raise ControllerError(c.name, t, ValueError(f"surface {name!r} is not declared controlled"))
