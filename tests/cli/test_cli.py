@@ -89,6 +89,9 @@ def test_failed_simulation_exits_1_and_keeps_partial_results(tmp_path: Path) -> 
     assert result.exit_code == 1, result.output
     assert "Traceback" not in result.output
     assert f"saved in {out}" in result.output
+    lines = [line for line in result.output.splitlines() if not line.startswith("warning: compiling kernels")]
+    assert len(lines) == 1 and lines[0].startswith("error: the run failed at t="), result.output  # (the run's own
+    # log record said it too: "error: simulation failed at t=...", a line before)
     with xr.open_dataset(out) as ds:
         assert ds.attrs["status"].startswith("failed at t=")
 

@@ -82,7 +82,7 @@ def test_nonfinite_runs_fail_honestly(capsys, tmp_path: Path, monkeypatch, name:
     assert not out.exists()
     plain = _case(tmp_path, "plain")
     absurd = build(tocabs.load_case(plain))
-    monkeypatch.setattr(tocabs.cli.main, "load_case_text", lambda *a, **k: absurd)
+    monkeypatch.setattr(tocabs.cli.main, "load_case_data", lambda *a, **k: absurd)
     code, err = _tocabs(capsys, "run", plain, "-o", out, "-q")
     assert code == 1
     assert "non-finite" in _one_error(err)

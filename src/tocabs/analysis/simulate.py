@@ -449,17 +449,13 @@ class Run:
                 self.remesh()
                 continue
             if code != OK:
-                status = Status.from_code(code, self.t)
-                log.error("simulation %s", status)
-                return status, saved
+                return _logged(Status.from_code(code, self.t)), saved
             at_control = k == len(t_list) and abs(t_list[-1] - t_ctrl) <= 1e-9 and abs(self.t - t_ctrl) <= 1e-9
             if self.controls is not None and at_control:  # (a step may end at t_ctrl in an earlier chunk)
                 try:
                     self.control(t_ctrl, Outputs(*(a[k - 1 : k] for a in out)))
                 except ControllerError as error:
-                    status = Status.failed(self.t, Failure.CONTROLLER, str(error))
-                    log.error("simulation %s", status)
-                    return status, saved
+                    return _logged(Status.failed(self.t, Failure.CONTROLLER, str(error))), saved
             elapsed = wallclock.perf_counter() - c0
             chunk = max(1, min(MAX_CHUNK, int(chunk * min(64.0, target / max(elapsed, 1e-6)))))
             if progress is not None:
@@ -469,9 +465,7 @@ class Run:
         return Status.completed(), saved
 
     def _nonfinite(self, t: float) -> Status:
-        status = Status.failed(t, Failure.NONFINITE)
-        log.error("simulation %s", status)
-        return status
+        return _logged(Status.failed(t, Failure.NONFINITE))
 
     def _commit(self, writer: IncrementalWriter) -> float | None:
         """Append the rows not yet in the file and commit them: the time of the last one (None: none)."""
@@ -508,6 +502,16 @@ class Run:
                     log.error("%s (the file keeps the status of its last commit)", again)
         warn_above_surface(self.system, ds)
         return Result(ds, status, stats, self.final_state(), self.pr.topology, self.pr.system, saved)
+
+
+RUN_STATUS = "run_status"  # set on the log record of a run's failure: a caller that reports the status itself
+# (tocabs run) leaves the record out (tocabs.cli.messages.status_shown_by_the_command)
+
+
+def _logged(status: Status) -> Status:
+    """``status``, a run's failure, logged as an error (for callers of simulate that do not read it)."""
+    log.error("simulation %s", status, extra={RUN_STATUS: True})
+    return status
 
 
 class KernelError(ArithmeticError):

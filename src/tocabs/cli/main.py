@@ -49,7 +49,7 @@ from tocabs.cli.errors import (
     make_folder,
     typed_seconds,
 )
-from tocabs.cli.messages import Quiet, Verbose, setup_logging
+from tocabs.cli.messages import Quiet, Verbose, setup_logging, status_shown_by_the_command
 from tocabs.control import Controller
 from tocabs.core.compiling import JitDisabled, StaleKernelCache
 from tocabs.model import ModelError, System
@@ -268,7 +268,7 @@ def _simulate_and_save(
     ``force``), is a folder, or whose folder is missing or not writable."""
     check_output(output, force)
     try:
-        with _ProgressBar(enabled=not quiet) as progress:
+        with _ProgressBar(enabled=not quiet) as progress, status_shown_by_the_command():
             result = simulate(
                 system, progress=progress, case_text=text, output=output, controllers=controllers, overwrite=force
             )
