@@ -26,7 +26,8 @@ def failed(message: str) -> typer.Exit:
     return typer.Exit(EXIT_FAILED)
 
 
-Force = Annotated[bool, typer.Option("--force", "-f", help="replace the output file if it exists")]
+FORCE_HELP = "replace the output if it exists (a file, or the files this command writes into a folder)"
+Force = Annotated[bool, typer.Option("--force", "-f", help=FORCE_HELP)]
 
 
 def typed_seconds(text: str) -> float:
