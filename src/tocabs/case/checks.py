@@ -17,12 +17,13 @@ MAX_OUTPUTS = 1e6  # output samples in one run
 RAO_OUTSIDE = 0.01  # fraction of the sea's m0 outside the RAO table's frequencies worth a warning
 
 
-def warn_doubtful(case: CaseModel, data: Mapping[str, Any]) -> None:
-    """Log a warning for each doubtful setting of a validated case (``data``: the raw TOML tables)."""
+def warn_doubtful(case: CaseModel, data: Mapping[str, Any], schedule_end: float | None = None) -> None:
+    """Log a warning for each doubtful setting of a validated case (``data``: the raw TOML tables);
+    ``schedule_end`` (s; default the case's duration) is the time past which a schedule is never reached."""
     _unused_types(case)
     _link_jumps(case)
     _output_count(case)
-    _after_end(case)
+    _after_end(case, case.simulation.duration if schedule_end is None else schedule_end)
     _plain_angles(data)
     _depth_reach(case)
 
@@ -120,8 +121,7 @@ def _output_count(case: CaseModel) -> None:
         )
 
 
-def _after_end(case: CaseModel) -> None:
-    end = case.simulation.duration
+def _after_end(case: CaseModel, end: float) -> None:
     schedules = [(f"ship.{key}", getattr(case.ship, key)) for key in ("speed", "heading")]
     if case.payout is not None:
         schedules.append(("payout.rate", case.payout.rate))

@@ -77,14 +77,15 @@ def load_case_data(
 ) -> System:
     """Validate and convert a case given as parsed TOML tables (nested dicts and lists). ``settings``
     (e.g. ``{"duration": 60.0}``, numbers in SI units) replace the case's [simulation] values before
-    every check (a pay-out's reeling over the duration: :func:`with_simulation`); the warnings about
-    doubtful values are those of the case as written (a schedule that goes on past a shorter run given
-    on the command line is what its user asked for)."""
+    every check (a pay-out's reeling over the duration: :func:`with_simulation`) and warning about doubtful
+    values (the output count), except that a schedule is said never reached only past the longer of the
+    case's duration and the one given (one that goes on past a shorter run given on the command line is
+    what its user asked for; one within a longer run is reached)."""
     case = _validate(data, source)
     run = _validate(with_simulation(data, settings), source) if settings else case
     system = to_system(run, source)
     check_controllers(run, source)
-    warn_doubtful(case, data)
+    warn_doubtful(run, data, max(case.simulation.duration, run.simulation.duration))
     warn_sea(system)
     return system
 
