@@ -439,7 +439,7 @@ class Run:
                 try:
                     saved = _later(self._commit(writer), saved)
                 except ResultFileError as error:
-                    return Status.failed(self.t, Failure.OUTPUT, str(error)), saved
+                    return _logged(Status.failed(self.t, Failure.OUTPUT, str(error))), saved
                 last_write = wallclock.perf_counter()
             if code == INTERRUPTED:
                 if stop.stopped:
@@ -492,10 +492,11 @@ class Run:
                     saved = _later(self._commit(writer), saved)
                 writer.finish(ds, str(status), stats)  # per-link summaries over the whole run
             except ResultFileError as error:
-                log.error("%s", error)
-                if status.ok or status.outcome is Outcome.INTERRUPTED:
-                    status = Status.failed(self.t, Failure.OUTPUT, str(error))
+                if status.ok or status.outcome is Outcome.INTERRUPTED:  # the status says it: marked as such
+                    status = _logged(Status.failed(self.t, Failure.OUTPUT, str(error)))
                     ds.attrs["status"] = str(status)
+                else:  # a run failed before: its status does not say it, nor does the command
+                    log.error("%s", error)
                 try:
                     writer.abandon(str(status), stats)  # the file says it failed, with its last commit's rows
                 except ResultFileError as again:
