@@ -166,7 +166,11 @@ def test_commands_for_wrong_surfaces_are_refused(settled: tocabs.Result, surface
     assert reason in result.status.reason and "controller 'bad'" in result.status.reason
 
 
-@pytest.mark.parametrize("value", [math.nan, -math.inf, "0.1 rad", None], ids=["nan", "-inf", "text", "None"])
+@pytest.mark.parametrize(
+    "value",
+    [math.nan, -math.inf, "0.1 rad", None, "0.1", True],
+    ids=["nan", "-inf", "text", "None", "a number's text", "True"],  # the last two: taken as 0.1 and 1 rad before
+)
 def test_a_command_that_is_not_a_finite_deflection_stops_the_run(settled: tocabs.Result, value: object) -> None:
     """Before, a NaN reached the dynamics and the run failed as a non-finite state, with the advice of a smaller
     step or tolerance; an infinity was clamped to the saturation without a word; a text or None escaped simulate
@@ -180,7 +184,9 @@ def test_a_command_that_is_not_a_finite_deflection_stops_the_run(settled: tocabs
     assert result.dataset.time.values[-1] == pytest.approx(0.5)  # the outputs up to the command are kept
 
 
-@pytest.mark.parametrize("returned", [None, 0.1, "fish.wing"], ids=["None", "a number", "a text"])
+@pytest.mark.parametrize(
+    "returned", [None, 0.1, "fish.wing", ""], ids=["None", "a number", "a text", "an empty text"]
+)  # (an empty text was taken as no commands)
 def test_a_law_that_returns_no_commands_stops_the_run_saying_what_was_expected(
     settled: tocabs.Result, returned: object
 ) -> None:

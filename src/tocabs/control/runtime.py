@@ -55,6 +55,8 @@ class ControlRuntime:
             except Exception as error:  # the user's code: report it with the controller and time
                 raise ControllerError(c.name, t, error) from error
             try:
+                if isinstance(returned, (str, bytes)):  # (dict("") is {}: no commands, without a word)
+                    raise TypeError
                 commands = dict(returned)
             except (TypeError, ValueError):  # (was: "'NoneType' object is not iterable")
                 expected = "expected a dict of surface name -> deflection (rad)"
@@ -105,9 +107,9 @@ def _deflection(c: Controller, name: str, value: object, t: float) -> float:
     """The command ``value`` of controller c for surface ``name`` at t as a finite deflection (rad); anything
     else stops the run naming the controller, the surface and the value (a NaN reached the dynamics and
     failed the run as a non-finite state, whose advice, a smaller step, hid the cause; an infinity was
-    clamped to the saturation; a text raised from float() as an internal error)."""
-    try:
-        number = float(value)  # type: ignore[arg-type]
+    clamped to the saturation; a text raised from float() as an internal error, or was read as a number)."""
+    try:  # a text or a truth value is no deflection, though float() reads "0.1" and True (1 rad)
+        number = math.nan if isinstance(value, (str, bytes, bool, np.bool_)) else float(value)  # type: ignore[arg-type]
     except (TypeError, ValueError):
         number = math.nan
     if not math.isfinite(number):
